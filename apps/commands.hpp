@@ -1,0 +1,16 @@
+#pragma once
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <map>
+#include <string>
+
+namespace intentguide::apps {
+
+/// Subcommand name -> action run after parsing (returns the exit code).
+using Registry = std::map<std::string, std::function<int()>>;
+
+void addSimulate(CLI::App& app, Registry& registry);
+void addCheck(CLI::App& app, Registry& registry);
+void addDemo(CLI::App& app, Registry& registry);
+
+}  // namespace intentguide::apps

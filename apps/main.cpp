@@ -1,0 +1,31 @@
+// intentguide command line: one subcommand per tool.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"intentguide: shared-control teleoperation with intent recognition and haptic guidance"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "intentguide 0.1.0");
+  intentguide::apps::Registry registry;
+  intentguide::apps::addSimulate(app, registry);
+  intentguide::apps::addCheck(app, registry);
+  intentguide::apps::addDemo(app, registry);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    for (const auto* sub : app.get_subcommands())
+      if (auto it = registry.find(sub->get_name()); it != registry.end()) return it->second();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "intentguide: error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

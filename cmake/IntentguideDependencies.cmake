@@ -1,0 +1,23 @@
+# Third-party dependencies, all from Debian 12 packages (see ../shared/DEPENDENCIES.md).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Orocos KDL 1.5 exports variables only: wrap them in an imported target.
+find_package(orocos_kdl REQUIRED)
+if(NOT TARGET intentguide::kdl)
+  find_library(INTENTGUIDE_KDL_LIBRARY NAMES ${orocos_kdl_LIBRARIES} orocos-kdl REQUIRED)
+  add_library(intentguide_kdl INTERFACE)
+  add_library(intentguide::kdl ALIAS intentguide_kdl)
+  target_link_libraries(intentguide_kdl INTERFACE ${INTENTGUIDE_KDL_LIBRARY} Eigen3::Eigen)
+  target_include_directories(intentguide_kdl SYSTEM INTERFACE ${orocos_kdl_INCLUDE_DIRS})
+endif()
+
+if(INTENTGUIDE_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(INTENTGUIDE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()

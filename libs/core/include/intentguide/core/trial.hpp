@@ -1,0 +1,62 @@
+#pragma once
+// The trial file contract (../shared/DESIGN.md, "Trial files"): one CSV per trial,
+// `# key: value` metadata lines, a header row, then one row per sample:
+//   t, ee_x, ee_y, ee_z, [ee_qx, ee_qy, ee_qz, ee_qw,] goal, obj0_x, obj0_y, obj0_z, obj1_x, ...
+// Readers ignore extra columns; a bad row is an InputError naming file, line and column.
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace intentguide {
+
+/// One recorded (or simulated) trial. Rows are samples; all per-row vectors have rows() entries.
+struct Trial {
+  std::string source;                                         ///< file it was read from (for messages)
+  std::vector<std::pair<std::string, std::string>> metadata;  ///< `# key: value` lines, in file order
+  int num_objects{0};                                         ///< K >= 1 object columns per row
+  bool has_orientation{false};                                ///< true when ee_q* columns exist
+
+  std::vector<double> t;                            ///< seconds, strictly increasing, any rate
+  std::vector<Eigen::Vector3d> ee_position;         ///< EE position, world frame (m)
+  std::vector<Eigen::Quaterniond> ee_orientation;   ///< unit, world frame; empty if !has_orientation
+  std::vector<int> goal;                            ///< intended object index at that row, -1 = unknown
+  std::vector<Eigen::Vector3d> object_position;     ///< row-major: [row * num_objects + k] (m)
+
+  /// Extra columns written after the contract columns (forces, joints, ...). Writers emit
+  /// them; readers do not fill them (extra columns are ignored by the contract).
+  std::vector<std::string> extra_names;
+  std::vector<double> extra;  ///< row-major: [row * extra_names.size() + j]
+
+  [[nodiscard]] std::size_t rows() const noexcept { return t.size(); }
+  [[nodiscard]] const Eigen::Vector3d& object(std::size_t row, int k) const {
+    return object_position[row * static_cast<std::size_t>(num_objects) + static_cast<std::size_t>(k)];
+  }
+  /// Value of metadata key, if present.
+  [[nodiscard]] std::optional<std::string> meta(std::string_view key) const;
+  void setMeta(const std::string& key, const std::string& value);
+  /// Throws std::logic_error when the per-row vectors disagree in length.
+  void checkConsistent() const;
+};
+
+/// Parses trial CSV text. `source` names the file in error messages. Throws InputError.
+[[nodiscard]] Trial parseTrialCsv(std::string_view text, const std::string& source);
+
+/// Reads a trial file. Throws InputError (unreadable file, or any bad row).
+[[nodiscard]] Trial readTrialCsv(const std::string& path);
+
+/// Serialises a trial in the contract format (fixed precision: same trial, same bytes).
+[[nodiscard]] std::string formatTrialCsv(const Trial& trial);
+
+/// Writes a trial file atomically (temporary file, then rename). Refuses to replace an
+/// existing file unless `overwrite`; throws InputError naming the path.
+void writeTrialCsv(const std::string& path, const Trial& trial, bool overwrite = false);
+
+/// Resamples onto a uniform grid t0, t0 + 1/rate, ... <= t_end: positions linearly,
+/// orientations by slerp, goal by the last row at or before each sample (zero-order hold).
+/// Extra columns are dropped. Throws std::invalid_argument for rate <= 0 or an empty trial.
+[[nodiscard]] Trial resampleTrial(const Trial& trial, double rate_hz = 100.0);
+
+}  // namespace intentguide

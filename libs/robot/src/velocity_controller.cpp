@@ -1,0 +1,45 @@
+#include "intentguide/robot/velocity_controller.hpp"
+
+#include <algorithm>
+
+namespace intentguide::robot {
+
+const char* toString(ControlStatus s) noexcept {
+  switch (s) {
+    case ControlStatus::Ok: return "ok";
+    case ControlStatus::NearSingularity: return "near singularity";
+    case ControlStatus::IkFailed: return "ik failed";
+    case ControlStatus::VelocityLimited: return "velocity limited";
+  }
+  return "unknown";
+}
+
+VelocityController::VelocityController(const Ur5Kinematics& kinematics, const VelocityControllerConfig& config)
+    : kin_(kinematics), config_(config) {}
+
+ControlOutput VelocityController::compute(const Pose& target, const Joints& q) {
+  ControlOutput out;
+  out.manipulability = kin_.manipulability(q);
+  Joints goal;
+  if (kin_.ik(target, q, goal, 0) != IkResult::Success || (goal - q).cwiseAbs().maxCoeff() > config_.max_joint_jump) {
+    out.status = ControlStatus::IkFailed;
+    return out;
+  }
+  Joints v = config_.gain * (goal - q);
+  const Joints& vmax = kin_.params().max_velocity;
+  double scale = 1.0;
+  for (int i = 0; i < kJoints; ++i)
+    if (std::abs(v[i]) > vmax[i]) scale = std::min(scale, vmax[i] / std::abs(v[i]));
+  if (scale < 1.0) out.status = ControlStatus::VelocityLimited;
+  if (out.manipulability < config_.singularity_slowdown) {
+    const double s = config_.singularity_min_scale +
+                     (1.0 - config_.singularity_min_scale) * out.manipulability / config_.singularity_slowdown;
+    scale *= s;
+    out.status = ControlStatus::NearSingularity;
+  }
+  out.speed_scale = scale;
+  out.velocity = scale * v;
+  return out;
+}
+
+}  // namespace intentguide::robot

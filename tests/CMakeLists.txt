@@ -1,0 +1,7 @@
+include(GoogleTest)
+function(intentguide_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock intentguide::warnings)
+  target_compile_definitions(${name} PRIVATE INTENTGUIDE_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
