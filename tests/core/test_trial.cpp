@@ -1,0 +1,198 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "intentguide/core/error.hpp"
+#include "intentguide/core/trial.hpp"
+
+using namespace intentguide;
+using ::testing::HasSubstr;
+
+namespace {
+
+const char* kHeader = "t,ee_x,ee_y,ee_z,ee_qx,ee_qy,ee_qz,ee_qw,goal,obj0_x,obj0_y,obj0_z,obj1_x,obj1_y,obj1_z\n";
+
+std::string goodCsv() {
+  return std::string("# scene: unit\n") + kHeader +
+         "0.00,0.1,0.2,0.3,0,0,0,1,0,0.5,0.0,0.05,0.5,0.3,0.05\n"
+         "0.01,0.2,0.2,0.3,0,0,0,1,0,0.5,0.0,0.05,0.5,0.3,0.05\n"
+         "0.02,0.3,0.2,0.3,0,0,0,1,1,0.5,0.0,0.05,0.5,0.3,0.05\n";
+}
+
+// Expects parse failure; returns the message.
+std::string parseError(const std::string& text) {
+  try {
+    (void)parseTrialCsv(text, "bad.csv");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected an InputError for:\n" << text;
+  return {};
+}
+
+}  // namespace
+
+TEST(TrialCsv, ParsesContractColumnsAndMetadata) {
+  const Trial t = parseTrialCsv(goodCsv(), "good.csv");
+  ASSERT_EQ(t.rows(), 3u);
+  EXPECT_EQ(t.num_objects, 2);
+  EXPECT_TRUE(t.has_orientation);
+  EXPECT_EQ(t.meta("scene").value_or(""), "unit");
+  EXPECT_DOUBLE_EQ(t.ee_position[2].x(), 0.3);
+  EXPECT_EQ(t.goal[2], 1);
+  EXPECT_DOUBLE_EQ(t.object(1, 1).y(), 0.3);
+}
+
+TEST(TrialCsv, IgnoresExtraColumnsInAnyOrderAndSpaces) {
+  const std::string text =
+      "goal, force_x, obj0_z, obj0_y, obj0_x, ee_z, ee_y, ee_x, t, note\n"
+      "0, 1.5, 0.05, 0.1, 0.6, 0.3, 0.2, 0.1, 0.0, hello\n"
+      "-1, 2.5, 0.05, 0.1, 0.6, 0.3, 0.2, 0.1, 0.5, world\n";
+  const Trial t = parseTrialCsv(text, "reordered.csv");
+  ASSERT_EQ(t.rows(), 2u);
+  EXPECT_FALSE(t.has_orientation);
+  EXPECT_EQ(t.num_objects, 1);
+  EXPECT_DOUBLE_EQ(t.object(0, 0).x(), 0.6);
+  EXPECT_DOUBLE_EQ(t.ee_position[1].x(), 0.1);
+  EXPECT_EQ(t.goal[1], -1);
+}
+
+TEST(TrialCsv, MissingColumnNamesTheColumnAndHeaderLine) {
+  const std::string msg = parseError("# a: b\nt,ee_x,ee_z,goal,obj0_x,obj0_y,obj0_z\n0,0,0,0,0,0,0\n");
+  EXPECT_THAT(msg, HasSubstr("bad.csv:2"));
+  EXPECT_THAT(msg, HasSubstr("'ee_y'"));
+  EXPECT_THAT(msg, HasSubstr("missing"));
+}
+
+TEST(TrialCsv, WrongColumnCountNamesTheLine) {
+  const std::string msg = parseError(std::string(kHeader) + "0,0.1,0.2,0.3,0,0,0,1,0,0.5,0,0.05,0.5,0.3,0.05\n0.1,0.1,0.2\n");
+  EXPECT_THAT(msg, HasSubstr("bad.csv:3"));
+  EXPECT_THAT(msg, HasSubstr("expected 15 fields"));
+  EXPECT_THAT(msg, HasSubstr("found 3"));
+}
+
+TEST(TrialCsv, NanAndInfAndGarbageAreRejectedWithColumn) {
+  EXPECT_THAT(parseError(std::string(kHeader) + "0,nan,0.2,0.3,0,0,0,1,0,0.5,0,0.05,0.5,0.3,0.05\n"),
+              AllOf(HasSubstr("bad.csv:2"), HasSubstr("'ee_x'"), HasSubstr("finite")));
+  EXPECT_THAT(parseError(std::string(kHeader) + "0,0.1,0.2,0.3,0,0,0,1,0,0.5,inf,0.05,0.5,0.3,0.05\n"),
+              AllOf(HasSubstr("'obj0_y'"), HasSubstr("finite")));
+  EXPECT_THAT(parseError(std::string(kHeader) + "0,0.1,0.2,0.3x,0,0,0,1,0,0.5,0,0.05,0.5,0.3,0.05\n"),
+              AllOf(HasSubstr("'ee_z'"), HasSubstr("not a number"), HasSubstr("0.3x")));
+  EXPECT_THAT(parseError(std::string(kHeader) + "0,0.1,,0.3,0,0,0,1,0,0.5,0,0.05,0.5,0.3,0.05\n"),
+              AllOf(HasSubstr("'ee_y'"), HasSubstr("not a number")));
+}
+
+TEST(TrialCsv, NonMonotonicTimeIsRejected) {
+  const std::string row1 = "0.2,0.1,0.2,0.3,0,0,0,1,0,0.5,0,0.05,0.5,0.3,0.05\n";
+  const std::string row2 = "0.1,0.1,0.2,0.3,0,0,0,1,0,0.5,0,0.05,0.5,0.3,0.05\n";
+  EXPECT_THAT(parseError(std::string(kHeader) + row1 + row2), AllOf(HasSubstr("bad.csv:3"), HasSubstr("'t'"), HasSubstr("increase")));
+  EXPECT_THAT(parseError(std::string(kHeader) + row1 + row1), HasSubstr("increase"));
+}
+
+TEST(TrialCsv, QuaternionZeroRejectedNearUnitNormalisedFarRejected) {
+  EXPECT_THAT(parseError(std::string(kHeader) + "0,0.1,0.2,0.3,0,0,0,0,0,0.5,0,0.05,0.5,0.3,0.05\n"), HasSubstr("zero quaternion"));
+  EXPECT_THAT(parseError(std::string(kHeader) + "0,0.1,0.2,0.3,0,0,0,2,0,0.5,0,0.05,0.5,0.3,0.05\n"), HasSubstr("not a unit quaternion"));
+  const Trial t = parseTrialCsv(std::string(kHeader) + "0,0.1,0.2,0.3,0,0,0.02,1.01,0,0.5,0,0.05,0.5,0.3,0.05\n", "near.csv");
+  EXPECT_NEAR(t.ee_orientation[0].norm(), 1.0, 1e-12);
+  EXPECT_NEAR(t.ee_orientation[0].z(), 0.02 / std::hypot(0.02, 1.01), 1e-12);
+}
+
+TEST(TrialCsv, PartialQuaternionColumnsAreAnError) {
+  EXPECT_THAT(parseError("t,ee_x,ee_y,ee_z,ee_qx,ee_qy,ee_qz,goal,obj0_x,obj0_y,obj0_z\n0,0,0,0,0,0,0,0,0,0,0\n"),
+              AllOf(HasSubstr("'ee_qw'"), HasSubstr("all four")));
+}
+
+TEST(TrialCsv, NoObjectsAndObjectGapsAreErrors) {
+  EXPECT_THAT(parseError("t,ee_x,ee_y,ee_z,goal\n0,0,0,0,0\n"), AllOf(HasSubstr("no objects"), HasSubstr("'obj0_x'")));
+  EXPECT_THAT(parseError("t,ee_x,ee_y,ee_z,goal,obj0_x,obj0_y,obj0_z,obj2_x,obj2_y,obj2_z\n0,0,0,0,0,0,0,0,0,0,0\n"),
+              AllOf(HasSubstr("'obj2_"), HasSubstr("gaps")));
+  EXPECT_THAT(parseError("t,ee_x,ee_y,ee_z,goal,obj0_x,obj0_z\n0,0,0,0,0,0,0\n"), HasSubstr("'obj0_y'"));
+}
+
+TEST(TrialCsv, GoalMustBeAnObjectIndex) {
+  EXPECT_THAT(parseError(std::string(kHeader) + "0,0.1,0.2,0.3,0,0,0,1,2,0.5,0,0.05,0.5,0.3,0.05\n"),
+              AllOf(HasSubstr("'goal'"), HasSubstr("[-1, 1]")));
+  EXPECT_THAT(parseError(std::string(kHeader) + "0,0.1,0.2,0.3,0,0,0,1,0.5,0.5,0,0.05,0.5,0.3,0.05\n"), HasSubstr("'goal'"));
+}
+
+TEST(TrialCsv, EmptyFileHeaderOnlyAndDuplicates) {
+  EXPECT_THAT(parseError(""), HasSubstr("empty file"));
+  EXPECT_THAT(parseError("# only: metadata\n\n"), HasSubstr("empty file"));
+  EXPECT_THAT(parseError(kHeader), HasSubstr("no data rows"));
+  EXPECT_THAT(parseError("t,t,ee_x,ee_y,ee_z,goal,obj0_x,obj0_y,obj0_z\n"), AllOf(HasSubstr("duplicate"), HasSubstr("'t'")));
+}
+
+TEST(TrialCsv, UnreadableFileIsNamed) {
+  try {
+    (void)readTrialCsv("/nonexistent/dir/trial.csv");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/nonexistent/dir/trial.csv"));
+    EXPECT_EQ(e.line(), 0u);
+  }
+}
+
+TEST(TrialCsv, RoundTripIsExactAtWrittenPrecisionAndByteStable) {
+  Trial t = parseTrialCsv(goodCsv(), "good.csv");
+  t.extra_names = {"force_x"};
+  t.extra = {1.0, 2.0, 3.0};
+  const std::string once = formatTrialCsv(t);
+  const Trial back = parseTrialCsv(once, "once.csv");
+  EXPECT_EQ(back.rows(), t.rows());
+  EXPECT_EQ(back.goal, t.goal);
+  for (std::size_t r = 0; r < t.rows(); ++r) EXPECT_TRUE(back.ee_position[r].isApprox(t.ee_position[r], 1e-9));
+  Trial back_with_extra = back;
+  back_with_extra.extra_names = t.extra_names;
+  back_with_extra.extra = t.extra;
+  EXPECT_EQ(formatTrialCsv(back_with_extra), once);
+}
+
+TEST(TrialCsv, WriterRefusesToOverwriteAndLeavesNoTemporary) {
+  const auto dir = std::filesystem::temp_directory_path() / "intentguide_trial_writer_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "a.csv").string();
+  {
+    std::ofstream(path) << "precious user data\n";
+  }
+  const Trial t = parseTrialCsv(goodCsv(), "good.csv");
+  EXPECT_THROW(writeTrialCsv(path, t), InputError);
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "precious user data");
+  writeTrialCsv(path, t, true);
+  EXPECT_EQ(readTrialCsv(path).rows(), 3u);
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Resample, LinearMotionWithIrregularStampsIsExact) {
+  Trial t;
+  t.num_objects = 1;
+  t.has_orientation = true;
+  const double stamps[] = {0.0, 0.013, 0.021, 0.05, 0.0507, 0.09, 0.123};
+  for (double s : stamps) {
+    t.t.push_back(s);
+    t.ee_position.emplace_back(2.0 * s, -s, 0.5);
+    t.ee_orientation.emplace_back(Eigen::AngleAxisd(3.0 * s, Eigen::Vector3d::UnitZ()));
+    t.goal.push_back(s < 0.05 ? 0 : -1);
+    t.object_position.emplace_back(0.5 + s, 0.0, 0.05);
+  }
+  const Trial r = resampleTrial(t, 100.0);
+  ASSERT_EQ(r.rows(), 13u);  // 0.00 .. 0.12
+  for (std::size_t i = 0; i < r.rows(); ++i) {
+    const double s = 0.01 * static_cast<double>(i);
+    EXPECT_NEAR(r.t[i], s, 1e-12);
+    EXPECT_NEAR(r.ee_position[i].x(), 2.0 * s, 1e-12);
+    EXPECT_NEAR(r.object(i, 0).x(), 0.5 + s, 1e-12);
+    // Constant-rate rotation about z: slerp between samples is exact.
+    EXPECT_NEAR(Eigen::AngleAxisd(r.ee_orientation[i]).angle(), 3.0 * s, 1e-9);
+    EXPECT_EQ(r.goal[i], s < 0.05 - 1e-12 ? 0 : -1) << "zero-order hold at " << s;
+  }
+  EXPECT_EQ(r.meta("resampled_hz").value_or(""), "100");
+  EXPECT_THROW((void)resampleTrial(t, 0.0), std::invalid_argument);
+}
