@@ -14,3 +14,10 @@ target_link_libraries(test_robot PRIVATE intentguide::robot)
 
 intentguide_test(test_teleop teleop/test_clutch.cpp)
 target_link_libraries(test_teleop PRIVATE intentguide::teleop)
+
+intentguide_test(test_sim sim/test_sim.cpp)
+target_link_libraries(test_sim PRIVATE intentguide::sim)
+
+intentguide_test(test_cli apps/test_cli.cpp)
+target_compile_definitions(test_cli PRIVATE INTENTGUIDE_CLI="$<TARGET_FILE:intentguide>")
+add_dependencies(test_cli intentguide)

@@ -1,0 +1,104 @@
+// End-to-end tests of the command line: exit codes, messages, files.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int code;
+  std::string output;  // stdout + stderr
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = std::string(INTENTGUIDE_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe && fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  const int status = pipe ? pclose(pipe) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("intentguide_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+}  // namespace
+
+TEST_F(Cli, UnknownOptionAndUnknownSceneFail) {
+  const CliRun a = run("simulate --scene training --out " + (dir_ / "x").string() + " --bogus 3");
+  EXPECT_NE(a.code, 0);
+  EXPECT_THAT(a.output, HasSubstr("--bogus"));
+  const CliRun b = run("simulate --scene kitchen --out " + (dir_ / "x").string());
+  EXPECT_NE(b.code, 0);
+  EXPECT_THAT(b.output, HasSubstr("kitchen"));
+  EXPECT_FALSE(fs::exists(dir_ / "x")) << "nothing written on a bad command line";
+  EXPECT_NE(run("frobnicate").code, 0);
+}
+
+TEST_F(Cli, SimulateIsByteIdenticalForTheSameSeedAndRefusesToOverwrite) {
+  const std::string a = (dir_ / "a").string();
+  const std::string b = (dir_ / "b").string();
+  const CliRun r1 = run("simulate --scene random --objects 5 --operator novice --trials 3 --seed 42 --out " + a);
+  ASSERT_EQ(r1.code, 0) << r1.output;
+  ASSERT_EQ(run("simulate --scene random --objects 5 --operator novice --trials 3 --seed 42 --threads 2 --out " + b).code, 0);
+  for (const char* f : {"trial_000.csv", "trial_001.csv", "trial_002.csv", "manifest.jsonl"}) {
+    ASSERT_TRUE(fs::exists(fs::path(a) / f)) << f;
+    EXPECT_EQ(slurp(fs::path(a) / f), slurp(fs::path(b) / f)) << f;
+  }
+  const std::string before = slurp(fs::path(a) / "trial_000.csv");
+  const CliRun again = run("simulate --trials 2 --seed 7 --out " + a);
+  EXPECT_NE(again.code, 0);
+  EXPECT_THAT(again.output, AllOf(HasSubstr(a), HasSubstr("--force")));
+  EXPECT_EQ(slurp(fs::path(a) / "trial_000.csv"), before) << "user's files untouched";
+  ASSERT_EQ(run("simulate --trials 2 --seed 7 --force --out " + a).code, 0);
+  EXPECT_NE(slurp(fs::path(a) / "trial_000.csv"), before);
+  EXPECT_FALSE(fs::exists(fs::path(a) / "trial_002.csv")) << "--force replaces the batch as a whole";
+}
+
+TEST_F(Cli, EverySceneAndOperatorSimulates) {
+  for (const char* scene : {"training", "random", "objects3", "objects7", "dynamic"})
+    for (const char* op : {"expert", "novice"}) {
+      const std::string out = (dir_ / (std::string(scene) + "_" + op)).string();
+      const CliRun r = run(std::string("simulate --scene ") + scene + " --operator " + op + " --trials 2 --seed 5 --out " + out);
+      ASSERT_EQ(r.code, 0) << r.output;
+      const CliRun c = run("check " + out + "/trial_000.csv " + out + "/trial_001.csv");
+      EXPECT_EQ(c.code, 0) << c.output;
+      EXPECT_THAT(c.output, HasSubstr("with orientation"));
+    }
+}
+
+TEST_F(Cli, CheckReportsFileLineAndColumnOfABadRow) {
+  const fs::path f = dir_ / "bad.csv";
+  std::ofstream(f) << "# scene: x\nt,ee_x,ee_y,ee_z,goal,obj0_x,obj0_y,obj0_z\n0,0,0,0,0,1,1,0\n0.1,0,NaN,0,0,1,1,0\n";
+  const CliRun r = run("check " + f.string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_THAT(r.output, HasSubstr(f.string() + ":4: column 'ee_y'"));
+  const CliRun missing = run("check " + (dir_ / "none.csv").string());
+  EXPECT_NE(missing.code, 0);
+  EXPECT_THAT(missing.output, HasSubstr("cannot open"));
+}
