@@ -28,6 +28,7 @@ add_subdirectory(libs/core)
 add_subdirectory(libs/robot)
 add_subdirectory(libs/teleop)
 add_subdirectory(libs/sim)
+add_subdirectory(libs/report)
 add_subdirectory(apps)
 
 if(INTENTGUIDE_BUILD_TESTS)

@@ -12,5 +12,6 @@ using Registry = std::map<std::string, std::function<int()>>;
 void addSimulate(CLI::App& app, Registry& registry);
 void addCheck(CLI::App& app, Registry& registry);
 void addDemo(CLI::App& app, Registry& registry);
+void addPlot(CLI::App& app, Registry& registry);
 
 }  // namespace intentguide::apps

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   intentguide::apps::addSimulate(app, registry);
   intentguide::apps::addCheck(app, registry);
   intentguide::apps::addDemo(app, registry);
+  intentguide::apps::addPlot(app, registry);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
