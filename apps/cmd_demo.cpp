@@ -34,6 +34,7 @@ void addDemo(CLI::App& app, Registry& registry) {
         b.out_dir = fmt::format("{}/{}_{}", opt->out, scene, profile);
         b.force = true;  // the demo folder is the demo's own
         b.threads = 2;
+        b.progress = false;
         const auto t0 = std::chrono::steady_clock::now();
         const auto s = sim::runBatch(b);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
