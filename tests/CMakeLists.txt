@@ -21,3 +21,6 @@ target_link_libraries(test_sim PRIVATE intentguide::sim)
 intentguide_test(test_cli apps/test_cli.cpp)
 target_compile_definitions(test_cli PRIVATE INTENTGUIDE_CLI="$<TARGET_FILE:intentguide>")
 add_dependencies(test_cli intentguide)
+
+intentguide_test(test_intent intent/test_engine.cpp)
+target_link_libraries(test_intent PRIVATE intentguide::intent)

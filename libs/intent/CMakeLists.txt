@@ -1,0 +1,10 @@
+intentguide_module(intent
+  SOURCES src/network.cpp src/engine.cpp
+  PUBLIC_DEPS intentguide::core
+  PRIVATE_DEPS fmt::fmt)
+# The engine TU holds no Eigen types (ABI-safe to build for the host CPU alone).
+if(INTENTGUIDE_NATIVE)
+  set_source_files_properties(src/engine.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-O3")
+else()
+  set_source_files_properties(src/engine.cpp PROPERTIES COMPILE_OPTIONS "-O3")
+endif()
