@@ -4,7 +4,7 @@ intentguide_module(intent
   PRIVATE_DEPS fmt::fmt)
 # The engine TU holds no Eigen types (ABI-safe to build for the host CPU alone).
 if(INTENTGUIDE_NATIVE)
-  set_source_files_properties(src/engine.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-O3")
+  set_source_files_properties(src/engine.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-mprefer-vector-width=512;-O3")
 else()
   set_source_files_properties(src/engine.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 endif()

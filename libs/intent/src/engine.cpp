@@ -1,6 +1,8 @@
 #include "intentguide/intent/engine.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -12,16 +14,17 @@ namespace intentguide::intent {
 namespace {
 
 #if defined(__AVX512F__)
-constexpr int kRowBlock = 64;
+constexpr int kRowBlock = 16;  // padding granularity; tiles cover up to 64 rows
 #elif defined(__AVX2__)
 constexpr int kRowBlock = 32;
 #else
 constexpr int kRowBlock = 16;
 #endif
-constexpr int kColBlock = 4;
+[[maybe_unused]] constexpr int kColBlock = 4;
 
 int padRows(int m) { return (m + kRowBlock - 1) / kRowBlock * kRowBlock; }
 
+#if !defined(__AVX512F__)
 // Z[n][0:m_pad] += Σ_k X[n][k] · W[k][0:m_pad] for n < NB, one row block at a time, with the
 // NB × kRowBlock accumulator tile kept in registers.
 template <int NB>
@@ -42,21 +45,99 @@ inline void gemmTile(const float* __restrict w, int k, int m_pad, const float* _
       for (int i = 0; i < kRowBlock; ++i) z[n * ldz + r0 + i] = acc[n][i];
   }
 }
+#endif
+
+#if defined(__AVX512F__)
+// AVX-512 tile: NB columns × 16·V rows accumulated in NB·V zmm registers; each weight row
+// segment is loaded once for all NB columns.
+template <int NB, int V>
+inline void tile512(const float* __restrict w, int k, int m_pad, int r0, const float* __restrict x, int ldx, float* __restrict z,
+                    int ldz) noexcept {
+  __m512 acc[NB][V];
+  for (int n = 0; n < NB; ++n)
+    for (int v = 0; v < V; ++v) acc[n][v] = _mm512_loadu_ps(z + n * ldz + r0 + 16 * v);
+  for (int kk = 0; kk < k; ++kk) {
+    const float* row = w + static_cast<std::ptrdiff_t>(kk) * m_pad + r0;
+    __m512 wv[V];
+    for (int v = 0; v < V; ++v) wv[v] = _mm512_loadu_ps(row + 16 * v);
+    for (int n = 0; n < NB; ++n) {
+      const __m512 s = _mm512_set1_ps(x[n * ldx + kk]);
+      for (int v = 0; v < V; ++v) acc[n][v] = _mm512_fmadd_ps(s, wv[v], acc[n][v]);
+    }
+  }
+  for (int n = 0; n < NB; ++n)
+    for (int v = 0; v < V; ++v) _mm512_storeu_ps(z + n * ldz + r0 + 16 * v, acc[n][v]);
+}
+
+// Row blocks of 4 zmm for up to 6 columns, 3 zmm for 7-8 columns (registers: NB·V + V + 1 <= 32).
+template <int NB>
+inline void columns512(const float* w, int k, int m_pad, const float* x, int ldx, float* z, int ldz) noexcept {
+  constexpr int kV = NB <= 6 ? 4 : 3;
+  int r0 = 0;
+  for (; r0 + 16 * kV <= m_pad; r0 += 16 * kV) tile512<NB, kV>(w, k, m_pad, r0, x, ldx, z, ldz);
+  switch ((m_pad - r0) / 16) {
+    case 3: tile512<NB, 3>(w, k, m_pad, r0, x, ldx, z, ldz); break;
+    case 2: tile512<NB, 2>(w, k, m_pad, r0, x, ldx, z, ldz); break;
+    case 1: tile512<NB, 1>(w, k, m_pad, r0, x, ldx, z, ldz); break;
+    default: break;
+  }
+}
+#endif
 
 void gemm(const float* w, int k, int m_pad, const float* x, int ldx, int cols, float* z, int ldz) noexcept {
   int n = 0;
+#if defined(__AVX512F__)
+  // Balanced column chunks of at most 8 (9 = 5 + 4, not 8 + 1).
+  while (n < cols) {
+    const int left = cols - n;
+    const int chunks = (left + 7) / 8;
+    const int nb = (left + chunks - 1) / chunks;
+    const float* xs = x + n * ldx;
+    float* zs = z + n * ldz;
+    switch (nb) {
+      case 8: columns512<8>(w, k, m_pad, xs, ldx, zs, ldz); break;
+      case 7: columns512<7>(w, k, m_pad, xs, ldx, zs, ldz); break;
+      case 6: columns512<6>(w, k, m_pad, xs, ldx, zs, ldz); break;
+      case 5: columns512<5>(w, k, m_pad, xs, ldx, zs, ldz); break;
+      case 4: columns512<4>(w, k, m_pad, xs, ldx, zs, ldz); break;
+      case 3: columns512<3>(w, k, m_pad, xs, ldx, zs, ldz); break;
+      case 2: columns512<2>(w, k, m_pad, xs, ldx, zs, ldz); break;
+      default: columns512<1>(w, k, m_pad, xs, ldx, zs, ldz); break;
+    }
+    n += nb;
+  }
+#else
   for (; n + kColBlock <= cols; n += kColBlock) gemmTile<kColBlock>(w, k, m_pad, x + n * ldx, ldx, z + n * ldz, ldz);
   for (; n + 2 <= cols; n += 2) gemmTile<2>(w, k, m_pad, x + n * ldx, ldx, z + n * ldz, ldz);
   for (; n < cols; ++n) gemmTile<1>(w, k, m_pad, x + n * ldx, ldx, z + n * ldz, ldz);
+#endif
 }
 
-inline float sigmoid(float v) noexcept { return 1.0f / (1.0f + std::exp(-v)); }
+// exp(x) for float32 in a form the compiler vectorises: 2^n · p(f) with x·log2(e) = n + f,
+// |f| <= 0.5, p a degree-6 polynomial (relative error ~2e-7 on [-87, 88]).
+inline float fastExp(float x) noexcept {
+  x = std::clamp(x, -87.0f, 88.0f);
+  const float y = x * 1.44269504088896341f;
+  const float n = std::nearbyint(y);
+  const float f = (y - n) * 0.693147180559945309f;  // ln 2 · fraction: exp(f) on |f| <= 0.347
+  float p = 1.0f / 720.0f;
+  p = p * f + 1.0f / 120.0f;
+  p = p * f + 1.0f / 24.0f;
+  p = p * f + 1.0f / 6.0f;
+  p = p * f + 0.5f;
+  p = p * f + 1.0f;
+  p = p * f + 1.0f;
+  const std::int32_t bits = (static_cast<std::int32_t>(n) + 127) << 23;
+  return p * std::bit_cast<float>(bits);
+}
+inline float sigmoid(float v) noexcept { return 1.0f / (1.0f + fastExp(-v)); }
+inline float fastTanh(float v) noexcept { return 1.0f - 2.0f / (fastExp(2.0f * v) + 1.0f); }
 inline float hardSigmoid(float v) noexcept { return std::clamp(0.2f * v + 0.5f, 0.0f, 1.0f); }
 
 inline float activate(Activation a, float v) noexcept {
   switch (a) {
     case Activation::Linear: return v;
-    case Activation::Tanh: return std::tanh(v);
+    case Activation::Tanh: return fastTanh(v);
     case Activation::Sigmoid: return sigmoid(v);
     case Activation::HardSigmoid: return hardSigmoid(v);
     case Activation::Relu: return v > 0.0f ? v : 0.0f;
@@ -65,17 +146,37 @@ inline float activate(Activation a, float v) noexcept {
   return v;
 }
 
+// One activation over a contiguous block, each case a loop the compiler vectorises.
+void activateBlock(Activation a, float* __restrict v, int n) noexcept {
+  switch (a) {
+    case Activation::Linear: return;
+    case Activation::Tanh:
+      for (int i = 0; i < n; ++i) v[i] = fastTanh(v[i]);
+      return;
+    case Activation::Sigmoid:
+      for (int i = 0; i < n; ++i) v[i] = sigmoid(v[i]);
+      return;
+    case Activation::HardSigmoid:
+      for (int i = 0; i < n; ++i) v[i] = hardSigmoid(v[i]);
+      return;
+    case Activation::Relu:
+      for (int i = 0; i < n; ++i) v[i] = v[i] > 0.0f ? v[i] : 0.0f;
+      return;
+    case Activation::Softmax: return;
+  }
+}
+
 void activateVector(Activation a, float* v, int n) noexcept {
   if (a == Activation::Linear) return;
   if (a == Activation::Softmax) {
     float mx = v[0];
     for (int i = 1; i < n; ++i) mx = std::max(mx, v[i]);
     float sum = 0.0f;
-    for (int i = 0; i < n; ++i) sum += (v[i] = std::exp(v[i] - mx));
+    for (int i = 0; i < n; ++i) sum += (v[i] = fastExp(v[i] - mx));
     for (int i = 0; i < n; ++i) v[i] /= sum;
     return;
   }
-  for (int i = 0; i < n; ++i) v[i] = activate(a, v[i]);
+  activateBlock(a, v, n);
 }
 
 }  // namespace
@@ -161,16 +262,13 @@ EngineStatus InferenceEngine::forward(const float* input, int batch, int window,
           float* z = z_.data() + static_cast<std::ptrdiff_t>(n) * p.m_pad;
           float* c = c_.data() + static_cast<std::ptrdiff_t>(n) * u;
           float* h = xh_.data() + static_cast<std::ptrdiff_t>(n) * p.k + p.input;
-          const Activation ra = l->recurrent_activation;
-          const Activation ca = l->activation;
-          for (int j = 0; j < u; ++j) {
-            const float ig = activate(ra, z[j]);
-            const float fg = activate(ra, z[u + j]);
-            const float gg = activate(ca, z[2 * u + j]);
-            const float og = activate(ra, z[3 * u + j]);
-            c[j] = fg * c[j] + ig * gg;
-            h[j] = og * activate(ca, c[j]);
-          }
+          activateBlock(l->recurrent_activation, z, 2 * u);           // i, f
+          activateBlock(l->activation, z + 2 * u, u);                 // c candidate
+          activateBlock(l->recurrent_activation, z + 3 * u, u);       // o
+          for (int j = 0; j < u; ++j) c[j] = z[u + j] * c[j] + z[j] * z[2 * u + j];
+          for (int j = 0; j < u; ++j) h[j] = c[j];
+          activateBlock(l->activation, h, u);
+          for (int j = 0; j < u; ++j) h[j] *= z[3 * u + j];
           if (keep) {
             const int ot = l->return_sequences ? t : 0;
             std::memcpy(out + (static_cast<std::ptrdiff_t>(ot) * batch + n) * u, h, sizeof(float) * static_cast<std::size_t>(u));
