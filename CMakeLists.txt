@@ -30,6 +30,7 @@ add_subdirectory(libs/robot)
 add_subdirectory(libs/teleop)
 add_subdirectory(libs/sim)
 add_subdirectory(libs/report)
+add_subdirectory(libs/features)
 add_subdirectory(libs/intent)
 add_subdirectory(apps)
 

@@ -13,5 +13,6 @@ void addSimulate(CLI::App& app, Registry& registry);
 void addCheck(CLI::App& app, Registry& registry);
 void addDemo(CLI::App& app, Registry& registry);
 void addPlot(CLI::App& app, Registry& registry);
+void addEvaluate(CLI::App& app, Registry& registry);
 
 }  // namespace intentguide::apps

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   intentguide::apps::addCheck(app, registry);
   intentguide::apps::addDemo(app, registry);
   intentguide::apps::addPlot(app, registry);
+  intentguide::apps::addEvaluate(app, registry);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

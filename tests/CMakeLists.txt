@@ -24,3 +24,6 @@ add_dependencies(test_cli intentguide)
 
 intentguide_test(test_intent intent/test_engine.cpp)
 target_link_libraries(test_intent PRIVATE intentguide::intent)
+
+intentguide_test(test_intent_methods intent/test_features_baselines.cpp)
+target_link_libraries(test_intent_methods PRIVATE intentguide::intent intentguide::sim)

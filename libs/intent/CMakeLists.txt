@@ -1,6 +1,6 @@
 intentguide_module(intent
-  SOURCES src/network.cpp src/engine.cpp
-  PUBLIC_DEPS intentguide::core
+  SOURCES src/network.cpp src/engine.cpp src/baselines.cpp src/evaluation.cpp
+  PUBLIC_DEPS intentguide::core intentguide::features
   PRIVATE_DEPS fmt::fmt)
 # The engine TU holds no Eigen types (ABI-safe to build for the host CPU alone).
 if(INTENTGUIDE_NATIVE)

@@ -1,0 +1,43 @@
+#pragma once
+// Causal evaluation of a predictor on trial files (issue: intent recognition, "Evaluation").
+#include <string>
+#include <vector>
+
+#include "intentguide/core/trial.hpp"
+#include "intentguide/intent/predictor.hpp"
+
+namespace intentguide::intent {
+
+struct EvaluationConfig {
+  double rate{100.0};         ///< trials are resampled to this rate first
+  int window{40};             ///< rows are scored from the first full window on (sample window−1)
+  GoalEstimateConfig estimate{};
+};
+
+struct TrialScore {
+  std::string source;
+  int scored_rows{0};         ///< rows from the first full window on with a known goal
+  int correct_rows{0};
+  double tpr{0.0};            ///< correct / scored
+  double earliness{0.0};      ///< s from trial start until right and staying right (duration if never)
+  bool settled{false};        ///< right at the end of the trial
+  int switches{0};            ///< changes of the predicted goal
+  double duration{0.0};       ///< s
+};
+
+struct MethodScore {
+  std::string method;
+  int trials{0};
+  double tpr_pooled{0.0};     ///< Σ correct / Σ scored
+  double tpr_mean{0.0};       ///< mean of per-trial TPR
+  double earliness_s{0.0};    ///< mean
+  double switches_per_trial{0.0};
+  std::vector<TrialScore> per_trial;
+};
+
+/// Runs `predictor` causally over `trial` (resampled to config.rate).
+[[nodiscard]] TrialScore evaluateTrial(Predictor& predictor, const Trial& trial, const EvaluationConfig& config = {});
+/// Runs it over every trial and pools the scores.
+[[nodiscard]] MethodScore evaluateMethod(Predictor& predictor, const std::vector<Trial>& trials, const EvaluationConfig& config = {});
+
+}  // namespace intentguide::intent

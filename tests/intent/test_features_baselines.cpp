@@ -1,0 +1,134 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "intentguide/features/features.hpp"
+#include "intentguide/intent/evaluation.hpp"
+#include "intentguide/intent/predictor.hpp"
+#include "intentguide/sim/batch.hpp"
+
+using namespace intentguide;
+using namespace intentguide::features;
+using namespace intentguide::intent;
+
+TEST(Features, DistanceAndEeAxisAngleAreThoseOfThesisSection41) {
+  FeatureExtractor fx({}, 3);
+  const Eigen::Vector3d objects[] = {{1, 0, 0}, {0, 0, -2}, {0, 0, 0}};
+  // EE z axis pointing down (180° about x).
+  const Eigen::Quaterniond down(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX()));
+  float out[6];
+  ASSERT_TRUE(fx.update(Eigen::Vector3d::Zero(), down, objects, 3, out));
+  EXPECT_FLOAT_EQ(out[0], 1.0f);
+  EXPECT_NEAR(out[1], std::numbers::pi / 2, 1e-6);
+  EXPECT_FLOAT_EQ(out[2], 2.0f);
+  EXPECT_NEAR(out[3], 0.0, 1e-6);
+  EXPECT_EQ(out[4], 0.0f) << "zero distance";
+  EXPECT_EQ(out[5], 0.0f) << "defined at zero distance, not NaN";
+  const Eigen::Vector3d bad[] = {{std::nan(""), 0, 0}};
+  EXPECT_FALSE(fx.update(Eigen::Vector3d::Zero(), down, bad, 1, out));
+  EXPECT_FALSE(fx.update(Eigen::Vector3d::Zero(), down, objects, 4, out)) << "more than max objects";
+}
+
+TEST(Features, HeadingModeFollowsSmoothedMotionAndHoldsWhenStill) {
+  FeatureExtractor fx({FeatureMode::Heading, 100.0, 0.05, 0.01}, 1);
+  const Eigen::Vector3d obj[] = {{0, 1, 0}};
+  float out[2];
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 100; ++i) {
+    p.x() += 0.002;  // 0.2 m/s along x
+    fx.update(p, Eigen::Quaterniond::Identity(), obj, 1, out);
+  }
+  EXPECT_TRUE(fx.axis().isApprox(Eigen::Vector3d::UnitX(), 1e-6));
+  const float moving_angle = out[1];
+  for (int i = 0; i < 100; ++i) fx.update(p, Eigen::Quaterniond::Identity(), obj, 1, out);  // still
+  EXPECT_TRUE(fx.axis().isApprox(Eigen::Vector3d::UnitX(), 1e-6)) << "heading held while still";
+  EXPECT_NEAR(out[1], moving_angle, 1e-6);
+}
+
+TEST(WindowBuffer, KeepsTheLastWindowOldestFirstAndNormalises) {
+  WindowBuffer w(3, 2);
+  for (int i = 0; i < 5; ++i) {
+    const float fi = static_cast<float>(i);
+    const float f[4] = {fi, 10.0f + fi, 100.0f + fi, 1000.0f + fi};
+    w.push(f, 2);
+  }
+  ASSERT_TRUE(w.full());
+  float out[12];
+  w.read(out);
+  const float expect[12] = {2, 12, 3, 13, 4, 14, 102, 1002, 103, 1003, 104, 1004};
+  for (int i = 0; i < 12; ++i) EXPECT_EQ(out[i], expect[i]) << i;
+  const float mean[2] = {1, 10}, sd[2] = {2, 4};
+  w.read(out, mean, sd);
+  EXPECT_FLOAT_EQ(out[0], 0.5f);
+  EXPECT_FLOAT_EQ(out[1], 0.5f);
+}
+
+TEST(GoalEstimator, CapsTheTopAndAppliesHysteresis) {
+  GoalEstimator e({0.99, 0.2});
+  double p[3] = {0.999, 0.0005, 0.0005};
+  EXPECT_EQ(e.update(p, 3), 0);
+  EXPECT_DOUBLE_EQ(p[0], 0.99);
+  EXPECT_NEAR(p[1] + p[2], 0.01, 1e-12);
+  double q[3] = {0.45, 0.55, 0.0};
+  EXPECT_EQ(e.update(q, 3), 0) << "0.55 does not beat 0.45 by 0.2";
+  double r[3] = {0.3, 0.7, 0.0};
+  EXPECT_EQ(e.update(r, 3), 1);
+  EXPECT_EQ(e.switches(), 1);
+}
+
+namespace {
+std::vector<Trial> simulated(const char* scene, const char* op, int n, std::uint64_t seed) {
+  sim::BatchOptions o;
+  o.scene = scene;
+  o.operator_profile = op;
+  o.trials = n;
+  o.seed = seed;
+  o.progress = false;
+  std::vector<sim::TrialResult> results;
+  (void)sim::runBatch(o, &results);
+  std::vector<Trial> out;
+  for (auto& r : results) out.push_back(std::move(r.trial));
+  return out;
+}
+}  // namespace
+
+TEST(Baselines, InformedMethodsBeatNearestObjectOnSimulatedReaches) {
+  const auto trials = simulated("training", "expert", 16, 31);
+  auto nearest = makeNearest();
+  auto bayes = makeBayes();
+  auto hmm = makeHmm();
+  auto closing = makeClosing();
+  const double tn = evaluateMethod(*nearest, trials).tpr_pooled;
+  const double tb = evaluateMethod(*bayes, trials).tpr_pooled;
+  const double th = evaluateMethod(*hmm, trials).tpr_pooled;
+  const double tc = evaluateMethod(*closing, trials).tpr_pooled;
+  EXPECT_GT(tb, tn);
+  EXPECT_GT(th, tn);
+  EXPECT_GT(tc, tn);
+  for (double t : {tn, tb, th, tc}) {
+    EXPECT_GT(t, 0.3) << "better than chance (0.25)";
+    EXPECT_LE(t, 1.0);
+  }
+}
+
+TEST(Evaluation, PerfectOracleScoresOneAndEarlinessIsTheFirstScoredSample) {
+  // A predictor that reads the answer from the closest object at the end: on a straight reach
+  // to object 0 along a line away from object 1, bayes is right from the first scored row.
+  Trial t;
+  t.num_objects = 2;
+  for (int i = 0; i < 200; ++i) {
+    t.t.push_back(i * 0.01);
+    t.ee_position.emplace_back(0.002 * i, 0, 0.3);
+    t.goal.push_back(0);
+    t.object_position.emplace_back(1.0, 0, 0.3);
+    t.object_position.emplace_back(-1.0, 0, 0.3);
+  }
+  auto bayes = makeBayes();
+  const TrialScore s = evaluateTrial(*bayes, t);
+  EXPECT_EQ(s.scored_rows, 200 - 39);
+  EXPECT_EQ(s.correct_rows, s.scored_rows);
+  EXPECT_DOUBLE_EQ(s.tpr, 1.0);
+  EXPECT_TRUE(s.settled);
+  EXPECT_NEAR(s.earliness, 0.39, 1e-9);
+}
