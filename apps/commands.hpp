@@ -14,5 +14,6 @@ void addCheck(CLI::App& app, Registry& registry);
 void addDemo(CLI::App& app, Registry& registry);
 void addPlot(CLI::App& app, Registry& registry);
 void addEvaluate(CLI::App& app, Registry& registry);
+void addImportKeras(CLI::App& app, Registry& registry);
 
 }  // namespace intentguide::apps

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   intentguide::apps::addDemo(app, registry);
   intentguide::apps::addPlot(app, registry);
   intentguide::apps::addEvaluate(app, registry);
+  intentguide::apps::addImportKeras(app, registry);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -11,6 +11,7 @@ action=${1:-test}
 packages=(
   cmake g++ make pkg-config
   libeigen3-dev liborocos-kdl-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev
+  libhdf5-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
 )
 

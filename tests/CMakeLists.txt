@@ -27,3 +27,9 @@ target_link_libraries(test_intent PRIVATE intentguide::intent)
 
 intentguide_test(test_intent_methods intent/test_features_baselines.cpp)
 target_link_libraries(test_intent_methods PRIVATE intentguide::intent intentguide::sim)
+
+intentguide_test(test_allocation intent/test_allocation.cpp)
+target_link_libraries(test_allocation PRIVATE intentguide::intent)
+
+intentguide_test(test_model_io intent/test_model_io.cpp)
+target_link_libraries(test_model_io PRIVATE intentguide::keras HDF5::HDF5)

@@ -1,10 +1,15 @@
 intentguide_module(intent
-  SOURCES src/network.cpp src/engine.cpp src/baselines.cpp src/evaluation.cpp
+  SOURCES src/network.cpp src/engine.cpp src/baselines.cpp src/evaluation.cpp src/model_file.cpp
   PUBLIC_DEPS intentguide::core intentguide::features
-  PRIVATE_DEPS fmt::fmt)
+  PRIVATE_DEPS fmt::fmt nlohmann_json::nlohmann_json)
 # The engine TU holds no Eigen types (ABI-safe to build for the host CPU alone).
 if(INTENTGUIDE_NATIVE)
   set_source_files_properties(src/engine.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-mprefer-vector-width=512;-O3")
 else()
   set_source_files_properties(src/engine.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 endif()
+
+# Keras HDF5 import in its own target: only the importer and the CLI need HDF5.
+add_library(intentguide_keras src/keras_import.cpp)
+add_library(intentguide::keras ALIAS intentguide_keras)
+target_link_libraries(intentguide_keras PUBLIC intentguide::intent PRIVATE HDF5::HDF5 fmt::fmt nlohmann_json::nlohmann_json intentguide::warnings)

@@ -1,0 +1,41 @@
+#pragma once
+// The intent model file: versioned, self-describing, checksummed.
+//
+//   line 1   "intentguide-model 1"
+//   line 2   one JSON object: architecture (layers, sizes, activations), window, rate,
+//            feature mode, normalisation, provenance, and the payload's float count and
+//            FNV-1a 64 checksum
+//   rest     the payload: every weight as little-endian float32, layer by layer
+//            (LSTM: kernel, recurrent, bias; Dense: kernel, bias), Keras layouts.
+// A truncated, corrupted or mismatched file is rejected with a message naming the file.
+#include <array>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "intentguide/features/features.hpp"
+#include "intentguide/intent/network.hpp"
+
+namespace intentguide::intent {
+
+struct IntentModel {
+  std::shared_ptr<const Network> network;
+  int window{40};                                   ///< samples per prediction window
+  double rate{100.0};                               ///< Hz the model was trained at
+  features::FeatureMode feature_mode{features::FeatureMode::EeAxis};
+  std::array<float, 2> mean{0.0f, 0.0f};            ///< per feature (distance m, angle rad)
+  std::array<float, 2> stddev{1.0f, 1.0f};
+  std::vector<std::pair<std::string, std::string>> provenance;  ///< e.g. data, seed, epochs, val_loss
+};
+
+/// Writes atomically; refuses to replace an existing file unless `overwrite`.
+void saveModel(const std::string& path, const IntentModel& model, bool overwrite = false);
+/// Throws InputError naming the file for anything wrong.
+[[nodiscard]] IntentModel loadModel(const std::string& path);
+
+/// Serialisation to/from memory (the file's bytes); `source` names it in errors.
+[[nodiscard]] std::string serialiseModel(const IntentModel& model);
+[[nodiscard]] IntentModel parseModel(const std::string& bytes, const std::string& source);
+
+}  // namespace intentguide::intent

@@ -1,0 +1,176 @@
+#include "intentguide/intent/keras_import.hpp"
+
+#include <H5Cpp.h>
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "intentguide/core/error.hpp"
+
+namespace intentguide::intent {
+namespace {
+
+using nlohmann::json;
+
+std::string readStringAttribute(const H5::H5Object& obj, const std::string& name) {
+  H5::Attribute a = obj.openAttribute(name);
+  H5::StrType t = a.getStrType();
+  std::string s;
+  a.read(t, s);
+  return s;
+}
+
+std::vector<std::string> readStringArrayAttribute(const H5::H5Object& obj, const std::string& name) {
+  H5::Attribute a = obj.openAttribute(name);
+  const auto n = static_cast<std::size_t>(a.getSpace().getSimpleExtentNpoints());
+  std::vector<std::string> out;
+  if (n == 0) return out;
+  H5::DataType dt = a.getDataType();
+  if (dt.getClass() != H5T_STRING) throw std::runtime_error("attribute '" + name + "' is not a string array");
+  H5::StrType st = a.getStrType();
+  if (st.isVariableStr()) {
+    std::vector<char*> ptrs(n);
+    a.read(st, ptrs.data());
+    for (char* p : ptrs) {
+      out.emplace_back(p ? p : "");
+      std::free(p);
+    }
+    return out;
+  }
+  const std::size_t len = st.getSize();
+  std::vector<char> buf(n * len);
+  a.read(st, buf.data());
+  for (std::size_t i = 0; i < n; ++i) {
+    std::string s(buf.data() + i * len, len);
+    s.erase(s.find_last_not_of('\0') + 1);
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::vector<float> readDataset(const H5::Group& g, const std::string& path, std::vector<hsize_t>& dims) {
+  H5::DataSet ds = g.openDataSet(path);
+  H5::DataSpace sp = ds.getSpace();
+  dims.assign(static_cast<std::size_t>(sp.getSimpleExtentNdims()), 0);
+  sp.getSimpleExtentDims(dims.data());
+  std::vector<float> v(static_cast<std::size_t>(sp.getSimpleExtentNpoints()));
+  ds.read(v.data(), H5::PredType::NATIVE_FLOAT);
+  return v;
+}
+
+}  // namespace
+
+IntentModel importKeras(const std::string& path, const KerasImportOptions& options) {
+  H5::Exception::dontPrint();
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path, 0, "", "no such file");
+  std::string layer_name;  // for messages
+  try {
+    if (!H5::H5File::isHdf5(path)) throw InputError(path, 0, "", "not an HDF5 file (expected a Keras .h5 model)");
+    H5::H5File file(path, H5F_ACC_RDONLY);
+    if (!file.attrExists("model_config")) throw InputError(path, 0, "model_config", "missing: not a whole Keras model (weights-only file?)", "key");
+    const json config = json::parse(readStringAttribute(file, "model_config"));
+    const std::string cls = config.value("class_name", "");
+    json layers = config.at("config");
+    if (layers.is_object()) layers = layers.at("layers");  // Keras >= 2.2 Sequential and functional Models
+    if (cls != "Sequential" && cls != "Model" && cls != "Functional")
+      throw InputError(path, 0, "model_config", "unsupported model class '" + cls + "'", "key");
+    H5::Group weights = file.nameExists("model_weights") ? file.openGroup("model_weights") : file.openGroup("/");
+
+    int input_size = 0, window = 0;
+    auto takeShape = [&](const json& c) {
+      if (c.contains("batch_input_shape") && c["batch_input_shape"].is_array() && c["batch_input_shape"].size() == 3) {
+        const json& s = c["batch_input_shape"];
+        if (s[1].is_number_integer()) window = s[1].get<int>();
+        if (s[2].is_number_integer()) input_size = s[2].get<int>();
+      }
+    };
+    std::vector<Layer> out;
+    std::string previous;
+    for (const auto& l : layers) {
+      const std::string type = l.at("class_name").get<std::string>();
+      const json& c = l.at("config");
+      layer_name = c.value("name", l.value("name", type));
+      // Functional models: only a plain chain (each layer fed by the previous one).
+      if (l.contains("inbound_nodes") && !l["inbound_nodes"].empty()) {
+        const json& nodes = l["inbound_nodes"];
+        if (nodes.size() != 1 || nodes[0].size() != 1 || nodes[0][0].at(0).get<std::string>() != previous)
+          throw InputError(path, 0, layer_name, "only a chain of layers is supported (this layer has other inputs)", "layer");
+      }
+      previous = layer_name;
+      takeShape(c);
+      auto weightsOf = [&](std::size_t expected) {
+        H5::Group g = weights.openGroup(layer_name);
+        const auto names = readStringArrayAttribute(g, "weight_names");
+        if (names.size() != expected)
+          throw InputError(path, 0, layer_name, fmt::format("has {} weight arrays, expected {}", names.size(), expected), "layer");
+        return std::pair{g, names};
+      };
+      if (type == "InputLayer") continue;
+      if (type == "Dropout" || type == "SpatialDropout1D" || type == "GaussianNoise") continue;  // identity at inference
+      if (type == "Activation") {
+        out.emplace_back(ActivationLayer{activationFromString(c.at("activation").get<std::string>())});
+      } else if (type == "LSTM") {
+        if (c.value("go_backwards", false) || c.value("time_major", false) || c.value("return_state", false))
+          throw InputError(path, 0, layer_name, "go_backwards, time_major and return_state LSTMs are not supported", "layer");
+        const bool bias = c.value("use_bias", true);
+        auto [g, names] = weightsOf(bias ? 3 : 2);
+        LstmLayer x;
+        x.units = c.at("units").get<int>();
+        x.activation = activationFromString(c.value("activation", "tanh"));
+        x.recurrent_activation = activationFromString(c.value("recurrent_activation", "hard_sigmoid"));
+        x.return_sequences = c.value("return_sequences", false);
+        std::vector<hsize_t> d;
+        x.kernel = readDataset(g, names[0], d);
+        if (d.size() != 2 || d[1] != static_cast<hsize_t>(4 * x.units))
+          throw InputError(path, 0, layer_name, "kernel shape is not (input, 4*units)", "layer");
+        x.input = static_cast<int>(d[0]);
+        x.recurrent = readDataset(g, names[1], d);
+        if (d.size() != 2 || d[0] != static_cast<hsize_t>(x.units) || d[1] != static_cast<hsize_t>(4 * x.units))
+          throw InputError(path, 0, layer_name, "recurrent_kernel shape is not (units, 4*units)", "layer");
+        if (bias) {
+          x.bias = readDataset(g, names[2], d);
+          if (x.bias.size() != static_cast<std::size_t>(4 * x.units)) throw InputError(path, 0, layer_name, "bias is not 4*units long", "layer");
+        } else {
+          x.bias.assign(static_cast<std::size_t>(4 * x.units), 0.0f);
+        }
+        if (input_size == 0) input_size = x.input;
+        out.emplace_back(std::move(x));
+      } else if (type == "Dense") {
+        const bool bias = c.value("use_bias", true);
+        auto [g, names] = weightsOf(bias ? 2 : 1);
+        DenseLayer x;
+        x.units = c.at("units").get<int>();
+        x.activation = activationFromString(c.value("activation", "linear"));
+        std::vector<hsize_t> d;
+        x.kernel = readDataset(g, names[0], d);
+        if (d.size() != 2 || d[1] != static_cast<hsize_t>(x.units)) throw InputError(path, 0, layer_name, "kernel shape is not (input, units)", "layer");
+        x.input = static_cast<int>(d[0]);
+        x.bias = bias ? readDataset(g, names[1], d) : std::vector<float>(static_cast<std::size_t>(x.units), 0.0f);
+        if (input_size == 0) input_size = x.input;
+        out.emplace_back(std::move(x));
+      } else {
+        throw InputError(path, 0, layer_name, "unsupported layer type '" + type + "' (supported: InputLayer, LSTM, Dropout, Dense, Activation)", "layer");
+      }
+    }
+    layer_name.clear();
+    if (out.empty()) throw InputError(path, 0, "", "the model has no layers this importer can run");
+    IntentModel m;
+    m.network = std::make_shared<const Network>(input_size, std::move(out));
+    m.window = options.window > 0 ? options.window : (window > 0 ? window : 40);
+    m.rate = options.rate;
+    m.feature_mode = options.feature_mode;
+    m.provenance.emplace_back("source", "keras:" + std::filesystem::path(path).filename().string());
+    if (file.attrExists("keras_version")) m.provenance.emplace_back("keras_version", readStringAttribute(file, "keras_version"));
+    return m;
+  } catch (const H5::Exception& e) {
+    throw InputError(path, 0, layer_name, "HDF5 error: " + e.getDetailMsg(), "layer");
+  } catch (const json::exception& e) {
+    throw InputError(path, 0, layer_name.empty() ? "model_config" : layer_name, std::string("malformed model_config: ") + e.what(),
+                     layer_name.empty() ? "key" : "layer");
+  } catch (const std::invalid_argument& e) {
+    throw InputError(path, 0, layer_name, e.what(), "layer");
+  }
+}
+
+}  // namespace intentguide::intent

@@ -1,0 +1,191 @@
+#include "intentguide/intent/model_file.hpp"
+
+#include <fmt/format.h>
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "intentguide/core/error.hpp"
+
+namespace intentguide::intent {
+namespace {
+
+using nlohmann::ordered_json;
+constexpr const char* kMagic = "intentguide-model 1";
+static_assert(std::endian::native == std::endian::little, "model payload is little-endian float32");
+
+std::uint64_t fnv1a64(const char* data, std::size_t n) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+void append(std::string& out, const std::vector<float>& v) {
+  out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(float));
+}
+
+}  // namespace
+
+std::string serialiseModel(const IntentModel& m) {
+  if (!m.network) throw std::invalid_argument("serialiseModel: no network");
+  ordered_json arch;
+  arch["input"] = m.network->inputSize();
+  arch["layers"] = ordered_json::array();
+  std::string payload;
+  for (const auto& layer : m.network->layers()) {
+    if (const auto* l = std::get_if<LstmLayer>(&layer)) {
+      arch["layers"].push_back({{"type", "lstm"}, {"input", l->input}, {"units", l->units}, {"activation", toString(l->activation)},
+                                {"recurrent_activation", toString(l->recurrent_activation)}, {"return_sequences", l->return_sequences}});
+      append(payload, l->kernel);
+      append(payload, l->recurrent);
+      append(payload, l->bias);
+    } else if (const auto* d = std::get_if<DenseLayer>(&layer)) {
+      arch["layers"].push_back({{"type", "dense"}, {"input", d->input}, {"units", d->units}, {"activation", toString(d->activation)}});
+      append(payload, d->kernel);
+      append(payload, d->bias);
+    } else {
+      arch["layers"].push_back({{"type", "activation"}, {"activation", toString(std::get<ActivationLayer>(layer).activation)}});
+    }
+  }
+  ordered_json j;
+  j["format"] = "intentguide-model";
+  j["version"] = 1;
+  j["architecture"] = arch;
+  j["window"] = m.window;
+  j["rate_hz"] = m.rate;
+  j["feature_mode"] = features::toString(m.feature_mode);
+  j["normalisation"] = {{"mean", {m.mean[0], m.mean[1]}}, {"std", {m.stddev[0], m.stddev[1]}}};
+  ordered_json prov = ordered_json::object();
+  for (const auto& [k, v] : m.provenance) prov[k] = v;
+  j["provenance"] = prov;
+  j["payload"] = {{"floats", payload.size() / sizeof(float)}, {"fnv1a64", fmt::format("{:016x}", fnv1a64(payload.data(), payload.size()))}};
+  return std::string(kMagic) + "\n" + j.dump() + "\n" + payload;
+}
+
+IntentModel parseModel(const std::string& bytes, const std::string& source) {
+  const std::size_t nl1 = bytes.find('\n');
+  if (nl1 == std::string::npos || bytes.compare(0, nl1, kMagic) != 0) {
+    if (bytes.rfind("intentguide-model ", 0) == 0)
+      throw InputError(source, 1, "", fmt::format("unsupported model format '{}' (this build reads '{}')", bytes.substr(0, std::min<std::size_t>(nl1, 40)), kMagic));
+    throw InputError(source, 1, "", std::string("not an intentguide model file (expected first line '") + kMagic + "')");
+  }
+  const std::size_t nl2 = bytes.find('\n', nl1 + 1);
+  if (nl2 == std::string::npos) throw InputError(source, 2, "", "truncated: header line incomplete");
+  ordered_json j;
+  try {
+    j = ordered_json::parse(bytes.begin() + static_cast<std::ptrdiff_t>(nl1 + 1), bytes.begin() + static_cast<std::ptrdiff_t>(nl2));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(source, 2, "", std::string("corrupted header: ") + e.what());
+  }
+  auto fail = [&](const std::string& key, const std::string& msg) { return InputError(source, 2, key, msg, "key"); };
+  if (!j.is_object()) throw fail("", "header is not a JSON object");
+  static const std::set<std::string> known{"format", "version", "architecture", "window", "rate_hz", "feature_mode", "normalisation", "provenance", "payload"};
+  for (const auto& [k, v] : j.items())
+    if (!known.count(k)) throw fail(k, "unknown key");
+  try {
+    IntentModel m;
+    if (j.at("format") != "intentguide-model" || j.at("version") != 1) throw fail("version", "unsupported format or version");
+    const std::size_t floats = j.at("payload").at("floats").get<std::size_t>();
+    const std::string sum = j.at("payload").at("fnv1a64").get<std::string>();
+    const std::size_t have = bytes.size() - (nl2 + 1);
+    if (have != floats * sizeof(float))
+      throw InputError(source, 0, "", fmt::format("truncated or padded: payload has {} bytes, header says {}", have, floats * sizeof(float)));
+    const char* payload = bytes.data() + nl2 + 1;
+    if (fmt::format("{:016x}", fnv1a64(payload, have)) != sum) throw InputError(source, 0, "", "corrupted: payload checksum mismatch");
+    std::size_t at = 0;
+    auto take = [&](std::size_t n, const char* what) {
+      if (at + n > floats) throw fail("architecture", fmt::format("payload too small for {}", what));
+      std::vector<float> v(n);
+      std::memcpy(v.data(), payload + at * sizeof(float), n * sizeof(float));
+      at += n;
+      for (float x : v)
+        if (!std::isfinite(x)) throw InputError(source, 0, "", fmt::format("non-finite weight in {}", what));
+      return v;
+    };
+    const auto& arch = j.at("architecture");
+    std::vector<Layer> layers;
+    for (const auto& l : arch.at("layers")) {
+      const std::string type = l.at("type").get<std::string>();
+      if (type == "lstm") {
+        LstmLayer x;
+        x.input = l.at("input").get<int>();
+        x.units = l.at("units").get<int>();
+        if (x.input <= 0 || x.units <= 0 || x.units > 100000 || x.input > 100000) throw fail("architecture", "LSTM sizes out of range");
+        x.activation = activationFromString(l.at("activation").get<std::string>());
+        x.recurrent_activation = activationFromString(l.at("recurrent_activation").get<std::string>());
+        x.return_sequences = l.at("return_sequences").get<bool>();
+        const auto g = static_cast<std::size_t>(4 * x.units);
+        x.kernel = take(static_cast<std::size_t>(x.input) * g, "LSTM kernel");
+        x.recurrent = take(static_cast<std::size_t>(x.units) * g, "LSTM recurrent kernel");
+        x.bias = take(g, "LSTM bias");
+        layers.emplace_back(std::move(x));
+      } else if (type == "dense") {
+        DenseLayer x;
+        x.input = l.at("input").get<int>();
+        x.units = l.at("units").get<int>();
+        if (x.input <= 0 || x.units <= 0 || x.units > 100000 || x.input > 100000) throw fail("architecture", "Dense sizes out of range");
+        x.activation = activationFromString(l.at("activation").get<std::string>());
+        x.kernel = take(static_cast<std::size_t>(x.input) * static_cast<std::size_t>(x.units), "Dense kernel");
+        x.bias = take(static_cast<std::size_t>(x.units), "Dense bias");
+        layers.emplace_back(std::move(x));
+      } else if (type == "activation") {
+        layers.emplace_back(ActivationLayer{activationFromString(l.at("activation").get<std::string>())});
+      } else {
+        throw fail("architecture", "unknown layer type '" + type + "'");
+      }
+    }
+    if (at != floats) throw fail("payload", fmt::format("payload holds {} floats, the architecture uses {}", floats, at));
+    m.network = std::make_shared<const Network>(arch.at("input").get<int>(), std::move(layers));
+    m.window = j.at("window").get<int>();
+    if (m.window < 1 || m.window > 100000) throw fail("window", "must be in [1, 100000]");
+    m.rate = j.at("rate_hz").get<double>();
+    if (!(m.rate > 0.0) || !std::isfinite(m.rate)) throw fail("rate_hz", "must be positive");
+    m.feature_mode = features::featureModeFromString(j.at("feature_mode").get<std::string>());
+    const auto& norm = j.at("normalisation");
+    for (int i = 0; i < 2; ++i) {
+      m.mean[static_cast<std::size_t>(i)] = norm.at("mean").at(static_cast<std::size_t>(i)).get<float>();
+      m.stddev[static_cast<std::size_t>(i)] = norm.at("std").at(static_cast<std::size_t>(i)).get<float>();
+      if (!(m.stddev[static_cast<std::size_t>(i)] > 0.0f) || !std::isfinite(m.mean[static_cast<std::size_t>(i)])) throw fail("normalisation", "std must be > 0 and mean finite");
+    }
+    for (const auto& [k, v] : j.at("provenance").items()) m.provenance.emplace_back(k, v.is_string() ? v.get<std::string>() : v.dump());
+    return m;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(source, 2, "", std::string("malformed header: ") + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw InputError(source, 2, "architecture", e.what(), "key");
+  }
+}
+
+void saveModel(const std::string& path, const IntentModel& model, bool overwrite) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!overwrite && fs::exists(path, ec)) throw InputError(path, 0, "", "file exists; refusing to overwrite it (use --force)");
+  const std::string bytes = serialiseModel(model);
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    if (!out) throw InputError(path, 0, "", "cannot write model file");
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) throw InputError(path, 0, "", "cannot move the model file into place: " + ec.message());
+}
+
+IntentModel loadModel(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open model file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parseModel(ss.str(), path);
+}
+
+}  // namespace intentguide::intent

@@ -1,0 +1,172 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <H5Cpp.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "intentguide/core/error.hpp"
+#include "intentguide/intent/engine.hpp"
+#include "intentguide/intent/keras_import.hpp"
+#include "intentguide/intent/model_file.hpp"
+#include "reference_lstm.hpp"
+
+using namespace intentguide;
+using namespace intentguide::intent;
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kDl4j = std::string(INTENTGUIDE_SHARED_DATA) + "/keras/dl4j/";
+
+IntentModel sampleModel() {
+  Rng rng(8);
+  IntentModel m;
+  m.network = std::make_shared<const Network>(testing_support::thesisNetwork(rng, 2));
+  m.window = 40;
+  m.feature_mode = features::FeatureMode::Heading;
+  m.mean = {0.4f, 1.1f};
+  m.stddev = {0.2f, 0.6f};
+  m.provenance = {{"seed", "8"}, {"data", "unit test"}};
+  return m;
+}
+
+std::string expectError(const std::string& bytes) {
+  try {
+    (void)parseModel(bytes, "m.igm");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "accepted a bad model";
+  return {};
+}
+
+// Runs both networks on the same random input; returns the largest difference.
+double compareWithReference(const Network& net, int window, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<float> in(static_cast<std::size_t>(window * net.inputSize()));
+  for (auto& v : in) v = static_cast<float>(rng.uniform(-1, 1));
+  InferenceEngine engine(std::make_shared<const Network>(net), 1, window);
+  std::vector<float> out(static_cast<std::size_t>(net.outputSteps(window) * net.outputSize()));
+  EXPECT_EQ(engine.forward(in.data(), 1, window, out.data()), EngineStatus::Ok);
+  const auto ref = testing_support::referenceForward(net, in.data(), window);
+  EXPECT_EQ(ref.size(), out.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < out.size(); ++i) worst = std::max(worst, std::abs(out[i] - ref[i]));
+  return worst;
+}
+
+}  // namespace
+
+TEST(ModelFile, RoundTripKeepsEverything) {
+  const IntentModel m = sampleModel();
+  const std::string bytes = serialiseModel(m);
+  const IntentModel back = parseModel(bytes, "m.igm");
+  EXPECT_EQ(serialiseModel(back), bytes);
+  EXPECT_EQ(back.window, 40);
+  EXPECT_EQ(back.feature_mode, features::FeatureMode::Heading);
+  EXPECT_FLOAT_EQ(back.stddev[1], 0.6f);
+  EXPECT_EQ(back.provenance.size(), 2u);
+  EXPECT_EQ(std::get<LstmLayer>(back.network->layers()[0]).kernel, std::get<LstmLayer>(m.network->layers()[0]).kernel);
+}
+
+TEST(ModelFile, TruncatedCorruptedAndForeignFilesAreRejectedClearly) {
+  const std::string bytes = serialiseModel(sampleModel());
+  EXPECT_THAT(expectError(bytes.substr(0, bytes.size() - 7)), HasSubstr("truncated"));
+  std::string flipped = bytes;
+  flipped[flipped.size() - 100] ^= 0x01;
+  EXPECT_THAT(expectError(flipped), HasSubstr("checksum"));
+  EXPECT_THAT(expectError("hello world\n"), HasSubstr("not an intentguide model"));
+  EXPECT_THAT(expectError("intentguide-model 2\n{}\n"), HasSubstr("unsupported model format"));
+  std::string header_cut = bytes.substr(0, 60);
+  EXPECT_THAT(expectError(header_cut), HasSubstr("m.igm"));
+  std::string extra_key = bytes;
+  extra_key.insert(extra_key.find("\"window\""), "\"colour\":1,");
+  EXPECT_THAT(expectError(extra_key), AllOf(HasSubstr("'colour'"), HasSubstr("unknown key")));
+  std::string bad_arch = bytes;
+  bad_arch.replace(bad_arch.find("\"units\":50"), 10, "\"units\":51");
+  EXPECT_THAT(expectError(bad_arch), HasSubstr("m.igm:2"));
+}
+
+TEST(ModelFile, SaveRefusesToOverwrite) {
+  const fs::path p = fs::temp_directory_path() / "intentguide_model_io_test.igm";
+  fs::remove(p);
+  saveModel(p.string(), sampleModel());
+  EXPECT_THROW(saveModel(p.string(), sampleModel()), InputError);
+  EXPECT_EQ(loadModel(p.string()).window, 40);
+  fs::remove(p);
+}
+
+// dl4j-test-resources: Keras 2.0.8 functional model, LSTM(8, hard_sigmoid) -> Dense(5, softmax).
+TEST(KerasImport, FunctionalLstmSoftmaxMatchesIndependentImplementation) {
+  const IntentModel m = importKeras(kDl4j + "lstm_functional_tf_keras_2.h5");
+  ASSERT_EQ(m.network->layers().size(), 2u);
+  const auto& l = std::get<LstmLayer>(m.network->layers()[0]);
+  EXPECT_EQ(l.units, 8);
+  EXPECT_EQ(l.input, 4);
+  EXPECT_EQ(l.recurrent_activation, Activation::HardSigmoid);
+  EXPECT_EQ(std::get<DenseLayer>(m.network->layers()[1]).activation, Activation::Softmax);
+  EXPECT_EQ(m.window, 10) << "from batch_input_shape";
+  EXPECT_LT(compareWithReference(*m.network, 10, 1), 1e-6);
+}
+
+TEST(KerasImport, SequencesAndReluActivationsOfTfKeras224) {
+  const IntentModel a = importKeras(kDl4j + "rnn_4.h5");
+  EXPECT_EQ(a.network->outputSteps(3), 3);
+  EXPECT_EQ(a.network->outputSize(), 6);
+  EXPECT_LT(compareWithReference(*a.network, 3, 2), 1e-6);
+  const IntentModel b = importKeras(kDl4j + "rnn_28.h5");
+  EXPECT_EQ(b.network->layers().size(), 4u);
+  EXPECT_EQ(b.network->outputSize(), 4);
+  EXPECT_LT(compareWithReference(*b.network, 3, 3), 1e-6);
+}
+
+// Keras's own activations, stored next to the model by dl4j's test generator.
+TEST(KerasImport, ReproducesKerasOwnActivationsAndPredictions) {
+  const IntentModel m = importKeras(kDl4j + "simple_flatten_lstm_tf_keras_2_model.h5");
+  H5::H5File io(kDl4j + "simple_flatten_lstm_tf_keras_2_inputs_and_outputs.h5", H5F_ACC_RDONLY);
+  auto read = [&](const char* name) {
+    H5::DataSet ds = io.openDataSet(name);
+    std::vector<float> v(static_cast<std::size_t>(ds.getSpace().getSimpleExtentNpoints()));
+    ds.read(v.data(), H5::PredType::NATIVE_FLOAT);
+    return v;
+  };
+  const auto input = read("inputs/lstm_1_input");  // 25 x 1 x 1
+  const auto lstm_act = read("activations/lstm_1");  // 25 x 50
+  const auto pred = read("predictions/dense_1");     // 25 x 1
+  InferenceEngine engine(m.network, 25, 1);
+  std::vector<float> out(25);
+  ASSERT_EQ(engine.forward(input.data(), 25, 1, out.data()), EngineStatus::Ok);
+  for (int i = 0; i < 25; ++i) EXPECT_NEAR(out[static_cast<std::size_t>(i)], pred[static_cast<std::size_t>(i)], 1e-5) << i;
+  auto lstm_only = std::make_shared<const Network>(1, std::vector<Layer>{m.network->layers()[0]});
+  InferenceEngine e2(lstm_only, 25, 1);
+  std::vector<float> h(25 * 50);
+  ASSERT_EQ(e2.forward(input.data(), 25, 1, h.data()), EngineStatus::Ok);
+  double worst = 0;
+  for (std::size_t i = 0; i < h.size(); ++i) worst = std::max(worst, static_cast<double>(std::abs(h[i] - lstm_act[i])));
+  EXPECT_LT(worst, 1e-5);
+}
+
+TEST(KerasImport, BadFilesGiveClearErrors) {
+  const fs::path dir = fs::temp_directory_path() / "intentguide_keras_bad";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path text = dir / "model.h5";
+  std::ofstream(text) << "not hdf5";
+  EXPECT_THAT([&] { (void)importKeras(text.string()); }, ::testing::ThrowsMessage<InputError>(AllOf(HasSubstr("model.h5"), HasSubstr("not an HDF5"))));
+  // A truncated copy of a real model.
+  const fs::path cut = dir / "cut.h5";
+  {
+    std::ifstream in(kDl4j + "lstm_functional_tf_keras_2.h5", std::ios::binary);
+    std::string all((std::istreambuf_iterator<char>(in)), {});
+    std::ofstream(cut, std::ios::binary) << all.substr(0, all.size() / 2);
+  }
+  EXPECT_THROW((void)importKeras(cut.string()), InputError);
+  // Keras's own inputs/outputs file has no model_config.
+  EXPECT_THAT([&] { (void)importKeras(kDl4j + "simple_flatten_lstm_tf_keras_2_inputs_and_outputs.h5"); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("model_config")));
+  EXPECT_THROW((void)importKeras((dir / "missing.h5").string()), InputError);
+  fs::remove_all(dir);
+}
