@@ -8,32 +8,13 @@
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/progress.hpp"
 #include "intentguide/intent/evaluation.hpp"
+#include "intentguide/intent/lstm_predictor.hpp"
+#include "shipped_models.hpp"
+#include "trial_inputs.hpp"
 
 namespace intentguide::apps {
 namespace fs = std::filesystem;
 
-namespace {
-
-std::vector<Trial> loadTrials(const std::vector<std::string>& inputs) {
-  std::vector<std::string> files;
-  for (const auto& in : inputs) {
-    if (fs::is_directory(in)) {
-      std::vector<std::string> here;
-      for (const auto& e : fs::directory_iterator(in))
-        if (e.is_regular_file() && e.path().extension() == ".csv") here.push_back(e.path().string());
-      std::sort(here.begin(), here.end());
-      if (here.empty()) throw InputError(in, 0, "--trials", "directory holds no .csv trial files", "option");
-      files.insert(files.end(), here.begin(), here.end());
-    } else {
-      files.push_back(in);
-    }
-  }
-  std::vector<Trial> trials;
-  for (const auto& f : files) trials.push_back(readTrialCsv(f));
-  return trials;
-}
-
-}  // namespace
 
 void addEvaluate(CLI::App& app, Registry& registry) {
   struct Options {
@@ -56,11 +37,21 @@ void addEvaluate(CLI::App& app, Registry& registry) {
   cmd->add_option("--hysteresis", opt->config.estimate.hysteresis, "Goal switch margin")->check(CLI::Range(0.0, 1.0))->capture_default_str();
   cmd->add_flag("--json", opt->json, "Print one JSON object");
   registry["evaluate"] = [opt] {
-    const std::vector<Trial> trials = loadTrials(opt->trials);
+    const std::vector<Trial> trials = loadTrialInputs(opt->trials, "--trials");
     std::vector<std::unique_ptr<intent::Predictor>> methods;
     const bool all = opt->method == "all";
-    if (opt->method == "lstm" || (!opt->model.empty() && all))
-      throw InputError(opt->model, 0, "--method", "the LSTM predictor needs a trained model; training is not in this build yet", "option");
+    if (all || opt->method == "lstm") {
+      bool orientation = true;
+      for (const auto& t : trials) orientation = orientation && t.has_orientation;
+      const std::string model = opt->model.empty() ? shippedModel(orientation) : opt->model;
+      intent::IntentModel m = intent::loadModel(model);
+      if (m.feature_mode == features::FeatureMode::EeAxis && !orientation)
+        throw InputError(model, 0, "--model", "model uses the EE-axis feature but some trials have no orientation (use a heading model)", "option");
+      int max_objects = 1;
+      for (const auto& t : trials) max_objects = std::max(max_objects, t.num_objects);
+      opt->config.window = m.window;
+      methods.push_back(std::make_unique<intent::LstmPredictor>(std::move(m), max_objects));
+    }
     if (all || opt->method == "bayes") methods.push_back(intent::makeBayes());
     if (all || opt->method == "hmm") methods.push_back(intent::makeHmm());
     if (all || opt->method == "closing") methods.push_back(intent::makeClosing());

@@ -15,5 +15,6 @@ void addDemo(CLI::App& app, Registry& registry);
 void addPlot(CLI::App& app, Registry& registry);
 void addEvaluate(CLI::App& app, Registry& registry);
 void addImportKeras(CLI::App& app, Registry& registry);
+void addTrain(CLI::App& app, Registry& registry);
 
 }  // namespace intentguide::apps

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   intentguide::apps::addPlot(app, registry);
   intentguide::apps::addEvaluate(app, registry);
   intentguide::apps::addImportKeras(app, registry);
+  intentguide::apps::addTrain(app, registry);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

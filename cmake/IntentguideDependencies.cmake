@@ -22,3 +22,8 @@ endif()
 if(INTENTGUIDE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
+
+if(INTENTGUIDE_WITH_TORCH)
+  # Debian's libtorch-dev 1.13; uses the system libblas.so.3 (install OpenBLAS).
+  find_package(Torch REQUIRED)
+endif()

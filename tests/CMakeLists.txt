@@ -33,3 +33,9 @@ target_link_libraries(test_allocation PRIVATE intentguide::intent)
 
 intentguide_test(test_model_io intent/test_model_io.cpp)
 target_link_libraries(test_model_io PRIVATE intentguide::keras HDF5::HDF5)
+
+if(INTENTGUIDE_WITH_TORCH)
+  intentguide_test(test_training training/test_training.cpp)
+  target_link_libraries(test_training PRIVATE intentguide::training intentguide::sim nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_training PRIVATE INTENTGUIDE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+endif()

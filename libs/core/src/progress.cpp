@@ -25,7 +25,9 @@ void ProgressBar::tick(std::size_t n, const std::string& note) {
   done_ += n;
   if (!note.empty()) note_ = note;
   const auto now = std::chrono::steady_clock::now();
-  if (enabled_ && tty_ && (now - last_draw_ > std::chrono::milliseconds(100) || done_ >= total_)) {
+  // A terminal gets a redrawn bar; a log file a line at most every 10 s.
+  const auto every = tty_ ? std::chrono::milliseconds(100) : std::chrono::milliseconds(10000);
+  if (enabled_ && (now - last_draw_ > every || (tty_ && done_ >= total_))) {
     last_draw_ = now;
     draw(false);
   }
@@ -50,7 +52,7 @@ void ProgressBar::draw(bool final) {
                                        note_.empty() ? "" : "  ", note_);
   if (tty_)
     std::fprintf(stderr, "\r\033[K%s%s", line.c_str(), final ? "\n" : "");
-  else if (final)
+  else
     std::fprintf(stderr, "%s\n", line.c_str());
   std::fflush(stderr);
 }

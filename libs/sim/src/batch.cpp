@@ -77,6 +77,7 @@ std::vector<TrialSummary> runBatch(const BatchOptions& o, std::vector<TrialResul
         const int goal = perm[static_cast<std::size_t>(i % k)];
         TrialResult r = runTrial(scene, profile, goal, seed, o.config);
         r.trial.setMeta("trial", fmt::format("{}", i));
+        r.trial.source = fmt::format("trial_{:03d}.csv", i);
         TrialSummary& s = summaries[static_cast<std::size_t>(i)];
         s.file = fmt::format("trial_{:03d}.csv", i);
         s.index = i;

@@ -1,0 +1,36 @@
+#pragma once
+// The learned predictor: per-object features → fixed window → one batched engine forward
+// over all objects each sample → per-object sigmoid scores → normalised probabilities.
+#include <memory>
+#include <vector>
+
+#include "intentguide/features/features.hpp"
+#include "intentguide/intent/engine.hpp"
+#include "intentguide/intent/model_file.hpp"
+#include "intentguide/intent/predictor.hpp"
+
+namespace intentguide::intent {
+
+class LstmPredictor final : public Predictor {
+ public:
+  /// `max_objects`: buffers are sized for this many objects. Throws std::invalid_argument
+  /// when the model is not an intent model (2 features in, 1 score out per window).
+  LstmPredictor(IntentModel model, int max_objects = 16);
+  [[nodiscard]] std::string name() const override { return "lstm"; }
+  void reset(int num_objects) override;
+  bool update(const Sample& sample, double* probs) noexcept override;
+  [[nodiscard]] const IntentModel& model() const noexcept { return model_; }
+  /// The raw per-object scores of the last prediction.
+  [[nodiscard]] const std::vector<float>& scores() const noexcept { return scores_; }
+
+ private:
+  IntentModel model_;
+  int max_objects_;
+  int n_{0};
+  features::FeatureExtractor fx_;
+  features::WindowBuffer window_;
+  InferenceEngine engine_;
+  std::vector<float> frame_, input_, scores_;
+};
+
+}  // namespace intentguide::intent

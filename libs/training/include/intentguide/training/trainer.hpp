@@ -1,0 +1,58 @@
+#pragma once
+// LibTorch trainer of the thesis network (LSTM(100) → LSTM(50) → Dropout 0.25 →
+// Dense(20, tanh) → Dropout 0.25 → Dense(1, sigmoid)), binary cross-entropy, Adam, best
+// validation checkpoint, early stopping, fixed seeds, 1 thread. LibTorch stays inside
+// trainer.cpp: this header has none of it.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "intentguide/intent/model_file.hpp"
+#include "intentguide/training/dataset.hpp"
+
+namespace intentguide::training {
+
+struct TrainConfig {
+  int epochs{40};           ///< maximum epochs
+  int batch{256};
+  double learning_rate{1e-3};
+  int patience{6};          ///< epochs without validation improvement before stopping
+  std::uint64_t seed{1};
+  int lstm1{100}, lstm2{50}, dense{20};
+  double dropout{0.25};
+  bool progress{true};      ///< progress bar (epoch, loss, val loss, ETA) on a terminal
+};
+
+struct TrainReport {
+  int epochs_run{0};
+  int best_epoch{0};
+  double best_val_loss{0.0};
+  double best_val_accuracy{0.0};  ///< window-level, threshold 0.5
+  std::vector<double> train_loss, val_loss;
+  double seconds{0.0};
+};
+
+/// Trains on `data` and returns the best-validation model, ready to save.
+[[nodiscard]] intent::IntentModel train(const Dataset& data, const DatasetConfig& dataset_config, const TrainConfig& config,
+                                        TrainReport* report = nullptr);
+
+/// LibTorch's forward of `network` (LSTM/Dense chain ending in one output) on `x`
+/// ([batch][window][inputs]); returns [batch] outputs. For golden tests and benchmarks.
+[[nodiscard]] std::vector<float> torchForward(const intent::Network& network, const float* x, int batch, int window);
+
+/// Opaque LibTorch model built once from a Network, for timing repeated forwards.
+class TorchReference {
+ public:
+  explicit TorchReference(const intent::Network& network);
+  ~TorchReference();
+  TorchReference(const TorchReference&) = delete;
+  TorchReference& operator=(const TorchReference&) = delete;
+  /// x: [batch][window][inputs]; out: [batch].
+  void forward(const float* x, int batch, int window, float* out);
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
+}  // namespace intentguide::training

@@ -1,0 +1,236 @@
+#include "intentguide/training/trainer.hpp"
+
+#include <fmt/format.h>
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <numeric>
+#include <stdexcept>
+
+#include "intentguide/core/progress.hpp"
+#include "intentguide/core/rng.hpp"
+
+namespace intentguide::training {
+namespace {
+
+using intent::Activation;
+using intent::DenseLayer;
+using intent::LstmLayer;
+
+struct NetImpl : torch::nn::Module {
+  torch::nn::LSTM l1{nullptr}, l2{nullptr};
+  torch::nn::Linear f1{nullptr}, f2{nullptr};
+  torch::nn::Dropout d1{nullptr}, d2{nullptr};
+  NetImpl(int features, int u1, int u2, int dense, double p) {
+    l1 = register_module("l1", torch::nn::LSTM(torch::nn::LSTMOptions(features, u1).batch_first(true)));
+    l2 = register_module("l2", torch::nn::LSTM(torch::nn::LSTMOptions(u1, u2).batch_first(true)));
+    d1 = register_module("d1", torch::nn::Dropout(p));
+    f1 = register_module("f1", torch::nn::Linear(u2, dense));
+    d2 = register_module("d2", torch::nn::Dropout(p));
+    f2 = register_module("f2", torch::nn::Linear(dense, 1));
+  }
+  // Logits [B]; the sigmoid is folded into the loss (BCE with logits) for stability.
+  torch::Tensor forward(const torch::Tensor& x) {
+    auto y = std::get<0>(l1->forward(x));
+    y = std::get<0>(l2->forward(y));
+    y = y.select(1, y.size(1) - 1);
+    y = torch::tanh(f1->forward(d1->forward(y)));
+    return f2->forward(d2->forward(y)).squeeze(1);
+  }
+};
+TORCH_MODULE(Net);
+
+std::vector<float> toVector(const torch::Tensor& t) {
+  const torch::Tensor c = t.detach().contiguous().to(torch::kFloat32);
+  return {c.data_ptr<float>(), c.data_ptr<float>() + c.numel()};
+}
+
+LstmLayer exportLstm(torch::nn::LSTM& m, bool return_sequences) {
+  auto p = m->named_parameters();
+  const torch::Tensor wih = p["weight_ih_l0"], whh = p["weight_hh_l0"];
+  LstmLayer l;
+  l.units = static_cast<int>(whh.size(1));
+  l.input = static_cast<int>(wih.size(1));
+  l.kernel = toVector(wih.t());  // PyTorch (4u, in) gate order i,f,g,o = Keras (in, 4u) i,f,c,o transposed
+  l.recurrent = toVector(whh.t());
+  l.bias = toVector(p["bias_ih_l0"] + p["bias_hh_l0"]);
+  l.activation = Activation::Tanh;
+  l.recurrent_activation = Activation::Sigmoid;
+  l.return_sequences = return_sequences;
+  return l;
+}
+
+DenseLayer exportDense(torch::nn::Linear& m, Activation a) {
+  DenseLayer d;
+  d.units = static_cast<int>(m->weight.size(0));
+  d.input = static_cast<int>(m->weight.size(1));
+  d.kernel = toVector(m->weight.t());
+  d.bias = toVector(m->bias);
+  d.activation = a;
+  return d;
+}
+
+intent::Network exportNetwork(Net& net) {
+  return intent::Network(static_cast<int>(net->l1->named_parameters()["weight_ih_l0"].size(1)),
+                         {exportLstm(net->l1, true), exportLstm(net->l2, false), exportDense(net->f1, Activation::Tanh),
+                          exportDense(net->f2, Activation::Sigmoid)});
+}
+
+void loadLstm(torch::nn::LSTM& m, const LstmLayer& l) {
+  auto p = m->named_parameters();
+  const auto g = 4 * l.units;
+  p["weight_ih_l0"].copy_(torch::from_blob(const_cast<float*>(l.kernel.data()), {l.input, g}).t());
+  p["weight_hh_l0"].copy_(torch::from_blob(const_cast<float*>(l.recurrent.data()), {l.units, g}).t());
+  p["bias_ih_l0"].copy_(torch::from_blob(const_cast<float*>(l.bias.data()), {g}));
+  p["bias_hh_l0"].zero_();
+}
+
+void loadDense(torch::nn::Linear& m, const DenseLayer& d) {
+  m->weight.copy_(torch::from_blob(const_cast<float*>(d.kernel.data()), {d.input, d.units}).t());
+  m->bias.copy_(torch::from_blob(const_cast<float*>(d.bias.data()), {d.units}));
+}
+
+// Builds a torch Net holding `network`'s weights (the thesis chain shape only).
+Net netFrom(const intent::Network& n) {
+  const auto& L = n.layers();
+  if (L.size() != 4 || !std::holds_alternative<LstmLayer>(L[0]) || !std::holds_alternative<LstmLayer>(L[1]) ||
+      !std::holds_alternative<DenseLayer>(L[2]) || !std::holds_alternative<DenseLayer>(L[3]))
+    throw std::invalid_argument("torch reference: only the thesis chain LSTM, LSTM, Dense, Dense is supported");
+  const auto& a = std::get<LstmLayer>(L[0]);
+  const auto& b = std::get<LstmLayer>(L[1]);
+  const auto& c = std::get<DenseLayer>(L[2]);
+  const auto& d = std::get<DenseLayer>(L[3]);
+  Net net(a.input, a.units, b.units, c.units, 0.0);
+  torch::NoGradGuard ng;
+  loadLstm(net->l1, a);
+  loadLstm(net->l2, b);
+  loadDense(net->f1, c);
+  loadDense(net->f2, d);
+  net->eval();
+  return net;
+}
+
+void configureTorch() {
+  setenv("OMP_WAIT_POLICY", "PASSIVE", 0);  // a spinning OpenMP pool slows everything else on 2 cores
+  torch::set_num_threads(1);
+}
+
+// Mean BCE and accuracy over `w` in eval mode.
+std::pair<double, double> evaluate(Net& net, const Windows& w, const torch::Tensor& mean, const torch::Tensor& sd, int batch) {
+  torch::NoGradGuard ng;
+  net->eval();
+  double loss = 0, correct = 0;
+  const auto n = static_cast<std::int64_t>(w.count());
+  for (std::int64_t i = 0; i < n; i += batch) {
+    const std::int64_t b = std::min<std::int64_t>(batch, n - i);
+    auto x = torch::from_blob(const_cast<float*>(w.x.data()) + i * w.window * 2, {b, w.window, 2}).sub(mean).div(sd);
+    auto y = torch::from_blob(const_cast<float*>(w.y.data()) + i, {b});
+    auto logits = net->forward(x);
+    loss += torch::binary_cross_entropy_with_logits(logits, y, {}, {}, torch::Reduction::Sum).item<double>();
+    correct += (logits.gt(0).to(torch::kFloat32) == y).sum().item<double>();
+  }
+  return {loss / static_cast<double>(n), correct / static_cast<double>(n)};
+}
+
+}  // namespace
+
+intent::IntentModel train(const Dataset& data, const DatasetConfig& dc, const TrainConfig& c, TrainReport* report) {
+  configureTorch();
+  torch::manual_seed(c.seed);
+  const auto t0 = std::chrono::steady_clock::now();
+  Net net(2, c.lstm1, c.lstm2, c.dense, c.dropout);
+  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(c.learning_rate));
+  const torch::Tensor mean = torch::tensor({data.mean[0], data.mean[1]});
+  const torch::Tensor sd = torch::tensor({data.stddev[0], data.stddev[1]});
+  const int w = data.train.window;
+  const auto n = static_cast<std::int64_t>(data.train.count());
+  std::vector<std::int64_t> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  Rng rng(c.seed ^ 0x7472616eULL);
+  std::vector<float> bx(static_cast<std::size_t>(c.batch) * static_cast<std::size_t>(w) * 2), by(static_cast<std::size_t>(c.batch));
+  TrainReport rep;
+  std::optional<intent::Network> best;
+  int since_best = 0;
+  ProgressBar bar("train", static_cast<std::size_t>(c.epochs), "epochs", c.progress);
+  for (int epoch = 1; epoch <= c.epochs; ++epoch) {
+    net->train();
+    for (std::size_t i = order.size() - 1; i > 0; --i) std::swap(order[i], order[static_cast<std::size_t>(rng.index(static_cast<int>(i + 1)))]);
+    double total = 0;
+    for (std::int64_t i = 0; i < n; i += c.batch) {
+      const std::int64_t b = std::min<std::int64_t>(c.batch, n - i);
+      for (std::int64_t j = 0; j < b; ++j) {
+        const auto src = static_cast<std::size_t>(order[static_cast<std::size_t>(i + j)]);
+        std::copy_n(data.train.x.data() + src * static_cast<std::size_t>(w) * 2, static_cast<std::size_t>(w) * 2,
+                    bx.data() + static_cast<std::size_t>(j) * static_cast<std::size_t>(w) * 2);
+        by[static_cast<std::size_t>(j)] = data.train.y[src];
+      }
+      auto x = torch::from_blob(bx.data(), {b, w, 2}).sub(mean).div(sd);
+      auto y = torch::from_blob(by.data(), {b});
+      opt.zero_grad();
+      auto loss = torch::binary_cross_entropy_with_logits(net->forward(x), y);
+      loss.backward();
+      opt.step();
+      total += loss.item<double>() * static_cast<double>(b);
+    }
+    const double train_loss = total / static_cast<double>(n);
+    const auto [val_loss, val_acc] = evaluate(net, data.validation, mean, sd, 1024);
+    rep.train_loss.push_back(train_loss);
+    rep.val_loss.push_back(val_loss);
+    rep.epochs_run = epoch;
+    if (!best || val_loss < rep.best_val_loss) {
+      best = exportNetwork(net);
+      rep.best_val_loss = val_loss;
+      rep.best_val_accuracy = val_acc;
+      rep.best_epoch = epoch;
+      since_best = 0;
+    } else {
+      ++since_best;
+    }
+    bar.tick(1, fmt::format("loss {:.4f} val {:.4f} acc {:.1f}%", train_loss, val_loss, 100 * val_acc));
+    if (since_best >= c.patience) break;
+  }
+  bar.finish();
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  intent::IntentModel m;
+  m.network = std::make_shared<const intent::Network>(std::move(*best));
+  m.window = dc.window;
+  m.rate = dc.rate;
+  m.feature_mode = dc.mode;
+  m.mean = data.mean;
+  m.stddev = data.stddev;
+  m.provenance = {{"trainer", "intentguide train (LibTorch " TORCH_VERSION ")"},
+                  {"seed", fmt::format("{}", c.seed)},
+                  {"train_trials", fmt::format("{}", data.train_trials.size())},
+                  {"validation_trials", fmt::format("{}", data.validation_trials.size())},
+                  {"train_windows", fmt::format("{}", data.train.count())},
+                  {"best_epoch", fmt::format("{}", rep.best_epoch)},
+                  {"epochs_run", fmt::format("{}", rep.epochs_run)},
+                  {"best_val_loss", fmt::format("{:.6f}", rep.best_val_loss)},
+                  {"best_val_accuracy", fmt::format("{:.4f}", rep.best_val_accuracy)}};
+  if (report) *report = rep;
+  return m;
+}
+
+struct TorchReference::Impl {
+  Net net;
+};
+
+TorchReference::TorchReference(const intent::Network& network) : impl_(new Impl{netFrom(network)}) { configureTorch(); }
+TorchReference::~TorchReference() { delete impl_; }
+
+void TorchReference::forward(const float* x, int batch, int window, float* out) {
+  torch::NoGradGuard ng;
+  const int f = static_cast<int>(impl_->net->l1->named_parameters()["weight_ih_l0"].size(1));
+  auto y = torch::sigmoid(impl_->net->forward(torch::from_blob(const_cast<float*>(x), {batch, window, f})));
+  std::copy_n(y.data_ptr<float>(), batch, out);
+}
+
+std::vector<float> torchForward(const intent::Network& network, const float* x, int batch, int window) {
+  TorchReference ref(network);
+  std::vector<float> out(static_cast<std::size_t>(batch));
+  ref.forward(x, batch, window, out.data());
+  return out;
+}
+
+}  // namespace intentguide::training

@@ -1,0 +1,145 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "../intent/reference_lstm.hpp"
+#include "intentguide/intent/engine.hpp"
+#include "intentguide/intent/evaluation.hpp"
+#include "intentguide/intent/lstm_predictor.hpp"
+#include "intentguide/sim/batch.hpp"
+#include "intentguide/training/dataset.hpp"
+#include "intentguide/training/trainer.hpp"
+
+using namespace intentguide;
+using namespace intentguide::intent;
+
+namespace {
+
+std::vector<Trial> simulated(const char* scene, const char* op, int n, std::uint64_t seed) {
+  sim::BatchOptions o;
+  o.scene = scene;
+  o.operator_profile = op;
+  o.trials = n;
+  o.seed = seed;
+  o.progress = false;
+  std::vector<sim::TrialResult> results;
+  (void)sim::runBatch(o, &results);
+  std::vector<Trial> out;
+  for (auto& r : results) out.push_back(std::move(r.trial));
+  return out;
+}
+
+std::vector<float> transposed(const std::vector<double>& v, int rows, int cols) {  // (rows, cols) -> (cols, rows)
+  std::vector<float> t(v.size());
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) t[static_cast<std::size_t>(c * rows + r)] = static_cast<float>(v[static_cast<std::size_t>(r * cols + c)]);
+  return t;
+}
+
+}  // namespace
+
+TEST(TorchGolden, EngineEqualsLibTorchOnTheThesisNetwork) {
+  Rng rng(77);
+  const Network net = testing_support::thesisNetwork(rng, 2);
+  std::vector<float> x(7 * 40 * 2);
+  for (auto& v : x) v = static_cast<float>(rng.uniform(-2, 2));
+  const std::vector<float> torch_out = training::torchForward(net, x.data(), 7, 40);
+  InferenceEngine engine(std::make_shared<const Network>(net), 7, 40);
+  std::vector<float> out(7);
+  ASSERT_EQ(engine.forward(x.data(), 7, 40, out.data()), EngineStatus::Ok);
+  for (int i = 0; i < 7; ++i) EXPECT_NEAR(out[static_cast<std::size_t>(i)], torch_out[static_cast<std::size_t>(i)], 1e-5) << i;
+}
+
+// tests/data/torch_golden.json: written by tools/golden/torch_golden.py with Debian's python3-torch.
+TEST(TorchGolden, EngineEqualsPythonTorchGoldenFile) {
+  std::ifstream in(std::string(INTENTGUIDE_TEST_DATA) + "/torch_golden.json");
+  ASSERT_TRUE(in);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const auto& w = j.at("weights");
+  auto W = [&](const char* k) { return w.at(k).get<std::vector<double>>(); };
+  auto lstm = [&](const char* p, int in_size, int units, bool seq) {
+    LstmLayer l;
+    l.input = in_size;
+    l.units = units;
+    l.kernel = transposed(W((std::string(p) + ".weight_ih_l0").c_str()), 4 * units, in_size);
+    l.recurrent = transposed(W((std::string(p) + ".weight_hh_l0").c_str()), 4 * units, units);
+    const auto bi = W((std::string(p) + ".bias_ih_l0").c_str()), bh = W((std::string(p) + ".bias_hh_l0").c_str());
+    for (std::size_t i = 0; i < bi.size(); ++i) l.bias.push_back(static_cast<float>(bi[i] + bh[i]));
+    l.return_sequences = seq;
+    return l;
+  };
+  auto dense = [&](const char* p, int in_size, int units, Activation a) {
+    DenseLayer d;
+    d.input = in_size;
+    d.units = units;
+    d.kernel = transposed(W((std::string(p) + ".weight").c_str()), units, in_size);
+    for (double b : W((std::string(p) + ".bias").c_str())) d.bias.push_back(static_cast<float>(b));
+    d.activation = a;
+    return d;
+  };
+  auto net = std::make_shared<const Network>(2, std::vector<Layer>{lstm("l1", 2, 16, true), lstm("l2", 16, 8, false),
+                                                                   dense("f1", 8, 4, Activation::Tanh), dense("f2", 4, 1, Activation::Sigmoid)});
+  const auto x64 = j.at("input").get<std::vector<double>>();
+  const std::vector<float> x(x64.begin(), x64.end());
+  const auto expected = j.at("output").get<std::vector<double>>();
+  InferenceEngine engine(net, 5, 40);
+  std::vector<float> out(5);
+  ASSERT_EQ(engine.forward(x.data(), 5, 40, out.data()), EngineStatus::Ok);
+  double spread = 0;
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_NEAR(out[static_cast<std::size_t>(i)], expected[static_cast<std::size_t>(i)], 1e-5) << i;
+    spread = std::max(spread, std::abs(expected[static_cast<std::size_t>(i)] - expected[0]));
+  }
+  EXPECT_GT(spread, 0.01) << "the golden outputs differ between inputs";
+}
+
+TEST(Dataset, SplitIsByTrialAndLabelsMarkTheGoal) {
+  const auto trials = simulated("training", "expert", 10, 5);
+  training::DatasetConfig c;
+  c.window = 20;
+  c.stride = 5;
+  const training::Dataset d = training::buildDataset(trials, c);
+  EXPECT_EQ(d.train_trials.size() + d.validation_trials.size(), 10u);
+  EXPECT_EQ(d.validation_trials.size(), 2u);
+  for (const auto& v : d.validation_trials)
+    for (const auto& t : d.train_trials) EXPECT_NE(v, t) << "a trial on both sides";
+  EXPECT_NEAR(d.positive_fraction, 0.25, 1e-9) << "one goal among 4 objects per row";
+  EXPECT_EQ(d.train.x.size(), d.train.count() * 20 * 2);
+  EXPECT_GT(d.stddev[0], 0.0f);
+  EXPECT_GT(d.mean[1], 0.0f);
+  EXPECT_THROW((void)training::buildDataset({trials[0]}, c), std::invalid_argument);
+}
+
+TEST(Trainer, LearnsBetterThanChanceAndIsReproducibleFromItsSeed) {
+  auto trials = simulated("training", "expert", 12, 9);
+  training::DatasetConfig dc;
+  dc.window = 20;
+  dc.stride = 6;
+  const training::Dataset d = training::buildDataset(trials, dc);
+  training::TrainConfig tc;
+  tc.epochs = 10;
+  tc.learning_rate = 3e-3;
+  tc.lstm1 = 24;
+  tc.lstm2 = 12;
+  tc.dense = 8;
+  tc.progress = false;
+  training::TrainReport r1, r2;
+  const IntentModel a = training::train(d, dc, tc, &r1);
+  const IntentModel b = training::train(d, dc, tc, &r2);
+  EXPECT_EQ(serialiseModel(a), serialiseModel(b)) << "same seed, same model";
+  // Always predicting the 25 % base rate gives BCE 0.562.
+  EXPECT_LT(r1.best_val_loss, 0.55);
+  ASSERT_TRUE(std::isfinite(r1.best_val_loss));
+  // The exported model runs in the engine and agrees with LibTorch.
+  LstmPredictor p(a, 4);
+  const TrialScore s = evaluateTrial(p, trials[0], {100.0, 20, {}});
+  EXPECT_GT(s.scored_rows, 0);
+  std::vector<float> x(3 * 20 * 2, 0.3f);
+  const auto t = training::torchForward(*a.network, x.data(), 3, 20);
+  InferenceEngine e(a.network, 3, 20);
+  std::vector<float> o(3);
+  e.forward(x.data(), 3, 20, o.data());
+  EXPECT_NEAR(o[0], t[0], 1e-5);
+}
