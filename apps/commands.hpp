@@ -16,5 +16,6 @@ void addPlot(CLI::App& app, Registry& registry);
 void addEvaluate(CLI::App& app, Registry& registry);
 void addImportKeras(CLI::App& app, Registry& registry);
 void addTrain(CLI::App& app, Registry& registry);
+void addBench(CLI::App& app, Registry& registry);
 
 }  // namespace intentguide::apps

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   intentguide::apps::addEvaluate(app, registry);
   intentguide::apps::addImportKeras(app, registry);
   intentguide::apps::addTrain(app, registry);
+  intentguide::apps::addBench(app, registry);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,6 +1,5 @@
 add_executable(intentguide_bench_robot bench_robot.cpp)
 target_link_libraries(intentguide_bench_robot PRIVATE intentguide::robot benchmark::benchmark intentguide::warnings)
 
-add_executable(intentguide_bench_intent bench_intent.cpp fma_peak.cpp)
+add_executable(intentguide_bench_intent bench_intent.cpp)
 target_link_libraries(intentguide_bench_intent PRIVATE intentguide::intent benchmark::benchmark intentguide::warnings)
-set_source_files_properties(fma_peak.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-mprefer-vector-width=512;-O3;-ffp-contract=fast")

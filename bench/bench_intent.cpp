@@ -6,8 +6,7 @@
 #include <memory>
 #include <vector>
 
-#include "../tests/intent/reference_lstm.hpp"
-#include "fma_peak.hpp"
+#include "intentguide/intent/fma_peak.hpp"
 #include "intentguide/intent/engine.hpp"
 
 using namespace intentguide;
@@ -18,7 +17,7 @@ namespace {
 void BM_EngineForward(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   Rng rng(1);
-  auto net = std::make_shared<const Network>(testing_support::thesisNetwork(rng, 2));
+  auto net = std::make_shared<const Network>(randomThesisNetwork(rng, 2));
   InferenceEngine engine(net, n, 40);
   enableFlushToZero();
   std::vector<float> in(static_cast<std::size_t>(n) * 80), out(static_cast<std::size_t>(n));
@@ -35,7 +34,7 @@ BENCHMARK(BM_EngineForward)->Arg(1)->Arg(7)->Arg(50)->Unit(benchmark::kMicroseco
 
 void BM_FmaPeak(benchmark::State& state) {
   double gflops = 0;
-  for (auto _ : state) gflops = bench::measureFmaPeakGflops();
+  for (auto _ : state) gflops = intent::measureFmaPeakGflops();
   state.counters["fma_peak_gflops"] = gflops;
 }
 BENCHMARK(BM_FmaPeak)->Iterations(3)->Unit(benchmark::kMillisecond);

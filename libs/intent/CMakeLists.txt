@@ -1,10 +1,10 @@
 intentguide_module(intent
-  SOURCES src/network.cpp src/engine.cpp src/baselines.cpp src/evaluation.cpp src/model_file.cpp src/lstm_predictor.cpp
+  SOURCES src/network.cpp src/engine.cpp src/baselines.cpp src/evaluation.cpp src/model_file.cpp src/lstm_predictor.cpp src/fma_peak.cpp
   PUBLIC_DEPS intentguide::core intentguide::features
   PRIVATE_DEPS fmt::fmt nlohmann_json::nlohmann_json)
 # The engine TU holds no Eigen types (ABI-safe to build for the host CPU alone).
 if(INTENTGUIDE_NATIVE)
-  set_source_files_properties(src/engine.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-mprefer-vector-width=512;-O3")
+  set_source_files_properties(src/engine.cpp src/fma_peak.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-mprefer-vector-width=512;-O3")
 else()
   set_source_files_properties(src/engine.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 endif()

@@ -75,21 +75,7 @@ inline std::vector<double> referenceForward(const Network& net, const float* x, 
   return flat;
 }
 
-inline std::vector<float> randomWeights(Rng& rng, std::size_t n, double scale) {
-  std::vector<float> w(n);
-  for (auto& v : w) v = static_cast<float>(rng.uniform(-scale, scale));
-  return w;
-}
-
-/// The thesis architecture: LSTM(100) -> LSTM(50) -> Dense(20, tanh) -> Dense(1, sigmoid).
-inline Network thesisNetwork(Rng& rng, int features) {
-  LstmLayer a{features, 100, randomWeights(rng, static_cast<std::size_t>(features) * 400, 0.3), randomWeights(rng, 100 * 400, 0.1),
-              randomWeights(rng, 400, 0.1), Activation::Tanh, Activation::Sigmoid, true};
-  LstmLayer b{100, 50, randomWeights(rng, 100 * 200, 0.1), randomWeights(rng, 50 * 200, 0.1), randomWeights(rng, 200, 0.1),
-              Activation::Tanh, Activation::Sigmoid, false};
-  DenseLayer c{50, 20, randomWeights(rng, 50 * 20, 0.3), randomWeights(rng, 20, 0.1), Activation::Tanh};
-  DenseLayer d{20, 1, randomWeights(rng, 20, 0.5), randomWeights(rng, 1, 0.1), Activation::Sigmoid};
-  return Network(features, {a, b, c, d});
-}
+/// The thesis architecture with random weights (see intent::randomThesisNetwork).
+inline Network thesisNetwork(Rng& rng, int features) { return randomThesisNetwork(rng, features); }
 
 }  // namespace intentguide::intent::testing_support

@@ -79,4 +79,23 @@ std::int64_t Network::multiplyAdds(int window, int batch) const noexcept {
   return macs * batch;
 }
 
+namespace {
+std::vector<float> randomWeights(Rng& rng, std::size_t n, double scale) {
+  std::vector<float> w(n);
+  for (auto& v : w) v = static_cast<float>(rng.uniform(-scale, scale));
+  return w;
+}
+}  // namespace
+
+Network randomThesisNetwork(Rng& rng, int features) {
+  const auto f = static_cast<std::size_t>(features);
+  LstmLayer a{features, 100, randomWeights(rng, f * 400, 0.3), randomWeights(rng, 100 * 400, 0.1), randomWeights(rng, 400, 0.1),
+              Activation::Tanh, Activation::Sigmoid, true};
+  LstmLayer b{100, 50, randomWeights(rng, 100 * 200, 0.1), randomWeights(rng, 50 * 200, 0.1), randomWeights(rng, 200, 0.1),
+              Activation::Tanh, Activation::Sigmoid, false};
+  DenseLayer c{50, 20, randomWeights(rng, 50 * 20, 0.3), randomWeights(rng, 20, 0.1), Activation::Tanh};
+  DenseLayer d{20, 1, randomWeights(rng, 20, 0.5), randomWeights(rng, 1, 0.1), Activation::Sigmoid};
+  return Network(features, {a, b, c, d});
+}
+
 }  // namespace intentguide::intent

@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <string>
 #include <variant>
+
+#include "intentguide/core/rng.hpp"
 #include <vector>
 
 namespace intentguide::intent {
@@ -68,5 +70,9 @@ class Network {
   int output_size_{0};
   int max_width_{0};
 };
+
+/// The thesis architecture, LSTM(100) → LSTM(50) → Dense(20, tanh) → Dense(1, sigmoid), with
+/// uniform random weights from `rng` (benchmarks and tests; not a trained model).
+[[nodiscard]] Network randomThesisNetwork(Rng& rng, int features = 2);
 
 }  // namespace intentguide::intent

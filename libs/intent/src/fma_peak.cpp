@@ -1,11 +1,11 @@
-#include "fma_peak.hpp"
+#include "intentguide/intent/fma_peak.hpp"
 
-#include <benchmark/benchmark.h>
+#include <chrono>
 #if defined(__AVX512F__)
 #include <immintrin.h>
 #endif
 
-namespace intentguide::bench {
+namespace intentguide::intent {
 
 double measureFmaPeakGflops() {
 #if defined(__AVX512F__)
@@ -23,7 +23,8 @@ double measureFmaPeakGflops() {
     _mm512_store_ps(lanes, acc[i]);
     for (float v : lanes) sink += v;
   }
-  benchmark::DoNotOptimize(sink);
+  volatile float keep = sink;  // the result must be observed
+  (void)keep;
   return static_cast<double>(kN) * 12 * 16 / secs * 1e-9;
 #else
   constexpr int kLanes = 16 * 12;  // 12 independent vectors of 16 floats
@@ -37,9 +38,10 @@ double measureFmaPeakGflops() {
     for (int i = 0; i < kLanes; ++i) acc[i] = acc[i] * a + b;
   }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  benchmark::DoNotOptimize(acc);
+  volatile float keep = acc[0];
+  (void)keep;
   return static_cast<double>(kIters) * kLanes / s * 1e-9;
 #endif
 }
 
-}  // namespace intentguide::bench
+}  // namespace intentguide::intent

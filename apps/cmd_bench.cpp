@@ -1,0 +1,85 @@
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "intentguide/intent/engine.hpp"
+#include "intentguide/intent/fma_peak.hpp"
+#ifdef INTENTGUIDE_HAVE_TORCH
+#include "intentguide/training/trainer.hpp"
+#endif
+
+namespace intentguide::apps {
+namespace {
+
+template <class F>
+double medianMicros(int reps, F&& f) {
+  std::vector<double> t;
+  t.reserve(static_cast<std::size_t>(reps));
+  f();  // warm-up
+  for (int i = 0; i < reps; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    t.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::nth_element(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(t.size() / 2), t.end());
+  return t[t.size() / 2];
+}
+
+}  // namespace
+
+void addBench(CLI::App& app, Registry& registry) {
+  struct Options {
+    bool json{false};
+    int reps{200};
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("bench", "Time the intent engine against LibTorch and the FMA bound (medians, one run)");
+  cmd->add_flag("--json", opt->json, "Print one JSON object");
+  cmd->add_option("--reps", opt->reps, "Timed repetitions per figure")->check(CLI::Range(5, 100000))->capture_default_str();
+  registry["bench"] = [opt] {
+    intent::enableFlushToZero();
+    Rng rng(1);
+    auto net = std::make_shared<const intent::Network>(intent::randomThesisNetwork(rng, 2));
+    nlohmann::ordered_json j;
+    auto engineAt = [&](int n) {
+      intent::InferenceEngine e(net, n, 40);
+      std::vector<float> in(static_cast<std::size_t>(n) * 80), out(static_cast<std::size_t>(n));
+      for (auto& v : in) v = static_cast<float>(rng.uniform(-1, 1));
+      return medianMicros(opt->reps, [&] { e.forward(in.data(), n, 40, out.data()); });
+    };
+    j["intent_n1_us"] = engineAt(1);
+    j["intent_n7_us"] = engineAt(7);
+    j["intent_n50_us"] = engineAt(50);
+#ifdef INTENTGUIDE_HAVE_TORCH
+    {
+      training::TorchReference ref(*net);
+      std::vector<float> in(7 * 80), out(7);
+      for (auto& v : in) v = static_cast<float>(rng.uniform(-1, 1));
+      j["torch_n7_us"] = medianMicros(std::max(20, opt->reps / 4), [&] { ref.forward(in.data(), 7, 40, out.data()); });
+    }
+#endif
+    const double macs = static_cast<double>(net->multiplyAdds(40, 7));
+    std::vector<double> peaks;
+    for (int i = 0; i < 5; ++i) peaks.push_back(2.0 * intent::measureFmaPeakGflops());
+    std::sort(peaks.begin(), peaks.end());
+    const double peak = peaks[2];
+    j["macs_n7"] = macs;
+    j["fma_peak_gflops"] = peak;
+    j["bound_n7_us"] = 2.0 * macs / (peak * 1e3);
+    j["engine_vs_bound_n7"] = j["intent_n7_us"].get<double>() / j["bound_n7_us"].get<double>();
+    if (j.contains("torch_n7_us")) j["torch_over_engine_n7"] = j["torch_n7_us"].get<double>() / j["intent_n7_us"].get<double>();
+    if (opt->json) {
+      fmt::print("{}\n", j.dump());
+      return 0;
+    }
+    fmt::print("intent engine, thesis network (LSTM100-LSTM50-Dense20-Dense1), window 40, medians of {} runs\n", opt->reps);
+    for (const auto& [k, v] : j.items()) fmt::print("  {:<22} {:.4g}\n", k, v.get<double>());
+    return 0;
+  };
+}
+
+}  // namespace intentguide::apps
