@@ -1,57 +1,155 @@
+// The project's front door: simulated teleoperation suites, every intent method scored on
+// them causally, figures and a summary report.
 #include <fmt/format.h>
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "intentguide/intent/evaluation.hpp"
+#include "intentguide/intent/lstm_predictor.hpp"
+#include "intentguide/report/trial_figure.hpp"
 #include "intentguide/sim/batch.hpp"
+#include "shipped_models.hpp"
 
 namespace intentguide::apps {
+namespace fs = std::filesystem;
+
+namespace {
 
 struct DemoOptions {
   std::string out{"intentguide-demo"};
-  std::uint64_t seed{7};
-  int trials{6};
+  std::uint64_t seed{9000};  // evaluation seeds: never used for the shipped models' training data
+  int trials{8};
 };
+
+// Probability of every object over time for one method, as the thesis's figures show it.
+report::Panel probabilityPanel(intent::Predictor& p, const Trial& raw, const std::string& title) {
+  const Trial t = resampleTrial(raw, 100.0);
+  report::Panel panel(title, "t [s]", "p(object)");
+  panel.setLimits(t.t.front(), t.t.back(), 0.0, 1.02);
+  const int n = t.num_objects;
+  std::vector<report::Series> s(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    s[static_cast<std::size_t>(k)].label = fmt::format("object {}", k);
+    s[static_cast<std::size_t>(k)].color = report::paletteColor(k);
+  }
+  report::Series goal;
+  goal.label = "goal (label)";
+  goal.color = "#555555";
+  goal.dashed = true;
+  goal.width = 1.0;
+  p.reset(n);
+  std::vector<double> probs(static_cast<std::size_t>(n));
+  std::vector<Eigen::Vector3d> objs(static_cast<std::size_t>(n));
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    for (int k = 0; k < n; ++k) objs[static_cast<std::size_t>(k)] = t.object(r, k);
+    intent::Sample smp{t.t[r], t.ee_position[r], t.has_orientation ? t.ee_orientation[r] : Eigen::Quaterniond::Identity(),
+                       t.has_orientation, objs.data(), n};
+    p.update(smp, probs.data());
+    for (int k = 0; k < n; ++k) {
+      s[static_cast<std::size_t>(k)].x.push_back(t.t[r]);
+      s[static_cast<std::size_t>(k)].y.push_back(probs[static_cast<std::size_t>(k)]);
+    }
+    goal.x.push_back(t.t[r]);
+    goal.y.push_back(t.goal[r] >= 0 ? (t.goal[r] + 1.0) / (n + 1.0) : 0.0);
+  }
+  for (auto& x : s) panel.add(std::move(x));
+  return panel;
+}
+
+}  // namespace
 
 void addDemo(CLI::App& app, Registry& registry) {
   auto opt = std::make_shared<DemoOptions>();
-  auto* cmd = app.add_subcommand("demo", "Short simulated teleoperation run with a summary");
-  cmd->add_option("--out", opt->out, "Output directory (its trial files are replaced)")->capture_default_str();
-  cmd->add_option("--seed", opt->seed, "Seed")->capture_default_str();
-  cmd->add_option("--trials", opt->trials, "Trials per operator profile")->check(CLI::Range(1, 1000))->capture_default_str();
+  auto* cmd = app.add_subcommand("demo", "Simulated teleoperation, every intent method scored, figures and a report");
+  cmd->add_option("--out", opt->out, "Output directory (the demo's own files in it are replaced)")->capture_default_str();
+  cmd->add_option("--seed", opt->seed, "Seed of the evaluation trials")->capture_default_str();
+  cmd->add_option("--trials", opt->trials, "Trials per scene and operator")->check(CLI::Range(1, 1000))->capture_default_str();
   registry["demo"] = [opt] {
-    fmt::print("intentguide demo: a simulated UR5 teleoperated through a haptic handle by simulated operators\n\n");
-    fmt::print("{:<10} {:<8} {:>7} {:>9} {:>10} {:>9} {:>11} {:>12}\n", "scene", "operator", "trials", "reached", "time [s]",
-               "path [m]", "corrections", "goal changes");
-    for (const std::string scene : {"training", "objects7", "dynamic"})
+    const auto t_start = std::chrono::steady_clock::now();
+    fs::create_directories(opt->out);
+    fmt::print("intentguide demo: a simulated UR5 teleoperated through a haptic handle by simulated operators;\n"
+               "every intent method is run causally on held-out trials (seeds {}+).\n\n", opt->seed);
+    std::unique_ptr<intent::IntentModel> model;
+    try {
+      model = std::make_unique<intent::IntentModel>(intent::loadModel(shippedModel(true)));
+    } catch (const std::exception& e) {
+      fmt::print("(no LSTM: {})\n", e.what());
+    }
+    nlohmann::ordered_json summary;
+    summary["seed"] = opt->seed;
+    summary["suites"] = nlohmann::ordered_json::array();
+    std::string md = "# intentguide demo report\n\nHeld-out simulated trials (seeds never used for training), every method causal.\n"
+                     "TPR = share of rows, from the first full 40-sample window on, whose predicted goal is the row's goal.\n\n"
+                     "| scene | operator | trials | reached | mean time [s] | method | TPR pooled | earliness [s] | switches/trial |\n"
+                     "|---|---|---|---|---|---|---|---|---|\n";
+    fmt::print("{:<9} {:<7} {:>6} {:>8} {:>9}  {:<8} {:>10} {:>13} {:>9}\n", "scene", "operator", "trials", "reached", "time [s]", "method",
+               "TPR", "earliness [s]", "switches");
+    std::uint64_t seed = opt->seed;
+    for (const std::string scene : {"training", "random", "objects3", "objects7", "dynamic"})
       for (const std::string profile : {"expert", "novice"}) {
         sim::BatchOptions b;
         b.scene = scene;
         b.operator_profile = profile;
         b.trials = opt->trials;
-        b.seed = opt->seed;
-        b.out_dir = fmt::format("{}/{}_{}", opt->out, scene, profile);
+        b.seed = seed++;
+        b.out_dir = (fs::path(opt->out) / "trials" / fmt::format("{}_{}", scene, profile)).string();
         b.force = true;  // the demo folder is the demo's own
         b.threads = 2;
         b.progress = false;
-        const auto t0 = std::chrono::steady_clock::now();
-        const auto s = sim::runBatch(b);
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        int reached = 0, corr = 0, changes = 0;
-        double time = 0, path = 0;
-        for (const auto& x : s) {
-          reached += x.outcome == sim::TrialOutcome::Reached;
-          time += x.duration;
-          path += x.path_length;
-          corr += x.corrections;
-          changes += x.goal_changes;
+        std::vector<sim::TrialResult> results;
+        const auto s = sim::runBatch(b, &results);
+        std::vector<Trial> trials;
+        int reached = 0;
+        double time = 0;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+          reached += s[i].outcome == sim::TrialOutcome::Reached;
+          time += s[i].duration;
+          trials.push_back(std::move(results[i].trial));
         }
-        const double n = static_cast<double>(s.size());
-        fmt::print("{:<10} {:<8} {:>7} {:>9} {:>10.2f} {:>9.3f} {:>11.1f} {:>12}   ({:.1f} s wall)\n", scene, profile, s.size(),
-                   reached, time / n, path / n, corr / n, changes, wall);
+        std::vector<std::unique_ptr<intent::Predictor>> methods;
+        int max_objects = 1;
+        for (const auto& t : trials) max_objects = std::max(max_objects, t.num_objects);
+        if (model) methods.push_back(std::make_unique<intent::LstmPredictor>(*model, max_objects));
+        methods.push_back(intent::makeBayes());
+        methods.push_back(intent::makeHmm());
+        methods.push_back(intent::makeClosing());
+        methods.push_back(intent::makeNearest());
+        nlohmann::ordered_json suite{{"scene", scene}, {"operator", profile}, {"trials", trials.size()}, {"reached", reached},
+                                     {"mean_time_s", time / static_cast<double>(trials.size())}};
+        suite["results"] = nlohmann::ordered_json::array();
+        bool first = true;
+        for (auto& m : methods) {
+          const intent::MethodScore sc = intent::evaluateMethod(*m, trials);
+          suite["results"].push_back({{"method", sc.method}, {"tpr_pooled", sc.tpr_pooled}, {"tpr_mean", sc.tpr_mean},
+                                      {"earliness_s", sc.earliness_s}, {"switches_per_trial", sc.switches_per_trial}});
+          fmt::print("{:<9} {:<7} {:>6} {:>8} {:>9}  {:<8} {:>9.1f}% {:>13.2f} {:>9.2f}\n", first ? scene : "", first ? profile : "",
+                     first ? fmt::format("{}", trials.size()) : "", first ? fmt::format("{}", reached) : "",
+                     first ? fmt::format("{:.2f}", time / static_cast<double>(trials.size())) : "", sc.method, 100 * sc.tpr_pooled,
+                     sc.earliness_s, sc.switches_per_trial);
+          md += fmt::format("| {} | {} | {} | {} | {:.2f} | {} | {:.1f}% | {:.2f} | {:.2f} |\n", scene, profile, trials.size(), reached,
+                            time / static_cast<double>(trials.size()), sc.method, 100 * sc.tpr_pooled, sc.earliness_s,
+                            sc.switches_per_trial);
+          first = false;
+        }
+        summary["suites"].push_back(suite);
+        // Figures of the first trial: the standard trial figure plus probabilities over time.
+        report::Figure fig = report::trialFigure(trials.front());
+        for (auto& m : methods) fig.add(probabilityPanel(*m, trials.front(), fmt::format("p(object) over time: {}", m->name())));
+        const fs::path svg = fs::path(opt->out) / fmt::format("{}_{}.svg", scene, profile);
+        fig.save(svg.string());
+        md += fmt::format("\n![{} {}]({}_{}.svg)\n\n", scene, profile, scene, profile);
       }
-    fmt::print("\ntrial files (the trial contract, 125 Hz): {}/<scene>_<operator>/trial_NNN.csv\n", opt->out);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    summary["wall_s"] = wall;
+    std::ofstream(fs::path(opt->out) / "summary.json") << summary.dump(2) << "\n";
+    std::ofstream(fs::path(opt->out) / "summary.md") << md;
+    fmt::print("\nreport: {0}/summary.md (+ summary.json, one SVG figure per suite, trial files in {0}/trials/)  [{1:.0f} s]\n",
+               opt->out, wall);
     return 0;
   };
 }

@@ -1,4 +1,4 @@
 intentguide_module(core
-  SOURCES src/geometry.cpp src/error.cpp src/scene.cpp src/trial.cpp src/progress.cpp
+  SOURCES src/geometry.cpp src/error.cpp src/scene.cpp src/trial.cpp src/progress.cpp src/file_io.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS fmt::fmt)

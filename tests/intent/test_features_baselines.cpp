@@ -6,7 +6,7 @@
 #include "intentguide/features/features.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/predictor.hpp"
-#include "intentguide/sim/batch.hpp"
+#include "../support/sim_trials.hpp"
 
 using namespace intentguide;
 using namespace intentguide::features;
@@ -77,24 +77,8 @@ TEST(GoalEstimator, CapsTheTopAndAppliesHysteresis) {
   EXPECT_EQ(e.switches(), 1);
 }
 
-namespace {
-std::vector<Trial> simulated(const char* scene, const char* op, int n, std::uint64_t seed) {
-  sim::BatchOptions o;
-  o.scene = scene;
-  o.operator_profile = op;
-  o.trials = n;
-  o.seed = seed;
-  o.progress = false;
-  std::vector<sim::TrialResult> results;
-  (void)sim::runBatch(o, &results);
-  std::vector<Trial> out;
-  for (auto& r : results) out.push_back(std::move(r.trial));
-  return out;
-}
-}  // namespace
-
 TEST(Baselines, InformedMethodsBeatNearestObjectOnSimulatedReaches) {
-  const auto trials = simulated("training", "expert", 16, 31);
+  const auto trials = intentguide::testing_support::simulatedTrials("training", "expert", 16, 31);
   auto nearest = makeNearest();
   auto bayes = makeBayes();
   auto hmm = makeHmm();

@@ -8,7 +8,7 @@
 #include "intentguide/intent/engine.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
-#include "intentguide/sim/batch.hpp"
+#include "../support/sim_trials.hpp"
 #include "intentguide/training/dataset.hpp"
 #include "intentguide/training/trainer.hpp"
 
@@ -17,19 +17,6 @@ using namespace intentguide::intent;
 
 namespace {
 
-std::vector<Trial> simulated(const char* scene, const char* op, int n, std::uint64_t seed) {
-  sim::BatchOptions o;
-  o.scene = scene;
-  o.operator_profile = op;
-  o.trials = n;
-  o.seed = seed;
-  o.progress = false;
-  std::vector<sim::TrialResult> results;
-  (void)sim::runBatch(o, &results);
-  std::vector<Trial> out;
-  for (auto& r : results) out.push_back(std::move(r.trial));
-  return out;
-}
 
 std::vector<float> transposed(const std::vector<double>& v, int rows, int cols) {  // (rows, cols) -> (cols, rows)
   std::vector<float> t(v.size());
@@ -42,7 +29,7 @@ std::vector<float> transposed(const std::vector<double>& v, int rows, int cols) 
 
 TEST(TorchGolden, EngineEqualsLibTorchOnTheThesisNetwork) {
   Rng rng(77);
-  const Network net = testing_support::thesisNetwork(rng, 2);
+  const Network net = randomThesisNetwork(rng, 2);
   std::vector<float> x(7 * 40 * 2);
   for (auto& v : x) v = static_cast<float>(rng.uniform(-2, 2));
   const std::vector<float> torch_out = training::torchForward(net, x.data(), 7, 40);
@@ -96,7 +83,7 @@ TEST(TorchGolden, EngineEqualsPythonTorchGoldenFile) {
 }
 
 TEST(Dataset, SplitIsByTrialAndLabelsMarkTheGoal) {
-  const auto trials = simulated("training", "expert", 10, 5);
+  const auto trials = intentguide::testing_support::simulatedTrials("training", "expert", 10, 5);
   training::DatasetConfig c;
   c.window = 20;
   c.stride = 5;
@@ -109,11 +96,11 @@ TEST(Dataset, SplitIsByTrialAndLabelsMarkTheGoal) {
   EXPECT_EQ(d.train.x.size(), d.train.count() * 20 * 2);
   EXPECT_GT(d.stddev[0], 0.0f);
   EXPECT_GT(d.mean[1], 0.0f);
-  EXPECT_THROW((void)training::buildDataset({trials[0]}, c), std::invalid_argument);
+  EXPECT_THROW((void)training::buildDataset(std::vector<Trial>{trials[0]}, c), std::invalid_argument);
 }
 
 TEST(Trainer, LearnsBetterThanChanceAndIsReproducibleFromItsSeed) {
-  auto trials = simulated("training", "expert", 12, 9);
+  auto trials = intentguide::testing_support::simulatedTrials("training", "expert", 12, 9);
   training::DatasetConfig dc;
   dc.window = 20;
   dc.stride = 6;

@@ -14,6 +14,7 @@
 #include <system_error>
 
 #include "intentguide/core/error.hpp"
+#include "intentguide/core/file_io.hpp"
 
 namespace intentguide {
 namespace {
@@ -202,15 +203,7 @@ Trial parseTrialCsv(std::string_view text, const std::string& source) {
   return trial;
 }
 
-Trial readTrialCsv(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path, 0, "", "is a directory, expected a trial CSV file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parseTrialCsv(ss.str(), path);
-}
+Trial readTrialCsv(const std::string& path) { return parseTrialCsv(readWholeFile(path), path); }
 
 std::string formatTrialCsv(const Trial& trial) {
   trial.checkConsistent();
@@ -242,22 +235,7 @@ std::string formatTrialCsv(const Trial& trial) {
 }
 
 void writeTrialCsv(const std::string& path, const Trial& trial, bool overwrite) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!overwrite && fs::exists(path, ec)) throw InputError(path, 0, "", "file exists; refusing to overwrite it (use --force)");
-  const std::string text = formatTrialCsv(trial);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path, 0, "", "cannot create file");
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    if (!out) throw InputError(path, 0, "", "write failed");
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError(path, 0, "", "cannot rename temporary file into place");
-  }
+  writeFileAtomically(path, formatTrialCsv(trial), overwrite);
 }
 
 Trial resampleTrial(const Trial& in, double rate_hz) {

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "intentguide/core/error.hpp"
+#include "intentguide/core/file_io.hpp"
 
 namespace intentguide::intent {
 namespace {
@@ -166,26 +167,9 @@ IntentModel parseModel(const std::string& bytes, const std::string& source) {
 }
 
 void saveModel(const std::string& path, const IntentModel& model, bool overwrite) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!overwrite && fs::exists(path, ec)) throw InputError(path, 0, "", "file exists; refusing to overwrite it (use --force)");
-  const std::string bytes = serialiseModel(model);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!out) throw InputError(path, 0, "", "cannot write model file");
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) throw InputError(path, 0, "", "cannot move the model file into place: " + ec.message());
+  writeFileAtomically(path, serialiseModel(model), overwrite);
 }
 
-IntentModel loadModel(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open model file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parseModel(ss.str(), path);
-}
+IntentModel loadModel(const std::string& path) { return parseModel(readWholeFile(path), path); }
 
 }  // namespace intentguide::intent
