@@ -34,6 +34,7 @@ add_subdirectory(libs/report)
 add_subdirectory(libs/features)
 add_subdirectory(libs/intent)
 add_subdirectory(libs/training)
+add_subdirectory(libs/guidance)
 add_subdirectory(apps)
 
 if(INTENTGUIDE_BUILD_TESTS)

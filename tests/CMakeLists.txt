@@ -39,3 +39,6 @@ if(INTENTGUIDE_WITH_TORCH)
   target_link_libraries(test_training PRIVATE intentguide::training intentguide::sim nlohmann_json::nlohmann_json)
   target_compile_definitions(test_training PRIVATE INTENTGUIDE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 endif()
+
+intentguide_test(test_guidance guidance/test_guidance.cpp)
+target_link_libraries(test_guidance PRIVATE intentguide::guidance intentguide::core)

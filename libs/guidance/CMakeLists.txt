@@ -1,0 +1,3 @@
+intentguide_module(guidance
+  SOURCES src/potentials.cpp src/force_shaper.cpp
+  PUBLIC_DEPS Eigen3::Eigen)
