@@ -35,6 +35,7 @@ add_subdirectory(libs/features)
 add_subdirectory(libs/intent)
 add_subdirectory(libs/training)
 add_subdirectory(libs/guidance)
+add_subdirectory(libs/runtime)
 add_subdirectory(apps)
 
 if(INTENTGUIDE_BUILD_TESTS)

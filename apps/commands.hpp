@@ -17,5 +17,6 @@ void addEvaluate(CLI::App& app, Registry& registry);
 void addImportKeras(CLI::App& app, Registry& registry);
 void addTrain(CLI::App& app, Registry& registry);
 void addBench(CLI::App& app, Registry& registry);
+void addExperiment(CLI::App& app, Registry& registry);
 
 }  // namespace intentguide::apps

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   intentguide::apps::addImportKeras(app, registry);
   intentguide::apps::addTrain(app, registry);
   intentguide::apps::addBench(app, registry);
+  intentguide::apps::addExperiment(app, registry);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,155 @@
+// Thesis experiments on the simulator. Implemented: completion-time (Table 5.7): the same
+// seeded operators reach with and without guidance; the difference is guidance alone.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "intentguide/core/error.hpp"
+#include "intentguide/core/progress.hpp"
+#include "intentguide/intent/lstm_predictor.hpp"
+#include "intentguide/report/svg_plot.hpp"
+#include "intentguide/runtime/shared_control.hpp"
+#include "intentguide/sim/batch.hpp"
+#include "shipped_models.hpp"
+
+namespace intentguide::apps {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct ExperimentOptions {
+  std::string name, out, method{"auto"}, model, scene{"training"};
+  std::uint64_t seed{1};
+  int trials{20};
+  double gain{1.0};
+  bool force{false};
+};
+
+std::unique_ptr<intent::Predictor> makePredictor(const ExperimentOptions& o, int max_objects, std::string& used) {
+  std::string method = o.method;
+  if (method == "auto") method = (!o.model.empty() || fs::exists(fs::path(INTENTGUIDE_MODEL_DIR) / "intent_ee_axis.igm")) ? "lstm" : "bayes";
+  used = method;
+  if (method == "lstm") return std::make_unique<intent::LstmPredictor>(intent::loadModel(o.model.empty() ? shippedModel(true) : o.model), max_objects);
+  if (method == "bayes") return intent::makeBayes();
+  if (method == "hmm") return intent::makeHmm();
+  if (method == "closing") return intent::makeClosing();
+  return intent::makeNearest();
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+double sd(const std::vector<double>& v) {
+  const double m = mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return v.size() > 1 ? std::sqrt(s / static_cast<double>(v.size() - 1)) : 0.0;
+}
+
+int completionTime(const ExperimentOptions& o) {
+  const fs::path out(o.out);
+  if (fs::exists(out / "summary.json") && !o.force)
+    throw InputError(o.out, 0, "--out", "already holds an experiment summary; refusing to overwrite (use --force)", "option");
+  fs::create_directories(out);
+  nlohmann::ordered_json summary;
+  std::string used;
+  std::string md = fmt::format("# Completion time with and without guidance\n\nScene `{}`, {} trials per operator, seed {}. Same seeded "
+                               "operators in both conditions; only the handle force differs.\n\n"
+                               "| operator | no guidance [s] | guidance [s] | change | trials reached (no / with) |\n|---|---|---|---|---|\n",
+                               o.scene, o.trials, o.seed);
+  report::Figure fig(2);
+  ProgressBar bar("completion-time", static_cast<std::size_t>(2 * o.trials), "trial pairs");
+  for (const std::string profile_name : {"expert", "novice"}) {
+    const sim::OperatorProfile profile = sim::operatorProfile(profile_name);
+    std::vector<double> without, with;
+    int reached_without = 0, reached_with = 0;
+    for (int i = 0; i < o.trials; ++i) {
+      const std::uint64_t seed = sim::trialSeed(o.seed, i);
+      Rng rng(seed);
+      const sim::SceneSpec scene = sim::makeScene(o.scene, rng);
+      const int goal = i % static_cast<int>(scene.objects.size());
+      sim::SimConfig cfg;
+      const auto a = sim::runTrial(scene, profile, goal, seed, cfg);
+      runtime::SharedControlConfig sc;
+      sc.shaping.device_to_robot = cfg.mapping.device_to_robot;
+      sc.shaping.gain = o.gain;
+      runtime::SharedControl control(makePredictor(o, static_cast<int>(scene.objects.size()), used), sc, static_cast<int>(scene.objects.size()));
+      control.reset(static_cast<int>(scene.objects.size()));
+      std::vector<Eigen::Vector3d> centres;
+      const double dt = 1.0 / cfg.device_rate;
+      const sim::ForceSource guidance = [&](const sim::HandleState& s) {
+        control.setEePose(s.t, s.ee.position, s.ee.orientation);
+        centres.resize(s.objects->size());
+        for (std::size_t k = 0; k < centres.size(); ++k) centres[k] = (*s.objects)[k].center;
+        return control.step(s.t, dt, centres.data(), static_cast<int>(centres.size()), true).force;
+      };
+      const auto b = sim::runTrial(scene, profile, goal, seed, cfg, guidance);
+      without.push_back(a.duration);
+      with.push_back(b.duration);
+      reached_without += a.outcome == sim::TrialOutcome::Reached;
+      reached_with += b.outcome == sim::TrialOutcome::Reached;
+      bar.tick();
+    }
+    summary["completion_time_s"][profile_name] = {{"guidance", mean(with)}, {"no_guidance", mean(without)}, {"guidance_sd", sd(with)},
+                                                  {"no_guidance_sd", sd(without)}, {"trials", o.trials}};
+    md += fmt::format("| {} | {:.2f} ± {:.2f} | {:.2f} ± {:.2f} | {:+.1f}% | {} / {} |\n", profile_name, mean(without), sd(without), mean(with),
+                      sd(with), 100.0 * (mean(with) / mean(without) - 1.0), reached_without, reached_with);
+    report::Panel p(fmt::format("{}: completion time per trial", profile_name), "without guidance [s]", "with guidance [s]");
+    report::Series pts;
+    pts.markers = true;
+    pts.color = report::paletteColor(profile_name == "expert" ? 0 : 1);
+    pts.x = without;
+    pts.y = with;
+    pts.label = "one seeded trial";
+    const double hi = std::max(*std::max_element(without.begin(), without.end()), *std::max_element(with.begin(), with.end())) * 1.05;
+    report::Series diag;
+    diag.x = {0, hi};
+    diag.y = {0, hi};
+    diag.dashed = true;
+    diag.color = "#777777";
+    diag.label = "no change";
+    p.add(std::move(diag));
+    p.add(std::move(pts));
+    p.setLimits(0, hi, 0, hi);
+    fig.add(std::move(p));
+  }
+  bar.finish();
+  summary["method"] = used;
+  summary["scene"] = o.scene;
+  summary["seed"] = o.seed;
+  summary["gain"] = o.gain;
+  std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
+  md += fmt::format("\nPredictor: `{}`; guidance: thesis dual-phase law, confidence-scaled, 12 N saturation.\n\n![per trial](completion_time.svg)\n", used);
+  std::ofstream(out / "summary.md") << md;
+  fig.save((out / "completion_time.svg").string());
+  fmt::print("{}", md);
+  return 0;
+}
+
+}  // namespace
+
+void addExperiment(CLI::App& app, Registry& registry) {
+  auto opt = std::make_shared<ExperimentOptions>();
+  auto* cmd = app.add_subcommand("experiment", "Run a thesis experiment on the simulator and write a report");
+  cmd->add_option("name", opt->name, "Experiment")->required()->check(CLI::IsMember({"completion-time"}));
+  cmd->add_option("--out", opt->out, "Output directory")->required();
+  cmd->add_option("--seed", opt->seed, "Seed")->capture_default_str();
+  cmd->add_option("--trials", opt->trials, "Trials per operator")->check(CLI::Range(2, 10000))->capture_default_str();
+  cmd->add_option("--scene", opt->scene, "Scene")->check(CLI::IsMember(sim::sceneNames()))->capture_default_str();
+  cmd->add_option("--method", opt->method, "Predictor driving the guidance")
+      ->check(CLI::IsMember({"auto", "lstm", "bayes", "hmm", "closing", "nearest"}))
+      ->capture_default_str();
+  cmd->add_option("--model", opt->model, "Intent model file (method lstm)");
+  cmd->add_option("--gain", opt->gain, "Guidance gain")->check(CLI::Range(0.0, 3.0))->capture_default_str();
+  cmd->add_flag("--force", opt->force, "Replace an existing report");
+  registry["experiment"] = [opt] { return completionTime(*opt); };
+}
+
+}  // namespace intentguide::apps
