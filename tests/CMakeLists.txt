@@ -42,3 +42,6 @@ endif()
 
 intentguide_test(test_guidance guidance/test_guidance.cpp)
 target_link_libraries(test_guidance PRIVATE intentguide::guidance intentguide::core)
+
+intentguide_test(test_shared_control guidance/test_shared_control.cpp)
+target_link_libraries(test_shared_control PRIVATE intentguide::runtime intentguide::sim)

@@ -1,0 +1,105 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "intentguide/runtime/shared_control.hpp"
+#include "intentguide/sim/trial_runner.hpp"
+
+using namespace intentguide;
+using namespace intentguide::runtime;
+
+namespace {
+
+struct Fixture {
+  std::vector<Eigen::Vector3d> objects{{0.6, -0.2, 0.05}, {0.6, 0.3, 0.05}, {0.4, 0.45, 0.05}};
+  SharedControlConfig config() {
+    SharedControlConfig c;
+    c.shaping.confidence_scaling = false;
+    return c;
+  }
+};
+
+// Moves the EE straight at object 0 until the force is established; returns the controller.
+std::unique_ptr<SharedControl> engaged(Fixture& f, double& t) {
+  auto c = std::make_unique<SharedControl>(intent::makeBayes(), f.config(), 8);
+  c->reset(3);
+  const Eigen::Vector3d start(0.25, 0.1, 0.3);
+  for (int i = 0; i < 300; ++i, t += 1e-3) {
+    const Eigen::Vector3d p = start + (f.objects[0] - start) * (0.5 * i / 300.0);
+    c->setEePose(t, p, Eigen::Quaterniond::Identity());
+    c->step(t, 1e-3, f.objects.data(), 3, true);
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST(SharedControl, PullsTowardThePredictedGoal) {
+  Fixture f;
+  double t = 0;
+  auto c = engaged(f, t);
+  const auto& out = c->step(t, 1e-3, f.objects.data(), 3, true);
+  EXPECT_EQ(out.goal, 0);
+  EXPECT_EQ(out.fault, Fault::None);
+  const Eigen::Vector3d ee = Eigen::Vector3d(0.25, 0.1, 0.3) + (f.objects[0] - Eigen::Vector3d(0.25, 0.1, 0.3)) * 0.5;
+  EXPECT_GT(out.force.normalized().dot((f.objects[0] - ee).normalized()), 0.99) << "identity device mapping: toward object 0";
+  EXPECT_LE(out.force.norm(), 12.0);
+  EXPECT_GT(out.force.norm(), 0.1);
+}
+
+TEST(SharedControl, EveryFaultBringsTheForceToZeroWithin10msAndIsCountedOnce) {
+  for (int kind = 0; kind < 4; ++kind) {
+    Fixture f;
+    double t = 0;
+    auto c = engaged(f, t);
+    const Eigen::Vector3d last_ee = Eigen::Vector3d(0.25, 0.1, 0.3) + (f.objects[0] - Eigen::Vector3d(0.25, 0.1, 0.3)) * 0.5;
+    ASSERT_GT(c->step(t, 1e-3, f.objects.data(), 3, true).force.norm(), 0.1);
+    double peak_after = 0;
+    Fault seen = Fault::None;
+    for (int i = 0; i < 80; ++i) {
+      t += 1e-3;
+      std::vector<Eigen::Vector3d> objs = f.objects;
+      bool clutch = true;
+      if (kind == 0) {
+        // EE stream stops: no setEePose.
+      } else {
+        c->setEePose(t, last_ee, Eigen::Quaterniond::Identity());
+        if (kind == 1) objs[1].x() = std::nan("");
+        if (kind == 2) clutch = false;
+        if (kind == 3) c->setEePose(t, Eigen::Vector3d(std::nan(""), 0, 0), Eigen::Quaterniond::Identity());
+      }
+      const auto& out = c->step(t, 1e-3, objs.data(), 3, clutch);
+      if (out.fault != Fault::None) seen = out.fault;
+      // The EE timeout is 50 ms; from the fault's onset the force is zero within 10 ms.
+      if (kind == 0 && i >= 50 + 10) peak_after = std::max(peak_after, out.force.norm());
+      if (kind != 0 && i >= 10) peak_after = std::max(peak_after, out.force.norm());
+    }
+    EXPECT_EQ(peak_after, 0.0) << "fault kind " << kind;
+    const Fault expected[] = {Fault::StaleEe, Fault::InvalidInput, Fault::ClutchReleased, Fault::InvalidInput};
+    EXPECT_EQ(seen, expected[kind]);
+    EXPECT_EQ(c->faultCount(expected[kind]), 1) << "logged once per onset";
+  }
+}
+
+TEST(SharedControl, GuidanceShortensNoviceReachesInClosedLoop) {
+  Rng rng(1);
+  const sim::SceneSpec scene = sim::makeScene("training", rng);
+  sim::SimConfig cfg;
+  double with = 0, without = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const int goal = static_cast<int>(seed % 4);
+    without += sim::runTrial(scene, sim::operatorProfile("novice"), goal, seed, cfg).duration;
+    SharedControlConfig sc;
+    sc.shaping.device_to_robot = cfg.mapping.device_to_robot;
+    SharedControl control(intent::makeBayes(), sc, 4);
+    control.reset(4);
+    std::vector<Eigen::Vector3d> c(4);
+    const sim::ForceSource guidance = [&](const sim::HandleState& s) {
+      control.setEePose(s.t, s.ee.position, s.ee.orientation);
+      for (std::size_t k = 0; k < 4; ++k) c[k] = (*s.objects)[k].center;
+      return control.step(s.t, 1e-3, c.data(), 4, true).force;
+    };
+    with += sim::runTrial(scene, sim::operatorProfile("novice"), goal, seed, cfg, guidance).duration;
+  }
+  EXPECT_LT(with, 0.95 * without) << "with " << with << " s, without " << without << " s";
+}
