@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "experiments.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/report/trial_figure.hpp"
@@ -144,6 +145,30 @@ void addDemo(CLI::App& app, Registry& registry) {
         fig.save(svg.string());
         md += fmt::format("\n![{} {}]({}_{}.svg)\n\n", scene, profile, scene, profile);
       }
+    // Guidance: the same seeded operators with and without the handle force.
+    ExperimentOptions ct;
+    ct.out = (fs::path(opt->out) / "completion_time").string();
+    ct.seed = opt->seed;
+    ct.trials = std::max(4, opt->trials);
+    ct.force = true;
+    ct.progress = false;
+    ct.print = false;
+    runCompletionTime(ct);
+    {
+      std::ifstream in(fs::path(ct.out) / "summary.json");
+      const nlohmann::ordered_json r = nlohmann::ordered_json::parse(in);
+      summary["completion_time"] = r;
+      fmt::print("\ncompletion time, same seeded operators, guidance driven by '{}' ({} trials each):\n", r.value("method", ""), ct.trials);
+      md += "\n## Completion time with and without guidance\n\n| operator | no guidance [s] | guidance [s] | change |\n|---|---|---|---|\n";
+      for (const auto& [op, v] : r.at("completion_time_s").items()) {
+        const double a = v.at("no_guidance").get<double>(), b = v.at("guidance").get<double>();
+        fmt::print("  {:<7} {:.2f} ± {:.2f} s  ->  {:.2f} ± {:.2f} s  ({:+.1f}%)\n", op, a, v.at("no_guidance_sd").get<double>(), b,
+                   v.at("guidance_sd").get<double>(), 100 * (b / a - 1));
+        md += fmt::format("| {} | {:.2f} ± {:.2f} | {:.2f} ± {:.2f} | {:+.1f}% |\n", op, a, v.at("no_guidance_sd").get<double>(), b,
+                          v.at("guidance_sd").get<double>(), 100 * (b / a - 1));
+      }
+      md += "\n![completion time](completion_time/completion_time.svg)\n";
+    }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     summary["wall_s"] = wall;
     std::ofstream(fs::path(opt->out) / "summary.json") << summary.dump(2) << "\n";

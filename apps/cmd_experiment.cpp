@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "experiments.hpp"
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/progress.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
@@ -21,14 +22,6 @@ namespace intentguide::apps {
 namespace fs = std::filesystem;
 
 namespace {
-
-struct ExperimentOptions {
-  std::string name, out, method{"auto"}, model, scene{"training"};
-  std::uint64_t seed{1};
-  int trials{20};
-  double gain{1.0};
-  bool force{false};
-};
 
 std::unique_ptr<intent::Predictor> makePredictor(const ExperimentOptions& o, int max_objects, std::string& used) {
   std::string method = o.method;
@@ -53,7 +46,9 @@ double sd(const std::vector<double>& v) {
   return v.size() > 1 ? std::sqrt(s / static_cast<double>(v.size() - 1)) : 0.0;
 }
 
-int completionTime(const ExperimentOptions& o) {
+}  // namespace
+
+int runCompletionTime(const ExperimentOptions& o) {
   const fs::path out(o.out);
   if (fs::exists(out / "summary.json") && !o.force)
     throw InputError(o.out, 0, "--out", "already holds an experiment summary; refusing to overwrite (use --force)", "option");
@@ -65,7 +60,7 @@ int completionTime(const ExperimentOptions& o) {
                                "| operator | no guidance [s] | guidance [s] | change | trials reached (no / with) |\n|---|---|---|---|---|\n",
                                o.scene, o.trials, o.seed);
   report::Figure fig(2);
-  ProgressBar bar("completion-time", static_cast<std::size_t>(2 * o.trials), "trial pairs");
+  ProgressBar bar("completion-time", static_cast<std::size_t>(2 * o.trials), "trial pairs", o.progress);
   for (const std::string profile_name : {"expert", "novice"}) {
     const sim::OperatorProfile profile = sim::operatorProfile(profile_name);
     std::vector<double> without, with;
@@ -129,11 +124,9 @@ int completionTime(const ExperimentOptions& o) {
   md += fmt::format("\nPredictor: `{}`; guidance: thesis dual-phase law, confidence-scaled, 12 N saturation.\n\n![per trial](completion_time.svg)\n", used);
   std::ofstream(out / "summary.md") << md;
   fig.save((out / "completion_time.svg").string());
-  fmt::print("{}", md);
+  if (o.print) fmt::print("{}", md);
   return 0;
 }
-
-}  // namespace
 
 void addExperiment(CLI::App& app, Registry& registry) {
   auto opt = std::make_shared<ExperimentOptions>();
@@ -149,7 +142,7 @@ void addExperiment(CLI::App& app, Registry& registry) {
   cmd->add_option("--model", opt->model, "Intent model file (method lstm)");
   cmd->add_option("--gain", opt->gain, "Guidance gain")->check(CLI::Range(0.0, 3.0))->capture_default_str();
   cmd->add_flag("--force", opt->force, "Replace an existing report");
-  registry["experiment"] = [opt] { return completionTime(*opt); };
+  registry["experiment"] = [opt] { return runCompletionTime(*opt); };
 }
 
 }  // namespace intentguide::apps
