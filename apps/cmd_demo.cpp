@@ -33,16 +33,17 @@ report::Panel probabilityPanel(intent::Predictor& p, const Trial& raw, const std
   report::Panel panel(title, "t [s]", "p(object)");
   panel.setLimits(t.t.front(), t.t.back(), 0.0, 1.02);
   const int n = t.num_objects;
+  // The labelled goal sequence, e.g. "goal 2 -> 3", in the title.
+  std::string goals = fmt::format("goal {}", t.goal.front());
+  for (std::size_t r = 1; r < t.rows(); ++r)
+    if (t.goal[r] != t.goal[r - 1]) goals += fmt::format(" -> {} at {:.1f} s", t.goal[r], t.t[r]);
+  panel = report::Panel(title + " (" + goals + ")", "t [s]", "p(object)");
+  panel.setLimits(t.t.front(), t.t.back(), 0.0, 1.02);
   std::vector<report::Series> s(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
     s[static_cast<std::size_t>(k)].label = fmt::format("object {}", k);
     s[static_cast<std::size_t>(k)].color = report::paletteColor(k);
   }
-  report::Series goal;
-  goal.label = "goal (label)";
-  goal.color = "#555555";
-  goal.dashed = true;
-  goal.width = 1.0;
   p.reset(n);
   std::vector<double> probs(static_cast<std::size_t>(n));
   std::vector<Eigen::Vector3d> objs(static_cast<std::size_t>(n));
@@ -55,8 +56,6 @@ report::Panel probabilityPanel(intent::Predictor& p, const Trial& raw, const std
       s[static_cast<std::size_t>(k)].x.push_back(t.t[r]);
       s[static_cast<std::size_t>(k)].y.push_back(probs[static_cast<std::size_t>(k)]);
     }
-    goal.x.push_back(t.t[r]);
-    goal.y.push_back(t.goal[r] >= 0 ? (t.goal[r] + 1.0) / (n + 1.0) : 0.0);
   }
   for (auto& x : s) panel.add(std::move(x));
   return panel;
