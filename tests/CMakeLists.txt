@@ -45,3 +45,6 @@ target_link_libraries(test_guidance PRIVATE intentguide::guidance intentguide::c
 
 intentguide_test(test_shared_control guidance/test_shared_control.cpp)
 target_link_libraries(test_shared_control PRIVATE intentguide::runtime intentguide::sim)
+
+intentguide_test(test_threaded_runtime guidance/test_threaded_runtime.cpp)
+target_link_libraries(test_threaded_runtime PRIVATE intentguide::runtime)

@@ -1,5 +1,6 @@
 #include "intentguide/runtime/shared_control.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -17,66 +18,92 @@ const char* toString(Fault f) noexcept {
   return "?";
 }
 
-SharedControl::SharedControl(std::unique_ptr<intent::Predictor> predictor, const SharedControlConfig& config, int max_objects)
-    : predictor_(std::move(predictor)),
-      config_(config),
-      max_objects_(max_objects),
-      estimator_(config.estimate),
-      shaper_(config.shaping),
-      probs_(static_cast<std::size_t>(max_objects), 0.0),
-      scratch_(static_cast<std::size_t>(max_objects), 0.0) {
-  if (!predictor_) throw std::invalid_argument("SharedControl: no predictor");
-  if (max_objects < 1) throw std::invalid_argument("SharedControl: max_objects must be >= 1");
+PredictionStage::PredictionStage(std::unique_ptr<intent::Predictor> predictor, const intent::GoalEstimateConfig& estimate)
+    : predictor_(std::move(predictor)), estimator_(estimate) {
+  if (!predictor_) throw std::invalid_argument("PredictionStage: no predictor");
 }
 
-void SharedControl::reset(int num_objects) {
-  if (num_objects < 1 || num_objects > max_objects_) throw std::invalid_argument("SharedControl: object count outside [1, max_objects]");
+void PredictionStage::reset(int num_objects) {
+  if (num_objects < 1 || num_objects > kMaxObjects) throw std::invalid_argument("PredictionStage: object count outside [1, 16]");
   n_ = num_objects;
   predictor_->reset(num_objects);
   estimator_.reset();
+}
+
+bool PredictionStage::predict(double t, const InputSnapshot& in, PredictionResult& out) noexcept {
+  if (in.count != n_) return false;
+  intent::Sample s{t, in.ee_position, in.ee_rotation, true, in.objects, in.count};
+  if (!predictor_->update(s, scratch_)) return false;
+  out.goal = estimator_.update(scratch_, n_);
+  out.count = n_;
+  std::copy_n(scratch_, n_, out.probabilities);
+  out.stamp = t;
+  return true;
+}
+
+GuidanceStage::GuidanceStage(const SharedControlConfig& config) : config_(config), shaper_(config.shaping) {}
+
+void GuidanceStage::reset() {
   shaper_.reset();
-  std::fill(probs_.begin(), probs_.end(), 1.0 / num_objects);
-  ee_stamp_ = last_prediction_ = -1e9;
-  next_prediction_ = 0.0;
   out_ = {};
 }
 
-void SharedControl::setEePose(double stamp, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) noexcept {
-  ee_stamp_ = stamp;
-  ee_p_ = p;
-  ee_q_ = q;
-}
-
-const ControlOutput& SharedControl::step(double t, double dt, const Eigen::Vector3d* objects, int count, bool clutch) noexcept {
+const ControlOutput& GuidanceStage::guide(double t, double dt, const InputSnapshot& in, const PredictionResult& p) noexcept {
   Fault fault = Fault::None;
-  bool valid = count == n_ && n_ > 0 && ee_p_.allFinite() && ee_q_.coeffs().allFinite();
-  for (int k = 0; valid && k < count; ++k) valid = objects[k].allFinite();
-  if (count < 1) fault = Fault::NoObjects;
+  bool valid = in.count >= 1 && in.count <= kMaxObjects && in.ee_position.allFinite() && in.ee_rotation.coeffs().allFinite();
+  for (int k = 0; valid && k < in.count; ++k) valid = in.objects[k].allFinite();
+  if (in.count < 1) fault = Fault::NoObjects;
   else if (!valid) fault = Fault::InvalidInput;
-  else if (t - ee_stamp_ > config_.ee_timeout) fault = Fault::StaleEe;
-  if (fault == Fault::None && t + 1e-12 >= next_prediction_) {
-    next_prediction_ = t + config_.prediction_period;
-    intent::Sample s{t, ee_p_, ee_q_, true, objects, count};
-    if (predictor_->update(s, scratch_.data())) {
-      for (int k = 0; k < n_; ++k) probs_[static_cast<std::size_t>(k)] = scratch_[static_cast<std::size_t>(k)];
-      out_.goal = estimator_.update(probs_.data(), n_);
-      last_prediction_ = t;
-    }
-  }
-  if (fault == Fault::None && t - last_prediction_ > config_.prediction_timeout) fault = Fault::StalePrediction;
-  if (fault == Fault::None && !clutch) fault = Fault::ClutchReleased;
+  else if (t - in.ee_stamp > config_.ee_timeout) fault = Fault::StaleEe;
+  else if (t - p.stamp > config_.prediction_timeout || p.count != in.count) fault = Fault::StalePrediction;
+  else if (!in.clutch) fault = Fault::ClutchReleased;
   Eigen::Vector3d world = Eigen::Vector3d::Zero();
-  if (fault == Fault::None && out_.goal >= 0) {
-    world = guidance::attractiveForce(config_.potential, ee_p_, objects[out_.goal]);
-    for (int k = 0; k < count; ++k)
-      if (k != out_.goal) world += guidance::repulsiveForce(config_.repulsion, ee_p_, objects[k]);
-    out_.confidence = probs_[static_cast<std::size_t>(out_.goal)];
+  out_.goal = p.goal;
+  out_.confidence = 0.0;
+  if (fault == Fault::None && p.goal >= 0 && p.goal < in.count) {
+    world = guidance::attractiveForce(config_.potential, in.ee_position, in.objects[p.goal]);
+    for (int k = 0; k < in.count; ++k)
+      if (k != p.goal) world += guidance::repulsiveForce(config_.repulsion, in.ee_position, in.objects[k]);
+    out_.confidence = p.probabilities[p.goal];
   }
-  shaper_.step(world, ee_q_, out_.confidence, n_, fault == Fault::None, dt);
+  shaper_.step(world, in.ee_rotation, out_.confidence, std::max(in.count, 1), fault == Fault::None, dt);
   out_.force = shaper_.command();
   if (fault != out_.fault && fault != Fault::None) ++fault_counts_[static_cast<int>(fault)];  // counted once per onset
   out_.fault = fault;
   return out_;
+}
+
+SharedControl::SharedControl(std::unique_ptr<intent::Predictor> predictor, const SharedControlConfig& config, int max_objects)
+    : config_(config), max_objects_(std::min(max_objects, kMaxObjects)), prediction_stage_(std::move(predictor), config.estimate), guidance_(config) {
+  if (max_objects < 1 || max_objects > kMaxObjects) throw std::invalid_argument("SharedControl: max_objects must be in [1, 16]");
+}
+
+void SharedControl::reset(int num_objects) {
+  if (num_objects < 1 || num_objects > max_objects_) throw std::invalid_argument("SharedControl: object count outside [1, max_objects]");
+  prediction_stage_.reset(num_objects);
+  guidance_.reset();
+  input_ = {};
+  prediction_ = {};
+  next_prediction_ = 0.0;
+}
+
+void SharedControl::setEePose(double stamp, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) noexcept {
+  input_.ee_stamp = stamp;
+  input_.ee_position = p;
+  input_.ee_rotation = q;
+}
+
+const ControlOutput& SharedControl::step(double t, double dt, const Eigen::Vector3d* objects, int count, bool clutch) noexcept {
+  input_.count = std::clamp(count, 0, kMaxObjects);
+  std::copy_n(objects, input_.count, input_.objects);
+  input_.clutch = clutch;
+  bool inputs_ok = input_.ee_position.allFinite() && t - input_.ee_stamp <= config_.ee_timeout;
+  for (int k = 0; inputs_ok && k < input_.count; ++k) inputs_ok = input_.objects[k].allFinite();
+  if (inputs_ok && t + 1e-12 >= next_prediction_) {
+    next_prediction_ = t + config_.prediction_period;
+    (void)prediction_stage_.predict(t, input_, prediction_);
+  }
+  return guidance_.guide(t, dt, input_, prediction_);
 }
 
 }  // namespace intentguide::runtime

@@ -5,7 +5,6 @@
 // safety rules. The threaded runtime runs the same two halves on two threads.
 #include <Eigen/Geometry>
 #include <memory>
-#include <vector>
 
 #include "intentguide/guidance/force_shaper.hpp"
 #include "intentguide/guidance/potentials.hpp"
@@ -23,6 +22,26 @@ struct SharedControlConfig {
   guidance::ShapingConfig shaping{};
 };
 
+inline constexpr int kMaxObjects = 16;  ///< objects per scene the runtime is sized for
+
+/// Everything the loops read from the outside world, as one copyable value.
+struct InputSnapshot {
+  double ee_stamp{-1e9};                                   ///< s
+  Eigen::Vector3d ee_position{Eigen::Vector3d::Zero()};    ///< world (m)
+  Eigen::Quaterniond ee_rotation{Eigen::Quaterniond::Identity()};
+  int count{0};
+  Eigen::Vector3d objects[kMaxObjects];                    ///< centres, world (m)
+  bool clutch{false};
+};
+
+/// What the prediction loop hands to the guidance loop.
+struct PredictionResult {
+  double stamp{-1e9};  ///< s, when it was computed
+  int goal{-1};
+  int count{0};
+  double probabilities[kMaxObjects]{};
+};
+
 /// Why the force is what it is (counted per cause).
 enum class Fault { None, StaleEe, StalePrediction, InvalidInput, ClutchReleased, NoObjects };
 [[nodiscard]] const char* toString(Fault f) noexcept;
@@ -34,6 +53,39 @@ struct ControlOutput {
   Fault fault{Fault::None};
 };
 
+/// The prediction half: predictor and goal estimate. Runs at the prediction rate.
+class PredictionStage {
+ public:
+  PredictionStage(std::unique_ptr<intent::Predictor> predictor, const intent::GoalEstimateConfig& estimate);
+  void reset(int num_objects);
+  /// Returns true and fills `out` when the predictor produced a prediction.
+  /// Real-time safe after reset() (given a real-time-safe predictor).
+  bool predict(double t, const InputSnapshot& in, PredictionResult& out) noexcept;
+
+ private:
+  std::unique_ptr<intent::Predictor> predictor_;
+  intent::GoalEstimator estimator_;
+  int n_{0};
+  double scratch_[kMaxObjects]{};
+};
+
+/// The guidance half: fault checks, attractive/repulsive force, shaping. Runs at the device rate.
+class GuidanceStage {
+ public:
+  explicit GuidanceStage(const SharedControlConfig& config);
+  void reset();
+  /// Real-time safe: no allocation, no exceptions, no locks.
+  const ControlOutput& guide(double t, double dt, const InputSnapshot& in, const PredictionResult& prediction) noexcept;
+  [[nodiscard]] long faultCount(Fault f) const noexcept { return fault_counts_[static_cast<int>(f)]; }
+
+ private:
+  SharedControlConfig config_;
+  guidance::ForceShaper shaper_;
+  ControlOutput out_;
+  long fault_counts_[6]{};
+};
+
+/// Both halves stepped in one thread, deterministically (simulation, tests).
 class SharedControl {
  public:
   /// `predictor` is owned; sized for up to `max_objects`.
@@ -50,23 +102,18 @@ class SharedControl {
   /// no exceptions, no locks (given a real-time-safe predictor).
   const ControlOutput& step(double t, double dt, const Eigen::Vector3d* objects, int count, bool clutch) noexcept;
 
-  [[nodiscard]] const std::vector<double>& probabilities() const noexcept { return probs_; }
-  [[nodiscard]] long faultCount(Fault f) const noexcept { return fault_counts_[static_cast<int>(f)]; }
+  [[nodiscard]] const PredictionResult& prediction() const noexcept { return prediction_; }
+  [[nodiscard]] long faultCount(Fault f) const noexcept { return guidance_.faultCount(f); }
   [[nodiscard]] const SharedControlConfig& config() const noexcept { return config_; }
 
  private:
-  std::unique_ptr<intent::Predictor> predictor_;
   SharedControlConfig config_;
   int max_objects_;
-  int n_{0};
-  intent::GoalEstimator estimator_;
-  guidance::ForceShaper shaper_;
-  std::vector<double> probs_, scratch_;
-  double ee_stamp_{-1e9}, last_prediction_{-1e9}, next_prediction_{0.0};
-  Eigen::Vector3d ee_p_{Eigen::Vector3d::Zero()};
-  Eigen::Quaterniond ee_q_{Eigen::Quaterniond::Identity()};
-  ControlOutput out_;
-  long fault_counts_[6]{};
+  PredictionStage prediction_stage_;
+  GuidanceStage guidance_;
+  InputSnapshot input_;
+  PredictionResult prediction_;
+  double next_prediction_{0.0};
 };
 
 }  // namespace intentguide::runtime
