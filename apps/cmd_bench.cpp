@@ -8,6 +8,9 @@
 #include "commands.hpp"
 #include "intentguide/intent/engine.hpp"
 #include "intentguide/intent/fma_peak.hpp"
+#include "intentguide/intent/lstm_predictor.hpp"
+#include "intentguide/runtime/threaded_runtime.hpp"
+#include <thread>
 #ifdef INTENTGUIDE_HAVE_TORCH
 #include "intentguide/training/trainer.hpp"
 #endif
@@ -35,10 +38,12 @@ void addBench(CLI::App& app, Registry& registry) {
   struct Options {
     bool json{false};
     int reps{200};
+    double loop_seconds{5.0};
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("bench", "Time the intent engine against LibTorch and the FMA bound (medians, one run)");
   cmd->add_flag("--json", opt->json, "Print one JSON object");
+  cmd->add_option("--loop-seconds", opt->loop_seconds, "Length of the threaded loop run (s)")->check(CLI::Range(0.5, 600.0))->capture_default_str();
   cmd->add_option("--reps", opt->reps, "Timed repetitions per figure")->check(CLI::Range(5, 100000))->capture_default_str();
   registry["bench"] = [opt] {
     intent::enableFlushToZero();
@@ -72,6 +77,56 @@ void addBench(CLI::App& app, Registry& registry) {
     j["bound_n7_us"] = 2.0 * macs / (peak * 1e3);
     j["engine_vs_bound_n7"] = j["intent_n7_us"].get<double>() / j["bound_n7_us"].get<double>();
     if (j.contains("torch_n7_us")) j["torch_over_engine_n7"] = j["torch_n7_us"].get<double>() / j["intent_n7_us"].get<double>();
+    // One guidance update (fault checks, dual-phase force, shaping), single-threaded.
+    {
+      runtime::GuidanceStage g(runtime::SharedControlConfig{});
+      runtime::InputSnapshot in;
+      in.count = 7;
+      for (int k = 0; k < 7; ++k) in.objects[k] = Eigen::Vector3d(0.5 + 0.02 * k, -0.3 + 0.1 * k, 0.05);
+      in.clutch = true;
+      in.ee_stamp = 0.0;
+      runtime::PredictionResult p;
+      p.count = 7;
+      p.goal = 3;
+      p.stamp = 0.0;
+      std::fill_n(p.probabilities, 7, 0.1);
+      p.probabilities[3] = 0.4;
+      double t = 0.0;
+      j["guidance_step_us"] = medianMicros(std::max(1000, opt->reps * 10), [&] {
+        in.ee_position = Eigen::Vector3d(0.3 + 1e-7 * t, 0.1, 0.3);
+        (void)g.guide(t, 1e-3, in, p);
+      });
+    }
+    // The threaded loop for `loop_seconds`: guidance at 1 kHz, LSTM prediction of 7 objects every 10 ms.
+    {
+      intent::IntentModel m;
+      m.network = net;
+      runtime::ThreadedRuntime rt(std::make_unique<intent::LstmPredictor>(m, 7), runtime::RuntimeConfig{});
+      runtime::InputSnapshot in;
+      in.count = 7;
+      for (int k = 0; k < 7; ++k) in.objects[k] = Eigen::Vector3d(0.5 + 0.02 * k, -0.3 + 0.1 * k, 0.05);
+      in.clutch = true;
+      rt.start(7);
+      const auto t0 = std::chrono::steady_clock::now();
+      while (std::chrono::steady_clock::now() - t0 < std::chrono::duration<double>(opt->loop_seconds)) {
+        const double s = rt.now();
+        in.ee_position = Eigen::Vector3d(0.25 + 0.05 * s, 0.1, 0.3);
+        in.ee_stamp = s;
+        rt.setInputs(in);
+        std::this_thread::sleep_for(std::chrono::milliseconds(8));  // a 125 Hz robot
+      }
+      rt.stop();
+      const auto gc = rt.guidanceStats().compute(), gj = rt.guidanceStats().jitter(), pc = rt.predictionStats().compute();
+      j["loop_seconds"] = opt->loop_seconds;
+      j["loop_guidance_iterations"] = gc.samples;
+      j["loop_guidance_p50_us"] = gc.p50_us;
+      j["loop_guidance_p99_us"] = gc.p99_us;
+      j["loop_guidance_max_us"] = gc.max_us;
+      j["loop_period_jitter_p50_us"] = gj.p50_us;
+      j["loop_period_jitter_p99_us"] = gj.p99_us;
+      j["loop_prediction_p50_us"] = pc.p50_us;
+      j["loop_prediction_p99_us"] = pc.p99_us;
+    }
     if (opt->json) {
       fmt::print("{}\n", j.dump());
       return 0;
