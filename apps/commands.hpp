@@ -18,5 +18,6 @@ void addImportKeras(CLI::App& app, Registry& registry);
 void addTrain(CLI::App& app, Registry& registry);
 void addBench(CLI::App& app, Registry& registry);
 void addExperiment(CLI::App& app, Registry& registry);
+void addConfig(CLI::App& app, Registry& registry);
 
 }  // namespace intentguide::apps

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   intentguide::apps::addTrain(app, registry);
   intentguide::apps::addBench(app, registry);
   intentguide::apps::addExperiment(app, registry);
+  intentguide::apps::addConfig(app, registry);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

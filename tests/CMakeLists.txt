@@ -48,3 +48,7 @@ target_link_libraries(test_shared_control PRIVATE intentguide::runtime intentgui
 
 intentguide_test(test_threaded_runtime guidance/test_threaded_runtime.cpp)
 target_link_libraries(test_threaded_runtime PRIVATE intentguide::runtime)
+
+intentguide_test(test_config guidance/test_config.cpp)
+target_link_libraries(test_config PRIVATE intentguide::runtime)
+target_compile_definitions(test_config PRIVATE INTENTGUIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

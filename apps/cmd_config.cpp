@@ -1,0 +1,21 @@
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "commands.hpp"
+#include "intentguide/runtime/config.hpp"
+
+namespace intentguide::apps {
+
+void addConfig(CLI::App& app, Registry& registry) {
+  auto file = std::make_shared<std::string>();
+  auto* cmd = app.add_subcommand("config", "Print the default runtime configuration, or check FILE and print its effective values");
+  cmd->add_option("file", *file, "YAML configuration to check");
+  registry["config"] = [file] {
+    const runtime::RuntimeConfig c = file->empty() ? runtime::RuntimeConfig{} : runtime::loadRuntimeConfig(*file);
+    fmt::print("{}", runtime::formatRuntimeConfig(c));
+    return 0;
+  };
+}
+
+}  // namespace intentguide::apps

@@ -1,0 +1,30 @@
+# intentguide runtime configuration. Units in the key names; every key optional.
+guidance_rate_hz: 1000        # guidance loop rate (thesis: 100)
+prediction_period_s: 0.01     # prediction every ... (thesis: 0.06)
+ee_timeout_s: 0.05            # no EE pose for longer: force ramps to zero
+prediction_timeout_s: 0.05    # prediction older than this: force ramps to zero
+estimate:
+  cap: 0.99                   # top goal probability cap
+  hysteresis: 0.05            # margin to switch goal
+potential:
+  kind: dual_phase             # paraboloidal | conical | exponential | gaussian | dual_phase
+  k: 20                      # N/m (paraboloidal) or N (conical)
+  amplitude_j: 2             # A of exponential, gaussian, dual_phase
+  sigma_m: 0.15
+  threshold_m: 0.5             # dual_phase switch distance
+  goal_radius_m: 0.01          # force tapers to zero inside
+repulsion:                    # Khatib, from non-goal objects (off in thesis mode)
+  enabled: false
+  eta: 0.002                # N m^2
+  rho0_m: 0.08
+  max_force_n: 4
+shaping:
+  frame: mapping               # mapping (R_dr^T F) | ee_then_fixed (thesis G' = R^-1 G, then ee_to_device)
+  device_to_robot: [1, 0, 0, 0, 1, 0, 0, 0, 1]   # row-major, as the clutch mapping
+  ee_to_device: [1, 0, 0, 0, 1, 0, 0, 0, 1]
+  gain: 1
+  max_gain: 3
+  max_force_n: 12               # omega.7: 12 N
+  slew_rate_n_per_s: 1500
+  fault_ramp_time_s: 0.01
+  confidence_scaling: true

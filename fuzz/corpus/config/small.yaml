@@ -1,0 +1,2 @@
+shaping:
+  gain: 2

@@ -1,0 +1,55 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "intentguide/core/error.hpp"
+#include "intentguide/core/file_io.hpp"
+#include "intentguide/runtime/config.hpp"
+
+using namespace intentguide;
+using namespace intentguide::runtime;
+using ::testing::HasSubstr;
+
+namespace {
+std::string err(const std::string& yaml) {
+  try {
+    (void)parseRuntimeConfig(yaml, "cfg.yaml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "accepted:\n" << yaml;
+  return {};
+}
+}  // namespace
+
+TEST(RuntimeConfig, ShippedFileIsTheDefaultsAndRoundTrips) {
+  const std::string shipped = readWholeFile(std::string(INTENTGUIDE_SOURCE_DIR) + "/config/intentguide.yaml");
+  EXPECT_EQ(shipped, formatRuntimeConfig(RuntimeConfig{})) << "regenerate with: build/bin/intentguide config > config/intentguide.yaml";
+  RuntimeConfig c;
+  c.guidance_rate = 2000;
+  c.control.potential.kind = guidance::PotentialKind::Gaussian;
+  c.control.shaping.frame = guidance::ForceFrame::EeThenFixed;
+  c.control.shaping.device_to_robot = Eigen::AngleAxisd(3.14159265358979, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  c.control.repulsion.enabled = true;
+  const RuntimeConfig back = parseRuntimeConfig(formatRuntimeConfig(c), "x.yaml");
+  EXPECT_EQ(back.guidance_rate, 2000);
+  EXPECT_EQ(back.control.potential.kind, guidance::PotentialKind::Gaussian);
+  EXPECT_EQ(back.control.shaping.frame, guidance::ForceFrame::EeThenFixed);
+  EXPECT_TRUE(back.control.shaping.device_to_robot.isApprox(c.control.shaping.device_to_robot, 1e-5));
+  EXPECT_TRUE(back.control.repulsion.enabled);
+  EXPECT_EQ(parseRuntimeConfig("", "empty.yaml").guidance_rate, 1000) << "empty file: defaults";
+}
+
+TEST(RuntimeConfig, ErrorsNameFileLineAndKey) {
+  EXPECT_THAT(err("guidance_rate_hz: 1000\nshaping:\n  gian: 2\n"), AllOf(HasSubstr("cfg.yaml:3"), HasSubstr("'shaping.gian'"), HasSubstr("unknown key")));
+  EXPECT_THAT(err("guidance_rate_hz: fast\n"), AllOf(HasSubstr("cfg.yaml:1"), HasSubstr("'guidance_rate_hz'"), HasSubstr("expected a number")));
+  EXPECT_THAT(err("shaping:\n  max_force_n: -1\n"), AllOf(HasSubstr("'shaping.max_force_n'"), HasSubstr("out of range")));
+  EXPECT_THAT(err("shaping:\n  device_to_robot: [1, 0, 0, 0, 1, 0, 0, 0, 0.5]\n"), HasSubstr("not a rotation"));
+  EXPECT_THAT(err("shaping:\n  device_to_robot: [1, 0, 0]\n"), HasSubstr("9 numbers"));
+  EXPECT_THAT(err("potential:\n  kind: harmonic9\n"), AllOf(HasSubstr("'potential.kind'"), HasSubstr("dual_phase")));
+  EXPECT_THAT(err("repulsion:\n  enabled: perhaps\n"), HasSubstr("true or false"));
+  EXPECT_THAT(err("estimate: [1, 2]\n"), HasSubstr("expected a mapping"));
+  EXPECT_THAT(err("a: [\n"), HasSubstr("YAML syntax"));
+  EXPECT_THAT(err("shaping:\n  gain: 5\n"), HasSubstr("max_gain"));
+  EXPECT_THAT(err("shaping:\n  slew_rate_n_per_s: 100\n"), HasSubstr("fault ramp"));
+  EXPECT_THROW((void)loadRuntimeConfig("/nonexistent/intentguide.yaml"), InputError);
+}
