@@ -33,7 +33,7 @@ void addTrain(CLI::App& app, Registry& registry) {
   cmd->add_option("--seed", opt->dataset.seed, "Seed (split, initialisation, shuffling)")->capture_default_str();
   cmd->add_option("--epochs", opt->epochs, "Maximum epochs")->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_flag("--force", opt->force, "Replace an existing model file");
-  registry["train"] = [opt] {
+  registry["train"] = [opt]() -> int {
 #ifndef INTENTGUIDE_HAVE_TORCH
     throw InputError("", 0, "train", "this build has no LibTorch (configure with -DINTENTGUIDE_WITH_TORCH=ON)", "command");
 #else
