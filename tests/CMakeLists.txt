@@ -52,3 +52,7 @@ target_link_libraries(test_threaded_runtime PRIVATE intentguide::runtime)
 intentguide_test(test_config guidance/test_config.cpp)
 target_link_libraries(test_config PRIVATE intentguide::runtime)
 target_compile_definitions(test_config PRIVATE INTENTGUIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+intentguide_test(test_shipped_models intent/test_shipped_models.cpp)
+target_link_libraries(test_shipped_models PRIVATE intentguide::intent intentguide::sim)
+target_compile_definitions(test_shipped_models PRIVATE INTENTGUIDE_MODEL_DIR="${CMAKE_SOURCE_DIR}/models")
