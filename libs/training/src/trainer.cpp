@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <torch/torch.h>
 
+#include <dlfcn.h>
+
 #include <chrono>
 #include <cstdlib>
 #include <numeric>
@@ -114,6 +116,10 @@ Net netFrom(const intent::Network& n) {
 void configureTorch() {
   setenv("OMP_WAIT_POLICY", "PASSIVE", 0);  // a spinning OpenMP pool slows everything else on 2 cores
   torch::set_num_threads(1);
+  // OpenBLAS keeps its own thread pool; one thread is faster for these batch sizes and keeps
+  // the summation order, hence the trained weights, the same from run to run.
+  using SetThreads = void (*)(int);
+  if (auto f = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(1);
 }
 
 // Mean BCE and accuracy over `w` in eval mode.
