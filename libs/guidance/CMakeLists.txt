@@ -1,3 +1,3 @@
 intentguide_module(guidance
-  SOURCES src/potentials.cpp src/force_shaper.cpp
-  PUBLIC_DEPS Eigen3::Eigen)
+  SOURCES src/potentials.cpp src/force_shaper.cpp src/harmonic.cpp
+  PUBLIC_DEPS intentguide::core Eigen3::Eigen)

@@ -130,3 +130,37 @@ TEST(ForceShaper, ConfidenceScalingAndFrames) {
   b.setGain(10.0);
   EXPECT_DOUBLE_EQ(b.config().gain, c.max_gain);
 }
+
+#include "intentguide/guidance/harmonic.hpp"
+
+TEST(Harmonic, NoLocalMinimaDescentReachesTheGoalAroundAnObstacle) {
+  // Goal behind an obstacle as seen from the start: straight-line attraction would push into it.
+  const Object goal{0, "goal", Shape::Box, {0.06, 0.06, 0.10}, {0.70, 0.0, 0.05}};
+  const Object wall{1, "wall", Shape::Box, {0.06, 0.30, 0.30}, {0.50, 0.0, 0.15}};
+  HarmonicConfig c;
+  c.resolution = 0.025;
+  HarmonicField f(c, goal, {wall});
+  EXPECT_LT(f.residual(), 1e-6) << f.iterations() << " iterations";
+  EXPECT_NEAR(f.value(goal.center), 0.0, 1e-9);
+  for (const Eigen::Vector3d& start : {Eigen::Vector3d(0.25, 0.0, 0.12), Eigen::Vector3d(0.3, 0.4, 0.3), Eigen::Vector3d(0.2, -0.5, 0.5)}) {
+    Eigen::Vector3d x = start;
+    double closest_to_wall = 1.0;
+    int steps = 0;
+    for (; steps < 4000 && distanceToObject(goal, x) > 0.02; ++steps) {
+      const Eigen::Vector3d d = f.direction(x);
+      ASSERT_GT(d.norm(), 0.5) << "stuck (a local minimum) at " << x.transpose();
+      x += 0.004 * d;
+      closest_to_wall = std::min(closest_to_wall, distanceToObject(wall, x));
+    }
+    EXPECT_LE(distanceToObject(goal, x), 0.02) << "from " << start.transpose();
+    EXPECT_GT(closest_to_wall, 0.0) << "never inside the obstacle";
+  }
+  // Values obey the maximum principle.
+  for (double y = -0.6; y <= 0.6; y += 0.1) {
+    const double v = f.value({0.4, y, 0.2});
+    EXPECT_GE(v, 0.0);
+    EXPECT_LE(v, 1.0);
+  }
+  PotentialConfig law;
+  EXPECT_NEAR(f.force(law, {0.3, 0.3, 0.3}).norm(), forceMagnitude(law, (Eigen::Vector3d(0.3, 0.3, 0.3) - goal.center).norm()), 1e-9);
+}
