@@ -12,6 +12,7 @@
 #include "experiments.hpp"
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/progress.hpp"
+#include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/report/svg_plot.hpp"
 #include "intentguide/runtime/shared_control.hpp"
@@ -22,6 +23,8 @@ namespace intentguide::apps {
 namespace fs = std::filesystem;
 
 namespace {
+
+constexpr int kMaxObjectsInScenes = 12;
 
 std::unique_ptr<intent::Predictor> makePredictor(const ExperimentOptions& o, int max_objects, std::string& used) {
   std::string method = o.method;
@@ -57,13 +60,14 @@ int runCompletionTime(const ExperimentOptions& o) {
   std::string used;
   std::string md = fmt::format("# Completion time with and without guidance\n\nScene `{}`, {} trials per operator, seed {}. Same seeded "
                                "operators in both conditions; only the handle force differs.\n\n"
-                               "| operator | no guidance [s] | guidance [s] | change | trials reached (no / with) |\n|---|---|---|---|---|\n",
+                               "| operator | no guidance [s] | guidance [s] | change | trials reached (no / with) | TPR (no / with) |\n|---|---|---|---|---|---|\n",
                                o.scene, o.trials, o.seed);
   report::Figure fig(2);
   ProgressBar bar("completion-time", static_cast<std::size_t>(2 * o.trials), "trial pairs", o.progress);
   for (const std::string profile_name : {"expert", "novice"}) {
     const sim::OperatorProfile profile = sim::operatorProfile(profile_name);
     std::vector<double> without, with;
+    std::vector<Trial> trials_without, trials_with;
     int reached_without = 0, reached_with = 0;
     for (int i = 0; i < o.trials; ++i) {
       const std::uint64_t seed = sim::trialSeed(o.seed, i);
@@ -88,14 +92,24 @@ int runCompletionTime(const ExperimentOptions& o) {
       const auto b = sim::runTrial(scene, profile, goal, seed, cfg, guidance);
       without.push_back(a.duration);
       with.push_back(b.duration);
+      trials_without.push_back(a.trial);
+      trials_with.push_back(b.trial);
       reached_without += a.outcome == sim::TrialOutcome::Reached;
       reached_with += b.outcome == sim::TrialOutcome::Reached;
       bar.tick();
     }
     summary["completion_time_s"][profile_name] = {{"guidance", mean(with)}, {"no_guidance", mean(without)}, {"guidance_sd", sd(with)},
                                                   {"no_guidance_sd", sd(without)}, {"trials", o.trials}};
-    md += fmt::format("| {} | {:.2f} ± {:.2f} | {:.2f} ± {:.2f} | {:+.1f}% | {} / {} |\n", profile_name, mean(without), sd(without), mean(with),
-                      sd(with), 100.0 * (mean(with) / mean(without) - 1.0), reached_without, reached_with);
+    // Prediction accuracy of the same method on both sets (thesis Table 5.6: with guidance).
+    {
+      std::string unused;
+      auto p = makePredictor(o, kMaxObjectsInScenes, unused);
+      summary["tpr"][profile_name] = {{"guidance", intent::evaluateMethod(*p, trials_with).tpr_pooled},
+                                      {"no_guidance", intent::evaluateMethod(*p, trials_without).tpr_pooled}};
+    }
+    md += fmt::format("| {} | {:.2f} ± {:.2f} | {:.2f} ± {:.2f} | {:+.1f}% | {} / {} | {:.1f}% / {:.1f}% |\n", profile_name, mean(without),
+                      sd(without), mean(with), sd(with), 100.0 * (mean(with) / mean(without) - 1.0), reached_without, reached_with,
+                      100 * summary["tpr"][profile_name]["no_guidance"].get<double>(), 100 * summary["tpr"][profile_name]["guidance"].get<double>());
     report::Panel p(fmt::format("{}: completion time per trial", profile_name), "without guidance [s]", "with guidance [s]");
     report::Series pts;
     pts.markers = true;
