@@ -196,3 +196,16 @@ TEST(Resample, LinearMotionWithIrregularStampsIsExact) {
   EXPECT_EQ(r.meta("resampled_hz").value_or(""), "100");
   EXPECT_THROW((void)resampleTrial(t, 0.0), std::invalid_argument);
 }
+
+// Found by fuzz_trial_csv: stamps 6.7e23 s apart made resampling reserve an impossible vector.
+TEST(Resample, AbsurdTimeSpanIsAClearErrorNotACrash) {
+  const std::string text =
+      "t,ee_x,ee_y,ee_z,goal,obj0_x,obj0_y,obj0_z\n0,0,0,0,0,1,10,0\n+666666666666666666666662,0,0,0,-1,0,1,0\n";
+  const Trial t = parseTrialCsv(text, "fuzz-crash-4247183.csv");
+  try {
+    (void)resampleTrial(t, 100.0);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("fuzz-crash-4247183.csv"), HasSubstr("'t'"), HasSubstr("samples")));
+  }
+}

@@ -249,7 +249,12 @@ Trial resampleTrial(const Trial& in, double rate_hz) {
   out.has_orientation = in.has_orientation;
   const double t0 = in.t.front();
   const double dt = 1.0 / rate_hz;
-  const auto n = static_cast<std::size_t>(std::floor((in.t.back() - t0) * rate_hz + 1e-9)) + 1;
+  // Bound the output: a recording with absurd stamps must fail clearly, not exhaust memory.
+  constexpr double kMaxSamples = 2e7;  // 55 h at 100 Hz
+  const double samples = (in.t.back() - t0) * rate_hz;
+  if (!(samples < kMaxSamples))
+    throw InputError(in.source, 0, "t", fmt::format("trial spans {:.6g} s: more than {:.0f} samples at {:g} Hz", in.t.back() - t0, kMaxSamples, rate_hz));
+  const auto n = static_cast<std::size_t>(std::floor(samples + 1e-9)) + 1;
   const auto k = static_cast<std::size_t>(in.num_objects);
   out.t.reserve(n);
   out.ee_position.reserve(n);

@@ -56,7 +56,8 @@ void writeTrialCsv(const std::string& path, const Trial& trial, bool overwrite =
 
 /// Resamples onto a uniform grid t0, t0 + 1/rate, ... <= t_end: positions linearly,
 /// orientations by slerp, goal by the last row at or before each sample (zero-order hold).
-/// Extra columns are dropped. Throws std::invalid_argument for rate <= 0 or an empty trial.
+/// Extra columns are dropped. Throws std::invalid_argument for rate <= 0 or an empty trial,
+/// InputError (column 't') when the trial would need more than 2·10⁷ samples.
 [[nodiscard]] Trial resampleTrial(const Trial& trial, double rate_hz = 100.0);
 
 }  // namespace intentguide
