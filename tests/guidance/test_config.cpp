@@ -52,4 +52,7 @@ TEST(RuntimeConfig, ErrorsNameFileLineAndKey) {
   EXPECT_THAT(err("shaping:\n  gain: 5\n"), HasSubstr("max_gain"));
   EXPECT_THAT(err("shaping:\n  slew_rate_n_per_s: 100\n"), HasSubstr("fault ramp"));
   EXPECT_THROW((void)loadRuntimeConfig("/nonexistent/intentguide.yaml"), InputError);
+  // Found by fuzz_config: a non-scalar key made yaml-cpp throw past the checks.
+  EXPECT_THAT(err("[a, b]: 1\n"), HasSubstr("plain names"));
+  EXPECT_THAT(err("shaping:\n  {x: 1}: 2\n"), AllOf(HasSubstr("'shaping'"), HasSubstr("plain names")));
 }

@@ -250,10 +250,13 @@ Trial resampleTrial(const Trial& in, double rate_hz) {
   const double t0 = in.t.front();
   const double dt = 1.0 / rate_hz;
   // Bound the output: a recording with absurd stamps must fail clearly, not exhaust memory.
-  constexpr double kMaxSamples = 2e7;  // 55 h at 100 Hz
+  // 2e7 positions (~0.5 GB) is 6 h at 100 Hz with 7 objects.
+  constexpr double kMaxPositions = 2e7;
   const double samples = (in.t.back() - t0) * rate_hz;
-  if (!(samples < kMaxSamples))
-    throw InputError(in.source, 0, "t", fmt::format("trial spans {:.6g} s: more than {:.0f} samples at {:g} Hz", in.t.back() - t0, kMaxSamples, rate_hz));
+  const double max_samples = kMaxPositions / (in.num_objects + 2);
+  if (!(samples < max_samples))
+    throw InputError(in.source, 0, "t", fmt::format("trial spans {:.6g} s: more than {:.0f} samples at {:g} Hz with {} objects", in.t.back() - t0,
+                                                    max_samples, rate_hz, in.num_objects));
   const auto n = static_cast<std::size_t>(std::floor(samples + 1e-9)) + 1;
   const auto k = static_cast<std::size_t>(in.num_objects);
   out.t.reserve(n);

@@ -50,9 +50,11 @@ struct Reader {
     return r;
   }
   // Visits a mapping: each key must be known.
-  void section(const YAML::Node& n, const std::string& path, const std::map<std::string, std::function<void(const YAML::Node&, const std::string&)>>& keys) const {
+  void section(const YAML::Node& n, const std::string& path,
+               const std::map<std::string, std::function<void(const YAML::Node&, const std::string&)>>& keys) const {
     if (!n.IsMap()) fail(n, path.empty() ? "<root>" : path, "expected a mapping of keys");
     for (const auto& kv : n) {
+      if (!kv.first.IsScalar()) fail(kv.first, path.empty() ? "<root>" : path, "keys must be plain names");
       const std::string k = kv.first.as<std::string>();
       const std::string full = path.empty() ? k : path + "." + k;
       auto it = keys.find(k);
@@ -75,63 +77,82 @@ RuntimeConfig parseRuntimeConfig(const std::string& yaml, const std::string& sou
   if (root.IsNull()) return c;
   Reader r{source};
   auto& s = c.control;
-  r.section(root, "",
-            {{"guidance_rate_hz", [&](const YAML::Node& n, const std::string& k) { c.guidance_rate = r.number(n, k, 10, 10000); }},
-             {"prediction_period_s", [&](const YAML::Node& n, const std::string& k) { s.prediction_period = r.number(n, k, 1e-3, 1.0); }},
-             {"ee_timeout_s", [&](const YAML::Node& n, const std::string& k) { s.ee_timeout = r.number(n, k, 1e-3, 1.0); }},
-             {"prediction_timeout_s", [&](const YAML::Node& n, const std::string& k) { s.prediction_timeout = r.number(n, k, 1e-3, 2.0); }},
-             {"estimate",
-              [&](const YAML::Node& n, const std::string& k) {
-                r.section(n, k,
-                          {{"cap", [&](const YAML::Node& m, const std::string& q) { s.estimate.cap = r.number(m, q, 0.5, 1.0); }},
-                           {"hysteresis", [&](const YAML::Node& m, const std::string& q) { s.estimate.hysteresis = r.number(m, q, 0.0, 1.0); }}});
-              }},
-             {"potential",
-              [&](const YAML::Node& n, const std::string& k) {
-                auto& p = s.potential;
-                r.section(n, k,
-                          {{"kind",
-                            [&](const YAML::Node& m, const std::string& q) {
-                              try {
-                                p.kind = guidance::potentialFromString(r.text(m, q));
-                              } catch (const std::invalid_argument& e) {
-                                r.fail(m, q, e.what());
-                              }
-                            }},
-                           {"k", [&](const YAML::Node& m, const std::string& q) { p.k = r.number(m, q, 0.0, 1000.0); }},
-                           {"amplitude_j", [&](const YAML::Node& m, const std::string& q) { p.amplitude = r.number(m, q, 0.0, 100.0); }},
-                           {"sigma_m", [&](const YAML::Node& m, const std::string& q) { p.sigma = r.number(m, q, 1e-3, 10.0); }},
-                           {"threshold_m", [&](const YAML::Node& m, const std::string& q) { p.threshold = r.number(m, q, 1e-3, 10.0); }},
-                           {"goal_radius_m", [&](const YAML::Node& m, const std::string& q) { p.goal_radius = r.number(m, q, 0.0, 0.5); }}});
-              }},
-             {"repulsion",
-              [&](const YAML::Node& n, const std::string& k) {
-                auto& p = s.repulsion;
-                r.section(n, k,
-                          {{"enabled", [&](const YAML::Node& m, const std::string& q) { p.enabled = r.boolean(m, q); }},
-                           {"eta", [&](const YAML::Node& m, const std::string& q) { p.eta = r.number(m, q, 0.0, 10.0); }},
-                           {"rho0_m", [&](const YAML::Node& m, const std::string& q) { p.rho0 = r.number(m, q, 1e-3, 2.0); }},
-                           {"max_force_n", [&](const YAML::Node& m, const std::string& q) { p.max_force = r.number(m, q, 0.0, 100.0); }}});
-              }},
-             {"shaping", [&](const YAML::Node& n, const std::string& k) {
-                auto& p = s.shaping;
-                r.section(n, k,
-                          {{"frame",
-                            [&](const YAML::Node& m, const std::string& q) {
-                              const std::string f = r.text(m, q);
-                              if (f == "mapping") p.frame = guidance::ForceFrame::Mapping;
-                              else if (f == "ee_then_fixed") p.frame = guidance::ForceFrame::EeThenFixed;
-                              else r.fail(m, q, "expected mapping or ee_then_fixed, found '" + f + "'");
-                            }},
-                           {"device_to_robot", [&](const YAML::Node& m, const std::string& q) { p.device_to_robot = r.rotation(m, q); }},
-                           {"ee_to_device", [&](const YAML::Node& m, const std::string& q) { p.ee_to_device = r.rotation(m, q); }},
-                           {"gain", [&](const YAML::Node& m, const std::string& q) { p.gain = r.number(m, q, 0.0, 10.0); }},
-                           {"max_gain", [&](const YAML::Node& m, const std::string& q) { p.max_gain = r.number(m, q, 0.0, 10.0); }},
-                           {"max_force_n", [&](const YAML::Node& m, const std::string& q) { p.max_force = r.number(m, q, 0.0, 100.0); }},
-                           {"slew_rate_n_per_s", [&](const YAML::Node& m, const std::string& q) { p.slew_rate = r.number(m, q, 1.0, 1e6); }},
-                           {"fault_ramp_time_s", [&](const YAML::Node& m, const std::string& q) { p.fault_ramp_time = r.number(m, q, 1e-4, 1.0); }},
-                           {"confidence_scaling", [&](const YAML::Node& m, const std::string& q) { p.confidence_scaling = r.boolean(m, q); }}});
-              }}});
+  try {
+    r.section(
+        root, "",
+        {{"guidance_rate_hz", [&](const YAML::Node& n, const std::string& k) { c.guidance_rate = r.number(n, k, 10, 10000); }},
+         {"prediction_period_s",
+          [&](const YAML::Node& n, const std::string& k) { s.prediction_period = r.number(n, k, 1e-3, 1.0); }},
+         {"ee_timeout_s", [&](const YAML::Node& n, const std::string& k) { s.ee_timeout = r.number(n, k, 1e-3, 1.0); }},
+         {"prediction_timeout_s",
+          [&](const YAML::Node& n, const std::string& k) { s.prediction_timeout = r.number(n, k, 1e-3, 2.0); }},
+         {"estimate",
+          [&](const YAML::Node& n, const std::string& k) {
+            r.section(n, k,
+                      {{"cap", [&](const YAML::Node& m, const std::string& q) { s.estimate.cap = r.number(m, q, 0.5, 1.0); }},
+                       {"hysteresis",
+                        [&](const YAML::Node& m, const std::string& q) { s.estimate.hysteresis = r.number(m, q, 0.0, 1.0); }}});
+          }},
+         {"potential",
+          [&](const YAML::Node& n, const std::string& k) {
+            auto& p = s.potential;
+            r.section(
+                n, k,
+                {{"kind",
+                  [&](const YAML::Node& m, const std::string& q) {
+                    try {
+                      p.kind = guidance::potentialFromString(r.text(m, q));
+                    } catch (const std::invalid_argument& e) {
+                      r.fail(m, q, e.what());
+                    }
+                  }},
+                 {"k", [&](const YAML::Node& m, const std::string& q) { p.k = r.number(m, q, 0.0, 1000.0); }},
+                 {"amplitude_j", [&](const YAML::Node& m, const std::string& q) { p.amplitude = r.number(m, q, 0.0, 100.0); }},
+                 {"sigma_m", [&](const YAML::Node& m, const std::string& q) { p.sigma = r.number(m, q, 1e-3, 10.0); }},
+                 {"threshold_m", [&](const YAML::Node& m, const std::string& q) { p.threshold = r.number(m, q, 1e-3, 10.0); }},
+                 {"goal_radius_m",
+                  [&](const YAML::Node& m, const std::string& q) { p.goal_radius = r.number(m, q, 0.0, 0.5); }}});
+          }},
+         {"repulsion",
+          [&](const YAML::Node& n, const std::string& k) {
+            auto& p = s.repulsion;
+            r.section(
+                n, k,
+                {{"enabled", [&](const YAML::Node& m, const std::string& q) { p.enabled = r.boolean(m, q); }},
+                 {"eta", [&](const YAML::Node& m, const std::string& q) { p.eta = r.number(m, q, 0.0, 10.0); }},
+                 {"rho0_m", [&](const YAML::Node& m, const std::string& q) { p.rho0 = r.number(m, q, 1e-3, 2.0); }},
+                 {"max_force_n", [&](const YAML::Node& m, const std::string& q) { p.max_force = r.number(m, q, 0.0, 100.0); }}});
+          }},
+         {"shaping", [&](const YAML::Node& n, const std::string& k) {
+            auto& p = s.shaping;
+            r.section(
+                n, k,
+                {{"frame",
+                  [&](const YAML::Node& m, const std::string& q) {
+                    const std::string f = r.text(m, q);
+                    if (f == "mapping")
+                      p.frame = guidance::ForceFrame::Mapping;
+                    else if (f == "ee_then_fixed")
+                      p.frame = guidance::ForceFrame::EeThenFixed;
+                    else
+                      r.fail(m, q, "expected mapping or ee_then_fixed, found '" + f + "'");
+                  }},
+                 {"device_to_robot", [&](const YAML::Node& m, const std::string& q) { p.device_to_robot = r.rotation(m, q); }},
+                 {"ee_to_device", [&](const YAML::Node& m, const std::string& q) { p.ee_to_device = r.rotation(m, q); }},
+                 {"gain", [&](const YAML::Node& m, const std::string& q) { p.gain = r.number(m, q, 0.0, 10.0); }},
+                 {"max_gain", [&](const YAML::Node& m, const std::string& q) { p.max_gain = r.number(m, q, 0.0, 10.0); }},
+                 {"max_force_n", [&](const YAML::Node& m, const std::string& q) { p.max_force = r.number(m, q, 0.0, 100.0); }},
+                 {"slew_rate_n_per_s",
+                  [&](const YAML::Node& m, const std::string& q) { p.slew_rate = r.number(m, q, 1.0, 1e6); }},
+                 {"fault_ramp_time_s",
+                  [&](const YAML::Node& m, const std::string& q) { p.fault_ramp_time = r.number(m, q, 1e-4, 1.0); }},
+                 {"confidence_scaling",
+                  [&](const YAML::Node& m, const std::string& q) { p.confidence_scaling = r.boolean(m, q); }}});
+          }}});
+  } catch (const YAML::Exception& e) {  // anything the checks above did not anticipate
+    throw InputError(source, e.mark.line >= 0 ? static_cast<std::size_t>(e.mark.line) + 1 : 0, "",
+                     "invalid configuration: " + e.msg);
+  }
   if (s.shaping.gain > s.shaping.max_gain) r.fail(root, "shaping.gain", "must not exceed shaping.max_gain");
   if (s.shaping.max_force / s.shaping.fault_ramp_time > s.shaping.slew_rate)
     r.fail(root, "shaping.slew_rate_n_per_s", "too low for the fault ramp: max_force_n / fault_ramp_time_s must not exceed it");
@@ -143,28 +164,42 @@ RuntimeConfig loadRuntimeConfig(const std::string& path) { return parseRuntimeCo
 std::string formatRuntimeConfig(const RuntimeConfig& c) {
   const auto& s = c.control;
   auto rot = [](const Eigen::Matrix3d& m) {
-    return fmt::format("[{:g}, {:g}, {:g}, {:g}, {:g}, {:g}, {:g}, {:g}, {:g}]", m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0),
-                       m(2, 1), m(2, 2));
+    return fmt::format("[{:g}, {:g}, {:g}, {:g}, {:g}, {:g}, {:g}, {:g}, {:g}]", m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1),
+                       m(1, 2), m(2, 0), m(2, 1), m(2, 2));
   };
   std::string y = "# intentguide runtime configuration. Units in the key names; every key optional.\n";
   y += fmt::format("guidance_rate_hz: {:g}        # guidance loop rate (thesis: 100)\n", c.guidance_rate);
   y += fmt::format("prediction_period_s: {:g}     # prediction every ... (thesis: 0.06)\n", s.prediction_period);
   y += fmt::format("ee_timeout_s: {:g}            # no EE pose for longer: force ramps to zero\n", s.ee_timeout);
   y += fmt::format("prediction_timeout_s: {:g}    # prediction older than this: force ramps to zero\n", s.prediction_timeout);
-  y += fmt::format("estimate:\n  cap: {:g}                   # top goal probability cap\n  hysteresis: {:g}            # margin to switch goal\n",
-                   s.estimate.cap, s.estimate.hysteresis);
-  y += fmt::format("potential:\n  kind: {}             # paraboloidal | conical | exponential | gaussian | dual_phase\n", guidance::toString(s.potential.kind));
-  y += fmt::format("  k: {:g}                      # N/m (paraboloidal) or N (conical)\n  amplitude_j: {:g}             # A of exponential, gaussian, dual_phase\n",
-                   s.potential.k, s.potential.amplitude);
-  y += fmt::format("  sigma_m: {:g}\n  threshold_m: {:g}             # dual_phase switch distance\n  goal_radius_m: {:g}          # force tapers to zero inside\n",
-                   s.potential.sigma, s.potential.threshold, s.potential.goal_radius);
-  y += fmt::format("repulsion:                    # Khatib, from non-goal objects (off in thesis mode)\n  enabled: {}\n  eta: {:g}                # N m^2\n  rho0_m: {:g}\n  max_force_n: {:g}\n",
-                   s.repulsion.enabled, s.repulsion.eta, s.repulsion.rho0, s.repulsion.max_force);
-  y += fmt::format("shaping:\n  frame: {}               # mapping (R_dr^T F) | ee_then_fixed (thesis G' = R^-1 G, then ee_to_device)\n",
-                   s.shaping.frame == guidance::ForceFrame::Mapping ? "mapping" : "ee_then_fixed");
-  y += fmt::format("  device_to_robot: {}   # row-major, as the clutch mapping\n  ee_to_device: {}\n", rot(s.shaping.device_to_robot), rot(s.shaping.ee_to_device));
-  y += fmt::format("  gain: {:g}\n  max_gain: {:g}\n  max_force_n: {:g}               # omega.7: 12 N\n  slew_rate_n_per_s: {:g}\n  fault_ramp_time_s: {:g}\n  confidence_scaling: {}\n",
-                   s.shaping.gain, s.shaping.max_gain, s.shaping.max_force, s.shaping.slew_rate, s.shaping.fault_ramp_time, s.shaping.confidence_scaling);
+  y += fmt::format(
+      "estimate:\n  cap: {:g}                   # top goal probability cap\n  hysteresis: {:g}            # margin to switch "
+      "goal\n",
+      s.estimate.cap, s.estimate.hysteresis);
+  y += fmt::format("potential:\n  kind: {}             # paraboloidal | conical | exponential | gaussian | dual_phase\n",
+                   guidance::toString(s.potential.kind));
+  y += fmt::format(
+      "  k: {:g}                      # N/m (paraboloidal) or N (conical)\n  amplitude_j: {:g}             # A of exponential, "
+      "gaussian, dual_phase\n",
+      s.potential.k, s.potential.amplitude);
+  y += fmt::format(
+      "  sigma_m: {:g}\n  threshold_m: {:g}             # dual_phase switch distance\n  goal_radius_m: {:g}          # force "
+      "tapers to zero inside\n",
+      s.potential.sigma, s.potential.threshold, s.potential.goal_radius);
+  y += fmt::format(
+      "repulsion:                    # Khatib, from non-goal objects (off in thesis mode)\n  enabled: {}\n  eta: {:g}            "
+      "    # N m^2\n  rho0_m: {:g}\n  max_force_n: {:g}\n",
+      s.repulsion.enabled, s.repulsion.eta, s.repulsion.rho0, s.repulsion.max_force);
+  y += fmt::format(
+      "shaping:\n  frame: {}               # mapping (R_dr^T F) | ee_then_fixed (thesis G' = R^-1 G, then ee_to_device)\n",
+      s.shaping.frame == guidance::ForceFrame::Mapping ? "mapping" : "ee_then_fixed");
+  y += fmt::format("  device_to_robot: {}   # row-major, as the clutch mapping\n  ee_to_device: {}\n",
+                   rot(s.shaping.device_to_robot), rot(s.shaping.ee_to_device));
+  y += fmt::format(
+      "  gain: {:g}\n  max_gain: {:g}\n  max_force_n: {:g}               # omega.7: 12 N\n  slew_rate_n_per_s: {:g}\n  "
+      "fault_ramp_time_s: {:g}\n  confidence_scaling: {}\n",
+      s.shaping.gain, s.shaping.max_gain, s.shaping.max_force, s.shaping.slew_rate, s.shaping.fault_ramp_time,
+      s.shaping.confidence_scaling);
   return y;
 }
 

@@ -57,7 +57,8 @@ void writeTrialCsv(const std::string& path, const Trial& trial, bool overwrite =
 /// Resamples onto a uniform grid t0, t0 + 1/rate, ... <= t_end: positions linearly,
 /// orientations by slerp, goal by the last row at or before each sample (zero-order hold).
 /// Extra columns are dropped. Throws std::invalid_argument for rate <= 0 or an empty trial,
-/// InputError (column 't') when the trial would need more than 2·10⁷ samples.
+/// InputError (column 't') when the output would hold more than 2·10⁷ positions
+/// (samples × (objects + 2)): 6 h at 100 Hz with 7 objects.
 [[nodiscard]] Trial resampleTrial(const Trial& trial, double rate_hz = 100.0);
 
 }  // namespace intentguide

@@ -1,0 +1,6 @@
+shaping:
+  gain: 2
+       # pÿÿÿÿÿÿitcing:
+?  gain: 2
+ce
+  goaL
