@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -30,7 +31,14 @@ std::unique_ptr<intent::Predictor> makePredictor(const ExperimentOptions& o, int
   std::string method = o.method;
   if (method == "auto") method = (!o.model.empty() || fs::exists(fs::path(INTENTGUIDE_MODEL_DIR) / "intent_ee_axis.igm")) ? "lstm" : "bayes";
   used = method;
-  if (method == "lstm") return std::make_unique<intent::LstmPredictor>(intent::loadModel(o.model.empty() ? shippedModel(true) : o.model), max_objects);
+  if (method == "lstm") {
+    // Read and verified once per run, not once per trial.
+    static std::map<std::string, intent::IntentModel> loaded;
+    const std::string path = o.model.empty() ? shippedModel(true) : o.model;
+    auto it = loaded.find(path);
+    if (it == loaded.end()) it = loaded.emplace(path, intent::loadModel(path)).first;
+    return std::make_unique<intent::LstmPredictor>(it->second, max_objects);
+  }
   if (method == "bayes") return intent::makeBayes();
   if (method == "hmm") return intent::makeHmm();
   if (method == "closing") return intent::makeClosing();
