@@ -14,24 +14,24 @@ TEST(TripleBuffer, ReaderSeesOnlyNewerCompleteValues) {
     long a{0}, b{0};
   };
   TripleBuffer<Pair> buf;
-  std::atomic<bool> done{false};
   std::thread writer([&] {
     for (long i = 1; i <= 200000; ++i) buf.write({i, -i});
-    done = true;
   });
+  // Whatever the interleaving, every fresh read is complete and strictly newer, and the
+  // last value written is eventually read.
   long last = 0, reads = 0;
-  while (!done.load()) {
-    buf.update();
+  while (last < 200000) {
+    if (!buf.update()) continue;
     const Pair& p = buf.latest();
     ASSERT_EQ(p.a, -p.b) << "torn value";
-    ASSERT_GE(p.a, last) << "went back in time";
+    ASSERT_GT(p.a, last) << "not newer than the previous read";
     last = p.a;
     ++reads;
   }
   writer.join();
-  buf.update();
-  EXPECT_EQ(buf.latest().a, 200000) << "the newest value arrives";
-  EXPECT_GT(reads, 0);
+  EXPECT_FALSE(buf.update()) << "nothing fresh after the last value";
+  EXPECT_EQ(buf.latest().a, 200000);
+  EXPECT_GE(reads, 1);
 }
 
 TEST(ThreadedRuntime, GuidesAtItsRateAndStopsPushingWhenTheEeStreamStops) {
