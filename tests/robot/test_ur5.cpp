@@ -154,3 +154,38 @@ TEST(VelocityController, BigStepIsVelocityLimitedAndSingularityIsSlowedDown) {
   EXPECT_LT(s.speed_scale, 0.5);
   EXPECT_LT(s.manipulability, ctl.config().singularity_slowdown);
 }
+
+TEST(Ur5Frames, LastJointFrameIsTool0AndFirstIsTheDhBase) {
+  Ur5Kinematics kin;
+  Rng rng(11);
+  for (int i = 0; i < 20; ++i) {
+    const Joints q = randomJoints(rng);
+    const auto f = kin.jointFrames(q);
+    EXPECT_LT((f[6].position - kin.fk(q).position).norm(), 1e-12);
+    EXPECT_LT(f[6].orientation.angularDistance(kin.fk(q).orientation), 1e-12);
+    EXPECT_LT(f[0].position.norm(), 1e-12);
+    EXPECT_NEAR(f[1].position.z(), kin.params().d1, 1e-12);  // shoulder joint height
+  }
+}
+
+// At q = 0 the UR5 lies stretched along +x of base_link: ur_description puts the upper arm
+// tube 0.13585 m along +y at the shoulder height, the forearm 0.01615 m along +y.
+TEST(Ur5Capsules, FollowTheLinkGeometryAtZero) {
+  Ur5Kinematics kin;
+  const auto caps = ur5LinkCapsules(kin, Joints::Zero(), 0.0);
+  const double d1 = kin.params().d1;
+  const Eigen::Vector3d upper_mid(0.2125, 0.13585, d1), fore_mid(0.425 + 0.196125, 0.01615, d1);
+  auto inside = [&](const Eigen::Vector3d& p) {
+    int n = 0;
+    for (const auto& c : caps) n += c.axisDistance(p) <= c.radius ? 1 : 0;
+    return n;
+  };
+  EXPECT_LT(caps[2].axisDistance(upper_mid), 1e-9);
+  EXPECT_LT(caps[4].axisDistance(fore_mid), 1e-9);
+  EXPECT_GE(inside(kin.fk(Joints::Zero()).position), 1);        // the flange
+  EXPECT_GE(inside(Eigen::Vector3d(0, 0, 0.02)), 1);             // the base
+  EXPECT_EQ(inside(Eigen::Vector3d(0.3, -0.3, d1)), 0);          // beside the arm
+  EXPECT_EQ(inside(Eigen::Vector3d(0.2125, 0.13585, d1 + 0.07)), 0);  // just above the upper arm
+  const auto padded = ur5LinkCapsules(kin, Joints::Zero(), 0.02);
+  EXPECT_NEAR(padded[2].radius - caps[2].radius, 0.02, 1e-12);
+}

@@ -8,6 +8,7 @@
 #include <kdl/jacobian.hpp>
 #include <kdl/jntarray.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -85,6 +86,46 @@ Pose Ur5Kinematics::fk(const Joints& q) const {
   KDL::Frame f;
   impl_->fk->JntToCart(toKdl(q), f);
   return fromKdl(f);
+}
+
+std::array<Pose, kJoints + 1> Ur5Kinematics::jointFrames(const Joints& q) const {
+  std::array<Pose, kJoints + 1> frames;
+  const KDL::JntArray j = toKdl(q);
+  for (int k = 0; k <= kJoints; ++k) {
+    KDL::Frame f;
+    impl_->fk->JntToCart(j, f, k + 1);  // segment 0 is the fixed base_link -> DH base
+    frames[static_cast<std::size_t>(k)] = fromKdl(f);
+  }
+  return frames;
+}
+
+double Capsule::axisDistance(const Eigen::Vector3d& p) const noexcept {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+std::array<Capsule, kUr5Capsules> ur5LinkCapsules(const Ur5Kinematics& kinematics, const Joints& q, double padding) {
+  constexpr double shoulder_offset = 0.13585;  // ur_description: upper arm along the joint-2 axis
+  constexpr double elbow_offset = 0.1197;      // forearm back toward the base along the joint-3 axis
+  const auto f = kinematics.jointFrames(q);
+  const auto& p = kinematics.params();
+  auto at = [&](int k, double x, double y, double z) -> Eigen::Vector3d {
+    return f[static_cast<std::size_t>(k)].position + f[static_cast<std::size_t>(k)].orientation * Eigen::Vector3d(x, y, z);
+  };
+  const double fore_z = shoulder_offset - elbow_offset;
+  return {{
+      {at(0, 0, 0, 0), at(0, 0, 0, p.d1), 0.075 + padding},                           // base and shoulder pan
+      {at(1, 0, 0, 0), at(1, 0, 0, shoulder_offset), 0.075 + padding},                // shoulder housing
+      {at(2, -p.a2, 0, shoulder_offset), at(2, 0, 0, shoulder_offset), 0.06 + padding},  // upper arm
+      {at(2, 0, 0, fore_z), at(2, 0, 0, shoulder_offset), 0.06 + padding},            // elbow housing
+      {at(3, -p.a3, 0, fore_z), at(3, 0, 0, fore_z), 0.05 + padding},                 // forearm
+      {at(3, 0, 0, fore_z), at(3, 0, 0, p.d4), 0.045 + padding},                      // wrist 1
+      {at(4, 0, 0, 0), at(4, 0, 0, p.d5), 0.045 + padding},                           // wrist 2
+      {at(5, 0, 0, 0), at(5, 0, 0, p.d6), 0.045 + padding},                           // wrist 3
+      {at(6, 0, 0, 0), at(6, 0, 0, 0.02), 0.04 + padding},                            // flange / tool mount
+  }};
 }
 
 Eigen::Matrix3d Ur5Kinematics::eeLinkRotation() {

@@ -9,6 +9,7 @@
 //                (ur_description's ee_link). fkEeLink() returns base_link -> ee_link.
 // tool0 and ee_link share their origin, so the published FK position vectors hold for both.
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <memory>
 
@@ -72,6 +73,10 @@ class Ur5Kinematics {
   [[nodiscard]] const Ur5Params& params() const noexcept { return params_; }
   [[nodiscard]] bool withinLimits(const Joints& q) const noexcept;
 
+  /// Frames after each joint: [0] = base_link -> DH base, [k] = base_link -> DH frame k
+  /// (k = 1..6, [6] = tool0). Origins lie on the joint axes, not on the link surfaces.
+  [[nodiscard]] std::array<Pose, kJoints + 1> jointFrames(const Joints& q) const;
+
   /// Rotation E of tool0 -> ee_link.
   [[nodiscard]] static Eigen::Matrix3d eeLinkRotation();
 
@@ -81,5 +86,21 @@ class Ur5Kinematics {
   IkConfig ik_config_;
   std::unique_ptr<Impl> impl_;
 };
+
+/// A capsule: every point within `radius` of the segment a-b (world frame, m).
+struct Capsule {
+  Eigen::Vector3d a{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d b{Eigen::Vector3d::Zero()};
+  double radius{0.0};
+  /// Distance from `p` to the segment a-b (m).
+  [[nodiscard]] double axisDistance(const Eigen::Vector3d& p) const noexcept;
+};
+
+inline constexpr int kUr5Capsules = 9;
+/// Capsules enclosing the UR5 links (base, shoulder, upper arm, elbow, forearm, wrists 1-3,
+/// flange) at joints `q`, from the ur_description link geometry (shoulder offset 0.13585 m,
+/// elbow offset 0.1197 m along the joint axes) with each radius grown by `padding` (m).
+[[nodiscard]] std::array<Capsule, kUr5Capsules> ur5LinkCapsules(const Ur5Kinematics& kinematics, const Joints& q,
+                                                                double padding);
 
 }  // namespace intentguide::robot
