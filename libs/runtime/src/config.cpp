@@ -1,83 +1,20 @@
 #include "intentguide/runtime/config.hpp"
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
-
-#include <cmath>
-#include <functional>
-#include <map>
 
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/file_io.hpp"
+#include "intentguide/core/yaml_reader.hpp"
 
 namespace intentguide::runtime {
-namespace {
-
-struct Reader {
-  const std::string& source;
-
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& key, const std::string& msg) const {
-    throw InputError(source, n.Mark().line >= 0 ? static_cast<std::size_t>(n.Mark().line) + 1 : 0, key, msg, "key");
-  }
-
-  double number(const YAML::Node& n, const std::string& key, double lo, double hi) const {
-    double v = 0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(n, key, "expected a number");
-    }
-    if (!std::isfinite(v) || v < lo || v > hi) fail(n, key, fmt::format("{} is out of range [{:g}, {:g}]", v, lo, hi));
-    return v;
-  }
-  bool boolean(const YAML::Node& n, const std::string& key) const {
-    try {
-      return n.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(n, key, "expected true or false");
-    }
-  }
-  std::string text(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key, "expected a string");
-    return n.as<std::string>();
-  }
-  Eigen::Matrix3d rotation(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsSequence() || n.size() != 9) fail(n, key, "expected 9 numbers (a row-major 3x3 rotation)");
-    Eigen::Matrix3d r;
-    for (int i = 0; i < 9; ++i) r(i / 3, i % 3) = number(n[static_cast<std::size_t>(i)], key, -1.0, 1.0);
-    if ((r * r.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 || r.determinant() < 0.999)
-      fail(n, key, "is not a rotation matrix (orthonormal, determinant +1)");
-    return r;
-  }
-  // Visits a mapping: each key must be known.
-  void section(const YAML::Node& n, const std::string& path,
-               const std::map<std::string, std::function<void(const YAML::Node&, const std::string&)>>& keys) const {
-    if (!n.IsMap()) fail(n, path.empty() ? "<root>" : path, "expected a mapping of keys");
-    for (const auto& kv : n) {
-      if (!kv.first.IsScalar()) fail(kv.first, path.empty() ? "<root>" : path, "keys must be plain names");
-      const std::string k = kv.first.as<std::string>();
-      const std::string full = path.empty() ? k : path + "." + k;
-      auto it = keys.find(k);
-      if (it == keys.end()) fail(kv.first, full, "unknown key");
-      it->second(kv.second, full);
-    }
-  }
-};
-
-}  // namespace
 
 RuntimeConfig parseRuntimeConfig(const std::string& yaml, const std::string& source) {
   RuntimeConfig c;
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    throw InputError(source, e.mark.line >= 0 ? static_cast<std::size_t>(e.mark.line) + 1 : 0, "", "YAML syntax: " + e.msg);
-  }
+  const YamlReader r{source};
+  const YAML::Node root = r.load(yaml);
   if (root.IsNull()) return c;
-  Reader r{source};
   auto& s = c.control;
-  try {
+  r.guard([&] {
     r.section(
         root, "",
         {{"guidance_rate_hz", [&](const YAML::Node& n, const std::string& k) { c.guidance_rate = r.number(n, k, 10, 10000); }},
@@ -149,10 +86,7 @@ RuntimeConfig parseRuntimeConfig(const std::string& yaml, const std::string& sou
                  {"confidence_scaling",
                   [&](const YAML::Node& m, const std::string& q) { p.confidence_scaling = r.boolean(m, q); }}});
           }}});
-  } catch (const YAML::Exception& e) {  // anything the checks above did not anticipate
-    throw InputError(source, e.mark.line >= 0 ? static_cast<std::size_t>(e.mark.line) + 1 : 0, "",
-                     "invalid configuration: " + e.msg);
-  }
+  });
   if (s.shaping.gain > s.shaping.max_gain) r.fail(root, "shaping.gain", "must not exceed shaping.max_gain");
   if (s.shaping.max_force / s.shaping.fault_ramp_time > s.shaping.slew_rate)
     r.fail(root, "shaping.slew_rate_n_per_s", "too low for the fault ramp: max_force_n / fault_ramp_time_s must not exceed it");
