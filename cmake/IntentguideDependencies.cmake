@@ -28,3 +28,15 @@ if(INTENTGUIDE_WITH_TORCH)
   # Debian's libtorch-dev 1.13; uses the system libblas.so.3 (install OpenBLAS).
   find_package(Torch REQUIRED)
 endif()
+
+if(INTENTGUIDE_WITH_PCL)
+  # PCL 1.13: only the perception module links this (its headers cost 0.5 GB per TU).
+  find_package(PCL 1.13 REQUIRED COMPONENTS common io filters segmentation search kdtree features surface sample_consensus)
+  if(NOT TARGET intentguide::pcl)
+    add_library(intentguide_pcl INTERFACE)
+    add_library(intentguide::pcl ALIAS intentguide_pcl)
+    target_include_directories(intentguide_pcl SYSTEM INTERFACE ${PCL_INCLUDE_DIRS})
+    target_link_libraries(intentguide_pcl INTERFACE ${PCL_LIBRARIES})
+    target_compile_definitions(intentguide_pcl INTERFACE ${PCL_DEFINITIONS})
+  endif()
+endif()

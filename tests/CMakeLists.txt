@@ -56,3 +56,11 @@ target_compile_definitions(test_config PRIVATE INTENTGUIDE_SOURCE_DIR="${CMAKE_S
 intentguide_test(test_shipped_models intent/test_shipped_models.cpp)
 target_link_libraries(test_shipped_models PRIVATE intentguide::intent intentguide::sim)
 target_compile_definitions(test_shipped_models PRIVATE INTENTGUIDE_MODEL_DIR="${CMAKE_SOURCE_DIR}/models")
+
+intentguide_test(test_perception_core perception/test_perception_core.cpp)
+target_link_libraries(test_perception_core PRIVATE intentguide::perception_core)
+
+if(INTENTGUIDE_WITH_PCL)
+  intentguide_test(test_tabletop perception/test_tabletop.cpp)
+  target_link_libraries(test_tabletop PRIVATE intentguide::perception)
+endif()
