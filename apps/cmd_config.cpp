@@ -3,15 +3,23 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "intentguide/perception/config.hpp"
 #include "intentguide/runtime/config.hpp"
 
 namespace intentguide::apps {
 
 void addConfig(CLI::App& app, Registry& registry) {
   auto file = std::make_shared<std::string>();
+  auto perception = std::make_shared<bool>(false);
   auto* cmd = app.add_subcommand("config", "Print the default runtime configuration, or check FILE and print its effective values");
   cmd->add_option("file", *file, "YAML configuration to check");
-  registry["config"] = [file] {
+  cmd->add_flag("--perception", *perception, "the perception configuration (config/perception.yaml) instead");
+  registry["config"] = [file, perception] {
+    if (*perception) {
+      const auto c = file->empty() ? perception::PerceptionConfig{} : perception::loadPerceptionConfig(*file);
+      fmt::print("{}", perception::formatPerceptionConfig(c));
+      return 0;
+    }
     const runtime::RuntimeConfig c = file->empty() ? runtime::RuntimeConfig{} : runtime::loadRuntimeConfig(*file);
     fmt::print("{}", runtime::formatRuntimeConfig(c));
     return 0;

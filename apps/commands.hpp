@@ -19,5 +19,6 @@ void addTrain(CLI::App& app, Registry& registry);
 void addBench(CLI::App& app, Registry& registry);
 void addExperiment(CLI::App& app, Registry& registry);
 void addConfig(CLI::App& app, Registry& registry);
+void addPerceive(CLI::App& app, Registry& registry);
 
 }  // namespace intentguide::apps

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   intentguide::apps::addBench(app, registry);
   intentguide::apps::addExperiment(app, registry);
   intentguide::apps::addConfig(app, registry);
+  intentguide::apps::addPerceive(app, registry);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,6 +1,10 @@
 # libFuzzer targets (clang): cmake --preset fuzz && cmake --build --preset fuzz
 # -> build-fuzz/bin/fuzz_<name>; seed corpora in fuzz/corpus/<name>.
-foreach(name trial_csv model_file keras config)
+set(fuzz_targets trial_csv model_file keras config)
+if(INTENTGUIDE_WITH_PCL)
+  list(APPEND fuzz_targets pcd)
+endif()
+foreach(name ${fuzz_targets})
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
@@ -9,3 +13,6 @@ target_link_libraries(fuzz_trial_csv PRIVATE intentguide::core)
 target_link_libraries(fuzz_model_file PRIVATE intentguide::intent)
 target_link_libraries(fuzz_keras PRIVATE intentguide::keras)
 target_link_libraries(fuzz_config PRIVATE intentguide::runtime)
+if(INTENTGUIDE_WITH_PCL)
+  target_link_libraries(fuzz_pcd PRIVATE intentguide::perception)
+endif()

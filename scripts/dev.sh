@@ -11,7 +11,7 @@ action=${1:-test}
 packages=(
   cmake g++ make pkg-config
   libeigen3-dev liborocos-kdl-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev
-  libhdf5-dev libtorch-dev libopenblas0-pthread
+  libhdf5-dev libtorch-dev libopenblas0-pthread libpcl-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -10,6 +10,7 @@
 #include <sstream>
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 namespace fs = std::filesystem;
 
 namespace {
@@ -101,4 +102,44 @@ TEST_F(Cli, CheckReportsFileLineAndColumnOfABadRow) {
   const CliRun missing = run("check " + (dir_ / "none.csv").string());
   EXPECT_NE(missing.code, 0);
   EXPECT_THAT(missing.output, HasSubstr("cannot open"));
+}
+
+#ifdef INTENTGUIDE_HAVE_PCL
+TEST_F(Cli, PerceiveJsonFollowsTheContract) {
+  const std::string mug = std::string(INTENTGUIDE_SHARED_DATA) + "/pcd/table_scene_mug_stereo_textured.pcd";
+  const CliRun r = run("perceive " + mug + " --json");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("\"plane\": ["));
+  EXPECT_THAT(r.output, HasSubstr("\"plane_inliers\": "));
+  EXPECT_THAT(r.output, HasSubstr("\"objects\": ["));
+  EXPECT_THAT(r.output, HasSubstr("\"center\": ["));
+  EXPECT_THAT(r.output, HasSubstr("\"size\": ["));
+  EXPECT_THAT(r.output, HasSubstr("\"points\": "));
+  EXPECT_THAT(r.output, HasSubstr("\"id\": 0"));
+  EXPECT_THAT(r.output, Not(HasSubstr("\"id\": 1")));  // one object: the mug
+
+  const CliRun text = run("perceive " + mug + " --times");
+  ASSERT_EQ(text.code, 0) << text.output;
+  EXPECT_THAT(text.output, HasSubstr("table plane: "));
+  EXPECT_THAT(text.output, HasSubstr("times (ms): pass-through"));
+
+  std::ofstream(dir_ / "bad.yaml") << "plane:\n  threshold: 0.01\n";
+  const CliRun bad = run("perceive " + mug + " --config " + (dir_ / "bad.yaml").string());
+  EXPECT_NE(bad.code, 0);
+  EXPECT_THAT(bad.output, HasSubstr("bad.yaml:2: key 'plane.threshold': unknown key"));
+
+  std::ofstream(dir_ / "notpcd.pcd") << "hello\n";
+  const CliRun foreign = run("perceive " + (dir_ / "notpcd.pcd").string());
+  EXPECT_NE(foreign.code, 0);
+  EXPECT_THAT(foreign.output, HasSubstr("notpcd.pcd:1: field 'hello': not a PCD header keyword"));
+}
+#endif
+
+TEST_F(Cli, ShippedPerceptionConfigIsTheDefault) {
+  const CliRun r = run("config --perception");
+  ASSERT_EQ(r.code, 0);
+  EXPECT_EQ(r.output, slurp(fs::path(INTENTGUIDE_SOURCE_DIR) / "config/perception.yaml"))
+      << "regenerate with: build/bin/intentguide config --perception > config/perception.yaml";
+  const CliRun check = run("config --perception " + (fs::path(INTENTGUIDE_SOURCE_DIR) / "config/perception.yaml").string());
+  EXPECT_EQ(check.output, r.output);
 }

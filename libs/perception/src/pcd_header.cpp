@@ -51,9 +51,15 @@ std::size_t validatePcd(const std::string& bytes, const std::string& source) {
     std::string line = bytes.substr(pos, eol == std::string::npos ? std::string::npos : eol - pos);
     pos = eol == std::string::npos ? bytes.size() : eol + 1;
     ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    // PCL 1.13's reader dereferences null on a header line of only whitespace (found by fuzz_pcd).
+    if (line.find_first_not_of(" \t\r\v\f") == std::string::npos)
+      throw InputError(source, line_no, "", "a header line holds only whitespace (remove it)");
+    if (line.back() == '\r') line.pop_back();
+    if (line[0] == '#') continue;
+    if (std::any_of(line.begin(), line.end(), [](char ch) { return (ch < 32 || ch > 126) && ch != '\t'; }))
+      throw InputError(source, line_no, "", "a header line holds a control or non-ASCII byte (is this a PCD file?)");
     auto t = tokens(line);
-    if (t.empty() || t[0][0] == '#') continue;
     static const char* known[] = {"VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
     if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return t[0] == k; }) == std::end(known))
       throw InputError(source, line_no, t[0], "not a PCD header keyword (is this a PCD file?)", "field");
