@@ -20,5 +20,6 @@ void addBench(CLI::App& app, Registry& registry);
 void addExperiment(CLI::App& app, Registry& registry);
 void addConfig(CLI::App& app, Registry& registry);
 void addPerceive(CLI::App& app, Registry& registry);
+void addBag2Trials(CLI::App& app, Registry& registry);
 
 }  // namespace intentguide::apps

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   intentguide::apps::addExperiment(app, registry);
   intentguide::apps::addConfig(app, registry);
   intentguide::apps::addPerceive(app, registry);
+  intentguide::apps::addBag2Trials(app, registry);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

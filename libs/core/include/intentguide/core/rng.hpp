@@ -4,9 +4,11 @@
 // trial files are byte-identical across machines.
 #include <cmath>
 #include <cstdint>
-#include <numbers>
 
 namespace intentguide {
+
+// 2 pi, spelled out: this header is also compiled as C++17 (the ROS node; ROS 1 messages need it).
+inline constexpr double kTwoPi = 6.283185307179586476925;
 
 /// SplitMix64 step, used to expand seeds and to derive independent per-trial seeds.
 [[nodiscard]] constexpr std::uint64_t splitmix64(std::uint64_t x) noexcept {
@@ -60,9 +62,9 @@ class Rng {
     while (u1 <= 0.0) u1 = uniform();
     const double u2 = uniform();
     const double r = std::sqrt(-2.0 * std::log(u1));
-    spare_ = r * std::sin(2.0 * std::numbers::pi * u2);
+    spare_ = r * std::sin(kTwoPi * u2);
     has_spare_ = true;
-    return mean + stddev * r * std::cos(2.0 * std::numbers::pi * u2);
+    return mean + stddev * r * std::cos(kTwoPi * u2);
   }
 
  private:

@@ -1,0 +1,31 @@
+# The ROS 1 node (no catkin: Debian's ROS packages ship pkg-config files). Only this folder
+# and apps/cmd_bag2trials.cpp include ROS headers.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ROS REQUIRED IMPORTED_TARGET roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs tf2_ros)
+
+add_executable(intentguide_node src/node.cpp)
+target_link_libraries(intentguide_node PRIVATE intentguide::runtime intentguide::sim intentguide::intent PkgConfig::ROS
+                      intentguide::warnings)
+target_include_directories(intentguide_node PRIVATE ${CMAKE_SOURCE_DIR}/apps)
+target_compile_definitions(intentguide_node PRIVATE INTENTGUIDE_MODEL_DIR="${CMAKE_SOURCE_DIR}/models")
+if(INTENTGUIDE_WITH_PCL)
+  target_link_libraries(intentguide_node PRIVATE intentguide::perception)
+  target_compile_definitions(intentguide_node PRIVATE INTENTGUIDE_HAVE_PCL=1)
+endif()
+# ROS headers are not warning-clean under -Wconversion -Wshadow -Wold-style-cast.
+target_compile_options(intentguide_node PRIVATE -Wno-conversion -Wno-shadow -Wno-old-style-cast -Wno-pedantic)
+# ROS 1 message headers use std::allocator<void>::rebind, removed in C++20.
+set_target_properties(intentguide_node PROPERTIES CXX_STANDARD 17)
+
+# bag2trials reads bags with its own reader of the documented bag 2.0 format (bag_reader.cpp):
+# Debian 12's rosbag/bag.h cannot be compiled (it includes the ROS 2 pluginlib, which pulls
+# rcpputils and ament_index_cpp). Messages are decoded by roscpp_serialization.
+find_library(INTENTGUIDE_ROSLZ4_LIBRARY roslz4 REQUIRED)
+find_package(BZip2 REQUIRED)
+add_library(intentguide_rosbag src/bag2trials.cpp src/bag_reader.cpp)
+add_library(intentguide::rosbag ALIAS intentguide_rosbag)
+target_include_directories(intentguide_rosbag PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(intentguide_rosbag PUBLIC intentguide::core
+                      PRIVATE ${INTENTGUIDE_ROSLZ4_LIBRARY} BZip2::BZip2 PkgConfig::ROS fmt::fmt intentguide::warnings)
+target_compile_options(intentguide_rosbag PRIVATE -Wno-conversion -Wno-shadow -Wno-old-style-cast -Wno-pedantic)
+set_target_properties(intentguide_rosbag PROPERTIES CXX_STANDARD 17 POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,419 @@
+// intentguide_node: the ROS 1 bridge. Converts messages to the ROS-free TeleopBridge and
+// back; no algorithm code lives here. `_sim:=true` runs the project's simulated UR5 and
+// operator instead of subscribing, publishing the same topics a real setup would.
+#include <geometry_msgs/PoseArray.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/TwistStamped.h>
+#include <geometry_msgs/WrenchStamped.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
+#include <std_msgs/Bool.h>
+#include <std_msgs/Float32MultiArray.h>
+#include <std_msgs/Float64MultiArray.h>
+#include <std_msgs/Int32.h>
+#include <tf2_ros/transform_listener.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <thread>
+
+#include "intentguide/intent/lstm_predictor.hpp"
+#include "intentguide/runtime/config.hpp"
+#include "intentguide/runtime/teleop_bridge.hpp"
+#include "intentguide/sim/operator_model.hpp"
+#include "intentguide/sim/scenes.hpp"
+#include "intentguide/sim/trial_runner.hpp"
+#include "shipped_models.hpp"
+#ifdef INTENTGUIDE_HAVE_PCL
+#include "intentguide/perception/config.hpp"
+#include "intentguide/perception/tabletop.hpp"
+#endif
+
+namespace ig = intentguide;
+using ig::runtime::BridgeOutput;
+
+namespace {
+
+struct Params {
+  bool sim{false};
+  std::string config, perception_config, model, frame{"world"}, robot_output{"joint_velocity"}, ee_source{"topic"};
+  std::string ee_frame{"tool0"};
+  std::vector<std::string> joint_names{"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
+                                       "wrist_1_joint",      "wrist_2_joint",       "wrist_3_joint"};
+  double robot_rate{125.0}, marker_rate{10.0}, objects_timeout{1.0}, joints_timeout{0.1}, position_scale{5.0};
+  std::string sim_scene{"training"}, sim_operator{"expert"};
+  int sim_seed{1};
+};
+
+ig::Pose fromMsg(const geometry_msgs::Pose& p) {
+  ig::Pose out;
+  out.position = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  out.orientation = Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z);
+  if (out.orientation.norm() < 1e-9) out.orientation = Eigen::Quaterniond(std::nan(""), 0, 0, 0);  // caught as invalid input
+  out.orientation.normalize();
+  return out;
+}
+geometry_msgs::Pose toMsg(const ig::Pose& p) {
+  geometry_msgs::Pose m;
+  m.position.x = p.position.x();
+  m.position.y = p.position.y();
+  m.position.z = p.position.z();
+  m.orientation.w = p.orientation.w();
+  m.orientation.x = p.orientation.x();
+  m.orientation.y = p.orientation.y();
+  m.orientation.z = p.orientation.z();
+  return m;
+}
+
+class Node {
+ public:
+  Node(ros::NodeHandle& pnh, const Params& p, const ig::runtime::BridgeConfig& bc, ig::intent::IntentModel model)
+      : p_(p), bridge_config_(bc), model_(std::move(model)) {
+    force_pub_ = pnh.advertise<geometry_msgs::WrenchStamped>("handle/force", 10);
+    prob_pub_ = pnh.advertise<std_msgs::Float32MultiArray>("intent/probabilities", 10);
+    goal_pub_ = pnh.advertise<std_msgs::Int32>("intent/goal", 10);
+    marker_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 2);
+    joint_vel_pub_ = pnh.advertise<std_msgs::Float64MultiArray>("robot/joint_velocity", 10);
+    twist_pub_ = pnh.advertise<geometry_msgs::TwistStamped>("robot/twist", 10);
+    resetBridge();
+  }
+
+  void resetBridge() {
+    bridge_ = std::make_unique<ig::runtime::TeleopBridge>(std::make_unique<ig::intent::LstmPredictor>(model_), bridge_config_);
+  }
+  ig::runtime::TeleopBridge& bridge() { return *bridge_; }
+
+  // Publishes one guidance step's outputs (force every step, intent at the marker rate or faster).
+  void publish(const BridgeOutput& out, const ros::Time& stamp) {
+    geometry_msgs::WrenchStamped w;
+    w.header.stamp = stamp;
+    w.header.frame_id = "handle";
+    w.wrench.force.x = out.control.force.x();
+    w.wrench.force.y = out.control.force.y();
+    w.wrench.force.z = out.control.force.z();
+    force_pub_.publish(w);
+    if (++steps_ % 10 != 0) return;  // probabilities and goal at a tenth of the guidance rate
+    std_msgs::Float32MultiArray probs;
+    probs.layout.dim.resize(1);
+    probs.layout.dim[0].label = "object";
+    probs.layout.dim[0].size = static_cast<unsigned>(out.count);
+    probs.layout.dim[0].stride = static_cast<unsigned>(out.count);
+    for (int i = 0; i < out.count; ++i) probs.data.push_back(static_cast<float>(out.probabilities[i]));
+    prob_pub_.publish(probs);
+    std_msgs::Int32 goal;
+    goal.data = out.control.goal;
+    goal_pub_.publish(goal);
+  }
+
+  void publishMarkers(const BridgeOutput& out, const std::vector<Eigen::Vector3d>& objects, const ig::Pose& ee,
+                      const ros::Time& stamp) {
+    visualization_msgs::MarkerArray arr;
+    for (std::size_t i = 0; i < objects.size() && static_cast<int>(i) < out.count; ++i) {
+      const double pr = out.probabilities[i];
+      visualization_msgs::Marker m;
+      m.header.stamp = stamp;
+      m.header.frame_id = p_.frame;
+      m.ns = "objects";
+      m.id = static_cast<int>(i);
+      m.type = visualization_msgs::Marker::CUBE;
+      m.pose.position.x = objects[i].x();
+      m.pose.position.y = objects[i].y();
+      m.pose.position.z = objects[i].z();
+      m.pose.orientation.w = 1;
+      m.scale.x = m.scale.y = 0.05;
+      m.scale.z = 0.1;
+      m.color.r = static_cast<float>(1.0 - pr);  // red = unlikely, green = the predicted goal
+      m.color.g = static_cast<float>(pr);
+      m.color.a = 0.9f;
+      m.lifetime = ros::Duration(1.0);
+      arr.markers.push_back(m);
+      visualization_msgs::Marker t = m;
+      t.ns = "probabilities";
+      t.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
+      t.pose.position.z += 0.1;
+      t.scale.z = 0.04;
+      t.color.r = t.color.g = t.color.b = 1.0f;
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%d: %.0f%%", static_cast<int>(i), 100.0 * pr);
+      t.text = buf;
+      arr.markers.push_back(t);
+    }
+    visualization_msgs::Marker f;
+    f.header.stamp = stamp;
+    f.header.frame_id = p_.frame;
+    f.ns = "force";
+    f.id = 0;
+    f.type = visualization_msgs::Marker::ARROW;
+    f.pose.orientation.w = 1;
+    const Eigen::Vector3d world = bridge_config_.runtime.control.shaping.device_to_robot * out.control.force;
+    geometry_msgs::Point a, b;
+    a.x = ee.position.x();
+    a.y = ee.position.y();
+    a.z = ee.position.z();
+    b.x = a.x + 0.02 * world.x();  // 2 cm per newton
+    b.y = a.y + 0.02 * world.y();
+    b.z = a.z + 0.02 * world.z();
+    f.points = {a, b};
+    f.scale.x = 0.01;
+    f.scale.y = 0.02;
+    f.color.r = f.color.g = 1.0f;
+    f.color.a = 1.0f;
+    f.lifetime = ros::Duration(1.0);
+    arr.markers.push_back(f);
+    marker_pub_.publish(arr);
+  }
+
+  void publishCommand(const ig::runtime::RobotCommand& c, const ros::Time& stamp) {
+    if (p_.robot_output == "joint_velocity" || p_.robot_output == "both") {
+      std_msgs::Float64MultiArray v;
+      v.data.assign(c.joint_velocity.data(), c.joint_velocity.data() + 6);
+      joint_vel_pub_.publish(v);
+    }
+    if (p_.robot_output == "twist" || p_.robot_output == "both") {
+      geometry_msgs::TwistStamped t;
+      t.header.stamp = stamp;
+      t.header.frame_id = p_.frame;
+      t.twist.linear.x = c.linear.x();
+      t.twist.linear.y = c.linear.y();
+      t.twist.linear.z = c.linear.z();
+      t.twist.angular.x = c.angular.x();
+      t.twist.angular.y = c.angular.y();
+      t.twist.angular.z = c.angular.z();
+      twist_pub_.publish(t);
+    }
+  }
+
+  const Params& params() const { return p_; }
+  const ig::runtime::BridgeConfig& bridgeConfig() const { return bridge_config_; }
+
+ private:
+  Params p_;
+  ig::runtime::BridgeConfig bridge_config_;
+  ig::intent::IntentModel model_;
+  std::unique_ptr<ig::runtime::TeleopBridge> bridge_;
+  ros::Publisher force_pub_, prob_pub_, goal_pub_, marker_pub_, joint_vel_pub_, twist_pub_;
+  long steps_{0};
+};
+
+// Real setup: subscribe, step the bridge on steady timers.
+void runLive(ros::NodeHandle& pnh, Node& node) {
+  const Params& p = node.params();
+  auto& bridge = node.bridge();
+  const ros::Time t0 = ros::Time::now();
+  auto rel = [t0](const ros::Time& stamp) { return (stamp.isZero() ? ros::Time::now() : stamp).toSec() - t0.toSec(); };
+  std::vector<Eigen::Vector3d> objects;
+  std::vector<ros::Subscriber> subs;
+  subs.push_back(pnh.subscribe<geometry_msgs::PoseStamped>(
+      "handle/pose", 10, [&](const geometry_msgs::PoseStamped::ConstPtr& m) { bridge.setHandle(fromMsg(m->pose)); }));
+  subs.push_back(pnh.subscribe<std_msgs::Bool>("handle/clutch", 10,
+                                               [&](const std_msgs::Bool::ConstPtr& m) { bridge.setClutch(m->data); }));
+  if (p.ee_source == "topic")
+    subs.push_back(pnh.subscribe<geometry_msgs::PoseStamped>("ee/pose", 10, [&](const geometry_msgs::PoseStamped::ConstPtr& m) {
+      bridge.setEePose(rel(m->header.stamp), fromMsg(m->pose));
+    }));
+  subs.push_back(pnh.subscribe<sensor_msgs::JointState>("joint_states", 10, [&](const sensor_msgs::JointState::ConstPtr& m) {
+    ig::robot::Joints q;
+    for (int j = 0; j < 6; ++j) {
+      const auto it = std::find(m->name.begin(), m->name.end(), p.joint_names[static_cast<std::size_t>(j)]);
+      if (it == m->name.end() || static_cast<std::size_t>(it - m->name.begin()) >= m->position.size()) return;
+      q[j] = m->position[static_cast<std::size_t>(it - m->name.begin())];
+    }
+    bridge.setJoints(rel(m->header.stamp), q, p.ee_source == "joints");
+  }));
+  subs.push_back(pnh.subscribe<geometry_msgs::PoseArray>("objects", 2, [&](const geometry_msgs::PoseArray::ConstPtr& m) {
+    objects.clear();
+    for (const auto& pose : m->poses) objects.emplace_back(pose.position.x, pose.position.y, pose.position.z);
+    bridge.setObjects(rel(m->header.stamp), objects);
+  }));
+#ifdef INTENTGUIDE_HAVE_PCL
+  ig::perception::PerceptionConfig pc =
+      p.perception_config.empty() ? ig::perception::PerceptionConfig{} : ig::perception::loadPerceptionConfig(p.perception_config);
+  auto pipeline = std::make_shared<ig::perception::TabletopPipeline>(pc.tabletop);
+  auto tracker = std::make_shared<ig::perception::ObjectTracker>(pc.tracker);
+  subs.push_back(pnh.subscribe<sensor_msgs::PointCloud2>("points", 1, [&, pipeline, tracker](const sensor_msgs::PointCloud2::ConstPtr& m) {
+    ig::perception::PointCloud cloud;
+    cloud.width = m->width;
+    cloud.height = m->height;
+    cloud.points.reserve(static_cast<std::size_t>(m->width) * m->height);
+    for (sensor_msgs::PointCloud2ConstIterator<float> x(*m, "x"), y(*m, "y"), z(*m, "z"); x != x.end(); ++x, ++y, ++z)
+      cloud.points.emplace_back(*x, *y, *z);
+    const auto res = pipeline->process(cloud);
+    for (const auto& w : res.warnings) ROS_WARN_THROTTLE(5.0, "perception: %s", w.c_str());
+    const auto& scene = tracker->update(rel(m->header.stamp), res.objects);
+    objects.clear();
+    for (const auto& o : scene.objects) objects.push_back(o.center);
+    bridge.setObjects(rel(m->header.stamp), objects);
+  }));
+#endif
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener;
+  if (p.ee_source == "tf") {
+    tf_buffer = std::make_unique<tf2_ros::Buffer>();
+    tf_listener = std::make_unique<tf2_ros::TransformListener>(*tf_buffer);
+  }
+  const double rate = node.bridgeConfig().runtime.guidance_rate;
+  const BridgeOutput* last = nullptr;
+  ros::SteadyTimer guidance = pnh.createSteadyTimer(ros::WallDuration(1.0 / rate), [&](const ros::SteadyTimerEvent&) {
+    if (tf_buffer) {
+      try {
+        const auto tr = tf_buffer->lookupTransform(p.frame, p.ee_frame, ros::Time(0));
+        geometry_msgs::Pose pose;
+        pose.position.x = tr.transform.translation.x;
+        pose.position.y = tr.transform.translation.y;
+        pose.position.z = tr.transform.translation.z;
+        pose.orientation = tr.transform.rotation;
+        bridge.setEePose(rel(tr.header.stamp), fromMsg(pose));
+      } catch (const tf2::TransformException&) {
+      }
+    }
+    const ros::Time now = ros::Time::now();
+    last = &bridge.step(now.toSec() - t0.toSec(), 1.0 / rate);
+    node.publish(*last, now);
+  });
+  ros::SteadyTimer robot = pnh.createSteadyTimer(ros::WallDuration(1.0 / p.robot_rate), [&](const ros::SteadyTimerEvent&) {
+    const ros::Time now = ros::Time::now();
+    node.publishCommand(bridge.command(now.toSec() - t0.toSec()), now);
+  });
+  ros::SteadyTimer markers = pnh.createSteadyTimer(ros::WallDuration(1.0 / p.marker_rate), [&](const ros::SteadyTimerEvent&) {
+    if (last) node.publishMarkers(*last, objects, bridge.ee(), ros::Time::now());
+  });
+  ROS_INFO("intentguide: live, guidance %.0f Hz, robot %.0f Hz, EE from %s", rate, p.robot_rate, p.ee_source.c_str());
+  ros::spin();
+}
+
+// Simulation: trials of the project's simulator, paced to the wall clock; the node publishes
+// what a real setup's drivers would (handle, clutch, EE, joints... as inputs) plus its outputs.
+void runSim(ros::NodeHandle& pnh, Node& node) {
+  const Params& p = node.params();
+  auto handle_pub = pnh.advertise<geometry_msgs::PoseStamped>("handle/pose", 10);
+  auto clutch_pub = pnh.advertise<std_msgs::Bool>("handle/clutch", 10, true);
+  auto ee_pub = pnh.advertise<geometry_msgs::PoseStamped>("ee/pose", 10);
+  auto objects_pub = pnh.advertise<geometry_msgs::PoseArray>("objects", 2);
+  auto goal_pub = pnh.advertise<std_msgs::Int32>("sim/goal", 10, true);
+  std::atomic<bool> stop{false};
+  std::thread worker([&] {
+    ig::Rng rng(static_cast<std::uint64_t>(p.sim_seed));
+    const auto profile = ig::sim::operatorProfile(p.sim_operator);
+    ig::sim::SimConfig sc;
+    sc.mapping.device_to_robot = node.bridgeConfig().runtime.control.shaping.device_to_robot;
+    for (int trial = 0; ros::ok() && !stop; ++trial) {
+      const ig::sim::SceneSpec scene = ig::sim::makeScene(p.sim_scene, rng);
+      const int goal = rng.index(static_cast<int>(scene.objects.size()));
+      node.resetBridge();
+      auto& bridge = node.bridge();
+      std_msgs::Int32 g;
+      g.data = goal;
+      goal_pub.publish(g);
+      std_msgs::Bool on;
+      on.data = true;
+      clutch_pub.publish(on);
+      bridge.setClutch(true);
+      const auto wall0 = std::chrono::steady_clock::now();
+      std::vector<Eigen::Vector3d> centres;
+      long step = 0;
+      ig::sim::ForceSource force = [&](const ig::sim::HandleState& hs) -> Eigen::Vector3d {
+        if (stop || !ros::ok()) throw std::runtime_error("stopped");
+        std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(hs.t));
+        const ros::Time now = ros::Time::now();
+        centres.clear();
+        for (const auto& o : *hs.objects) centres.push_back(o.center);
+        bridge.setEePose(hs.t, hs.ee);
+        if (step % 10 == 0) bridge.setObjects(hs.t, centres);  // a 100 Hz object stream
+        const BridgeOutput& out = bridge.step(hs.t, 1.0 / sc.device_rate);
+        node.publish(out, now);
+        if (step % 8 == 0) {  // the robot's 125 Hz
+          geometry_msgs::PoseStamped ee, handle;
+          ee.header.stamp = handle.header.stamp = now;
+          ee.header.frame_id = p.frame;
+          handle.header.frame_id = "handle";
+          ee.pose = toMsg(hs.ee);
+          handle.pose = toMsg(hs.handle);
+          ee_pub.publish(ee);
+          handle_pub.publish(handle);
+        }
+        if (step % 10 == 0) {
+          geometry_msgs::PoseArray arr;
+          arr.header.stamp = now;
+          arr.header.frame_id = p.frame;
+          for (const auto& c : centres) {
+            ig::Pose o;
+            o.position = c;
+            arr.poses.push_back(toMsg(o));
+          }
+          objects_pub.publish(arr);
+        }
+        if (step % 100 == 0) node.publishMarkers(out, centres, hs.ee, now);
+        ++step;
+        return out.control.force;
+      };
+      try {
+        const auto res = ig::sim::runTrial(scene, profile, goal, static_cast<std::uint64_t>(p.sim_seed) * 1000 + trial, sc, force);
+        ROS_INFO("intentguide sim: trial %d, goal %d, %s after %.2f s", trial, goal, ig::sim::toString(res.outcome),
+                 res.duration);
+      } catch (const std::runtime_error&) {
+        break;
+      }
+      std_msgs::Bool off;
+      off.data = false;
+      clutch_pub.publish(off);
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+  });
+  ROS_INFO("intentguide: simulation (%s scene, %s operator)", p.sim_scene.c_str(), p.sim_operator.c_str());
+  ros::spin();
+  stop = true;
+  worker.join();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "intentguide");
+  ros::NodeHandle pnh("~");
+  Params p;
+  pnh.param("sim", p.sim, p.sim);
+  pnh.param("config", p.config, p.config);
+  pnh.param("perception_config", p.perception_config, p.perception_config);
+  pnh.param("model", p.model, p.model);
+  pnh.param("frame_id", p.frame, p.frame);
+  pnh.param("ee_source", p.ee_source, p.ee_source);
+  pnh.param("ee_frame", p.ee_frame, p.ee_frame);
+  pnh.param("joint_names", p.joint_names, p.joint_names);
+  pnh.param("robot_output", p.robot_output, p.robot_output);
+  pnh.param("robot_rate_hz", p.robot_rate, p.robot_rate);
+  pnh.param("marker_rate_hz", p.marker_rate, p.marker_rate);
+  pnh.param("objects_timeout_s", p.objects_timeout, p.objects_timeout);
+  pnh.param("joints_timeout_s", p.joints_timeout, p.joints_timeout);
+  pnh.param("position_scale", p.position_scale, p.position_scale);
+  pnh.param("sim_scene", p.sim_scene, p.sim_scene);
+  pnh.param("sim_operator", p.sim_operator, p.sim_operator);
+  pnh.param("sim_seed", p.sim_seed, p.sim_seed);
+  try {
+    if (p.ee_source != "topic" && p.ee_source != "joints" && p.ee_source != "tf")
+      throw std::runtime_error("~ee_source must be topic, joints or tf, found '" + p.ee_source + "'");
+    if (p.robot_output != "joint_velocity" && p.robot_output != "twist" && p.robot_output != "both")
+      throw std::runtime_error("~robot_output must be joint_velocity, twist or both, found '" + p.robot_output + "'");
+    if (p.joint_names.size() != 6) throw std::runtime_error("~joint_names must list the 6 UR5 joints");
+    ig::runtime::BridgeConfig bc;
+    if (!p.config.empty()) bc.runtime = ig::runtime::loadRuntimeConfig(p.config);
+    bc.objects_timeout = p.objects_timeout;
+    bc.joints_timeout = p.joints_timeout;
+    bc.mapping.device_to_robot = bc.runtime.control.shaping.device_to_robot;
+    bc.mapping.position_scale = p.position_scale;
+    const std::string model = p.model.empty() ? ig::apps::shippedModel(true) : p.model;
+    Node node(pnh, p, bc, ig::intent::loadModel(model));
+    ROS_INFO("intentguide: model %s", model.c_str());
+    if (p.sim)
+      runSim(pnh, node);
+    else
+      runLive(pnh, node);
+  } catch (const std::exception& e) {
+    ROS_FATAL("intentguide: %s", e.what());
+    return 2;
+  }
+  return 0;
+}
