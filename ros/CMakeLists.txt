@@ -1,7 +1,7 @@
 # The ROS 1 node (no catkin: Debian's ROS packages ship pkg-config files). Only this folder
 # and apps/cmd_bag2trials.cpp include ROS headers.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(ROS REQUIRED IMPORTED_TARGET roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs tf2_ros)
+pkg_check_modules(ROS REQUIRED IMPORTED_TARGET GLOBAL roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs tf2_ros)
 
 add_executable(intentguide_node src/node.cpp)
 target_link_libraries(intentguide_node PRIVATE intentguide::runtime intentguide::sim intentguide::intent PkgConfig::ROS
@@ -29,3 +29,15 @@ target_link_libraries(intentguide_rosbag PUBLIC intentguide::core
                       PRIVATE ${INTENTGUIDE_ROSLZ4_LIBRARY} BZip2::BZip2 PkgConfig::ROS fmt::fmt intentguide::warnings)
 target_compile_options(intentguide_rosbag PRIVATE -Wno-conversion -Wno-shadow -Wno-old-style-cast -Wno-pedantic)
 set_target_properties(intentguide_rosbag PROPERTIES CXX_STANDARD 17 POSITION_INDEPENDENT_CODE ON)
+
+# A ROS package laid out in the build tree, so roslaunch finds the node without catkin:
+#   ROS_PACKAGE_PATH=build/ros:$ROS_PACKAGE_PATH roslaunch intentguide intentguide.launch sim:=true
+set(pkg ${CMAKE_BINARY_DIR}/ros/intentguide)
+file(MAKE_DIRECTORY ${pkg}/launch ${pkg}/config)
+configure_file(package.xml ${pkg}/package.xml COPYONLY)
+configure_file(launch/intentguide.launch ${pkg}/launch/intentguide.launch COPYONLY)
+configure_file(config/intentguide_node.yaml ${pkg}/config/intentguide_node.yaml COPYONLY)
+configure_file(${CMAKE_SOURCE_DIR}/config/intentguide.yaml ${pkg}/config/intentguide.yaml COPYONLY)
+configure_file(${CMAKE_SOURCE_DIR}/config/perception.yaml ${pkg}/config/perception.yaml COPYONLY)
+add_custom_command(TARGET intentguide_node POST_BUILD
+                   COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:intentguide_node> ${pkg}/intentguide_node)

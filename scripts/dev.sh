@@ -13,6 +13,8 @@ packages=(
   libeigen3-dev liborocos-kdl-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev
   libhdf5-dev libtorch-dev libopenblas0-pthread libpcl-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
+  ros-core libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libvisualization-msgs-dev
+  libtf2-ros-dev libroslz4-dev libbz2-dev python3-rosbag python3-std-msgs python3-geometry-msgs python3-sensor-msgs
 )
 
 install_deps() {

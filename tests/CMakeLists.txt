@@ -65,3 +65,26 @@ if(INTENTGUIDE_WITH_PCL)
   intentguide_test(test_tabletop perception/test_tabletop.cpp)
   target_link_libraries(test_tabletop PRIVATE intentguide::perception)
 endif()
+
+if(INTENTGUIDE_WITH_ROS)
+  # Links ROS: C++17 (ROS 1 message headers), its own main (finds or starts a ROS master).
+  add_executable(test_ros_node ros/test_node.cpp)
+  target_link_libraries(test_ros_node PRIVATE GTest::gtest PkgConfig::ROS Eigen3::Eigen intentguide::warnings)
+  target_compile_options(test_ros_node PRIVATE -Wno-conversion -Wno-shadow -Wno-old-style-cast -Wno-pedantic)
+  set_target_properties(test_ros_node PROPERTIES CXX_STANDARD 17)
+  target_compile_definitions(test_ros_node PRIVATE INTENTGUIDE_CLI="$<TARGET_FILE:intentguide>"
+                             INTENTGUIDE_NODE="$<TARGET_FILE:intentguide_node>")
+  add_dependencies(test_ros_node intentguide intentguide_node)
+  # One process for both tests: they share the master it finds or starts.
+  add_test(NAME ros_node COMMAND test_ros_node)
+  set_tests_properties(ros_node PROPERTIES TIMEOUT 180)
+endif()
+if(INTENTGUIDE_WITH_ROS)
+  # The launch file resolves: package found, node executable found, parameters file loads.
+  add_test(NAME ros_launch_file COMMAND roslaunch --args /intentguide intentguide intentguide.launch sim:=true)
+  set_tests_properties(ros_launch_file PROPERTIES ENVIRONMENT "ROS_PACKAGE_PATH=${CMAKE_BINARY_DIR}/ros;ROS_HOME=${CMAKE_BINARY_DIR}/ros-home"
+                       PASS_REGULAR_EXPRESSION "intentguide_node.*__name:=intentguide")
+endif()
+
+intentguide_test(test_bridge guidance/test_bridge.cpp)
+target_link_libraries(test_bridge PRIVATE intentguide::runtime)

@@ -97,7 +97,7 @@ const ControlOutput& SharedControl::step(double t, double dt, const Eigen::Vecto
   input_.count = std::clamp(count, 0, kMaxObjects);
   std::copy_n(objects, input_.count, input_.objects);
   input_.clutch = clutch;
-  bool inputs_ok = input_.ee_position.allFinite() && t - input_.ee_stamp <= config_.ee_timeout;
+  bool inputs_ok = input_.count > 0 && input_.ee_position.allFinite() && t - input_.ee_stamp <= config_.ee_timeout;
   for (int k = 0; inputs_ok && k < input_.count; ++k) inputs_ok = input_.objects[k].allFinite();
   if (inputs_ok && t + 1e-12 >= next_prediction_) {
     next_prediction_ = t + config_.prediction_period;
