@@ -88,3 +88,7 @@ endif()
 
 intentguide_test(test_bridge guidance/test_bridge.cpp)
 target_link_libraries(test_bridge PRIVATE intentguide::runtime)
+
+intentguide_test(test_soak guidance/test_soak.cpp)
+target_link_libraries(test_soak PRIVATE intentguide::runtime)
+target_compile_definitions(test_soak PRIVATE INTENTGUIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

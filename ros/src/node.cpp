@@ -96,6 +96,11 @@ class Node {
     w.wrench.force.y = out.control.force.y();
     w.wrench.force.z = out.control.force.z();
     force_pub_.publish(w);
+    if (out.control.fault != last_fault_) {  // each fault logged once, at its onset
+      if (out.control.fault != ig::runtime::Fault::None)
+        ROS_WARN("intentguide: %s: the handle force ramps to zero", ig::runtime::toString(out.control.fault));
+      last_fault_ = out.control.fault;
+    }
     if (++steps_ % 10 != 0) return;  // probabilities and goal at a tenth of the guidance rate
     std_msgs::Float32MultiArray probs;
     probs.layout.dim.resize(1);
@@ -197,6 +202,7 @@ class Node {
   std::unique_ptr<ig::runtime::TeleopBridge> bridge_;
   ros::Publisher force_pub_, prob_pub_, goal_pub_, marker_pub_, joint_vel_pub_, twist_pub_;
   long steps_{0};
+  ig::runtime::Fault last_fault_{ig::runtime::Fault::None};
 };
 
 // Real setup: subscribe, step the bridge on steady timers.

@@ -1,51 +1,25 @@
 // Proves the hot paths allocate nothing: a counting global operator new.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "intentguide/features/features.hpp"
 #include "intentguide/intent/engine.hpp"
 #include "intentguide/intent/predictor.hpp"
+#include "../support/counting_allocator.hpp"
 #include "reference_lstm.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-// The replacements below pair malloc with free on purpose; GCC's inliner (seen under ASan)
-// mistakes that for a new/free mismatch.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace intentguide;
 using namespace intentguide::intent;
 
 TEST(Allocation, TenThousandPredictionsAllocateNothing) {
   Rng rng(3);
-  auto net = std::make_shared<const Network>(testing_support::thesisNetwork(rng, 2));
+  auto net = std::make_shared<const Network>(intent::testing_support::thesisNetwork(rng, 2));
   InferenceEngine engine(net, 7, 40);
   features::FeatureExtractor fx({}, 7);
   features::WindowBuffer window(40, 7);
   std::vector<Eigen::Vector3d> objects(7, Eigen::Vector3d(0.5, 0.1, 0.05));
   std::vector<float> frame(14), in(7 * 40 * 2), out(7);
   const float mean[2] = {0.4f, 1.0f}, sd[2] = {0.2f, 0.5f};
-  const long before = g_allocations.load();
+  const long before = intentguide::testing_support::allocations();
   for (int i = 0; i < 10000; ++i) {
     Eigen::Vector3d ee(0.3 + 1e-5 * i, 0.1, 0.3);
     fx.update(ee, Eigen::Quaterniond::Identity(), objects.data(), 7, frame.data());
@@ -54,7 +28,7 @@ TEST(Allocation, TenThousandPredictionsAllocateNothing) {
     window.read(in.data(), mean, sd);
     ASSERT_EQ(engine.forward(in.data(), 7, 40, out.data()), EngineStatus::Ok);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(intentguide::testing_support::allocations() - before, 0);
   EXPECT_GT(out[0], 0.0f);
 }
 
@@ -64,7 +38,7 @@ TEST(Allocation, BaselineUpdatesAllocateNothingAfterReset) {
     auto p = make();
     p->reset(7);
     double probs[7];
-    const long before = g_allocations.load();
+    const long before = intentguide::testing_support::allocations();
     for (int i = 0; i < 10000; ++i) {
       Sample s;
       s.ee = Eigen::Vector3d(0.3 + 1e-5 * i, 0.1, 0.3);
@@ -72,6 +46,6 @@ TEST(Allocation, BaselineUpdatesAllocateNothingAfterReset) {
       s.count = 7;
       p->update(s, probs);
     }
-    EXPECT_EQ(g_allocations.load() - before, 0) << p->name();
+    EXPECT_EQ(intentguide::testing_support::allocations() - before, 0) << p->name();
   }
 }

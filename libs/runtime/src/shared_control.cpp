@@ -87,6 +87,13 @@ void SharedControl::reset(int num_objects) {
   next_prediction_ = 0.0;
 }
 
+void SharedControl::restartPrediction(int num_objects) {
+  if (num_objects < 1 || num_objects > max_objects_) throw std::invalid_argument("SharedControl: object count outside [1, max_objects]");
+  prediction_stage_.reset(num_objects);
+  prediction_ = {};
+  next_prediction_ = 0.0;
+}
+
 void SharedControl::setEePose(double stamp, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) noexcept {
   input_.ee_stamp = stamp;
   input_.ee_position = p;

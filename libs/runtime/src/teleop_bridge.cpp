@@ -39,10 +39,7 @@ void TeleopBridge::setObjects(double stamp, const std::vector<Eigen::Vector3d>& 
 const BridgeOutput& TeleopBridge::step(double t, double dt) noexcept {
   const bool fresh = t - objects_stamp_ <= config_.objects_timeout;
   const int count = fresh ? static_cast<int>(objects_.size()) : 0;
-  if (count != active_count_ && count > 0) {  // a new scene: restart the prediction (keeps the EE pose)
-    control_.reset(count);
-    control_.setEePose(ee_stamp_, ee_.position, ee_.orientation);
-  }
+  if (count != active_count_ && count > 0) control_.restartPrediction(count);  // a new scene: the force ramps, never jumps
   active_count_ = count;
   out_.control = control_.step(t, dt, objects_.data(), count, clutch_);
   out_.count = count;

@@ -93,6 +93,10 @@ class SharedControl {
 
   /// Starts a trial with `num_objects` objects.
   void reset(int num_objects);
+  /// A new scene mid-run (objects appeared or vanished): restarts the prediction for
+  /// `num_objects` objects but keeps the force shaper and the EE pose, so the force ramps
+  /// (stale prediction) instead of jumping. Allocation-free.
+  void restartPrediction(int num_objects);
 
   /// Records the newest EE pose (world) with its stamp (s).
   void setEePose(double stamp, const Eigen::Vector3d& position, const Eigen::Quaterniond& rotation) noexcept;
