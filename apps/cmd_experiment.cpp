@@ -66,10 +66,10 @@ int runCompletionTime(const ExperimentOptions& o) {
   fs::create_directories(out);
   nlohmann::ordered_json summary;
   std::string used;
-  std::string md = fmt::format("# Completion time with and without guidance\n\nScene `{}`, {} trials per operator, seed {}. Same seeded "
+  std::string md = fmt::format("# Completion time with and without guidance\n\nScene `{}`, {} trials per operator, seed {}, field `{}`. Same seeded "
                                "operators in both conditions; only the handle force differs.\n\n"
                                "| operator | no guidance [s] | guidance [s] | change | trials reached (no / with) | TPR (no / with) |\n|---|---|---|---|---|---|\n",
-                               o.scene, o.trials, o.seed);
+                               o.scene, o.trials, o.seed, o.field);
   report::Figure fig(2);
   ProgressBar bar("completion-time", static_cast<std::size_t>(2 * o.trials), "trial pairs", o.progress);
   for (const std::string profile_name : {"expert", "novice"}) {
@@ -87,8 +87,12 @@ int runCompletionTime(const ExperimentOptions& o) {
       runtime::SharedControlConfig sc;
       sc.shaping.device_to_robot = cfg.mapping.device_to_robot;
       sc.shaping.gain = o.gain;
+      sc.field = o.field == "harmonic" ? runtime::Field::Harmonic : runtime::Field::Potential;
       runtime::SharedControl control(makePredictor(o, static_cast<int>(scene.objects.size()), used), sc, static_cast<int>(scene.objects.size()));
       control.reset(static_cast<int>(scene.objects.size()));
+      std::vector<Object> start_objects;
+      scene.objectsAt(0.0, start_objects);
+      control.setScene(start_objects);  // harmonic: fields of the scene at its start
       std::vector<Eigen::Vector3d> centres;
       const double dt = 1.0 / cfg.device_rate;
       const sim::ForceSource guidance = [&](const sim::HandleState& s) {
@@ -163,6 +167,9 @@ void addExperiment(CLI::App& app, Registry& registry) {
       ->capture_default_str();
   cmd->add_option("--model", opt->model, "Intent model file (method lstm)");
   cmd->add_option("--gain", opt->gain, "Guidance gain")->check(CLI::Range(0.0, 3.0))->capture_default_str();
+  cmd->add_option("--field", opt->field, "Attractive field: potential (straight) or harmonic (around the other objects)")
+      ->check(CLI::IsMember({"potential", "harmonic"}))
+      ->capture_default_str();
   cmd->add_flag("--force", opt->force, "Replace an existing report");
   registry["experiment"] = [opt] { return runCompletionTime(*opt); };
 }

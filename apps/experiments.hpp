@@ -9,6 +9,7 @@ struct ExperimentOptions {
   std::uint64_t seed{1};
   int trials{20};
   double gain{1.0};
+  std::string field{"potential"};
   bool force{false};
   bool progress{true};
   bool print{true};

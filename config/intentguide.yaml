@@ -13,6 +13,13 @@ potential:
   sigma_m: 0.15
   threshold_m: 0.5             # dual_phase switch distance
   goal_radius_m: 0.01          # force tapers to zero inside
+field: potential              # potential (straight to the goal) | harmonic (around the other objects, no local minima)
+harmonic:                     # grid for field: harmonic, solved when a scene is set
+  workspace_min_m: [0, -0.7, 0]
+  workspace_max_m: [0.95, 0.7, 0.6]
+  resolution_m: 0.02
+  obstacle_padding_m: 0.02
+  max_iterations: 3000
 repulsion:                    # Khatib, from non-goal objects (off in thesis mode)
   enabled: false
   eta: 0.002                # N m^2

@@ -30,12 +30,16 @@ TEST(RuntimeConfig, ShippedFileIsTheDefaultsAndRoundTrips) {
   c.control.shaping.frame = guidance::ForceFrame::EeThenFixed;
   c.control.shaping.device_to_robot = Eigen::AngleAxisd(3.14159265358979, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   c.control.repulsion.enabled = true;
+  c.control.field = Field::Harmonic;
+  c.control.harmonic.resolution = 0.03;
   const RuntimeConfig back = parseRuntimeConfig(formatRuntimeConfig(c), "x.yaml");
   EXPECT_EQ(back.guidance_rate, 2000);
   EXPECT_EQ(back.control.potential.kind, guidance::PotentialKind::Gaussian);
   EXPECT_EQ(back.control.shaping.frame, guidance::ForceFrame::EeThenFixed);
   EXPECT_TRUE(back.control.shaping.device_to_robot.isApprox(c.control.shaping.device_to_robot, 1e-5));
   EXPECT_TRUE(back.control.repulsion.enabled);
+  EXPECT_EQ(back.control.field, Field::Harmonic);
+  EXPECT_DOUBLE_EQ(back.control.harmonic.resolution, 0.03);
   EXPECT_EQ(parseRuntimeConfig("", "empty.yaml").guidance_rate, 1000) << "empty file: defaults";
 }
 
@@ -47,6 +51,8 @@ TEST(RuntimeConfig, ErrorsNameFileLineAndKey) {
   EXPECT_THAT(err("shaping:\n  device_to_robot: [1, 0, 0]\n"), HasSubstr("9 numbers"));
   EXPECT_THAT(err("potential:\n  kind: harmonic9\n"), AllOf(HasSubstr("'potential.kind'"), HasSubstr("dual_phase")));
   EXPECT_THAT(err("repulsion:\n  enabled: perhaps\n"), HasSubstr("true or false"));
+  EXPECT_THAT(err("field: laplace\n"), AllOf(HasSubstr("'field'"), HasSubstr("potential or harmonic")));
+  EXPECT_THAT(err("harmonic:\n  workspace_min_m: [1, 0, 0]\n  workspace_max_m: [0.5, 1, 1]\n"), HasSubstr("must exceed"));
   EXPECT_THAT(err("estimate: [1, 2]\n"), HasSubstr("expected a mapping"));
   EXPECT_THAT(err("a: [\n"), HasSubstr("YAML syntax"));
   EXPECT_THAT(err("shaping:\n  gain: 5\n"), HasSubstr("max_gain"));

@@ -103,3 +103,52 @@ TEST(SharedControl, GuidanceShortensNoviceReachesInClosedLoop) {
   }
   EXPECT_LT(with, 0.95 * without) << "with " << with << " s, without " << without << " s";
 }
+
+namespace {
+// Always certain of object 0: isolates the field from the prediction.
+class FirstObject final : public intent::Predictor {
+ public:
+  [[nodiscard]] std::string name() const override { return "first"; }
+  void reset(int n) override { n_ = n; }
+  bool update(const intent::Sample&, double* probs) noexcept override {
+    for (int k = 0; k < n_; ++k) probs[k] = k == 0 ? 1.0 : 0.0;
+    return true;
+  }
+
+ private:
+  int n_{1};
+};
+}  // namespace
+
+// Field::Harmonic: the force bends around an object in the way; Field::Potential goes straight.
+TEST(SharedControl, HarmonicFieldSteersAroundTheObjectInTheWay) {
+  std::vector<Object> scene(2);
+  scene[0].center = Eigen::Vector3d(0.7, 0.0, 0.05);  // the goal
+  scene[1].center = Eigen::Vector3d(0.5, 0.0, 0.15);  // right in the way
+  scene[1].size = Eigen::Vector3d(0.08, 0.08, 0.3);
+  const std::vector<Eigen::Vector3d> centres{scene[0].center, scene[1].center};
+  const Eigen::Vector3d ee(0.3, 0.0, 0.15);
+  auto force = [&](Field field) {
+    SharedControlConfig c;
+    c.shaping.confidence_scaling = false;
+    c.field = field;
+    c.harmonic.resolution = 0.025;
+    SharedControl ctl(std::make_unique<FirstObject>(), c, 2);
+    ctl.reset(2);
+    ctl.setScene(scene);
+    Eigen::Vector3d f = Eigen::Vector3d::Zero();
+    double t = 0;
+    for (int i = 0; i < 300; ++i, t += 1e-3) {
+      ctl.setEePose(t, ee, Eigen::Quaterniond::Identity());
+      f = ctl.step(t, 1e-3, centres.data(), 2, true).force;
+    }
+    return f;
+  };
+  const Eigen::Vector3d straight = force(Field::Potential), around = force(Field::Harmonic);
+  ASSERT_GT(straight.norm(), 0.1);
+  ASSERT_GT(around.norm(), 0.1);
+  const Eigen::Vector3d to_goal = (scene[0].center - ee).normalized();
+  EXPECT_GT(straight.normalized().dot(to_goal), 0.999) << straight.transpose();
+  EXPECT_GT(around.x(), 0.0) << around.transpose();                          // still toward the goal's side
+  EXPECT_LT(around.normalized().dot(to_goal), 0.95) << around.transpose();  // but not through the obstacle
+}

@@ -50,6 +50,28 @@ RuntimeConfig parseRuntimeConfig(const std::string& yaml, const std::string& sou
                  {"goal_radius_m",
                   [&](const YAML::Node& m, const std::string& q) { p.goal_radius = r.number(m, q, 0.0, 0.5); }}});
           }},
+         {"field",
+          [&](const YAML::Node& n, const std::string& k) {
+            const std::string f = r.text(n, k);
+            if (f == "potential")
+              s.field = Field::Potential;
+            else if (f == "harmonic")
+              s.field = Field::Harmonic;
+            else
+              r.fail(n, k, "expected potential or harmonic, found '" + f + "'");
+          }},
+         {"harmonic",
+          [&](const YAML::Node& n, const std::string& k) {
+            auto& h = s.harmonic;
+            r.section(n, k,
+                      {{"workspace_min_m", [&](const YAML::Node& m, const std::string& q) { h.min = r.vector(m, q, 3, -10, 10); }},
+                       {"workspace_max_m", [&](const YAML::Node& m, const std::string& q) { h.max = r.vector(m, q, 3, -10, 10); }},
+                       {"resolution_m", [&](const YAML::Node& m, const std::string& q) { h.resolution = r.number(m, q, 0.005, 0.2); }},
+                       {"obstacle_padding_m",
+                        [&](const YAML::Node& m, const std::string& q) { h.obstacle_padding = r.number(m, q, 0.0, 0.3); }},
+                       {"max_iterations",
+                        [&](const YAML::Node& m, const std::string& q) { h.max_iterations = r.integer(m, q, 1, 1000000); }}});
+          }},
          {"repulsion",
           [&](const YAML::Node& n, const std::string& k) {
             auto& p = s.repulsion;
@@ -87,6 +109,8 @@ RuntimeConfig parseRuntimeConfig(const std::string& yaml, const std::string& sou
                   [&](const YAML::Node& m, const std::string& q) { p.confidence_scaling = r.boolean(m, q); }}});
           }}});
   });
+  if ((s.harmonic.min.array() >= s.harmonic.max.array()).any())
+    r.fail(root, "harmonic.workspace_max_m", "must exceed harmonic.workspace_min_m on every axis");
   if (s.shaping.gain > s.shaping.max_gain) r.fail(root, "shaping.gain", "must not exceed shaping.max_gain");
   if (s.shaping.max_force / s.shaping.fault_ramp_time > s.shaping.slew_rate)
     r.fail(root, "shaping.slew_rate_n_per_s", "too low for the fault ramp: max_force_n / fault_ramp_time_s must not exceed it");
@@ -120,6 +144,13 @@ std::string formatRuntimeConfig(const RuntimeConfig& c) {
       "  sigma_m: {:g}\n  threshold_m: {:g}             # dual_phase switch distance\n  goal_radius_m: {:g}          # force "
       "tapers to zero inside\n",
       s.potential.sigma, s.potential.threshold, s.potential.goal_radius);
+  const auto& h = s.harmonic;
+  y += fmt::format(
+      "field: {}              # potential (straight to the goal) | harmonic (around the other objects, no local minima)\n"
+      "harmonic:                     # grid for field: harmonic, solved when a scene is set\n  workspace_min_m: [{:g}, {:g}, {:g}]\n"
+      "  workspace_max_m: [{:g}, {:g}, {:g}]\n  resolution_m: {:g}\n  obstacle_padding_m: {:g}\n  max_iterations: {}\n",
+      toString(s.field), h.min.x(), h.min.y(), h.min.z(), h.max.x(), h.max.y(), h.max.z(), h.resolution, h.obstacle_padding,
+      h.max_iterations);
   y += fmt::format(
       "repulsion:                    # Khatib, from non-goal objects (off in thesis mode)\n  enabled: {}\n  eta: {:g}            "
       "    # N m^2\n  rho0_m: {:g}\n  max_force_n: {:g}\n",

@@ -18,6 +18,8 @@ const char* toString(Fault f) noexcept {
   return "?";
 }
 
+const char* toString(Field f) noexcept { return f == Field::Harmonic ? "harmonic" : "potential"; }
+
 PredictionStage::PredictionStage(std::unique_ptr<intent::Predictor> predictor, const intent::GoalEstimateConfig& estimate)
     : predictor_(std::move(predictor)), estimator_(estimate) {
   if (!predictor_) throw std::invalid_argument("PredictionStage: no predictor");
@@ -61,7 +63,10 @@ const ControlOutput& GuidanceStage::guide(double t, double dt, const InputSnapsh
   out_.goal = p.goal;
   out_.confidence = 0.0;
   if (fault == Fault::None && p.goal >= 0 && p.goal < in.count) {
-    world = guidance::attractiveForce(config_.potential, in.ee_position, in.objects[p.goal]);
+    if (config_.field == Field::Harmonic && fields_ && static_cast<int>(fields_->size()) == in.count)
+      world = (*fields_)[static_cast<std::size_t>(p.goal)].force(config_.potential, in.ee_position);
+    else
+      world = guidance::attractiveForce(config_.potential, in.ee_position, in.objects[p.goal]);
     for (int k = 0; k < in.count; ++k)
       if (k != p.goal) world += guidance::repulsiveForce(config_.repulsion, in.ee_position, in.objects[k]);
     out_.confidence = p.probabilities[p.goal];
@@ -85,6 +90,19 @@ void SharedControl::reset(int num_objects) {
   input_ = {};
   prediction_ = {};
   next_prediction_ = 0.0;
+}
+
+void SharedControl::setScene(const std::vector<Object>& objects) {
+  if (config_.field != Field::Harmonic) return;
+  auto fields = std::make_shared<HarmonicFields>();
+  fields->reserve(objects.size());
+  for (std::size_t g = 0; g < objects.size(); ++g) {
+    std::vector<Object> others;
+    for (std::size_t k = 0; k < objects.size(); ++k)
+      if (k != g) others.push_back(objects[k]);
+    fields->emplace_back(config_.harmonic, objects[g], others);
+  }
+  guidance_.setFields(std::move(fields));
 }
 
 void SharedControl::restartPrediction(int num_objects) {

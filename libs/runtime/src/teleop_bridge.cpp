@@ -32,8 +32,15 @@ void TeleopBridge::setJoints(double stamp, const robot::Joints& q, bool ee_from_
 }
 
 void TeleopBridge::setObjects(double stamp, const std::vector<Eigen::Vector3d>& centres) {
-  objects_.assign(centres.begin(), centres.begin() + std::min<std::ptrdiff_t>(centres.size(), kMaxObjects));
+  const auto n = static_cast<std::ptrdiff_t>(std::min(centres.size(), static_cast<std::size_t>(kMaxObjects)));
+  const bool new_scene = static_cast<std::size_t>(n) != objects_.size();
+  objects_.assign(centres.begin(), centres.begin() + n);
   objects_stamp_ = stamp;
+  if (new_scene && config_.runtime.control.field == Field::Harmonic) {  // solved here, off the guidance step
+    std::vector<Object> scene(objects_.size());
+    for (std::size_t k = 0; k < scene.size(); ++k) scene[k].center = objects_[k];
+    control_.setScene(scene);
+  }
 }
 
 const BridgeOutput& TeleopBridge::step(double t, double dt) noexcept {

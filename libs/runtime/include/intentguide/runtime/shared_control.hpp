@@ -5,12 +5,21 @@
 // safety rules. The threaded runtime runs the same two halves on two threads.
 #include <Eigen/Geometry>
 #include <memory>
+#include <vector>
 
+#include "intentguide/core/scene.hpp"
 #include "intentguide/guidance/force_shaper.hpp"
+#include "intentguide/guidance/harmonic.hpp"
 #include "intentguide/guidance/potentials.hpp"
 #include "intentguide/intent/predictor.hpp"
 
 namespace intentguide::runtime {
+
+/// How the attractive force finds its way: straight toward the goal (the configured
+/// potential's gradient), or along a harmonic field that bends around the other objects and
+/// has no local minima (direction from the field, magnitude from the potential law).
+enum class Field { Potential, Harmonic };
+[[nodiscard]] const char* toString(Field f) noexcept;
 
 struct SharedControlConfig {
   double prediction_period{0.01};   ///< s (thesis: 0.06)
@@ -20,7 +29,12 @@ struct SharedControlConfig {
   guidance::PotentialConfig potential{};
   guidance::RepulsionConfig repulsion{};
   guidance::ShapingConfig shaping{};
+  Field field{Field::Potential};
+  guidance::HarmonicConfig harmonic{};  ///< grid for Field::Harmonic
 };
+
+/// One harmonic field per object of a scene (object k as the goal, the others as obstacles).
+using HarmonicFields = std::vector<guidance::HarmonicField>;
 
 inline constexpr int kMaxObjects = 16;  ///< objects per scene the runtime is sized for
 
@@ -77,9 +91,13 @@ class GuidanceStage {
   /// Real-time safe: no allocation, no exceptions, no locks.
   const ControlOutput& guide(double t, double dt, const InputSnapshot& in, const PredictionResult& prediction) noexcept;
   [[nodiscard]] long faultCount(Fault f) const noexcept { return fault_counts_[static_cast<int>(f)]; }
+  /// Fields for Field::Harmonic; without them (or for another object count) the force
+  /// falls back to the straight potential.
+  void setFields(std::shared_ptr<const HarmonicFields> fields) noexcept { fields_ = std::move(fields); }
 
  private:
   SharedControlConfig config_;
+  std::shared_ptr<const HarmonicFields> fields_;
   guidance::ForceShaper shaper_;
   ControlOutput out_;
   long fault_counts_[6]{};
@@ -97,6 +115,10 @@ class SharedControl {
   /// `num_objects` objects but keeps the force shaper and the EE pose, so the force ramps
   /// (stale prediction) instead of jumping. Allocation-free.
   void restartPrediction(int num_objects);
+
+  /// With Field::Harmonic, solves one field per object of `objects` (allocates; about
+  /// 0.1-1 s per object, so call it when a scene is set up, not on the loop). Otherwise a no-op.
+  void setScene(const std::vector<Object>& objects);
 
   /// Records the newest EE pose (world) with its stamp (s).
   void setEePose(double stamp, const Eigen::Vector3d& position, const Eigen::Quaterniond& rotation) noexcept;

@@ -48,7 +48,8 @@ class TeleopBridge {
   void setEePose(double stamp, const Pose& ee) noexcept;  ///< world frame, s
   /// Joint state; with `ee_from_joints` the EE pose is its forward kinematics.
   void setJoints(double stamp, const robot::Joints& q, bool ee_from_joints);
-  /// Object centres (world); a change in their number restarts the prediction.
+  /// Object centres (world); a change in their number restarts the prediction and, with
+  /// Field::Harmonic, solves the fields of the new scene here (objects as default-size boxes).
   void setObjects(double stamp, const std::vector<Eigen::Vector3d>& centres);
 
   /// One guidance period at time t (s).
