@@ -69,6 +69,7 @@ void addBench(CLI::App& app, Registry& registry) {
 #endif
     const double macs = static_cast<double>(net->multiplyAdds(40, 7));
     std::vector<double> peaks;
+    peaks.reserve(5);
     for (int i = 0; i < 5; ++i) peaks.push_back(2.0 * intent::measureFmaPeakGflops());
     std::sort(peaks.begin(), peaks.end());
     const double peak = peaks[2];

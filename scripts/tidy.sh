@@ -4,10 +4,19 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [[ -f build/compile_commands.json ]] || { echo "run bash scripts/dev.sh build first" >&2; exit 2; }
-mapfile -t files < <(git ls-files 'libs/*/src/*.cpp' 'apps/*.cpp' 'ros/src/*.cpp')
-echo "clang-tidy: ${#files[@]} files"
-run-clang-tidy -p build -j "$(nproc)" -quiet -warnings-as-errors='*' "${files[@]/#/$PWD/}" 2>&1 \
-  | grep -v -E '^[0-9]+ warnings? (and [0-9]+ errors? )?generated\.$|^Suppressed [0-9]+ warnings|^Use -header-filter|^Use -system-headers' \
-  | tee build/clang-tidy.log
-# run-clang-tidy exits non-zero when any file had a finding (warnings are errors above).
-exit "${PIPESTATUS[0]}"
+# trainer.cpp is left out: clang 14 cannot parse LibTorch 1.13's headers in C++20 mode
+# (c10::IValue incomplete in ivalue_inl.h); GCC builds it with every warning as an error.
+mapfile -t files < <(git ls-files 'libs/*/src/*.cpp' 'apps/*.cpp' 'ros/src/*.cpp' | grep -v '^libs/training/src/trainer.cpp$')
+echo "clang-tidy: ${#files[@]} files, $(nproc) at a time"
+log=build/clang-tidy.log
+: > "$log"
+rc=0
+printf '%s\n' "${files[@]}" | xargs -P "$(nproc)" -I{} sh -c \
+  'out=$(clang-tidy -p build --quiet --warnings-as-errors="*" "{}" 2>&1) || { printf "%s\n" "$out" | grep -v -E "^[0-9]+ (warnings?|errors?)( and [0-9]+ errors?)? generated\.?$" >> '"$log"'; exit 1; }' \
+  || rc=$?
+if ((rc != 0)); then
+  cat "$log"
+  echo "clang-tidy: findings above (also in $log)"
+  exit 1
+fi
+echo "clang-tidy: no finding"

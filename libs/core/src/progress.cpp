@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <utility>
 
@@ -43,7 +44,7 @@ void ProgressBar::draw(bool final) {
   constexpr int width = 30;
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double frac = total_ > 0 ? static_cast<double>(done_) / static_cast<double>(total_) : 1.0;
-  const int filled = static_cast<int>(frac * width + 0.5);
+  const int filled = static_cast<int>(std::lround(frac * width));
   std::string bar(static_cast<std::size_t>(filled > width ? width : filled), '#');
   bar.resize(width, '.');
   std::string eta;

@@ -75,7 +75,7 @@ void YamlReader::section(const YAML::Node& n, const std::string& path, const std
   for (const auto& kv : n) {
     if (!kv.first.IsScalar()) fail(kv.first, path.empty() ? "<root>" : path, "keys must be plain names");
     const std::string k = kv.first.as<std::string>();
-    const std::string full = path.empty() ? k : path + "." + k;
+    const std::string full = path.empty() ? k : fmt::format("{}.{}", path, k);
     auto it = keys.find(k);
     if (it == keys.end()) fail(kv.first, full, "unknown key");
     it->second(kv.second, full);

@@ -134,7 +134,7 @@ inline float sigmoid(float v) noexcept { return 1.0f / (1.0f + fastExp(-v)); }
 inline float fastTanh(float v) noexcept { return 1.0f - 2.0f / (fastExp(2.0f * v) + 1.0f); }
 inline float hardSigmoid(float v) noexcept { return std::clamp(0.2f * v + 0.5f, 0.0f, 1.0f); }
 
-inline float activate(Activation a, float v) noexcept {
+[[maybe_unused]] inline float activate(Activation a, float v) noexcept {
   switch (a) {
     case Activation::Linear: return v;
     case Activation::Tanh: return fastTanh(v);

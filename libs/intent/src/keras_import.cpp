@@ -122,17 +122,17 @@ IntentModel importKeras(const std::string& path, const KerasImportOptions& optio
         x.return_sequences = c.value("return_sequences", false);
         std::vector<hsize_t> d;
         x.kernel = readDataset(g, names[0], d);
-        if (d.size() != 2 || d[1] != static_cast<hsize_t>(4 * x.units))
+        if (d.size() != 2 || d[1] != 4 * static_cast<hsize_t>(x.units))
           throw InputError(path, 0, layer_name, "kernel shape is not (input, 4*units)", "layer");
         x.input = static_cast<int>(d[0]);
         x.recurrent = readDataset(g, names[1], d);
-        if (d.size() != 2 || d[0] != static_cast<hsize_t>(x.units) || d[1] != static_cast<hsize_t>(4 * x.units))
+        if (d.size() != 2 || d[0] != static_cast<hsize_t>(x.units) || d[1] != 4 * static_cast<hsize_t>(x.units))
           throw InputError(path, 0, layer_name, "recurrent_kernel shape is not (units, 4*units)", "layer");
         if (bias) {
           x.bias = readDataset(g, names[2], d);
-          if (x.bias.size() != static_cast<std::size_t>(4 * x.units)) throw InputError(path, 0, layer_name, "bias is not 4*units long", "layer");
+          if (x.bias.size() != 4 * static_cast<std::size_t>(x.units)) throw InputError(path, 0, layer_name, "bias is not 4*units long", "layer");
         } else {
-          x.bias.assign(static_cast<std::size_t>(4 * x.units), 0.0f);
+          x.bias.assign(4 * static_cast<std::size_t>(x.units), 0.0f);
         }
         if (input_size == 0) input_size = x.input;
         out.emplace_back(std::move(x));

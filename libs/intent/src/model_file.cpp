@@ -124,7 +124,7 @@ IntentModel parseModel(const std::string& bytes, const std::string& source) {
         x.activation = activationFromString(l.at("activation").get<std::string>());
         x.recurrent_activation = activationFromString(l.at("recurrent_activation").get<std::string>());
         x.return_sequences = l.at("return_sequences").get<bool>();
-        const auto g = static_cast<std::size_t>(4 * x.units);
+        const auto g = 4 * static_cast<std::size_t>(x.units);
         x.kernel = take(static_cast<std::size_t>(x.input) * g, "LSTM kernel");
         x.recurrent = take(static_cast<std::size_t>(x.units) * g, "LSTM recurrent kernel");
         x.bias = take(g, "LSTM bias");

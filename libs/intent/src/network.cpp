@@ -38,7 +38,7 @@ Network::Network(int input_size, std::vector<Layer> layers) : input_size_(input_
     if (auto* l = std::get_if<LstmLayer>(&layers_[i])) {
       if (l->input != width) throw std::invalid_argument(fmt::format("network: layer {} (LSTM) expects {} inputs, previous layer gives {}", i, l->input, width));
       if (l->units <= 0) throw std::invalid_argument(fmt::format("network: layer {} (LSTM) has no units", i));
-      const auto g = static_cast<std::size_t>(4 * l->units);
+      const auto g = 4 * static_cast<std::size_t>(l->units);
       check(l->kernel.size(), static_cast<std::size_t>(l->input) * g, i, "LSTM kernel");
       check(l->recurrent.size(), static_cast<std::size_t>(l->units) * g, i, "LSTM recurrent kernel");
       check(l->bias.size(), g, i, "LSTM bias");

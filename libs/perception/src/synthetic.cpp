@@ -67,8 +67,9 @@ struct Sampler {
       const double t = 2 * std::numbers::pi * a / na;
       const Eigen::Vector3d radial = c.radius * (std::cos(t) * u + std::sin(t) * v);
       for (int k = 0; k <= nl; ++k) add(c.a + (len * k / nl) * w + radial);
-      for (int k = 1; k <= na / 4; ++k) {  // hemispherical caps
-        const double phi = 0.5 * std::numbers::pi * k / (na / 4);
+      const int rings = na / 4;
+      for (int k = 1; k <= rings; ++k) {  // hemispherical caps
+        const double phi = 0.5 * std::numbers::pi * k / rings;
         add(c.a - c.radius * std::sin(phi) * w + std::cos(phi) * radial);
         add(c.b + c.radius * std::sin(phi) * w + std::cos(phi) * radial);
       }

@@ -194,7 +194,10 @@ std::string Figure::svg() const {
       R"(<svg xmlns="http://www.w3.org/2000/svg" width="{0:.0f}" height="{1:.0f}" viewBox="0 0 {0:.0f} {1:.0f}" font-family="DejaVu Sans, Arial, sans-serif">)"
       "\n<rect width=\"100%\" height=\"100%\" fill=\"#fafafa\"/>\n",
       pw_ * cols, ph_ * std::max(rows, 1));
-  for (int i = 0; i < n; ++i) out += panels_[static_cast<std::size_t>(i)].render((i % cols) * pw_, (i / cols) * ph_, pw_, ph_);
+  for (int i = 0; i < n; ++i) {
+    const int row = i / cols, col = i % cols;  // grid position of panel i
+    out += panels_[static_cast<std::size_t>(i)].render(col * pw_, row * ph_, pw_, ph_);
+  }
   out += "</svg>\n";
   return out;
 }

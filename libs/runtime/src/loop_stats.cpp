@@ -20,7 +20,7 @@ TimingSummary summarise(std::vector<double> v) {
   s.samples = v.size();
   if (v.empty()) return s;
   std::sort(v.begin(), v.end());
-  auto at = [&](double q) { return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5))]; };
+  auto at = [&](double q) { return v[std::min(v.size() - 1, static_cast<std::size_t>(std::llround(q * static_cast<double>(v.size() - 1))))]; };
   s.p50_us = at(0.5);
   s.p99_us = at(0.99);
   s.max_us = v.back();
