@@ -27,40 +27,6 @@ struct DemoOptions {
   int trials{8};
 };
 
-// Probability of every object over time for one method, as the thesis's figures show it.
-report::Panel probabilityPanel(intent::Predictor& p, const Trial& raw, const std::string& title) {
-  const Trial t = resampleTrial(raw, 100.0);
-  report::Panel panel(title, "t [s]", "p(object)");
-  panel.setLimits(t.t.front(), t.t.back(), 0.0, 1.02);
-  const int n = t.num_objects;
-  // The labelled goal sequence, e.g. "goal 2 -> 3", in the title.
-  std::string goals = fmt::format("goal {}", t.goal.front());
-  for (std::size_t r = 1; r < t.rows(); ++r)
-    if (t.goal[r] != t.goal[r - 1]) goals += fmt::format(" -> {} at {:.1f} s", t.goal[r], t.t[r]);
-  panel = report::Panel(title + " (" + goals + ")", "t [s]", "p(object)");
-  panel.setLimits(t.t.front(), t.t.back(), 0.0, 1.02);
-  std::vector<report::Series> s(static_cast<std::size_t>(n));
-  for (int k = 0; k < n; ++k) {
-    s[static_cast<std::size_t>(k)].label = fmt::format("object {}", k);
-    s[static_cast<std::size_t>(k)].color = report::paletteColor(k);
-  }
-  p.reset(n);
-  std::vector<double> probs(static_cast<std::size_t>(n));
-  std::vector<Eigen::Vector3d> objs(static_cast<std::size_t>(n));
-  for (std::size_t r = 0; r < t.rows(); ++r) {
-    for (int k = 0; k < n; ++k) objs[static_cast<std::size_t>(k)] = t.object(r, k);
-    intent::Sample smp{t.t[r], t.ee_position[r], t.has_orientation ? t.ee_orientation[r] : Eigen::Quaterniond::Identity(),
-                       t.has_orientation, objs.data(), n};
-    p.update(smp, probs.data());
-    for (int k = 0; k < n; ++k) {
-      s[static_cast<std::size_t>(k)].x.push_back(t.t[r]);
-      s[static_cast<std::size_t>(k)].y.push_back(probs[static_cast<std::size_t>(k)]);
-    }
-  }
-  for (auto& x : s) panel.add(std::move(x));
-  return panel;
-}
-
 }  // namespace
 
 void addDemo(CLI::App& app, Registry& registry) {

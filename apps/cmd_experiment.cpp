@@ -1,5 +1,6 @@
-// Thesis experiments on the simulator. Implemented: completion-time (Table 5.7): the same
-// seeded operators reach with and without guidance; the difference is guidance alone.
+// Thesis experiments on the simulator: completion-time (Table 5.7): the same seeded operators
+// reach with and without guidance; the difference is guidance alone. objects and moving are
+// in cmd_experiment_suites.cpp.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -156,11 +157,13 @@ int runCompletionTime(const ExperimentOptions& o) {
 
 void addExperiment(CLI::App& app, Registry& registry) {
   auto opt = std::make_shared<ExperimentOptions>();
-  auto* cmd = app.add_subcommand("experiment", "Run a thesis experiment on the simulator and write a report");
-  cmd->add_option("name", opt->name, "Experiment")->required()->check(CLI::IsMember({"completion-time"}));
+  auto* cmd = app.add_subcommand("experiment",
+                                 "Run a thesis experiment on the simulator and write a report: completion-time (guidance vs none), "
+                                 "objects (3, 4, 7 objects), moving (moving objects, changes of mind)");
+  cmd->add_option("name", opt->name, "Experiment")->required()->check(CLI::IsMember({"completion-time", "objects", "moving"}));
   cmd->add_option("--out", opt->out, "Output directory")->required();
   cmd->add_option("--seed", opt->seed, "Seed")->capture_default_str();
-  cmd->add_option("--trials", opt->trials, "Trials per operator")->check(CLI::Range(2, 10000))->capture_default_str();
+  cmd->add_option("--trials", opt->trials, "Trials per operator (and scene)")->check(CLI::Range(2, 10000))->capture_default_str();
   cmd->add_option("--scene", opt->scene, "Scene")->check(CLI::IsMember(sim::sceneNames()))->capture_default_str();
   cmd->add_option("--method", opt->method, "Predictor driving the guidance")
       ->check(CLI::IsMember({"auto", "lstm", "bayes", "hmm", "closing", "nearest"}))
@@ -171,7 +174,7 @@ void addExperiment(CLI::App& app, Registry& registry) {
       ->check(CLI::IsMember({"potential", "harmonic"}))
       ->capture_default_str();
   cmd->add_flag("--force", opt->force, "Replace an existing report");
-  registry["experiment"] = [opt] { return runCompletionTime(*opt); };
+  registry["experiment"] = [opt] { return opt->name == "completion-time" ? runCompletionTime(*opt) : runIntentSuites(*opt); };
 }
 
 }  // namespace intentguide::apps

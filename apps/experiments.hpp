@@ -1,4 +1,7 @@
 #pragma once
+#include "intentguide/core/trial.hpp"
+#include "intentguide/intent/predictor.hpp"
+#include "intentguide/report/svg_plot.hpp"
 #include <cstdint>
 #include <string>
 
@@ -19,5 +22,17 @@ struct ExperimentOptions {
 /// Table 5.7): writes OUT/summary.json ({"completion_time_s": {"<operator>": {"guidance",
 /// "no_guidance", "guidance_sd", "no_guidance_sd", "trials"}}}), summary.md and an SVG.
 int runCompletionTime(const ExperimentOptions& options);
+
+/// Prediction without guidance on held-out simulated suites, every method causal (thesis
+/// §5.4): `objects` = 3, 4 (training) and 7 objects (thesis: 94.7 % with 7); `moving` = the
+/// dynamic scene with moving objects and the operators' changes of mind (Fig. 5.3): TPR plus
+/// how often and how fast the prediction follows a change of goal. Writes OUT/summary.json
+/// ({"experiment", "suites": [{"scene", "operator", "trials", "results": [{"method",
+/// "tpr_pooled", "earliness_s", "switches_per_trial", "goal_changes", "goal_changes_followed",
+/// "switch_latency_median_s"}]}]}), summary.md and SVG figures.
+int runIntentSuites(const ExperimentOptions& options);
+
+/// Probability of every object over time for one method, as the thesis's figures show it.
+[[nodiscard]] report::Panel probabilityPanel(intent::Predictor& predictor, const Trial& trial, const std::string& title);
 
 }  // namespace intentguide::apps

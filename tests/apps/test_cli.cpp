@@ -143,3 +143,24 @@ TEST_F(Cli, ShippedPerceptionConfigIsTheDefault) {
   const CliRun check = run("config --perception " + (fs::path(INTENTGUIDE_SOURCE_DIR) / "config/perception.yaml").string());
   EXPECT_EQ(check.output, r.output);
 }
+
+TEST_F(Cli, IntentExperimentsWriteTheirSummaries) {
+  const CliRun objects = run("experiment objects --trials 2 --seed 9300 --out " + (dir_ / "objects").string());
+  ASSERT_EQ(objects.code, 0) << objects.output;
+  const std::string js = slurp(dir_ / "objects" / "summary.json");
+  for (const char* key : {"\"experiment\": \"objects\"", "\"scene\": \"objects3\"", "\"scene\": \"objects7\"", "\"tpr_pooled\"",
+                          "\"method\": \"lstm\"", "\"method\": \"nearest\""})
+    EXPECT_THAT(js, HasSubstr(key));
+  EXPECT_TRUE(fs::exists(dir_ / "objects" / "tpr.svg"));
+  EXPECT_TRUE(fs::exists(dir_ / "objects" / "objects7_novice.svg"));
+  const CliRun again = run("experiment objects --trials 2 --seed 9300 --out " + (dir_ / "objects").string());
+  EXPECT_NE(again.code, 0);
+  EXPECT_THAT(again.output, HasSubstr("refusing to overwrite"));
+
+  const CliRun moving = run("experiment moving --trials 2 --seed 9301 --out " + (dir_ / "moving").string());
+  ASSERT_EQ(moving.code, 0) << moving.output;
+  const std::string mj = slurp(dir_ / "moving" / "summary.json");
+  EXPECT_THAT(mj, HasSubstr("\"scene\": \"dynamic\""));
+  EXPECT_THAT(mj, HasSubstr("\"switch_latency_median_s\""));
+  EXPECT_THAT(mj, HasSubstr("\"goal_changes_followed\""));
+}

@@ -116,3 +116,35 @@ TEST(Evaluation, PerfectOracleScoresOneAndEarlinessIsTheFirstScoredSample) {
   EXPECT_TRUE(s.settled);
   EXPECT_NEAR(s.earliness, 0.39, 1e-9);
 }
+
+// A reach toward object 0 that turns to object 1 at 1.5 s: the switch latency is the time from
+// the label change until the prediction is on object 1 and stays there.
+TEST(Evaluation, SwitchLatencyFollowsAChangeOfMind) {
+  Trial t;
+  t.num_objects = 2;
+  Eigen::Vector3d ee(0, 0, 0.3);
+  for (int i = 0; i < 400; ++i) {
+    t.t.push_back(i * 0.01);
+    const bool second = i >= 150;
+    ee += Eigen::Vector3d(second ? -0.004 : 0.002, 0, 0);
+    t.ee_position.push_back(ee);
+    t.goal.push_back(second ? 1 : 0);
+    t.object_position.emplace_back(1.0, 0, 0.3);
+    t.object_position.emplace_back(-1.0, 0, 0.3);
+  }
+  auto closing = makeClosing();
+  const TrialScore s = evaluateTrial(*closing, t);
+  EXPECT_EQ(s.goal_changes, 1);
+  ASSERT_EQ(s.switch_latencies.size(), 1u);
+  EXPECT_GT(s.switch_latencies[0], 0.0);
+  EXPECT_LT(s.switch_latencies[0], 1.0);
+  const MethodScore m = evaluateMethod(*closing, {t, t});
+  EXPECT_EQ(m.goal_changes, 2);
+  EXPECT_EQ(m.goal_changes_followed, 2);
+  EXPECT_DOUBLE_EQ(m.switch_latency_median_s, s.switch_latencies[0]);
+  // A predictor that never moves off object 0 does not follow the change.
+  auto nearest = makeNearest();
+  Trial far = t;
+  for (std::size_t r = 0; r < far.rows(); ++r) far.object_position[2 * r + 1] = Eigen::Vector3d(-50, 0, 0.3);
+  EXPECT_EQ(evaluateTrial(*nearest, far).switch_latencies.size(), 0u);
+}

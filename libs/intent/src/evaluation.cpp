@@ -1,5 +1,6 @@
 #include "intentguide/intent/evaluation.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace intentguide::intent {
@@ -16,6 +17,11 @@ TrialScore evaluateTrial(Predictor& predictor, const Trial& raw, const Evaluatio
   std::vector<Eigen::Vector3d> objects(static_cast<std::size_t>(n));
   double last_wrong = -1.0;  // time of the last wrong scored row
   bool any_scored = false;
+  double change_at = -1.0, right_since = -1.0;  // the open goal change, and since when the prediction is right
+  auto closeChange = [&] {
+    if (change_at >= 0.0 && right_since >= 0.0) score.switch_latencies.push_back(right_since - change_at);
+    change_at = right_since = -1.0;
+  };
   for (std::size_t r = 0; r < trial.rows(); ++r) {
     for (int k = 0; k < n; ++k) objects[static_cast<std::size_t>(k)] = trial.object(r, k);
     Sample s;
@@ -27,6 +33,15 @@ TrialScore evaluateTrial(Predictor& predictor, const Trial& raw, const Evaluatio
     s.count = n;
     predictor.update(s, probs.data());
     const int predicted = estimator.update(probs.data(), n);
+    if (r > 0 && trial.goal[r] >= 0 && trial.goal[r - 1] >= 0 && trial.goal[r] != trial.goal[r - 1]) {
+      closeChange();
+      ++score.goal_changes;
+      change_at = trial.t[r];
+    }
+    if (change_at >= 0.0) {
+      if (predicted != trial.goal[r]) right_since = -1.0;
+      else if (right_since < 0.0) right_since = trial.t[r];
+    }
     if (static_cast<int>(r) < config.window - 1 || trial.goal[r] < 0) continue;
     any_scored = true;
     ++score.scored_rows;
@@ -36,6 +51,7 @@ TrialScore evaluateTrial(Predictor& predictor, const Trial& raw, const Evaluatio
       last_wrong = trial.t[r];
     }
   }
+  closeChange();
   score.switches = estimator.switches();
   score.tpr = score.scored_rows > 0 ? static_cast<double>(score.correct_rows) / score.scored_rows : 0.0;
   score.settled = any_scored && last_wrong < trial.t.back();
@@ -48,6 +64,7 @@ MethodScore evaluateMethod(Predictor& predictor, const std::vector<Trial>& trial
   MethodScore m;
   m.method = predictor.name();
   long scored = 0, correct = 0;
+  std::vector<double> latencies;
   for (const auto& t : trials) {
     TrialScore s = evaluateTrial(predictor, t, config);
     scored += s.scored_rows;
@@ -55,6 +72,9 @@ MethodScore evaluateMethod(Predictor& predictor, const std::vector<Trial>& trial
     m.tpr_mean += s.tpr;
     m.earliness_s += s.earliness;
     m.switches_per_trial += s.switches;
+    m.goal_changes += s.goal_changes;
+    m.goal_changes_followed += static_cast<int>(s.switch_latencies.size());
+    latencies.insert(latencies.end(), s.switch_latencies.begin(), s.switch_latencies.end());
     m.per_trial.push_back(std::move(s));
   }
   m.trials = static_cast<int>(trials.size());
@@ -62,6 +82,10 @@ MethodScore evaluateMethod(Predictor& predictor, const std::vector<Trial>& trial
     m.tpr_mean /= m.trials;
     m.earliness_s /= m.trials;
     m.switches_per_trial /= m.trials;
+  }
+  if (!latencies.empty()) {
+    std::nth_element(latencies.begin(), latencies.begin() + static_cast<std::ptrdiff_t>(latencies.size() / 2), latencies.end());
+    m.switch_latency_median_s = latencies[latencies.size() / 2];
   }
   m.tpr_pooled = scored > 0 ? static_cast<double>(correct) / static_cast<double>(scored) : 0.0;
   return m;

@@ -23,6 +23,8 @@ struct TrialScore {
   bool settled{false};        ///< right at the end of the trial
   int switches{0};            ///< changes of the predicted goal
   double duration{0.0};       ///< s
+  int goal_changes{0};        ///< changes of the labelled goal within the trial (the operator changed their mind)
+  std::vector<double> switch_latencies;  ///< s from each followed goal change until the prediction is right and stays right
 };
 
 struct MethodScore {
@@ -32,6 +34,9 @@ struct MethodScore {
   double tpr_mean{0.0};       ///< mean of per-trial TPR
   double earliness_s{0.0};    ///< mean
   double switches_per_trial{0.0};
+  int goal_changes{0};               ///< over all trials
+  int goal_changes_followed{0};      ///< the prediction reached the new goal before the next change or the end
+  double switch_latency_median_s{0.0};  ///< median over the followed changes (0 when none)
   std::vector<TrialScore> per_trial;
 };
 
