@@ -27,7 +27,8 @@ void addBag2Trials(CLI::App& app, Registry& registry) {
   cmd->add_option("--ee-topic", o->ee, "geometry_msgs/PoseStamped EE pose (default /intentguide/ee/pose)");
   cmd->add_option("--objects-topic", o->objects, "geometry_msgs/PoseArray objects (default /intentguide/objects)");
   cmd->add_option("--clutch-topic", o->clutch, "std_msgs/Bool clutch: one trial per press (default /intentguide/handle/clutch)");
-  cmd->add_option("--goal-topic", o->goal, "std_msgs/Int32 intended object (default /intentguide/sim/goal; else nearest at the end)");
+  cmd->add_option("--goal-topic", o->goal,
+                  "std_msgs/Int32 intended object (default /intentguide/sim/goal; else nearest at the end)");
   registry["bag2trials"] = [o] {
 #ifndef INTENTGUIDE_HAVE_ROS
     (void)o;
@@ -40,8 +41,9 @@ void addBag2Trials(CLI::App& app, Registry& registry) {
     if (!o->goal.empty()) opt.topics.goal = o->goal;
     const auto trials = rosbridge::bagToTrials(o->bag, opt);
     if (trials.empty())
-      throw InputError(o->bag, 0, "", fmt::format("no trial found: no {} poses while the clutch was pressed and objects were known",
-                                                  opt.topics.ee));
+      throw InputError(
+          o->bag, 0, "",
+          fmt::format("no trial found: no {} poses while the clutch was pressed and objects were known", opt.topics.ee));
     namespace fs = std::filesystem;
     fs::create_directories(o->out);
     const std::string stem = fs::path(o->bag).stem().string();

@@ -5,12 +5,12 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include <thread>
 #include "commands.hpp"
 #include "intentguide/intent/engine.hpp"
 #include "intentguide/intent/fma_peak.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/runtime/threaded_runtime.hpp"
-#include <thread>
 #ifdef INTENTGUIDE_HAVE_TORCH
 #include "intentguide/training/trainer.hpp"
 #endif
@@ -43,7 +43,9 @@ void addBench(CLI::App& app, Registry& registry) {
   auto opt = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("bench", "Time the intent engine against LibTorch and the FMA bound (medians, one run)");
   cmd->add_flag("--json", opt->json, "Print one JSON object");
-  cmd->add_option("--loop-seconds", opt->loop_seconds, "Length of the threaded loop run (s)")->check(CLI::Range(0.5, 600.0))->capture_default_str();
+  cmd->add_option("--loop-seconds", opt->loop_seconds, "Length of the threaded loop run (s)")
+      ->check(CLI::Range(0.5, 600.0))
+      ->capture_default_str();
   cmd->add_option("--reps", opt->reps, "Timed repetitions per figure")->check(CLI::Range(5, 100000))->capture_default_str();
   registry["bench"] = [opt] {
     intent::enableFlushToZero();

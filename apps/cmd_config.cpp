@@ -11,7 +11,8 @@ namespace intentguide::apps {
 void addConfig(CLI::App& app, Registry& registry) {
   auto file = std::make_shared<std::string>();
   auto perception = std::make_shared<bool>(false);
-  auto* cmd = app.add_subcommand("config", "Print the default runtime configuration, or check FILE and print its effective values");
+  auto* cmd =
+      app.add_subcommand("config", "Print the default runtime configuration, or check FILE and print its effective values");
   cmd->add_option("file", *file, "YAML configuration to check");
   cmd->add_flag("--perception", *perception, "the perception configuration (config/perception.yaml) instead");
   registry["config"] = [file, perception] {

@@ -38,8 +38,10 @@ void addDemo(CLI::App& app, Registry& registry) {
   registry["demo"] = [opt] {
     const auto t_start = std::chrono::steady_clock::now();
     fs::create_directories(opt->out);
-    fmt::print("intentguide demo: a simulated UR5 teleoperated through a haptic handle by simulated operators;\n"
-               "every intent method is run causally on held-out trials (seeds {}+).\n\n", opt->seed);
+    fmt::print(
+        "intentguide demo: a simulated UR5 teleoperated through a haptic handle by simulated operators;\n"
+        "every intent method is run causally on held-out trials (seeds {}+).\n\n",
+        opt->seed);
     std::unique_ptr<intent::IntentModel> model;
     try {
       model = std::make_unique<intent::IntentModel>(intent::loadModel(shippedModel(true)));
@@ -49,12 +51,13 @@ void addDemo(CLI::App& app, Registry& registry) {
     nlohmann::ordered_json summary;
     summary["seed"] = opt->seed;
     summary["suites"] = nlohmann::ordered_json::array();
-    std::string md = "# intentguide demo report\n\nHeld-out simulated trials (seeds never used for training), every method causal.\n"
-                     "TPR = share of rows, from the first full 40-sample window on, whose predicted goal is the row's goal.\n\n"
-                     "| scene | operator | trials | reached | mean time [s] | method | TPR pooled | earliness [s] | switches/trial |\n"
-                     "|---|---|---|---|---|---|---|---|---|\n";
-    fmt::print("{:<9} {:<7} {:>6} {:>8} {:>9}  {:<8} {:>10} {:>13} {:>9}\n", "scene", "operator", "trials", "reached", "time [s]", "method",
-               "TPR", "earliness [s]", "switches");
+    std::string md =
+        "# intentguide demo report\n\nHeld-out simulated trials (seeds never used for training), every method causal.\n"
+        "TPR = share of rows, from the first full 40-sample window on, whose predicted goal is the row's goal.\n\n"
+        "| scene | operator | trials | reached | mean time [s] | method | TPR pooled | earliness [s] | switches/trial |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
+    fmt::print("{:<9} {:<7} {:>6} {:>8} {:>9}  {:<8} {:>10} {:>13} {:>9}\n", "scene", "operator", "trials", "reached", "time [s]",
+               "method", "TPR", "earliness [s]", "switches");
     std::uint64_t seed = opt->seed;
     for (const std::string scene : {"training", "random", "objects3", "objects7", "dynamic"})
       for (const std::string profile : {"expert", "novice"}) {
@@ -85,20 +88,26 @@ void addDemo(CLI::App& app, Registry& registry) {
         methods.push_back(intent::makeHmm());
         methods.push_back(intent::makeClosing());
         methods.push_back(intent::makeNearest());
-        nlohmann::ordered_json suite{{"scene", scene}, {"operator", profile}, {"trials", trials.size()}, {"reached", reached},
+        nlohmann::ordered_json suite{{"scene", scene},
+                                     {"operator", profile},
+                                     {"trials", trials.size()},
+                                     {"reached", reached},
                                      {"mean_time_s", time / static_cast<double>(trials.size())}};
         suite["results"] = nlohmann::ordered_json::array();
         bool first = true;
         for (auto& m : methods) {
           const intent::MethodScore sc = intent::evaluateMethod(*m, trials);
-          suite["results"].push_back({{"method", sc.method}, {"tpr_pooled", sc.tpr_pooled}, {"tpr_mean", sc.tpr_mean},
-                                      {"earliness_s", sc.earliness_s}, {"switches_per_trial", sc.switches_per_trial}});
-          fmt::print("{:<9} {:<7} {:>6} {:>8} {:>9}  {:<8} {:>9.1f}% {:>13.2f} {:>9.2f}\n", first ? scene : "", first ? profile : "",
-                     first ? fmt::format("{}", trials.size()) : "", first ? fmt::format("{}", reached) : "",
-                     first ? fmt::format("{:.2f}", time / static_cast<double>(trials.size())) : "", sc.method, 100 * sc.tpr_pooled,
-                     sc.earliness_s, sc.switches_per_trial);
-          md += fmt::format("| {} | {} | {} | {} | {:.2f} | {} | {:.1f}% | {:.2f} | {:.2f} |\n", scene, profile, trials.size(), reached,
-                            time / static_cast<double>(trials.size()), sc.method, 100 * sc.tpr_pooled, sc.earliness_s,
+          suite["results"].push_back({{"method", sc.method},
+                                      {"tpr_pooled", sc.tpr_pooled},
+                                      {"tpr_mean", sc.tpr_mean},
+                                      {"earliness_s", sc.earliness_s},
+                                      {"switches_per_trial", sc.switches_per_trial}});
+          fmt::print("{:<9} {:<7} {:>6} {:>8} {:>9}  {:<8} {:>9.1f}% {:>13.2f} {:>9.2f}\n", first ? scene : "",
+                     first ? profile : "", first ? fmt::format("{}", trials.size()) : "", first ? fmt::format("{}", reached) : "",
+                     first ? fmt::format("{:.2f}", time / static_cast<double>(trials.size())) : "", sc.method,
+                     100 * sc.tpr_pooled, sc.earliness_s, sc.switches_per_trial);
+          md += fmt::format("| {} | {} | {} | {} | {:.2f} | {} | {:.1f}% | {:.2f} | {:.2f} |\n", scene, profile, trials.size(),
+                            reached, time / static_cast<double>(trials.size()), sc.method, 100 * sc.tpr_pooled, sc.earliness_s,
                             sc.switches_per_trial);
           first = false;
         }
@@ -123,14 +132,17 @@ void addDemo(CLI::App& app, Registry& registry) {
       std::ifstream in(fs::path(ct.out) / "summary.json");
       const nlohmann::ordered_json r = nlohmann::ordered_json::parse(in);
       summary["completion_time"] = r;
-      fmt::print("\ncompletion time, same seeded operators, guidance driven by '{}' ({} trials each):\n", r.value("method", ""), ct.trials);
-      md += "\n## Completion time with and without guidance\n\n| operator | no guidance [s] | guidance [s] | change |\n|---|---|---|---|\n";
+      fmt::print("\ncompletion time, same seeded operators, guidance driven by '{}' ({} trials each):\n", r.value("method", ""),
+                 ct.trials);
+      md +=
+          "\n## Completion time with and without guidance\n\n| operator | no guidance [s] | guidance [s] | change "
+          "|\n|---|---|---|---|\n";
       for (const auto& [op, v] : r.at("completion_time_s").items()) {
         const double a = v.at("no_guidance").get<double>(), b = v.at("guidance").get<double>();
-        fmt::print("  {:<7} {:.2f} ± {:.2f} s  ->  {:.2f} ± {:.2f} s  ({:+.1f}%)\n", op, a, v.at("no_guidance_sd").get<double>(), b,
-                   v.at("guidance_sd").get<double>(), 100 * (b / a - 1));
-        md += fmt::format("| {} | {:.2f} ± {:.2f} | {:.2f} ± {:.2f} | {:+.1f}% |\n", op, a, v.at("no_guidance_sd").get<double>(), b,
-                          v.at("guidance_sd").get<double>(), 100 * (b / a - 1));
+        fmt::print("  {:<7} {:.2f} ± {:.2f} s  ->  {:.2f} ± {:.2f} s  ({:+.1f}%)\n", op, a, v.at("no_guidance_sd").get<double>(),
+                   b, v.at("guidance_sd").get<double>(), 100 * (b / a - 1));
+        md += fmt::format("| {} | {:.2f} ± {:.2f} | {:.2f} ± {:.2f} | {:+.1f}% |\n", op, a, v.at("no_guidance_sd").get<double>(),
+                          b, v.at("guidance_sd").get<double>(), 100 * (b / a - 1));
       }
       md += "\n![completion time](completion_time/completion_time.svg)\n";
     }

@@ -15,7 +15,6 @@
 namespace intentguide::apps {
 namespace fs = std::filesystem;
 
-
 void addEvaluate(CLI::App& app, Registry& registry) {
   struct Options {
     std::vector<std::string> trials;
@@ -34,7 +33,9 @@ void addEvaluate(CLI::App& app, Registry& registry) {
   cmd->add_option("--window", opt->config.window, "Window (samples): rows are scored from the first full window")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  cmd->add_option("--hysteresis", opt->config.estimate.hysteresis, "Goal switch margin")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  cmd->add_option("--hysteresis", opt->config.estimate.hysteresis, "Goal switch margin")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   cmd->add_flag("--json", opt->json, "Print one JSON object");
   registry["evaluate"] = [opt] {
     const std::vector<Trial> trials = loadTrialInputs(opt->trials, "--trials");
@@ -46,7 +47,8 @@ void addEvaluate(CLI::App& app, Registry& registry) {
       const std::string model = opt->model.empty() ? shippedModel(orientation) : opt->model;
       intent::IntentModel m = intent::loadModel(model);
       if (m.feature_mode == features::FeatureMode::EeAxis && !orientation)
-        throw InputError(model, 0, "--model", "model uses the EE-axis feature but some trials have no orientation (use a heading model)", "option");
+        throw InputError(model, 0, "--model",
+                         "model uses the EE-axis feature but some trials have no orientation (use a heading model)", "option");
       int max_objects = 1;
       for (const auto& t : trials) max_objects = std::max(max_objects, t.num_objects);
       opt->config.window = m.window;
@@ -71,8 +73,8 @@ void addEvaluate(CLI::App& app, Registry& registry) {
                                   {"earliness_s", s.earliness_s},
                                   {"switches_per_trial", s.switches_per_trial}});
       } else {
-        fmt::print("{:<10} {:>8} {:>9.2f}% {:>8.2f}% {:>13.2f} {:>10.2f}\n", s.method, s.trials, 100 * s.tpr_pooled, 100 * s.tpr_mean,
-                   s.earliness_s, s.switches_per_trial);
+        fmt::print("{:<10} {:>8} {:>9.2f}% {:>8.2f}% {:>13.2f} {:>10.2f}\n", s.method, s.trials, 100 * s.tpr_pooled,
+                   100 * s.tpr_mean, s.earliness_s, s.switches_per_trial);
       }
     }
     if (opt->json) fmt::print("{}\n", out.dump());

@@ -30,7 +30,8 @@ constexpr int kMaxObjectsInScenes = 12;
 
 std::unique_ptr<intent::Predictor> makePredictor(const ExperimentOptions& o, int max_objects, std::string& used) {
   std::string method = o.method;
-  if (method == "auto") method = (!o.model.empty() || fs::exists(fs::path(INTENTGUIDE_MODEL_DIR) / "intent_ee_axis.igm")) ? "lstm" : "bayes";
+  if (method == "auto")
+    method = (!o.model.empty() || fs::exists(fs::path(INTENTGUIDE_MODEL_DIR) / "intent_ee_axis.igm")) ? "lstm" : "bayes";
   used = method;
   if (method == "lstm") {
     // Read and verified once per run, not once per trial.
@@ -67,10 +68,12 @@ int runCompletionTime(const ExperimentOptions& o) {
   fs::create_directories(out);
   nlohmann::ordered_json summary;
   std::string used;
-  std::string md = fmt::format("# Completion time with and without guidance\n\nScene `{}`, {} trials per operator, seed {}, field `{}`. Same seeded "
-                               "operators in both conditions; only the handle force differs.\n\n"
-                               "| operator | no guidance [s] | guidance [s] | change | trials reached (no / with) | TPR (no / with) |\n|---|---|---|---|---|---|\n",
-                               o.scene, o.trials, o.seed, o.field);
+  std::string md = fmt::format(
+      "# Completion time with and without guidance\n\nScene `{}`, {} trials per operator, seed {}, field `{}`. Same seeded "
+      "operators in both conditions; only the handle force differs.\n\n"
+      "| operator | no guidance [s] | guidance [s] | change | trials reached (no / with) | TPR (no / with) "
+      "|\n|---|---|---|---|---|---|\n",
+      o.scene, o.trials, o.seed, o.field);
   report::Figure fig(2);
   ProgressBar bar("completion-time", static_cast<std::size_t>(2 * o.trials), "trial pairs", o.progress);
   for (const std::string profile_name : {"expert", "novice"}) {
@@ -89,7 +92,8 @@ int runCompletionTime(const ExperimentOptions& o) {
       sc.shaping.device_to_robot = cfg.mapping.device_to_robot;
       sc.shaping.gain = o.gain;
       sc.field = o.field == "harmonic" ? runtime::Field::Harmonic : runtime::Field::Potential;
-      runtime::SharedControl control(makePredictor(o, static_cast<int>(scene.objects.size()), used), sc, static_cast<int>(scene.objects.size()));
+      runtime::SharedControl control(makePredictor(o, static_cast<int>(scene.objects.size()), used), sc,
+                                     static_cast<int>(scene.objects.size()));
       control.reset(static_cast<int>(scene.objects.size()));
       std::vector<Object> start_objects;
       scene.objectsAt(0.0, start_objects);
@@ -111,8 +115,11 @@ int runCompletionTime(const ExperimentOptions& o) {
       reached_with += b.outcome == sim::TrialOutcome::Reached;
       bar.tick();
     }
-    summary["completion_time_s"][profile_name] = {{"guidance", mean(with)}, {"no_guidance", mean(without)}, {"guidance_sd", sd(with)},
-                                                  {"no_guidance_sd", sd(without)}, {"trials", o.trials}};
+    summary["completion_time_s"][profile_name] = {{"guidance", mean(with)},
+                                                  {"no_guidance", mean(without)},
+                                                  {"guidance_sd", sd(with)},
+                                                  {"no_guidance_sd", sd(without)},
+                                                  {"trials", o.trials}};
     // Prediction accuracy of the same method on both sets (thesis Table 5.6: with guidance).
     {
       std::string unused;
@@ -120,9 +127,10 @@ int runCompletionTime(const ExperimentOptions& o) {
       summary["tpr"][profile_name] = {{"guidance", intent::evaluateMethod(*p, trials_with).tpr_pooled},
                                       {"no_guidance", intent::evaluateMethod(*p, trials_without).tpr_pooled}};
     }
-    md += fmt::format("| {} | {:.2f} ± {:.2f} | {:.2f} ± {:.2f} | {:+.1f}% | {} / {} | {:.1f}% / {:.1f}% |\n", profile_name, mean(without),
-                      sd(without), mean(with), sd(with), 100.0 * (mean(with) / mean(without) - 1.0), reached_without, reached_with,
-                      100 * summary["tpr"][profile_name]["no_guidance"].get<double>(), 100 * summary["tpr"][profile_name]["guidance"].get<double>());
+    md += fmt::format("| {} | {:.2f} ± {:.2f} | {:.2f} ± {:.2f} | {:+.1f}% | {} / {} | {:.1f}% / {:.1f}% |\n", profile_name,
+                      mean(without), sd(without), mean(with), sd(with), 100.0 * (mean(with) / mean(without) - 1.0),
+                      reached_without, reached_with, 100 * summary["tpr"][profile_name]["no_guidance"].get<double>(),
+                      100 * summary["tpr"][profile_name]["guidance"].get<double>());
     report::Panel p(fmt::format("{}: completion time per trial", profile_name), "without guidance [s]", "with guidance [s]");
     report::Series pts;
     pts.markers = true;
@@ -130,7 +138,8 @@ int runCompletionTime(const ExperimentOptions& o) {
     pts.x = without;
     pts.y = with;
     pts.label = "one seeded trial";
-    const double hi = std::max(*std::max_element(without.begin(), without.end()), *std::max_element(with.begin(), with.end())) * 1.05;
+    const double hi =
+        std::max(*std::max_element(without.begin(), without.end()), *std::max_element(with.begin(), with.end())) * 1.05;
     report::Series diag;
     diag.x = {0, hi};
     diag.y = {0, hi};
@@ -148,7 +157,10 @@ int runCompletionTime(const ExperimentOptions& o) {
   summary["seed"] = o.seed;
   summary["gain"] = o.gain;
   std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
-  md += fmt::format("\nPredictor: `{}`; guidance: thesis dual-phase law, confidence-scaled, 12 N saturation.\n\n![per trial](completion_time.svg)\n", used);
+  md += fmt::format(
+      "\nPredictor: `{}`; guidance: thesis dual-phase law, confidence-scaled, 12 N saturation.\n\n![per "
+      "trial](completion_time.svg)\n",
+      used);
   std::ofstream(out / "summary.md") << md;
   fig.save((out / "completion_time.svg").string());
   if (o.print) fmt::print("{}", md);
@@ -157,9 +169,10 @@ int runCompletionTime(const ExperimentOptions& o) {
 
 void addExperiment(CLI::App& app, Registry& registry) {
   auto opt = std::make_shared<ExperimentOptions>();
-  auto* cmd = app.add_subcommand("experiment",
-                                 "Run a thesis experiment on the simulator and write a report: completion-time (guidance vs none), "
-                                 "objects (3, 4, 7 objects), moving (moving objects, changes of mind)");
+  auto* cmd =
+      app.add_subcommand("experiment",
+                         "Run a thesis experiment on the simulator and write a report: completion-time (guidance vs none), "
+                         "objects (3, 4, 7 objects), moving (moving objects, changes of mind)");
   cmd->add_option("name", opt->name, "Experiment")->required()->check(CLI::IsMember({"completion-time", "objects", "moving"}));
   cmd->add_option("--out", opt->out, "Output directory")->required();
   cmd->add_option("--seed", opt->seed, "Seed")->capture_default_str();

@@ -36,8 +36,12 @@ report::Panel probabilityPanel(intent::Predictor& p, const Trial& raw, const std
   std::vector<Eigen::Vector3d> objs(static_cast<std::size_t>(n));
   for (std::size_t r = 0; r < t.rows(); ++r) {
     for (int k = 0; k < n; ++k) objs[static_cast<std::size_t>(k)] = t.object(r, k);
-    intent::Sample smp{t.t[r], t.ee_position[r], t.has_orientation ? t.ee_orientation[r] : Eigen::Quaterniond::Identity(),
-                       t.has_orientation, objs.data(), n};
+    intent::Sample smp{t.t[r],
+                       t.ee_position[r],
+                       t.has_orientation ? t.ee_orientation[r] : Eigen::Quaterniond::Identity(),
+                       t.has_orientation,
+                       objs.data(),
+                       n};
     p.update(smp, probs.data());
     for (int k = 0; k < n; ++k) {
       s[static_cast<std::size_t>(k)].x.push_back(t.t[r]);
@@ -54,8 +58,8 @@ int runIntentSuites(const ExperimentOptions& o) {
     throw InputError(o.out, 0, "--out", "already holds an experiment summary; refusing to overwrite (use --force)", "option");
   fs::create_directories(out);
   const bool moving = o.name == "moving";
-  const std::vector<std::string> scenes = moving ? std::vector<std::string>{"dynamic"}
-                                                 : std::vector<std::string>{"objects3", "training", "objects7"};
+  const std::vector<std::string> scenes =
+      moving ? std::vector<std::string>{"dynamic"} : std::vector<std::string>{"objects3", "training", "objects7"};
   std::unique_ptr<intent::IntentModel> model;
   if (o.method == "auto" || o.method == "lstm")
     model = std::make_unique<intent::IntentModel>(intent::loadModel(o.model.empty() ? shippedModel(true) : o.model));
@@ -68,8 +72,8 @@ int runIntentSuites(const ExperimentOptions& o) {
       "that took (median).\n\n"
       "| scene | operator | method | TPR pooled | earliness [s] | switches/trial | goal changes followed | switch latency [s] |\n"
       "|---|---|---|---|---|---|---|---|\n",
-      moving ? "Moving objects and changes of mind (thesis Fig. 5.3)" : "Prediction with 3, 4 and 7 objects (thesis §5.4)", o.seed,
-      o.trials);
+      moving ? "Moving objects and changes of mind (thesis Fig. 5.3)" : "Prediction with 3, 4 and 7 objects (thesis §5.4)",
+      o.seed, o.trials);
   ProgressBar bar(o.name, scenes.size() * 2, "suites", o.progress);
   std::string figures;
   std::map<std::string, report::Series> tpr_by_method;
@@ -105,12 +109,15 @@ int runIntentSuites(const ExperimentOptions& o) {
       suite["results"] = nlohmann::ordered_json::array();
       for (auto& m : methods) {
         const intent::MethodScore sc = intent::evaluateMethod(*m, trials);
-        suite["results"].push_back({{"method", sc.method}, {"tpr_pooled", sc.tpr_pooled}, {"earliness_s", sc.earliness_s},
-                                    {"switches_per_trial", sc.switches_per_trial}, {"goal_changes", sc.goal_changes},
+        suite["results"].push_back({{"method", sc.method},
+                                    {"tpr_pooled", sc.tpr_pooled},
+                                    {"earliness_s", sc.earliness_s},
+                                    {"switches_per_trial", sc.switches_per_trial},
+                                    {"goal_changes", sc.goal_changes},
                                     {"goal_changes_followed", sc.goal_changes_followed},
                                     {"switch_latency_median_s", sc.switch_latency_median_s}});
-        md += fmt::format("| {} | {} | {} | {:.1f}% | {:.2f} | {:.2f} | {} / {} | {} |\n", scene, profile, sc.method, 100 * sc.tpr_pooled,
-                          sc.earliness_s, sc.switches_per_trial, sc.goal_changes_followed, sc.goal_changes,
+        md += fmt::format("| {} | {} | {} | {:.1f}% | {:.2f} | {:.2f} | {} / {} | {} |\n", scene, profile, sc.method,
+                          100 * sc.tpr_pooled, sc.earliness_s, sc.switches_per_trial, sc.goal_changes_followed, sc.goal_changes,
                           sc.goal_changes_followed ? fmt::format("{:.2f}", sc.switch_latency_median_s) : "-");
         auto& series = tpr_by_method[sc.method];
         series.label = sc.method;
@@ -134,7 +141,8 @@ int runIntentSuites(const ExperimentOptions& o) {
       ++suite_index;
       bar.tick();
     }
-  report::Panel p("TPR per suite (" + fmt::format("{}", fmt::join(scenes, ", ")) + "; expert, novice each)", "suite", "TPR pooled [%]");
+  report::Panel p("TPR per suite (" + fmt::format("{}", fmt::join(scenes, ", ")) + "; expert, novice each)", "suite",
+                  "TPR pooled [%]");
   int color = 0;
   for (auto& [name, series] : tpr_by_method) {
     series.color = report::paletteColor(color++);
@@ -142,7 +150,10 @@ int runIntentSuites(const ExperimentOptions& o) {
   }
   overview.add(std::move(p));
   overview.save((out / "tpr.svg").string());
-  md += "\n![TPR per suite](tpr.svg)\n\nThe first trial of each suite in which the operator changed their mind (else the first):\n" + figures;
+  md +=
+      "\n![TPR per suite](tpr.svg)\n\nThe first trial of each suite in which the operator changed their mind (else the "
+      "first):\n" +
+      figures;
   std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
   std::ofstream(out / "summary.md") << md;
   if (o.print) fmt::print("{}", md);

@@ -14,12 +14,15 @@ void addImportKeras(CLI::App& app, Registry& registry) {
     bool force{false};
   };
   auto opt = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("import-keras", "Convert a Keras 2 HDF5 model (e.g. the thesis's model_LSTM.h5) to an intentguide model file");
+  auto* cmd = app.add_subcommand("import-keras",
+                                 "Convert a Keras 2 HDF5 model (e.g. the thesis's model_LSTM.h5) to an intentguide model file");
   cmd->add_option("model", opt->in, "Keras .h5 file")->required();
   cmd->add_option("--out", opt->out, "Output model file")->required();
   cmd->add_option("--window", opt->import.window, "Window in samples (default: the model's input length, else 40)");
   cmd->add_option("--rate", opt->import.rate, "Sample rate the model expects (Hz)")->capture_default_str();
-  cmd->add_option("--feature-mode", opt->mode, "Direction feature")->check(CLI::IsMember({"ee_axis", "heading"}))->capture_default_str();
+  cmd->add_option("--feature-mode", opt->mode, "Direction feature")
+      ->check(CLI::IsMember({"ee_axis", "heading"}))
+      ->capture_default_str();
   cmd->add_flag("--force", opt->force, "Replace an existing output file");
   registry["import-keras"] = [opt] {
     opt->import.feature_mode = features::featureModeFromString(opt->mode);

@@ -57,9 +57,9 @@ void addPerceive(CLI::App& app, Registry& registry) {
       j["filtered_points"] = res.filtered_points;
       j["self_filtered"] = res.self_filtered;
       j["warnings"] = res.warnings;
-      j["times_ms"] = {{"pass_through", t.pass_through}, {"voxel", t.voxel},     {"self_filter", t.self_filter},
-                       {"normals", t.normals},           {"plane", t.plane},     {"prism", t.prism},
-                       {"clusters", t.clusters},         {"boxes", t.boxes},     {"total", t.total}};
+      j["times_ms"] = {{"pass_through", t.pass_through}, {"voxel", t.voxel}, {"self_filter", t.self_filter},
+                       {"normals", t.normals},           {"plane", t.plane}, {"prism", t.prism},
+                       {"clusters", t.clusters},         {"boxes", t.boxes}, {"total", t.total}};
       fmt::print("{}\n", j.dump(2));
       return 0;
     }

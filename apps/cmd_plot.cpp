@@ -23,7 +23,8 @@ void addPlot(CLI::App& app, Registry& registry) {
   registry["plot"] = [opt] {
     const Trial t = readTrialCsv(opt->file);
     std::string out = opt->out.empty() ? std::filesystem::path(opt->file).replace_extension(".svg").string() : opt->out;
-    if (!opt->force && std::filesystem::exists(out)) throw InputError(out, 0, "--out", "exists; refusing to overwrite (use --force)", "option");
+    if (!opt->force && std::filesystem::exists(out))
+      throw InputError(out, 0, "--out", "exists; refusing to overwrite (use --force)", "option");
     report::trialFigure(t).save(out);
     fmt::print("wrote {}\n", out);
     return 0;

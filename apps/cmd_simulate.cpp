@@ -17,7 +17,9 @@ void addSimulate(CLI::App& app, Registry& registry) {
       ->capture_default_str();
   cmd->add_option("--trials", opt->trials, "Number of trials")->check(CLI::Range(1, 100000))->capture_default_str();
   cmd->add_option("--seed", opt->seed, "Batch seed (same seed, same files)")->capture_default_str();
-  cmd->add_option("--objects", opt->random_objects, "Objects per scene for --scene random")->check(CLI::Range(1, 12))->capture_default_str();
+  cmd->add_option("--objects", opt->random_objects, "Objects per scene for --scene random")
+      ->check(CLI::Range(1, 12))
+      ->capture_default_str();
   cmd->add_option("--out", opt->out_dir, "Output directory")->required();
   cmd->add_flag("--force", opt->force, "Replace trial files already in the output directory");
   cmd->add_option("--threads", opt->threads, "Worker threads")->check(CLI::Range(1, 64))->capture_default_str();

@@ -27,9 +27,15 @@ void addTrain(CLI::App& app, Registry& registry) {
   auto* cmd = app.add_subcommand("train", "Train the intent LSTM on trial files (LibTorch) and write a model file");
   cmd->add_option("--data", opt->data, "Trial files or directories")->required();
   cmd->add_option("--out", opt->out, "Output model file")->required();
-  cmd->add_option("--window", opt->dataset.window, "Window (samples at 100 Hz)")->check(CLI::Range(20, 120))->capture_default_str();
-  cmd->add_option("--stride", opt->dataset.stride, "Samples between training windows")->check(CLI::Range(1, 100))->capture_default_str();
-  cmd->add_option("--feature-mode", opt->mode, "Direction feature")->check(CLI::IsMember({"ee_axis", "heading"}))->capture_default_str();
+  cmd->add_option("--window", opt->dataset.window, "Window (samples at 100 Hz)")
+      ->check(CLI::Range(20, 120))
+      ->capture_default_str();
+  cmd->add_option("--stride", opt->dataset.stride, "Samples between training windows")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  cmd->add_option("--feature-mode", opt->mode, "Direction feature")
+      ->check(CLI::IsMember({"ee_axis", "heading"}))
+      ->capture_default_str();
   cmd->add_option("--seed", opt->dataset.seed, "Seed (split, initialisation, shuffling)")->capture_default_str();
   cmd->add_option("--epochs", opt->epochs, "Maximum epochs")->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_flag("--force", opt->force, "Replace an existing model file");
@@ -38,12 +44,13 @@ void addTrain(CLI::App& app, Registry& registry) {
     throw InputError("", 0, "train", "this build has no LibTorch (configure with -DINTENTGUIDE_WITH_TORCH=ON)", "command");
 #else
     opt->dataset.mode = features::featureModeFromString(opt->mode);
-    if (!opt->force && std::filesystem::exists(opt->out)) throw InputError(opt->out, 0, "--out", "exists; refusing to overwrite (use --force)", "option");
+    if (!opt->force && std::filesystem::exists(opt->out))
+      throw InputError(opt->out, 0, "--out", "exists; refusing to overwrite (use --force)", "option");
     const std::vector<Trial> trials = loadTrialInputs(opt->data, "--data");
     const training::Dataset data = training::buildDataset(trials, opt->dataset);
     fmt::print("{} trials ({} train / {} validation), {} / {} windows of {} samples, {:.1f}% positive\n", trials.size(),
-               data.train_trials.size(), data.validation_trials.size(), data.train.count(), data.validation.count(), opt->dataset.window,
-               100 * data.positive_fraction);
+               data.train_trials.size(), data.validation_trials.size(), data.train.count(), data.validation.count(),
+               opt->dataset.window, 100 * data.positive_fraction);
     opt->train.seed = opt->dataset.seed;
     opt->train.epochs = opt->epochs;
     training::TrainReport rep;
@@ -52,8 +59,8 @@ void addTrain(CLI::App& app, Registry& registry) {
     for (const auto& d : opt->data) sources += (sources.empty() ? "" : " ") + d;
     m.provenance.emplace_back("data", sources);
     intent::saveModel(opt->out, m, opt->force);
-    fmt::print("wrote {}: best epoch {}/{} val loss {:.4f} val accuracy {:.2f}% ({:.0f} s)\n", opt->out, rep.best_epoch, rep.epochs_run,
-               rep.best_val_loss, 100 * rep.best_val_accuracy, rep.seconds);
+    fmt::print("wrote {}: best epoch {}/{} val loss {:.4f} val accuracy {:.2f}% ({:.0f} s)\n", opt->out, rep.best_epoch,
+               rep.epochs_run, rep.best_val_loss, 100 * rep.best_val_accuracy, rep.seconds);
     return 0;
 #endif
   };

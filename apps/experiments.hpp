@@ -1,9 +1,9 @@
 #pragma once
+#include <cstdint>
+#include <string>
 #include "intentguide/core/trial.hpp"
 #include "intentguide/intent/predictor.hpp"
 #include "intentguide/report/svg_plot.hpp"
-#include <cstdint>
-#include <string>
 
 namespace intentguide::apps {
 

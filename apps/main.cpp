@@ -1,6 +1,6 @@
 // intentguide command line: one subcommand per tool.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <exception>

@@ -6,8 +6,8 @@
 #include <memory>
 #include <vector>
 
-#include "intentguide/intent/fma_peak.hpp"
 #include "intentguide/intent/engine.hpp"
+#include "intentguide/intent/fma_peak.hpp"
 
 using namespace intentguide;
 using namespace intentguide::intent;

@@ -36,7 +36,8 @@ void run(benchmark::State& state, TabletopPipeline& pipe, const PointCloud& clou
     const double v[] = {t.pass_through, t.voxel, t.self_filter, t.normals, t.plane, t.prism, t.clusters, t.boxes, t.total};
     for (std::size_t i = 0; i < 9; ++i) stages[i].push_back(v[i]);
   }
-  const char* names[] = {"pass_ms", "voxel_ms", "self_ms", "normals_ms", "plane_ms", "prism_ms", "clusters_ms", "boxes_ms", "total_ms"};
+  const char* names[] = {"pass_ms",  "voxel_ms",    "self_ms",  "normals_ms", "plane_ms",
+                         "prism_ms", "clusters_ms", "boxes_ms", "total_ms"};
   for (std::size_t i = 0; i < 9; ++i) state.counters[names[i]] = median(stages[i]);
   state.counters["objects"] = static_cast<double>(objects);
 }

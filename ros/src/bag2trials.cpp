@@ -111,7 +111,8 @@ std::vector<Trial> bagToTrials(const std::string& bag_path, const BagOptions& op
       const auto& q = p->pose.orientation;
       Eigen::Quaterniond rot(q.w, q.x, q.y, q.z);
       const Eigen::Vector3d pos(p->pose.position.x, p->pose.position.y, p->pose.position.z);
-      if (!pos.allFinite() || !rot.coeffs().allFinite() || rot.norm() < 1e-6) fail("the EE pose is not finite or its quaternion is zero");
+      if (!pos.allFinite() || !rot.coeffs().allFinite() || rot.norm() < 1e-6)
+        fail("the EE pose is not finite or its quaternion is zero");
       t.t.push_back(stamp);
       t.ee_position.push_back(pos);
       t.ee_orientation.push_back(rot.normalized());

@@ -53,7 +53,8 @@ Fields parseHeader(Cursor& c, std::uint32_t len) {
     const auto* field = h.take(n);
     const auto* eq = static_cast<const std::uint8_t*>(std::memchr(field, '=', n));
     if (!eq) h.fail("header field without '='");
-    f.emplace(std::string(reinterpret_cast<const char*>(field), eq - field), std::string(reinterpret_cast<const char*>(eq + 1), field + n - eq - 1));
+    f.emplace(std::string(reinterpret_cast<const char*>(field), eq - field),
+              std::string(reinterpret_cast<const char*>(eq + 1), field + n - eq - 1));
   }
   return f;
 }

@@ -10,9 +10,9 @@ namespace intentguide::rosbridge {
 
 struct BagMessage {
   std::string topic;
-  std::string type;        ///< e.g. geometry_msgs/PoseStamped
-  double time{0.0};        ///< receive time recorded by rosbag (s)
-  std::size_t index{0};    ///< 1-based position in the bag (for messages)
+  std::string type;                ///< e.g. geometry_msgs/PoseStamped
+  double time{0.0};                ///< receive time recorded by rosbag (s)
+  std::size_t index{0};            ///< 1-based position in the bag (for messages)
   std::vector<std::uint8_t> data;  ///< the serialized message
 };
 

@@ -215,8 +215,8 @@ void runLive(ros::NodeHandle& pnh, Node& node) {
   std::vector<ros::Subscriber> subs;
   subs.push_back(pnh.subscribe<geometry_msgs::PoseStamped>(
       "handle/pose", 10, [&](const geometry_msgs::PoseStamped::ConstPtr& m) { bridge.setHandle(fromMsg(m->pose)); }));
-  subs.push_back(pnh.subscribe<std_msgs::Bool>("handle/clutch", 10,
-                                               [&](const std_msgs::Bool::ConstPtr& m) { bridge.setClutch(m->data); }));
+  subs.push_back(
+      pnh.subscribe<std_msgs::Bool>("handle/clutch", 10, [&](const std_msgs::Bool::ConstPtr& m) { bridge.setClutch(m->data); }));
   if (p.ee_source == "topic")
     subs.push_back(pnh.subscribe<geometry_msgs::PoseStamped>("ee/pose", 10, [&](const geometry_msgs::PoseStamped::ConstPtr& m) {
       bridge.setEePose(rel(m->header.stamp), fromMsg(m->pose));
@@ -236,24 +236,25 @@ void runLive(ros::NodeHandle& pnh, Node& node) {
     bridge.setObjects(rel(m->header.stamp), objects);
   }));
 #ifdef INTENTGUIDE_HAVE_PCL
-  ig::perception::PerceptionConfig pc =
-      p.perception_config.empty() ? ig::perception::PerceptionConfig{} : ig::perception::loadPerceptionConfig(p.perception_config);
+  ig::perception::PerceptionConfig pc = p.perception_config.empty() ? ig::perception::PerceptionConfig{}
+                                                                    : ig::perception::loadPerceptionConfig(p.perception_config);
   auto pipeline = std::make_shared<ig::perception::TabletopPipeline>(pc.tabletop);
   auto tracker = std::make_shared<ig::perception::ObjectTracker>(pc.tracker);
-  subs.push_back(pnh.subscribe<sensor_msgs::PointCloud2>("points", 1, [&, pipeline, tracker](const sensor_msgs::PointCloud2::ConstPtr& m) {
-    ig::perception::PointCloud cloud;
-    cloud.width = m->width;
-    cloud.height = m->height;
-    cloud.points.reserve(static_cast<std::size_t>(m->width) * m->height);
-    for (sensor_msgs::PointCloud2ConstIterator<float> x(*m, "x"), y(*m, "y"), z(*m, "z"); x != x.end(); ++x, ++y, ++z)
-      cloud.points.emplace_back(*x, *y, *z);
-    const auto res = pipeline->process(cloud);
-    for (const auto& w : res.warnings) ROS_WARN_THROTTLE(5.0, "perception: %s", w.c_str());
-    const auto& scene = tracker->update(rel(m->header.stamp), res.objects);
-    objects.clear();
-    for (const auto& o : scene.objects) objects.push_back(o.center);
-    bridge.setObjects(rel(m->header.stamp), objects);
-  }));
+  subs.push_back(
+      pnh.subscribe<sensor_msgs::PointCloud2>("points", 1, [&, pipeline, tracker](const sensor_msgs::PointCloud2::ConstPtr& m) {
+        ig::perception::PointCloud cloud;
+        cloud.width = m->width;
+        cloud.height = m->height;
+        cloud.points.reserve(static_cast<std::size_t>(m->width) * m->height);
+        for (sensor_msgs::PointCloud2ConstIterator<float> x(*m, "x"), y(*m, "y"), z(*m, "z"); x != x.end(); ++x, ++y, ++z)
+          cloud.points.emplace_back(*x, *y, *z);
+        const auto res = pipeline->process(cloud);
+        for (const auto& w : res.warnings) ROS_WARN_THROTTLE(5.0, "perception: %s", w.c_str());
+        const auto& scene = tracker->update(rel(m->header.stamp), res.objects);
+        objects.clear();
+        for (const auto& o : scene.objects) objects.push_back(o.center);
+        bridge.setObjects(rel(m->header.stamp), objects);
+      }));
 #endif
   std::unique_ptr<tf2_ros::Buffer> tf_buffer;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener;
@@ -357,7 +358,8 @@ void runSim(ros::NodeHandle& pnh, Node& node) {
         return out.control.force;
       };
       try {
-        const auto res = ig::sim::runTrial(scene, profile, goal, static_cast<std::uint64_t>(p.sim_seed) * 1000 + trial, sc, force);
+        const auto res =
+            ig::sim::runTrial(scene, profile, goal, static_cast<std::uint64_t>(p.sim_seed) * 1000 + trial, sc, force);
         ROS_INFO("intentguide sim: trial %d, goal %d, %s after %.2f s", trial, goal, ig::sim::toString(res.outcome),
                  res.duration);
       } catch (const std::runtime_error&) {

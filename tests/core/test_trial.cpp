@@ -88,13 +88,16 @@ TEST(TrialCsv, NanAndInfAndGarbageAreRejectedWithColumn) {
 TEST(TrialCsv, NonMonotonicTimeIsRejected) {
   const std::string row1 = "0.2,0.1,0.2,0.3,0,0,0,1,0,0.5,0,0.05,0.5,0.3,0.05\n";
   const std::string row2 = "0.1,0.1,0.2,0.3,0,0,0,1,0,0.5,0,0.05,0.5,0.3,0.05\n";
-  EXPECT_THAT(parseError(std::string(kHeader) + row1 + row2), AllOf(HasSubstr("bad.csv:3"), HasSubstr("'t'"), HasSubstr("increase")));
+  EXPECT_THAT(parseError(std::string(kHeader) + row1 + row2),
+              AllOf(HasSubstr("bad.csv:3"), HasSubstr("'t'"), HasSubstr("increase")));
   EXPECT_THAT(parseError(std::string(kHeader) + row1 + row1), HasSubstr("increase"));
 }
 
 TEST(TrialCsv, QuaternionZeroRejectedNearUnitNormalisedFarRejected) {
-  EXPECT_THAT(parseError(std::string(kHeader) + "0,0.1,0.2,0.3,0,0,0,0,0,0.5,0,0.05,0.5,0.3,0.05\n"), HasSubstr("zero quaternion"));
-  EXPECT_THAT(parseError(std::string(kHeader) + "0,0.1,0.2,0.3,0,0,0,2,0,0.5,0,0.05,0.5,0.3,0.05\n"), HasSubstr("not a unit quaternion"));
+  EXPECT_THAT(parseError(std::string(kHeader) + "0,0.1,0.2,0.3,0,0,0,0,0,0.5,0,0.05,0.5,0.3,0.05\n"),
+              HasSubstr("zero quaternion"));
+  EXPECT_THAT(parseError(std::string(kHeader) + "0,0.1,0.2,0.3,0,0,0,2,0,0.5,0,0.05,0.5,0.3,0.05\n"),
+              HasSubstr("not a unit quaternion"));
   const Trial t = parseTrialCsv(std::string(kHeader) + "0,0.1,0.2,0.3,0,0,0.02,1.01,0,0.5,0,0.05,0.5,0.3,0.05\n", "near.csv");
   EXPECT_NEAR(t.ee_orientation[0].norm(), 1.0, 1e-12);
   EXPECT_NEAR(t.ee_orientation[0].z(), 0.02 / std::hypot(0.02, 1.01), 1e-12);
@@ -155,9 +158,7 @@ TEST(TrialCsv, WriterRefusesToOverwriteAndLeavesNoTemporary) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "a.csv").string();
-  {
-    std::ofstream(path) << "precious user data\n";
-  }
+  { std::ofstream(path) << "precious user data\n"; }
   const Trial t = parseTrialCsv(goodCsv(), "good.csv");
   EXPECT_THROW(writeTrialCsv(path, t), InputError);
   std::ifstream in(path);

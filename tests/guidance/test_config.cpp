@@ -23,7 +23,8 @@ std::string err(const std::string& yaml) {
 
 TEST(RuntimeConfig, ShippedFileIsTheDefaultsAndRoundTrips) {
   const std::string shipped = readWholeFile(std::string(INTENTGUIDE_SOURCE_DIR) + "/config/intentguide.yaml");
-  EXPECT_EQ(shipped, formatRuntimeConfig(RuntimeConfig{})) << "regenerate with: build/bin/intentguide config > config/intentguide.yaml";
+  EXPECT_EQ(shipped, formatRuntimeConfig(RuntimeConfig{}))
+      << "regenerate with: build/bin/intentguide config > config/intentguide.yaml";
   RuntimeConfig c;
   c.guidance_rate = 2000;
   c.control.potential.kind = guidance::PotentialKind::Gaussian;
@@ -44,8 +45,10 @@ TEST(RuntimeConfig, ShippedFileIsTheDefaultsAndRoundTrips) {
 }
 
 TEST(RuntimeConfig, ErrorsNameFileLineAndKey) {
-  EXPECT_THAT(err("guidance_rate_hz: 1000\nshaping:\n  gian: 2\n"), AllOf(HasSubstr("cfg.yaml:3"), HasSubstr("'shaping.gian'"), HasSubstr("unknown key")));
-  EXPECT_THAT(err("guidance_rate_hz: fast\n"), AllOf(HasSubstr("cfg.yaml:1"), HasSubstr("'guidance_rate_hz'"), HasSubstr("expected a number")));
+  EXPECT_THAT(err("guidance_rate_hz: 1000\nshaping:\n  gian: 2\n"),
+              AllOf(HasSubstr("cfg.yaml:3"), HasSubstr("'shaping.gian'"), HasSubstr("unknown key")));
+  EXPECT_THAT(err("guidance_rate_hz: fast\n"),
+              AllOf(HasSubstr("cfg.yaml:1"), HasSubstr("'guidance_rate_hz'"), HasSubstr("expected a number")));
   EXPECT_THAT(err("shaping:\n  max_force_n: -1\n"), AllOf(HasSubstr("'shaping.max_force_n'"), HasSubstr("out of range")));
   EXPECT_THAT(err("shaping:\n  device_to_robot: [1, 0, 0, 0, 1, 0, 0, 0, 0.5]\n"), HasSubstr("not a rotation"));
   EXPECT_THAT(err("shaping:\n  device_to_robot: [1, 0, 0]\n"), HasSubstr("9 numbers"));

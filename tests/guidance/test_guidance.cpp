@@ -11,8 +11,8 @@ using namespace intentguide;
 using namespace intentguide::guidance;
 
 namespace {
-const PotentialKind kAll[] = {PotentialKind::Paraboloidal, PotentialKind::Conical, PotentialKind::Exponential, PotentialKind::Gaussian,
-                              PotentialKind::DualPhase};
+const PotentialKind kAll[] = {PotentialKind::Paraboloidal, PotentialKind::Conical, PotentialKind::Exponential,
+                              PotentialKind::Gaussian, PotentialKind::DualPhase};
 }
 
 TEST(Potentials, ForceIsMinusTheGradientByFiniteDifferences) {
@@ -142,7 +142,8 @@ TEST(Harmonic, NoLocalMinimaDescentReachesTheGoalAroundAnObstacle) {
   HarmonicField f(c, goal, {wall});
   EXPECT_LT(f.residual(), 1e-6) << f.iterations() << " iterations";
   EXPECT_NEAR(f.value(goal.center), 0.0, 1e-9);
-  for (const Eigen::Vector3d& start : {Eigen::Vector3d(0.25, 0.0, 0.12), Eigen::Vector3d(0.3, 0.4, 0.3), Eigen::Vector3d(0.2, -0.5, 0.5)}) {
+  for (const Eigen::Vector3d& start :
+       {Eigen::Vector3d(0.25, 0.0, 0.12), Eigen::Vector3d(0.3, 0.4, 0.3), Eigen::Vector3d(0.2, -0.5, 0.5)}) {
     Eigen::Vector3d x = start;
     double closest_to_wall = 1.0;
     int steps = 0;
@@ -162,5 +163,6 @@ TEST(Harmonic, NoLocalMinimaDescentReachesTheGoalAroundAnObstacle) {
     EXPECT_LE(v, 1.0);
   }
   PotentialConfig law;
-  EXPECT_NEAR(f.force(law, {0.3, 0.3, 0.3}).norm(), forceMagnitude(law, (Eigen::Vector3d(0.3, 0.3, 0.3) - goal.center).norm()), 1e-9);
+  EXPECT_NEAR(f.force(law, {0.3, 0.3, 0.3}).norm(), forceMagnitude(law, (Eigen::Vector3d(0.3, 0.3, 0.3) - goal.center).norm()),
+              1e-9);
 }

@@ -149,6 +149,6 @@ TEST(SharedControl, HarmonicFieldSteersAroundTheObjectInTheWay) {
   ASSERT_GT(around.norm(), 0.1);
   const Eigen::Vector3d to_goal = (scene[0].center - ee).normalized();
   EXPECT_GT(straight.normalized().dot(to_goal), 0.999) << straight.transpose();
-  EXPECT_GT(around.x(), 0.0) << around.transpose();                          // still toward the goal's side
+  EXPECT_GT(around.x(), 0.0) << around.transpose();                         // still toward the goal's side
   EXPECT_LT(around.normalized().dot(to_goal), 0.95) << around.transpose();  // but not through the obstacle
 }

@@ -80,8 +80,10 @@ TEST(Soak, TenMinutesWithFaultsStayWithinLimitsAndCountEveryFaultOnce) {
   Rng rng(2024);
   enum class Kind { StaleEe, NanPose, Vanish, Clutch, Count };
   auto faultOf = [](Kind k) {
-    return k == Kind::StaleEe ? Fault::StaleEe : k == Kind::NanPose ? Fault::InvalidInput
-         : k == Kind::Vanish  ? Fault::NoObjects : Fault::ClutchReleased;
+    return k == Kind::StaleEe   ? Fault::StaleEe
+           : k == Kind::NanPose ? Fault::InvalidInput
+           : k == Kind::Vanish  ? Fault::NoObjects
+                                : Fault::ClutchReleased;
   };
   struct Episode {
     Kind kind;
@@ -92,8 +94,10 @@ TEST(Soak, TenMinutesWithFaultsStayWithinLimitsAndCountEveryFaultOnce) {
   std::vector<double> scene_changes;
   for (double t = 3.0, next_scene = 20.0; t < 590.0;) {
     const Kind k = static_cast<Kind>(rng.index(static_cast<int>(Kind::Count)));
-    const double len = k == Kind::StaleEe ? rng.uniform(0.1, 0.4) : k == Kind::NanPose ? rng.uniform(0.01, 0.1)
-                     : k == Kind::Vanish  ? rng.uniform(1.2, 2.0) : rng.uniform(0.1, 0.6);
+    const double len = k == Kind::StaleEe   ? rng.uniform(0.1, 0.4)
+                       : k == Kind::NanPose ? rng.uniform(0.01, 0.1)
+                       : k == Kind::Vanish  ? rng.uniform(1.2, 2.0)
+                                            : rng.uniform(0.1, 0.6);
     episodes.push_back({k, t, len});
     t += len + rng.uniform(4.0, 7.0);
     if (t > next_scene) {
@@ -145,7 +149,9 @@ TEST(Soak, TenMinutesWithFaultsStayWithinLimitsAndCountEveryFaultOnce) {
       ++steps_outside_scene_changes;
     }
     if (out.control.fault != prev_fault) {
-      if (std::getenv("SOAK_DEBUG")) std::printf("t=%.3f %s -> %s (ep %d in=%d)\n", t, toString(prev_fault), toString(out.control.fault), ep ? static_cast<int>(ep->kind) : -1, in_ep);
+      if (std::getenv("SOAK_DEBUG"))
+        std::printf("t=%.3f %s -> %s (ep %d in=%d)\n", t, toString(prev_fault), toString(out.control.fault),
+                    ep ? static_cast<int>(ep->kind) : -1, in_ep);
       prev_fault = out.control.fault;
     }
     const Eigen::Vector3d f = out.control.force;
@@ -158,9 +164,9 @@ TEST(Soak, TenMinutesWithFaultsStayWithinLimitsAndCountEveryFaultOnce) {
     last = f;
     if (in_ep) {
       const double since = t - ep->start;
-      const double detect = ep->kind == Kind::StaleEe ? ee_timeout + 2 * dt
-                          : ep->kind == Kind::Vanish  ? c.objects_timeout + 0.067 + 2 * dt
-                                                      : dt;
+      const double detect = ep->kind == Kind::StaleEe  ? ee_timeout + 2 * dt
+                            : ep->kind == Kind::Vanish ? c.objects_timeout + 0.067 + 2 * dt
+                                                       : dt;
       if (since > detect + ramp) {
         ASSERT_LT(f.norm(), 1e-9) << "fault " << static_cast<int>(ep->kind) << " at t = " << t;
       }

@@ -34,7 +34,8 @@ inline void actVec(Activation a, std::vector<double>& v) {
 /// x: [window][input]; returns the flattened [steps][output].
 inline std::vector<double> referenceForward(const Network& net, const float* x, int window) {
   std::vector<std::vector<double>> seq(static_cast<std::size_t>(window));
-  for (int t = 0; t < window; ++t) seq[static_cast<std::size_t>(t)].assign(x + t * net.inputSize(), x + (t + 1) * net.inputSize());
+  for (int t = 0; t < window; ++t)
+    seq[static_cast<std::size_t>(t)].assign(x + t * net.inputSize(), x + (t + 1) * net.inputSize());
   for (const auto& layer : net.layers()) {
     std::vector<std::vector<double>> out;
     if (const auto* l = std::get_if<LstmLayer>(&layer)) {
@@ -43,8 +44,12 @@ inline std::vector<double> referenceForward(const Network& net, const float* x, 
       for (const auto& xt : seq) {
         std::vector<double> z(l->bias.begin(), l->bias.end());
         for (int j = 0; j < 4 * u; ++j) {
-          for (int k = 0; k < l->input; ++k) z[static_cast<std::size_t>(j)] += xt[static_cast<std::size_t>(k)] * l->kernel[static_cast<std::size_t>(k * 4 * u + j)];
-          for (int k = 0; k < u; ++k) z[static_cast<std::size_t>(j)] += h[static_cast<std::size_t>(k)] * l->recurrent[static_cast<std::size_t>(k * 4 * u + j)];
+          for (int k = 0; k < l->input; ++k)
+            z[static_cast<std::size_t>(j)] +=
+                xt[static_cast<std::size_t>(k)] * l->kernel[static_cast<std::size_t>(k * 4 * u + j)];
+          for (int k = 0; k < u; ++k)
+            z[static_cast<std::size_t>(j)] +=
+                h[static_cast<std::size_t>(k)] * l->recurrent[static_cast<std::size_t>(k * 4 * u + j)];
         }
         for (int j = 0; j < u; ++j) {
           const auto J = static_cast<std::size_t>(j), U = static_cast<std::size_t>(u);
@@ -60,7 +65,9 @@ inline std::vector<double> referenceForward(const Network& net, const float* x, 
       for (const auto& xt : seq) {
         std::vector<double> y(d->bias.begin(), d->bias.end());
         for (int j = 0; j < d->units; ++j)
-          for (int k = 0; k < d->input; ++k) y[static_cast<std::size_t>(j)] += xt[static_cast<std::size_t>(k)] * d->kernel[static_cast<std::size_t>(k * d->units + j)];
+          for (int k = 0; k < d->input; ++k)
+            y[static_cast<std::size_t>(j)] +=
+                xt[static_cast<std::size_t>(k)] * d->kernel[static_cast<std::size_t>(k * d->units + j)];
         actVec(d->activation, y);
         out.push_back(y);
       }

@@ -1,10 +1,10 @@
 // Proves the hot paths allocate nothing: a counting global operator new.
 #include <gtest/gtest.h>
 
+#include "../support/counting_allocator.hpp"
 #include "intentguide/features/features.hpp"
 #include "intentguide/intent/engine.hpp"
 #include "intentguide/intent/predictor.hpp"
-#include "../support/counting_allocator.hpp"
 #include "reference_lstm.hpp"
 
 using namespace intentguide;
@@ -34,7 +34,8 @@ TEST(Allocation, TenThousandPredictionsAllocateNothing) {
 
 TEST(Allocation, BaselineUpdatesAllocateNothingAfterReset) {
   std::vector<Eigen::Vector3d> objects(7, Eigen::Vector3d(0.5, 0.1, 0.05));
-  for (auto make : {+[] { return makeBayes(); }, +[] { return makeHmm(); }, +[] { return makeClosing(); }, +[] { return makeNearest(); }}) {
+  for (auto make :
+       {+[] { return makeBayes(); }, +[] { return makeHmm(); }, +[] { return makeClosing(); }, +[] { return makeNearest(); }}) {
     auto p = make();
     p->reset(7);
     double probs[7];

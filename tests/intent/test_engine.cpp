@@ -82,7 +82,8 @@ TEST(Network, RejectsMismatchedShapesWithTheLayerNamed) {
     Network n(3, {l, d});
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("layer 1 (Dense) expects 5 inputs, previous layer gives 4"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("layer 1 (Dense) expects 5 inputs, previous layer gives 4"), std::string::npos)
+        << e.what();
   }
   l.bias.resize(15);
   EXPECT_THROW(Network(3, {l}), std::invalid_argument);

@@ -3,10 +3,10 @@
 #include <cmath>
 #include <numbers>
 
+#include "../support/sim_trials.hpp"
 #include "intentguide/features/features.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/predictor.hpp"
-#include "../support/sim_trials.hpp"
 
 using namespace intentguide;
 using namespace intentguide::features;

@@ -133,7 +133,7 @@ TEST(KerasImport, ReproducesKerasOwnActivationsAndPredictions) {
     ds.read(v.data(), H5::PredType::NATIVE_FLOAT);
     return v;
   };
-  const auto input = read("inputs/lstm_1_input");  // 25 x 1 x 1
+  const auto input = read("inputs/lstm_1_input");    // 25 x 1 x 1
   const auto lstm_act = read("activations/lstm_1");  // 25 x 50
   const auto pred = read("predictions/dense_1");     // 25 x 1
   InferenceEngine engine(m.network, 25, 1);
@@ -155,7 +155,8 @@ TEST(KerasImport, BadFilesGiveClearErrors) {
   fs::create_directories(dir);
   const fs::path text = dir / "model.h5";
   std::ofstream(text) << "not hdf5";
-  EXPECT_THAT([&] { (void)importKeras(text.string()); }, ::testing::ThrowsMessage<InputError>(AllOf(HasSubstr("model.h5"), HasSubstr("not an HDF5"))));
+  EXPECT_THAT([&] { (void)importKeras(text.string()); },
+              ::testing::ThrowsMessage<InputError>(AllOf(HasSubstr("model.h5"), HasSubstr("not an HDF5"))));
   // A truncated copy of a real model.
   const fs::path cut = dir / "cut.h5";
   {

@@ -35,5 +35,9 @@ void checkModel(const char* file, features::FeatureMode mode) {
 }
 }  // namespace
 
-TEST(ShippedModels, EeAxisModelLoadsAndBeatsNearestOnHeldOutTrials) { checkModel("intent_ee_axis.igm", features::FeatureMode::EeAxis); }
-TEST(ShippedModels, HeadingModelLoadsAndBeatsNearestOnHeldOutTrials) { checkModel("intent_heading.igm", features::FeatureMode::Heading); }
+TEST(ShippedModels, EeAxisModelLoadsAndBeatsNearestOnHeldOutTrials) {
+  checkModel("intent_ee_axis.igm", features::FeatureMode::EeAxis);
+}
+TEST(ShippedModels, HeadingModelLoadsAndBeatsNearestOnHeldOutTrials) {
+  checkModel("intent_heading.igm", features::FeatureMode::Heading);
+}

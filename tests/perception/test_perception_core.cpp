@@ -53,8 +53,8 @@ TEST(Tracker, SmoothsPositionHoldsLostObjectsThenDropsThem) {
   const Scene& s = t.update(0.1, {at(0.04, 0)});
   ASSERT_EQ(s.objects.size(), 1u);
   EXPECT_NEAR(s.objects[0].center.x(), 0.02, 1e-12);  // halfway
-  EXPECT_EQ(t.update(0.3, {}).objects.size(), 1u);     // unseen 0.2 s: held
-  EXPECT_EQ(t.update(0.45, {}).objects.size(), 0u);    // unseen 0.35 s: dropped
+  EXPECT_EQ(t.update(0.3, {}).objects.size(), 1u);    // unseen 0.2 s: held
+  EXPECT_EQ(t.update(0.45, {}).objects.size(), 0u);   // unseen 0.35 s: dropped
   const Scene& again = t.update(0.5, {at(0.02, 0)});
   ASSERT_EQ(again.objects.size(), 1u);
   EXPECT_EQ(again.objects[0].id, 1) << "a dropped object comes back with a new id";
@@ -66,7 +66,7 @@ TEST(Tracker, GateSeparatesAJumpFromAMoveAndUnconfirmedTracksDie) {
   c.gate = 0.05;
   ObjectTracker t(c);
   t.update(0.0, {at(0, 0)});
-  t.update(0.1, {at(0.03, 0)});  // within the gate: same object, confirmed
+  t.update(0.1, {at(0.03, 0)});                  // within the gate: same object, confirmed
   const Scene& s = t.update(0.2, {at(0.3, 0)});  // a jump: new tentative track, old one held
   ASSERT_EQ(s.objects.size(), 1u);
   EXPECT_EQ(s.objects[0].id, 0);
@@ -100,12 +100,13 @@ TEST(SyntheticScene, IsDeterministicAndInTheSensorFrame) {
   for (std::size_t i = 0; i < a.points.size(); ++i) {
     EXPECT_EQ(a.points[i], b.points[i]);
     EXPECT_NEAR((s.camera_to_world * a.points[i].cast<double>()).z(), 0.0, 1e-6);  // on the table top
-    EXPECT_GT(a.points[i].z(), 0.5f);  // in front of the sensor
+    EXPECT_GT(a.points[i].z(), 0.5f);                                              // in front of the sensor
   }
 }
 
 TEST(PcdHeader, EveryMalformedHeaderNamesItsLineAndField) {
-  const std::string ok = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 nan\n";
+  const std::string ok =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 nan\n";
   EXPECT_EQ(validatePcd(ok, "ok.pcd"), 2u);
   auto err = [&](const std::string& from, const std::string& to) {
     std::string bad = ok;
@@ -124,8 +125,7 @@ TEST(PcdHeader, EveryMalformedHeaderNamesItsLineAndField) {
   EXPECT_NE(err("DATA ascii\n1 2 3\n4 5 nan\n", "DATA binary\n").find("binary body holds 0 bytes"), std::string::npos);
   EXPECT_NE(errorOf([] { (void)validatePcd("", "empty.pcd"); }).find("missing from the header"), std::string::npos);
   // fuzz_pcd: a whitespace-only header line crashed PCL 1.13's reader (null dereference).
-  EXPECT_NE(err("VERSION 0.7\n", "VERSION 0.7\n\v\n").find("bad.pcd:2: a header line holds only whitespace"),
-            std::string::npos);
+  EXPECT_NE(err("VERSION 0.7\n", "VERSION 0.7\n\v\n").find("bad.pcd:2: a header line holds only whitespace"), std::string::npos);
   EXPECT_NE(err("VERSION 0.7\n", "VERSION 0.7\n \r\n").find("only whitespace"), std::string::npos);
   EXPECT_NE(err("WIDTH 2", "WIDTH\x01 2").find("control or non-ASCII"), std::string::npos);
 }
@@ -142,7 +142,8 @@ TEST(PerceptionConfig, FormatParsesBackAndErrorsNameTheKey) {
   EXPECT_TRUE(back.tabletop.camera_to_world.isApprox(c.tabletop.camera_to_world, 1e-5));
   EXPECT_EQ(formatPerceptionConfig(back), formatPerceptionConfig(c));
 
-  const auto m = parsePerceptionConfig("camera_to_world:\n  matrix: [0, -1, 0, 1,  1, 0, 0, 2,  0, 0, 1, 3,  0, 0, 0, 1]\n", "m.yaml");
+  const auto m =
+      parsePerceptionConfig("camera_to_world:\n  matrix: [0, -1, 0, 1,  1, 0, 0, 2,  0, 0, 1, 3,  0, 0, 0, 1]\n", "m.yaml");
   EXPECT_TRUE(m.tabletop.camera_to_world.translation().isApprox(Eigen::Vector3d(1, 2, 3)));
   EXPECT_TRUE((m.tabletop.camera_to_world * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d(1, 3, 3)));
 

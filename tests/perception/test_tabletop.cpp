@@ -206,7 +206,7 @@ TEST(Tabletop, TrackedIdsStayStableWhileObjectsMoveAndOneIsHidden) {
   for (int frame = 0; frame < 20; ++frame) {
     SyntheticScene f = s;
     f.seed = 100 + static_cast<std::uint64_t>(frame);
-    f.objects[0].center.x() += 0.01 * frame;  // slides 1 cm per frame
+    f.objects[0].center.x() += 0.01 * frame;                               // slides 1 cm per frame
     if (frame >= 8 && frame < 11) f.objects.erase(f.objects.begin() + 2);  // hidden for 0.2 s
     const auto res = pipe.process(makeSyntheticCloud(f));
     const Scene& scene = tracker.update(frame * dt, res.objects);
@@ -217,7 +217,8 @@ TEST(Tabletop, TrackedIdsStayStableWhileObjectsMoveAndOneIsHidden) {
     }
     ASSERT_EQ(scene.objects.size(), s.objects.size()) << "frame " << frame;
     for (std::size_t t = 0; t < s.objects.size(); ++t) {
-      const Eigen::Vector3d truth = s.objects[t].center + (t == 0 ? Eigen::Vector3d(0.01 * frame, 0, 0) : Eigen::Vector3d::Zero());
+      const Eigen::Vector3d truth =
+          s.objects[t].center + (t == 0 ? Eigen::Vector3d(0.01 * frame, 0, 0) : Eigen::Vector3d::Zero());
       const Object* best = nullptr;
       for (const auto& o : scene.objects)
         if (!best || (o.center - truth).norm() < (best->center - truth).norm()) best = &o;

@@ -24,7 +24,8 @@ TEST(Ur5Fk, PublishedVectors) {
   Ur5Kinematics kin;
   EXPECT_TRUE(kin.fk(J(0, 0, 0, 0, 0, 0)).position.isApprox(Eigen::Vector3d(0.81725, 0.19145, -0.005491), 1e-6));
   EXPECT_LT((kin.fk(J(0, -kPi / 2, 0, -kPi / 2, 0, 0)).position - Eigen::Vector3d(0, 0.19145, 1.001059)).norm(), 1e-6);
-  EXPECT_LT((kin.fk(J(0, -kPi / 2, kPi / 2, -kPi / 2, -kPi / 2, 0)).position - Eigen::Vector3d(0.4869, 0.10915, 0.431859)).norm(), 1e-6);
+  EXPECT_LT((kin.fk(J(0, -kPi / 2, kPi / 2, -kPi / 2, -kPi / 2, 0)).position - Eigen::Vector3d(0.4869, 0.10915, 0.431859)).norm(),
+            1e-6);
   EXPECT_LT((kin.fkEeLink(J(0, 0, 0, 0, 0, 0)).position - Eigen::Vector3d(0.81725, 0.19145, -0.005491)).norm(), 1e-6);
 }
 
@@ -62,8 +63,8 @@ TEST(Ur5Jacobian, MatchesFiniteDifferencesOfFk) {
 
 TEST(Ur5Manipulability, VanishesAtSingularitiesAndIsPositiveElsewhere) {
   Ur5Kinematics kin;
-  EXPECT_LT(kin.manipulability(J(0.3, -1.0, 0.0, -1.2, 1.0, 0.0)), 1e-6);   // elbow stretched
-  EXPECT_LT(kin.manipulability(J(0.3, -1.0, 1.2, -1.2, 0.0, 0.0)), 1e-6);   // wrist: q5 = 0
+  EXPECT_LT(kin.manipulability(J(0.3, -1.0, 0.0, -1.2, 1.0, 0.0)), 1e-6);  // elbow stretched
+  EXPECT_LT(kin.manipulability(J(0.3, -1.0, 1.2, -1.2, 0.0, 0.0)), 1e-6);  // wrist: q5 = 0
   const double home = kin.manipulability(J(0, -kPi / 2, kPi / 2, -kPi / 2, -kPi / 2, 0));
   EXPECT_GT(home, 0.01);
   // Yoshikawa measure equals the product of the Jacobian's singular values.
@@ -182,9 +183,9 @@ TEST(Ur5Capsules, FollowTheLinkGeometryAtZero) {
   };
   EXPECT_LT(caps[2].axisDistance(upper_mid), 1e-9);
   EXPECT_LT(caps[4].axisDistance(fore_mid), 1e-9);
-  EXPECT_GE(inside(kin.fk(Joints::Zero()).position), 1);        // the flange
-  EXPECT_GE(inside(Eigen::Vector3d(0, 0, 0.02)), 1);             // the base
-  EXPECT_EQ(inside(Eigen::Vector3d(0.3, -0.3, d1)), 0);          // beside the arm
+  EXPECT_GE(inside(kin.fk(Joints::Zero()).position), 1);              // the flange
+  EXPECT_GE(inside(Eigen::Vector3d(0, 0, 0.02)), 1);                  // the base
+  EXPECT_EQ(inside(Eigen::Vector3d(0.3, -0.3, d1)), 0);               // beside the arm
   EXPECT_EQ(inside(Eigen::Vector3d(0.2125, 0.13585, d1 + 0.07)), 0);  // just above the upper arm
   const auto padded = ur5LinkCapsules(kin, Joints::Zero(), 0.02);
   EXPECT_NEAR(padded[2].radius - caps[2].radius, 0.02, 1e-12);

@@ -119,21 +119,25 @@ TEST(RosNode, ForceTowardTheGoalProbabilitiesMarkersAndTimeout) {
   std::vector<std::pair<double, Eigen::Vector3d>> forces;
   std::vector<float> probs;
   std::size_t object_markers = 0, force_markers = 0;
-  auto fsub = nh.subscribe<geometry_msgs::WrenchStamped>("/ig_live/handle/force", 2000, [&](const geometry_msgs::WrenchStamped::ConstPtr& w) {
-    std::lock_guard<std::mutex> lock(m);
-    forces.emplace_back(ros::WallTime::now().toSec(), Eigen::Vector3d(w->wrench.force.x, w->wrench.force.y, w->wrench.force.z));
-  });
-  auto psub = nh.subscribe<std_msgs::Float32MultiArray>("/ig_live/intent/probabilities", 10, [&](const std_msgs::Float32MultiArray::ConstPtr& p) {
-    std::lock_guard<std::mutex> lock(m);
-    probs = p->data;
-  });
-  auto msub = nh.subscribe<visualization_msgs::MarkerArray>("/ig_live/markers", 10, [&](const visualization_msgs::MarkerArray::ConstPtr& a) {
-    std::lock_guard<std::mutex> lock(m);
-    for (const auto& mk : a->markers) {
-      object_markers += mk.ns == "objects";
-      force_markers += mk.ns == "force";
-    }
-  });
+  auto fsub = nh.subscribe<geometry_msgs::WrenchStamped>(
+      "/ig_live/handle/force", 2000, [&](const geometry_msgs::WrenchStamped::ConstPtr& w) {
+        std::lock_guard<std::mutex> lock(m);
+        forces.emplace_back(ros::WallTime::now().toSec(),
+                            Eigen::Vector3d(w->wrench.force.x, w->wrench.force.y, w->wrench.force.z));
+      });
+  auto psub = nh.subscribe<std_msgs::Float32MultiArray>("/ig_live/intent/probabilities", 10,
+                                                        [&](const std_msgs::Float32MultiArray::ConstPtr& p) {
+                                                          std::lock_guard<std::mutex> lock(m);
+                                                          probs = p->data;
+                                                        });
+  auto msub = nh.subscribe<visualization_msgs::MarkerArray>("/ig_live/markers", 10,
+                                                            [&](const visualization_msgs::MarkerArray::ConstPtr& a) {
+                                                              std::lock_guard<std::mutex> lock(m);
+                                                              for (const auto& mk : a->markers) {
+                                                                object_markers += mk.ns == "objects";
+                                                                force_markers += mk.ns == "force";
+                                                              }
+                                                            });
   ros::AsyncSpinner spinner(1);
   spinner.start();
   ASSERT_TRUE(waitForSubscriber(ee_pub, 20.0)) << "the node did not subscribe; log in " << (kTmp / "live.log");
@@ -209,10 +213,11 @@ TEST(RosNode, SimulatedRunRecordedToABagBecomesTrialsThatEvaluateReads) {
   ros::NodeHandle nh;
   std::size_t forces = 0;
   double max_force = 0;
-  auto fsub = nh.subscribe<geometry_msgs::WrenchStamped>("/ig_sim/handle/force", 2000, [&](const geometry_msgs::WrenchStamped::ConstPtr& w) {
-    ++forces;
-    max_force = std::max(max_force, std::hypot(w->wrench.force.x, w->wrench.force.y, w->wrench.force.z));
-  });
+  auto fsub = nh.subscribe<geometry_msgs::WrenchStamped>(
+      "/ig_sim/handle/force", 2000, [&](const geometry_msgs::WrenchStamped::ConstPtr& w) {
+        ++forces;
+        max_force = std::max(max_force, std::hypot(w->wrench.force.x, w->wrench.force.y, w->wrench.force.z));
+      });
   ros::AsyncSpinner spinner(1);
   spinner.start();
   const std::string bag = (dir / "run.bag").string();
@@ -228,8 +233,9 @@ TEST(RosNode, SimulatedRunRecordedToABagBecomesTrialsThatEvaluateReads) {
   ASSERT_TRUE(fs::exists(bag)) << "rosbag record left no bag; see " << (dir / "record.log");
 
   std::string out;
-  const std::string topics = " --ee-topic /ig_sim/ee/pose --objects-topic /ig_sim/objects --clutch-topic /ig_sim/handle/clutch "
-                             "--goal-topic /ig_sim/sim/goal";
+  const std::string topics =
+      " --ee-topic /ig_sim/ee/pose --objects-topic /ig_sim/objects --clutch-topic /ig_sim/handle/clutch "
+      "--goal-topic /ig_sim/sim/goal";
   ASSERT_EQ(runCli("bag2trials " + bag + " --out " + (dir / "trials").string() + topics, out), 0) << out;
   EXPECT_NE(out.find("goal topic /ig_sim/sim/goal"), std::string::npos) << out;
   std::size_t files = 0;

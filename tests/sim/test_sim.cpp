@@ -33,7 +33,8 @@ TEST(Scenes, EveryNamedSceneBuildsWithReachableSeparatedObjects) {
   EXPECT_EQ(makeScene("objects7", rng).objects.size(), 7u);
   EXPECT_EQ(makeScene("training", rng).objects.size(), 4u);
   EXPECT_EQ(makeScene("random", rng, 9).objects.size(), 9u);
-  EXPECT_THAT([&] { (void)makeScene("kitchen", rng); }, ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("training")));
+  EXPECT_THAT([&] { (void)makeScene("kitchen", rng); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("training")));
 }
 
 TEST(Scenes, DynamicSceneMovesObjectsAlongTheirScripts) {
@@ -109,7 +110,8 @@ TEST(OperatorModel, TremorPowerPeaksBetween8And12Hz) {
   }
   auto power = [&](double hz) {
     std::complex<double> acc = 0;
-    for (std::size_t i = 0; i < x.size(); ++i) acc += x[i] * std::polar(1.0, -2.0 * std::numbers::pi * hz * static_cast<double>(i) * 0.001);
+    for (std::size_t i = 0; i < x.size(); ++i)
+      acc += x[i] * std::polar(1.0, -2.0 * std::numbers::pi * hz * static_cast<double>(i) * 0.001);
     return std::norm(acc);
   };
   double in_band = 0, out_band = 0;

@@ -5,10 +5,10 @@
 #include <nlohmann/json.hpp>
 
 #include "../intent/reference_lstm.hpp"
+#include "../support/sim_trials.hpp"
 #include "intentguide/intent/engine.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
-#include "../support/sim_trials.hpp"
 #include "intentguide/training/dataset.hpp"
 #include "intentguide/training/trainer.hpp"
 
@@ -17,11 +17,11 @@ using namespace intentguide::intent;
 
 namespace {
 
-
 std::vector<float> transposed(const std::vector<double>& v, int rows, int cols) {  // (rows, cols) -> (cols, rows)
   std::vector<float> t(v.size());
   for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < cols; ++c) t[static_cast<std::size_t>(c * rows + r)] = static_cast<float>(v[static_cast<std::size_t>(r * cols + c)]);
+    for (int c = 0; c < cols; ++c)
+      t[static_cast<std::size_t>(c * rows + r)] = static_cast<float>(v[static_cast<std::size_t>(r * cols + c)]);
   return t;
 }
 
@@ -66,8 +66,9 @@ TEST(TorchGolden, EngineEqualsPythonTorchGoldenFile) {
     d.activation = a;
     return d;
   };
-  auto net = std::make_shared<const Network>(2, std::vector<Layer>{lstm("l1", 2, 16, true), lstm("l2", 16, 8, false),
-                                                                   dense("f1", 8, 4, Activation::Tanh), dense("f2", 4, 1, Activation::Sigmoid)});
+  auto net = std::make_shared<const Network>(
+      2, std::vector<Layer>{lstm("l1", 2, 16, true), lstm("l2", 16, 8, false), dense("f1", 8, 4, Activation::Tanh),
+                            dense("f2", 4, 1, Activation::Sigmoid)});
   const auto x64 = j.at("input").get<std::vector<double>>();
   const std::vector<float> x(x64.begin(), x64.end());
   const auto expected = j.at("output").get<std::vector<double>>();

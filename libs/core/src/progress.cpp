@@ -48,7 +48,8 @@ void ProgressBar::draw(bool final) {
   std::string bar(static_cast<std::size_t>(filled > width ? width : filled), '#');
   bar.resize(width, '.');
   std::string eta;
-  if (done_ > 0 && done_ < total_) eta = fmt::format(" ETA {:.0f}s", elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_));
+  if (done_ > 0 && done_ < total_)
+    eta = fmt::format(" ETA {:.0f}s", elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_));
   const std::string line = fmt::format("{} [{}] {}/{} {} {:.1f}s{}{}{}", label_, bar, done_, total_, unit_, elapsed, eta,
                                        note_.empty() ? "" : "  ", note_);
   if (tty_)

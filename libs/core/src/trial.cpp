@@ -102,7 +102,8 @@ Columns parseHeader(std::string_view line, const std::string& source, std::size_
     char axis = 0;
     if (std::sscanf(name.c_str(), "obj%d_%c", &k, &axis) == 2 && k >= 0 && static_cast<std::size_t>(k) >= k_count &&
         name == fmt::format("obj{}_{}", k, axis))
-      throw InputError(source, lineno, name, fmt::format("object columns must be numbered from 0 without gaps (obj{} missing)", k_count));
+      throw InputError(source, lineno, name,
+                       fmt::format("object columns must be numbered from 0 without gaps (obj{} missing)", k_count));
   }
   return c;
 }
@@ -114,10 +115,12 @@ double parseNumber(std::string_view field, const std::string& source, std::size_
   if (first != last && *first == '+') ++first;
   auto [ptr, ec] = std::from_chars(first, last, v);
   if (field.empty() || ec != std::errc() || ptr != last) {
-    if (ec == std::errc::result_out_of_range) throw InputError(source, lineno, column, fmt::format("number out of range ('{}')", excerpt(field)));
+    if (ec == std::errc::result_out_of_range)
+      throw InputError(source, lineno, column, fmt::format("number out of range ('{}')", excerpt(field)));
     throw InputError(source, lineno, column, fmt::format("not a number ('{}')", excerpt(field)));
   }
-  if (!std::isfinite(v)) throw InputError(source, lineno, column, fmt::format("value must be finite, found '{}'", excerpt(field)));
+  if (!std::isfinite(v))
+    throw InputError(source, lineno, column, fmt::format("value must be finite, found '{}'", excerpt(field)));
   return v;
 }
 
@@ -168,7 +171,8 @@ Trial parseTrialCsv(std::string_view text, const std::string& source) {
         trial.metadata.emplace_back(std::string(trim(body.substr(0, colon))), std::string(trim(body.substr(colon + 1))));
       continue;
     }
-    if (line.find('\0') != std::string_view::npos) throw InputError(source, lineno, "", "binary data (NUL byte): not a trial CSV");
+    if (line.find('\0') != std::string_view::npos)
+      throw InputError(source, lineno, "", "binary data (NUL byte): not a trial CSV");
     if (!cols) {
       cols = parseHeader(line, source, lineno);
       trial.num_objects = static_cast<int>(cols->obj.size() / 3);
@@ -177,7 +181,8 @@ Trial parseTrialCsv(std::string_view text, const std::string& source) {
     }
     const auto fields = splitFields(line);
     if (fields.size() != cols->count)
-      throw InputError(source, lineno, "", fmt::format("expected {} fields as in the header, found {}", cols->count, fields.size()));
+      throw InputError(source, lineno, "",
+                       fmt::format("expected {} fields as in the header, found {}", cols->count, fields.size()));
     auto num = [&](std::size_t idx) { return parseNumber(fields[idx], source, lineno, cols->names[idx]); };
     const double t = num(cols->t);
     if (!trial.t.empty() && !(t > trial.t.back()))
@@ -188,12 +193,15 @@ Trial parseTrialCsv(std::string_view text, const std::string& source) {
       Eigen::Quaterniond q(num(cols->q[3]), num(cols->q[0]), num(cols->q[1]), num(cols->q[2]));
       const double n = q.norm();
       if (n < 1e-6) throw InputError(source, lineno, "ee_qw", "zero quaternion: orientation undefined");
-      if (std::abs(n - 1.0) > 0.1) throw InputError(source, lineno, "ee_qw", fmt::format("not a unit quaternion (norm {:.4g}, expected 1)", n));
+      if (std::abs(n - 1.0) > 0.1)
+        throw InputError(source, lineno, "ee_qw", fmt::format("not a unit quaternion (norm {:.4g}, expected 1)", n));
       trial.ee_orientation.push_back(q.normalized());
     }
     const double g = num(cols->goal);
     if (g != std::floor(g) || g < -1.0 || g >= trial.num_objects)
-      throw InputError(source, lineno, "goal", fmt::format("goal must be an object index in [-1, {}], found {}", trial.num_objects - 1, fields[cols->goal]));
+      throw InputError(
+          source, lineno, "goal",
+          fmt::format("goal must be an object index in [-1, {}], found {}", trial.num_objects - 1, fields[cols->goal]));
     trial.goal.push_back(static_cast<int>(g));
     for (std::size_t k = 0; k < cols->obj.size(); k += 3)
       trial.object_position.emplace_back(num(cols->obj[k]), num(cols->obj[k + 1]), num(cols->obj[k + 2]));
@@ -255,8 +263,9 @@ Trial resampleTrial(const Trial& in, double rate_hz) {
   const double samples = (in.t.back() - t0) * rate_hz;
   const double max_samples = kMaxPositions / (in.num_objects + 2);
   if (!(samples < max_samples))
-    throw InputError(in.source, 0, "t", fmt::format("trial spans {:.6g} s: more than {:.0f} samples at {:g} Hz with {} objects", in.t.back() - t0,
-                                                    max_samples, rate_hz, in.num_objects));
+    throw InputError(in.source, 0, "t",
+                     fmt::format("trial spans {:.6g} s: more than {:.0f} samples at {:g} Hz with {} objects", in.t.back() - t0,
+                                 max_samples, rate_hz, in.num_objects));
   const auto n = static_cast<std::size_t>(std::floor(samples + 1e-9)) + 1;
   const auto k = static_cast<std::size_t>(in.num_objects);
   out.t.reserve(n);

@@ -18,7 +18,8 @@ FeatureMode featureModeFromString(const std::string& s) {
 
 FeatureExtractor::FeatureExtractor(const FeatureConfig& config, int max_objects) : config_(config), max_objects_(max_objects) {
   if (max_objects < 1) throw std::invalid_argument("FeatureExtractor: max_objects must be >= 1");
-  if (!(config.rate > 0.0) || !(config.heading_tau >= 0.0)) throw std::invalid_argument("FeatureExtractor: rate > 0 and heading_tau >= 0 required");
+  if (!(config.rate > 0.0) || !(config.heading_tau >= 0.0))
+    throw std::invalid_argument("FeatureExtractor: rate > 0 and heading_tau >= 0 required");
 }
 
 void FeatureExtractor::reset() noexcept {
@@ -55,7 +56,9 @@ bool FeatureExtractor::update(const Eigen::Vector3d& p, const Eigen::Quaterniond
 }
 
 WindowBuffer::WindowBuffer(int window, int max_objects)
-    : window_(window), max_objects_(max_objects), ring_(static_cast<std::size_t>(window) * max_objects * kFeaturesPerObject, 0.0f) {
+    : window_(window),
+      max_objects_(max_objects),
+      ring_(static_cast<std::size_t>(window) * max_objects * kFeaturesPerObject, 0.0f) {
   if (window < 1 || max_objects < 1) throw std::invalid_argument("WindowBuffer: window and max_objects must be >= 1");
 }
 
@@ -80,7 +83,8 @@ void WindowBuffer::read(float* out, const float* mean, const float* stddev) cons
   const int oldest = (head_ - size_ + window_) % window_;
   for (int k = 0; k < count_; ++k)
     for (int t = 0; t < size_; ++t) {
-      const float* f = ring_.data() + (static_cast<std::ptrdiff_t>((oldest + t) % window_) * max_objects_ + k) * kFeaturesPerObject;
+      const float* f =
+          ring_.data() + (static_cast<std::ptrdiff_t>((oldest + t) % window_) * max_objects_ + k) * kFeaturesPerObject;
       float* o = out + (static_cast<std::ptrdiff_t>(k) * window_ + t) * kFeaturesPerObject;
       for (int j = 0; j < kFeaturesPerObject; ++j) o[j] = mean && stddev ? (f[j] - mean[j]) / stddev[j] : f[j];
     }

@@ -13,7 +13,8 @@ HarmonicField::HarmonicField(const HarmonicConfig& c, const Object& goal, const 
   nx_ = static_cast<int>(std::ceil((c.max.x() - c.min.x()) / c.resolution)) + 1;
   ny_ = static_cast<int>(std::ceil((c.max.y() - c.min.y()) / c.resolution)) + 1;
   nz_ = static_cast<int>(std::ceil((c.max.z() - c.min.z()) / c.resolution)) + 1;
-  if (static_cast<double>(nx_) * ny_ * nz_ > 5e7) throw std::invalid_argument("HarmonicField: grid too large; raise the resolution");
+  if (static_cast<double>(nx_) * ny_ * nz_ > 5e7)
+    throw std::invalid_argument("HarmonicField: grid too large; raise the resolution");
   phi_.assign(static_cast<std::size_t>(nx_) * ny_ * nz_, 1.0);
   fixed_.assign(phi_.size(), 0);
   Object padded_goal = goal;

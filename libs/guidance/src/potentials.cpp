@@ -18,8 +18,8 @@ const char* toString(PotentialKind k) noexcept {
 }
 
 PotentialKind potentialFromString(const std::string& s) {
-  for (PotentialKind k : {PotentialKind::Paraboloidal, PotentialKind::Conical, PotentialKind::Exponential, PotentialKind::Gaussian,
-                          PotentialKind::DualPhase})
+  for (PotentialKind k : {PotentialKind::Paraboloidal, PotentialKind::Conical, PotentialKind::Exponential,
+                          PotentialKind::Gaussian, PotentialKind::DualPhase})
     if (s == toString(k)) return k;
   throw std::invalid_argument("unknown potential '" + s + "' (valid: paraboloidal, conical, exponential, gaussian, dual_phase)");
 }

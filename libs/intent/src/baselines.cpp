@@ -135,7 +135,8 @@ class Hmm final : public Predictor {
     const double stay = std::exp(-c_.lambda * dt);
     const double move = n_ > 1 ? (1.0 - stay) / (n_ - 1) : 0.0;
     const double speed_w = std::min(1.0, velocity_.norm() / c_.v_ref);
-    const Eigen::Vector3d axis = s.has_rotation ? Eigen::Vector3d(s.rotation * Eigen::Vector3d::UnitZ()) : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d axis =
+        s.has_rotation ? Eigen::Vector3d(s.rotation * Eigen::Vector3d::UnitZ()) : Eigen::Vector3d::Zero();
     double total = 0;
     for (int k = 0; k < n_; ++k) total += belief_[static_cast<std::size_t>(k)];
     for (int k = 0; k < n_; ++k) {
@@ -175,8 +176,7 @@ int GoalEstimator::update(double* p, int n) noexcept {
   if (n > 1 && p[best] > config_.cap) {
     const double rest = 1.0 - p[best];
     const double target_rest = 1.0 - config_.cap;
-    for (int k = 0; k < n; ++k)
-      p[k] = k == best ? config_.cap : (rest > 0 ? p[k] * target_rest / rest : target_rest / (n - 1));
+    for (int k = 0; k < n; ++k) p[k] = k == best ? config_.cap : (rest > 0 ? p[k] * target_rest / rest : target_rest / (n - 1));
   }
   if (goal_ < 0 || goal_ >= n) {
     goal_ = best;

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <stdexcept>
 #if defined(__x86_64__) || defined(__i386__)
@@ -199,7 +199,8 @@ InferenceEngine::InferenceEngine(std::shared_ptr<const Network> network, int max
       p.bias.assign(static_cast<std::size_t>(p.m_pad), 0.0f);
       const int m = 4 * l->units;
       for (int r = 0; r < l->input; ++r)
-        std::copy_n(l->kernel.data() + static_cast<std::ptrdiff_t>(r) * m, m, p.w.data() + static_cast<std::ptrdiff_t>(r) * p.m_pad);
+        std::copy_n(l->kernel.data() + static_cast<std::ptrdiff_t>(r) * m, m,
+                    p.w.data() + static_cast<std::ptrdiff_t>(r) * p.m_pad);
       for (int r = 0; r < l->units; ++r)
         std::copy_n(l->recurrent.data() + static_cast<std::ptrdiff_t>(r) * m, m,
                     p.w.data() + static_cast<std::ptrdiff_t>(l->input + r) * p.m_pad);
@@ -253,8 +254,10 @@ EngineStatus InferenceEngine::forward(const float* input, int batch, int window,
       for (int n = 0; n < batch; ++n) std::fill_n(xh_.data() + static_cast<std::ptrdiff_t>(n) * p.k + p.input, u, 0.0f);
       for (int t = 0; t < steps; ++t) {
         for (int n = 0; n < batch; ++n) {
-          std::memcpy(xh_.data() + static_cast<std::ptrdiff_t>(n) * p.k, at(t, n), sizeof(float) * static_cast<std::size_t>(p.input));
-          std::memcpy(z_.data() + static_cast<std::ptrdiff_t>(n) * p.m_pad, p.bias.data(), sizeof(float) * static_cast<std::size_t>(p.m_pad));
+          std::memcpy(xh_.data() + static_cast<std::ptrdiff_t>(n) * p.k, at(t, n),
+                      sizeof(float) * static_cast<std::size_t>(p.input));
+          std::memcpy(z_.data() + static_cast<std::ptrdiff_t>(n) * p.m_pad, p.bias.data(),
+                      sizeof(float) * static_cast<std::size_t>(p.m_pad));
         }
         gemm(p.w.data(), p.k, p.m_pad, xh_.data(), p.k, batch, z_.data(), p.m_pad);
         const bool keep = l->return_sequences || t == steps - 1;
@@ -262,9 +265,9 @@ EngineStatus InferenceEngine::forward(const float* input, int batch, int window,
           float* z = z_.data() + static_cast<std::ptrdiff_t>(n) * p.m_pad;
           float* c = c_.data() + static_cast<std::ptrdiff_t>(n) * u;
           float* h = xh_.data() + static_cast<std::ptrdiff_t>(n) * p.k + p.input;
-          activateBlock(l->recurrent_activation, z, 2 * u);           // i, f
-          activateBlock(l->activation, z + 2 * u, u);                 // c candidate
-          activateBlock(l->recurrent_activation, z + 3 * u, u);       // o
+          activateBlock(l->recurrent_activation, z, 2 * u);      // i, f
+          activateBlock(l->activation, z + 2 * u, u);            // c candidate
+          activateBlock(l->recurrent_activation, z + 3 * u, u);  // o
           for (int j = 0; j < u; ++j) c[j] = z[u + j] * c[j] + z[j] * z[2 * u + j];
           for (int j = 0; j < u; ++j) h[j] = c[j];
           activateBlock(l->activation, h, u);
@@ -285,10 +288,13 @@ EngineStatus InferenceEngine::forward(const float* input, int batch, int window,
       if (from_input) {
         for (int t = 0; t < steps; ++t)
           for (int n = 0; n < batch; ++n)
-            std::memcpy(out + (static_cast<std::ptrdiff_t>(t) * batch + n) * width, at(t, n), sizeof(float) * static_cast<std::size_t>(width));
+            std::memcpy(out + (static_cast<std::ptrdiff_t>(t) * batch + n) * width, at(t, n),
+                        sizeof(float) * static_cast<std::size_t>(width));
         x = out;
       }
-      for (int c = 0; c < cols; ++c) std::memcpy(z_.data() + static_cast<std::ptrdiff_t>(c) * p.m_pad, p.bias.data(), sizeof(float) * static_cast<std::size_t>(p.m_pad));
+      for (int c = 0; c < cols; ++c)
+        std::memcpy(z_.data() + static_cast<std::ptrdiff_t>(c) * p.m_pad, p.bias.data(),
+                    sizeof(float) * static_cast<std::size_t>(p.m_pad));
       gemm(p.w.data(), p.input, p.m_pad, x, width, cols, z_.data(), p.m_pad);
       for (int c = 0; c < cols; ++c) {
         float* z = z_.data() + static_cast<std::ptrdiff_t>(c) * p.m_pad;
@@ -301,7 +307,8 @@ EngineStatus InferenceEngine::forward(const float* input, int batch, int window,
       const int cols = steps * batch;
       for (int t = 0; t < steps; ++t)
         for (int n = 0; n < batch; ++n)
-          std::memcpy(out + (static_cast<std::ptrdiff_t>(t) * batch + n) * width, at(t, n), sizeof(float) * static_cast<std::size_t>(width));
+          std::memcpy(out + (static_cast<std::ptrdiff_t>(t) * batch + n) * width, at(t, n),
+                      sizeof(float) * static_cast<std::size_t>(width));
       for (int c = 0; c < cols; ++c) activateVector(a.activation, out + static_cast<std::ptrdiff_t>(c) * width, width);
     }
     cur = out;
@@ -311,8 +318,8 @@ EngineStatus InferenceEngine::forward(const float* input, int batch, int window,
   // Output batch-major.
   for (int n = 0; n < batch; ++n)
     for (int t = 0; t < steps; ++t)
-      std::memcpy(output + (static_cast<std::ptrdiff_t>(n) * steps + t) * width, cur + (static_cast<std::ptrdiff_t>(t) * batch + n) * width,
-                  sizeof(float) * static_cast<std::size_t>(width));
+      std::memcpy(output + (static_cast<std::ptrdiff_t>(n) * steps + t) * width,
+                  cur + (static_cast<std::ptrdiff_t>(t) * batch + n) * width, sizeof(float) * static_cast<std::size_t>(width));
   return EngineStatus::Ok;
 }
 

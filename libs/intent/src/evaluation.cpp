@@ -39,8 +39,10 @@ TrialScore evaluateTrial(Predictor& predictor, const Trial& raw, const Evaluatio
       change_at = trial.t[r];
     }
     if (change_at >= 0.0) {
-      if (predicted != trial.goal[r]) right_since = -1.0;
-      else if (right_since < 0.0) right_since = trial.t[r];
+      if (predicted != trial.goal[r])
+        right_since = -1.0;
+      else if (right_since < 0.0)
+        right_since = trial.t[r];
     }
     if (static_cast<int>(r) < config.window - 1 || trial.goal[r] < 0) continue;
     any_scored = true;
@@ -56,7 +58,8 @@ TrialScore evaluateTrial(Predictor& predictor, const Trial& raw, const Evaluatio
   score.tpr = score.scored_rows > 0 ? static_cast<double>(score.correct_rows) / score.scored_rows : 0.0;
   score.settled = any_scored && last_wrong < trial.t.back();
   const double first_scored = trial.t.front() + (config.window - 1) / config.rate;
-  score.earliness = !score.settled ? score.duration : (last_wrong < 0 ? first_scored : last_wrong + 1.0 / config.rate) - trial.t.front();
+  score.earliness =
+      !score.settled ? score.duration : (last_wrong < 0 ? first_scored : last_wrong + 1.0 / config.rate) - trial.t.front();
   return score;
 }
 

@@ -68,7 +68,8 @@ IntentModel importKeras(const std::string& path, const KerasImportOptions& optio
   try {
     if (!H5::H5File::isHdf5(path)) throw InputError(path, 0, "", "not an HDF5 file (expected a Keras .h5 model)");
     H5::H5File file(path, H5F_ACC_RDONLY);
-    if (!file.attrExists("model_config")) throw InputError(path, 0, "model_config", "missing: not a whole Keras model (weights-only file?)", "key");
+    if (!file.attrExists("model_config"))
+      throw InputError(path, 0, "model_config", "missing: not a whole Keras model (weights-only file?)", "key");
     const json config = json::parse(readStringAttribute(file, "model_config"));
     const std::string cls = config.value("class_name", "");
     json layers = config.at("config");
@@ -103,7 +104,8 @@ IntentModel importKeras(const std::string& path, const KerasImportOptions& optio
         H5::Group g = weights.openGroup(layer_name);
         const auto names = readStringArrayAttribute(g, "weight_names");
         if (names.size() != expected)
-          throw InputError(path, 0, layer_name, fmt::format("has {} weight arrays, expected {}", names.size(), expected), "layer");
+          throw InputError(path, 0, layer_name, fmt::format("has {} weight arrays, expected {}", names.size(), expected),
+                           "layer");
         return std::pair{g, names};
       };
       if (type == "InputLayer") continue;
@@ -130,7 +132,8 @@ IntentModel importKeras(const std::string& path, const KerasImportOptions& optio
           throw InputError(path, 0, layer_name, "recurrent_kernel shape is not (units, 4*units)", "layer");
         if (bias) {
           x.bias = readDataset(g, names[2], d);
-          if (x.bias.size() != 4 * static_cast<std::size_t>(x.units)) throw InputError(path, 0, layer_name, "bias is not 4*units long", "layer");
+          if (x.bias.size() != 4 * static_cast<std::size_t>(x.units))
+            throw InputError(path, 0, layer_name, "bias is not 4*units long", "layer");
         } else {
           x.bias.assign(4 * static_cast<std::size_t>(x.units), 0.0f);
         }
@@ -144,13 +147,16 @@ IntentModel importKeras(const std::string& path, const KerasImportOptions& optio
         x.activation = activationFromString(c.value("activation", "linear"));
         std::vector<hsize_t> d;
         x.kernel = readDataset(g, names[0], d);
-        if (d.size() != 2 || d[1] != static_cast<hsize_t>(x.units)) throw InputError(path, 0, layer_name, "kernel shape is not (input, units)", "layer");
+        if (d.size() != 2 || d[1] != static_cast<hsize_t>(x.units))
+          throw InputError(path, 0, layer_name, "kernel shape is not (input, units)", "layer");
         x.input = static_cast<int>(d[0]);
         x.bias = bias ? readDataset(g, names[1], d) : std::vector<float>(static_cast<std::size_t>(x.units), 0.0f);
         if (input_size == 0) input_size = x.input;
         out.emplace_back(std::move(x));
       } else {
-        throw InputError(path, 0, layer_name, "unsupported layer type '" + type + "' (supported: InputLayer, LSTM, Dropout, Dense, Activation)", "layer");
+        throw InputError(path, 0, layer_name,
+                         "unsupported layer type '" + type + "' (supported: InputLayer, LSTM, Dropout, Dense, Activation)",
+                         "layer");
       }
     }
     layer_name.clear();
@@ -166,8 +172,8 @@ IntentModel importKeras(const std::string& path, const KerasImportOptions& optio
   } catch (const H5::Exception& e) {
     throw InputError(path, 0, layer_name, "HDF5 error: " + e.getDetailMsg(), "layer");
   } catch (const json::exception& e) {
-    throw InputError(path, 0, layer_name.empty() ? "model_config" : layer_name, std::string("malformed model_config: ") + e.what(),
-                     layer_name.empty() ? "key" : "layer");
+    throw InputError(path, 0, layer_name.empty() ? "model_config" : layer_name,
+                     std::string("malformed model_config: ") + e.what(), layer_name.empty() ? "key" : "layer");
   } catch (const std::invalid_argument& e) {
     throw InputError(path, 0, layer_name, e.what(), "layer");
   }

@@ -7,7 +7,8 @@ namespace intentguide::intent {
 namespace {
 const IntentModel& checked(const IntentModel& m) {
   if (!m.network) throw std::invalid_argument("LstmPredictor: model has no network");
-  if (m.network->inputSize() != features::kFeaturesPerObject || m.network->outputSize() != 1 || m.network->outputSteps(m.window) != 1)
+  if (m.network->inputSize() != features::kFeaturesPerObject || m.network->outputSize() != 1 ||
+      m.network->outputSteps(m.window) != 1)
     throw std::invalid_argument("LstmPredictor: not an intent model (needs 2 features in, one score per window out)");
   return m;
 }
@@ -35,7 +36,8 @@ bool LstmPredictor::update(const Sample& s, double* probs) noexcept {
   auto uniform = [&] {
     for (int k = 0; k < n_; ++k) probs[k] = 1.0 / n_;
   };
-  if (s.count != n_ || !fx_.update(s.ee, s.has_rotation ? s.rotation : Eigen::Quaterniond::Identity(), s.objects, s.count, frame_.data())) {
+  if (s.count != n_ ||
+      !fx_.update(s.ee, s.has_rotation ? s.rotation : Eigen::Quaterniond::Identity(), s.objects, s.count, frame_.data())) {
     uniform();
     return false;
   }

@@ -44,13 +44,18 @@ std::string serialiseModel(const IntentModel& m) {
   std::string payload;
   for (const auto& layer : m.network->layers()) {
     if (const auto* l = std::get_if<LstmLayer>(&layer)) {
-      arch["layers"].push_back({{"type", "lstm"}, {"input", l->input}, {"units", l->units}, {"activation", toString(l->activation)},
-                                {"recurrent_activation", toString(l->recurrent_activation)}, {"return_sequences", l->return_sequences}});
+      arch["layers"].push_back({{"type", "lstm"},
+                                {"input", l->input},
+                                {"units", l->units},
+                                {"activation", toString(l->activation)},
+                                {"recurrent_activation", toString(l->recurrent_activation)},
+                                {"return_sequences", l->return_sequences}});
       append(payload, l->kernel);
       append(payload, l->recurrent);
       append(payload, l->bias);
     } else if (const auto* d = std::get_if<DenseLayer>(&layer)) {
-      arch["layers"].push_back({{"type", "dense"}, {"input", d->input}, {"units", d->units}, {"activation", toString(d->activation)}});
+      arch["layers"].push_back(
+          {{"type", "dense"}, {"input", d->input}, {"units", d->units}, {"activation", toString(d->activation)}});
       append(payload, d->kernel);
       append(payload, d->bias);
     } else {
@@ -68,7 +73,8 @@ std::string serialiseModel(const IntentModel& m) {
   ordered_json prov = ordered_json::object();
   for (const auto& [k, v] : m.provenance) prov[k] = v;
   j["provenance"] = prov;
-  j["payload"] = {{"floats", payload.size() / sizeof(float)}, {"fnv1a64", fmt::format("{:016x}", fnv1a64(payload.data(), payload.size()))}};
+  j["payload"] = {{"floats", payload.size() / sizeof(float)},
+                  {"fnv1a64", fmt::format("{:016x}", fnv1a64(payload.data(), payload.size()))}};
   return std::string(kMagic) + "\n" + j.dump() + "\n" + payload;
 }
 
@@ -76,20 +82,24 @@ IntentModel parseModel(const std::string& bytes, const std::string& source) {
   const std::size_t nl1 = bytes.find('\n');
   if (nl1 == std::string::npos || bytes.compare(0, nl1, kMagic) != 0) {
     if (bytes.rfind("intentguide-model ", 0) == 0)
-      throw InputError(source, 1, "", fmt::format("unsupported model format '{}' (this build reads '{}')", bytes.substr(0, std::min<std::size_t>(nl1, 40)), kMagic));
+      throw InputError(source, 1, "",
+                       fmt::format("unsupported model format '{}' (this build reads '{}')",
+                                   bytes.substr(0, std::min<std::size_t>(nl1, 40)), kMagic));
     throw InputError(source, 1, "", std::string("not an intentguide model file (expected first line '") + kMagic + "')");
   }
   const std::size_t nl2 = bytes.find('\n', nl1 + 1);
   if (nl2 == std::string::npos) throw InputError(source, 2, "", "truncated: header line incomplete");
   ordered_json j;
   try {
-    j = ordered_json::parse(bytes.begin() + static_cast<std::ptrdiff_t>(nl1 + 1), bytes.begin() + static_cast<std::ptrdiff_t>(nl2));
+    j = ordered_json::parse(bytes.begin() + static_cast<std::ptrdiff_t>(nl1 + 1),
+                            bytes.begin() + static_cast<std::ptrdiff_t>(nl2));
   } catch (const nlohmann::json::exception& e) {
     throw InputError(source, 2, "", std::string("corrupted header: ") + e.what());
   }
   auto fail = [&](const std::string& key, const std::string& msg) { return InputError(source, 2, key, msg, "key"); };
   if (!j.is_object()) throw fail("", "header is not a JSON object");
-  static const std::set<std::string> known{"format", "version", "architecture", "window", "rate_hz", "feature_mode", "normalisation", "provenance", "payload"};
+  static const std::set<std::string> known{"format",       "version",       "architecture", "window", "rate_hz",
+                                           "feature_mode", "normalisation", "provenance",   "payload"};
   for (const auto& [k, v] : j.items())
     if (!known.count(k)) throw fail(k, "unknown key");
   try {
@@ -99,9 +109,11 @@ IntentModel parseModel(const std::string& bytes, const std::string& source) {
     const std::string sum = j.at("payload").at("fnv1a64").get<std::string>();
     const std::size_t have = bytes.size() - (nl2 + 1);
     if (have != floats * sizeof(float))
-      throw InputError(source, 0, "", fmt::format("truncated or padded: payload has {} bytes, header says {}", have, floats * sizeof(float)));
+      throw InputError(source, 0, "",
+                       fmt::format("truncated or padded: payload has {} bytes, header says {}", have, floats * sizeof(float)));
     const char* payload = bytes.data() + nl2 + 1;
-    if (fmt::format("{:016x}", fnv1a64(payload, have)) != sum) throw InputError(source, 0, "", "corrupted: payload checksum mismatch");
+    if (fmt::format("{:016x}", fnv1a64(payload, have)) != sum)
+      throw InputError(source, 0, "", "corrupted: payload checksum mismatch");
     std::size_t at = 0;
     auto take = [&](std::size_t n, const char* what) {
       if (at + n > floats) throw fail("architecture", fmt::format("payload too small for {}", what));
@@ -120,7 +132,8 @@ IntentModel parseModel(const std::string& bytes, const std::string& source) {
         LstmLayer x;
         x.input = l.at("input").get<int>();
         x.units = l.at("units").get<int>();
-        if (x.input <= 0 || x.units <= 0 || x.units > 100000 || x.input > 100000) throw fail("architecture", "LSTM sizes out of range");
+        if (x.input <= 0 || x.units <= 0 || x.units > 100000 || x.input > 100000)
+          throw fail("architecture", "LSTM sizes out of range");
         x.activation = activationFromString(l.at("activation").get<std::string>());
         x.recurrent_activation = activationFromString(l.at("recurrent_activation").get<std::string>());
         x.return_sequences = l.at("return_sequences").get<bool>();
@@ -133,7 +146,8 @@ IntentModel parseModel(const std::string& bytes, const std::string& source) {
         DenseLayer x;
         x.input = l.at("input").get<int>();
         x.units = l.at("units").get<int>();
-        if (x.input <= 0 || x.units <= 0 || x.units > 100000 || x.input > 100000) throw fail("architecture", "Dense sizes out of range");
+        if (x.input <= 0 || x.units <= 0 || x.units > 100000 || x.input > 100000)
+          throw fail("architecture", "Dense sizes out of range");
         x.activation = activationFromString(l.at("activation").get<std::string>());
         x.kernel = take(static_cast<std::size_t>(x.input) * static_cast<std::size_t>(x.units), "Dense kernel");
         x.bias = take(static_cast<std::size_t>(x.units), "Dense bias");
@@ -155,9 +169,11 @@ IntentModel parseModel(const std::string& bytes, const std::string& source) {
     for (int i = 0; i < 2; ++i) {
       m.mean[static_cast<std::size_t>(i)] = norm.at("mean").at(static_cast<std::size_t>(i)).get<float>();
       m.stddev[static_cast<std::size_t>(i)] = norm.at("std").at(static_cast<std::size_t>(i)).get<float>();
-      if (!(m.stddev[static_cast<std::size_t>(i)] > 0.0f) || !std::isfinite(m.mean[static_cast<std::size_t>(i)])) throw fail("normalisation", "std must be > 0 and mean finite");
+      if (!(m.stddev[static_cast<std::size_t>(i)] > 0.0f) || !std::isfinite(m.mean[static_cast<std::size_t>(i)]))
+        throw fail("normalisation", "std must be > 0 and mean finite");
     }
-    for (const auto& [k, v] : j.at("provenance").items()) m.provenance.emplace_back(k, v.is_string() ? v.get<std::string>() : v.dump());
+    for (const auto& [k, v] : j.at("provenance").items())
+      m.provenance.emplace_back(k, v.is_string() ? v.get<std::string>() : v.dump());
     return m;
   } catch (const nlohmann::json::exception& e) {
     throw InputError(source, 2, "", std::string("malformed header: ") + e.what());

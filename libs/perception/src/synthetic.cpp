@@ -30,11 +30,11 @@ struct Sampler {
     const Eigen::Vector3d h = 0.5 * o.size, c = o.center;
     const Eigen::Vector3d x(o.size.x(), 0, 0), y(0, o.size.y(), 0), z(0, 0, o.size.z());
     const Eigen::Vector3d lo = c - h;
-    rectangle(lo + z, x, y);                  // top
-    rectangle(lo, x, z);                      // -y face
-    rectangle(lo + y, x, z);                  // +y face
-    rectangle(lo, y, z);                      // -x face
-    rectangle(lo + x, y, z);                  // +x face
+    rectangle(lo + z, x, y);  // top
+    rectangle(lo, x, z);      // -y face
+    rectangle(lo + y, x, z);  // +y face
+    rectangle(lo, y, z);      // -x face
+    rectangle(lo + x, y, z);  // +x face
   }
   void cylinder(const Object& o) {
     const double r = 0.5 * o.size.x(), height = o.size.z();

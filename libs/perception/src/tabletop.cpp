@@ -185,9 +185,10 @@ TabletopResult TabletopPipeline::process(const PointCloud& input, const std::opt
     return res;
   };
   if (cloud->size() < static_cast<std::size_t>(std::max(3, c.min_plane_inliers)))
-    return finish(input.points.empty() ? "the cloud is empty"
-                                       : fmt::format("{} usable points after filtering (NaN, depth {}..{} m): too few for a table",
-                                                     cloud->size(), c.min_depth, c.max_depth));
+    return finish(input.points.empty()
+                      ? "the cloud is empty"
+                      : fmt::format("{} usable points after filtering (NaN, depth {}..{} m): too few for a table", cloud->size(),
+                                    c.min_depth, c.max_depth));
 
   pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
   pcl::PointIndices::Ptr inliers(new pcl::PointIndices);

@@ -103,37 +103,55 @@ std::string Panel::render(double ox, double oy, double w, double h) const {
   auto X = [&](double x) { return left + (x - x0) / (x1 - x0) * pw; };
   auto Y = [&](double y) { return bottom - (y - y0) / (y1 - y0) * ph; };
   std::string out;
-  out += fmt::format(R"(<rect x="{:.1f}" y="{:.1f}" width="{:.1f}" height="{:.1f}" fill="#ffffff" stroke="#444" stroke-width="1"/>)"
-                     "\n", left, top, pw, ph);
-  out += fmt::format(R"(<defs><clipPath id="c{0:.0f}_{1:.0f}"><rect x="{2:.1f}" y="{3:.1f}" width="{4:.1f}" height="{5:.1f}"/></clipPath></defs>)"
-                     "\n", ox, oy, left, top, pw, ph);
+  out +=
+      fmt::format(R"(<rect x="{:.1f}" y="{:.1f}" width="{:.1f}" height="{:.1f}" fill="#ffffff" stroke="#444" stroke-width="1"/>)"
+                  "\n",
+                  left, top, pw, ph);
+  out += fmt::format(
+      R"(<defs><clipPath id="c{0:.0f}_{1:.0f}"><rect x="{2:.1f}" y="{3:.1f}" width="{4:.1f}" height="{5:.1f}"/></clipPath></defs>)"
+      "\n",
+      ox, oy, left, top, pw, ph);
   // Ticks and grid.
   const double xs = niceStep(x1 - x0, 6), ys = niceStep(y1 - y0, 5);
   for (double v = std::ceil(x0 / xs) * xs; v <= x1 + 1e-12; v += xs) {
-    out += fmt::format(R"(<line x1="{0:.1f}" y1="{1:.1f}" x2="{0:.1f}" y2="{2:.1f}" stroke="#e5e5e5"/>)" "\n", X(v), top, bottom);
-    out += fmt::format(R"(<text x="{:.1f}" y="{:.1f}" font-size="11" text-anchor="middle">{:g}</text>)" "\n", X(v), bottom + 14,
-                       std::abs(v) < 1e-12 ? 0.0 : v);
+    out += fmt::format(R"(<line x1="{0:.1f}" y1="{1:.1f}" x2="{0:.1f}" y2="{2:.1f}" stroke="#e5e5e5"/>)"
+                       "\n",
+                       X(v), top, bottom);
+    out += fmt::format(R"(<text x="{:.1f}" y="{:.1f}" font-size="11" text-anchor="middle">{:g}</text>)"
+                       "\n",
+                       X(v), bottom + 14, std::abs(v) < 1e-12 ? 0.0 : v);
   }
   for (double v = std::ceil(y0 / ys) * ys; v <= y1 + 1e-12; v += ys) {
-    out += fmt::format(R"(<line x1="{0:.1f}" y1="{1:.1f}" x2="{2:.1f}" y2="{1:.1f}" stroke="#e5e5e5"/>)" "\n", left, Y(v), right);
-    out += fmt::format(R"(<text x="{:.1f}" y="{:.1f}" font-size="11" text-anchor="end">{:g}</text>)" "\n", left - 4, Y(v) + 4,
-                       std::abs(v) < 1e-12 ? 0.0 : v);
+    out += fmt::format(R"(<line x1="{0:.1f}" y1="{1:.1f}" x2="{2:.1f}" y2="{1:.1f}" stroke="#e5e5e5"/>)"
+                       "\n",
+                       left, Y(v), right);
+    out += fmt::format(R"(<text x="{:.1f}" y="{:.1f}" font-size="11" text-anchor="end">{:g}</text>)"
+                       "\n",
+                       left - 4, Y(v) + 4, std::abs(v) < 1e-12 ? 0.0 : v);
   }
-  out += fmt::format(R"svg(<g clip-path="url(#c{:.0f}_{:.0f})">)svg" "\n", ox, oy);
+  out += fmt::format(R"svg(<g clip-path="url(#c{:.0f}_{:.0f})">)svg"
+                     "\n",
+                     ox, oy);
   for (const auto& s : shapes_) {
     if (s.circle)
-      out += fmt::format(R"(<ellipse cx="{:.1f}" cy="{:.1f}" rx="{:.1f}" ry="{:.1f}" fill="{}" fill-opacity="0.55" stroke="#333"/>)" "\n",
-                         X(s.a), Y(s.b), s.c / (x1 - x0) * pw, s.c / (y1 - y0) * ph, s.fill);
+      out +=
+          fmt::format(R"(<ellipse cx="{:.1f}" cy="{:.1f}" rx="{:.1f}" ry="{:.1f}" fill="{}" fill-opacity="0.55" stroke="#333"/>)"
+                      "\n",
+                      X(s.a), Y(s.b), s.c / (x1 - x0) * pw, s.c / (y1 - y0) * ph, s.fill);
     else
-      out += fmt::format(R"(<rect x="{:.1f}" y="{:.1f}" width="{:.1f}" height="{:.1f}" fill="{}" fill-opacity="0.55" stroke="#333"/>)" "\n",
-                         X(s.a), Y(s.d), X(s.c) - X(s.a), Y(s.b) - Y(s.d), s.fill);
+      out += fmt::format(
+          R"(<rect x="{:.1f}" y="{:.1f}" width="{:.1f}" height="{:.1f}" fill="{}" fill-opacity="0.55" stroke="#333"/>)"
+          "\n",
+          X(s.a), Y(s.d), X(s.c) - X(s.a), Y(s.b) - Y(s.d), s.fill);
   }
   for (const auto& s : series_) {
     const std::size_t n = std::min(s.x.size(), s.y.size());
     if (s.markers) {
       for (std::size_t i = 0; i < n; ++i)
         if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]))
-          out += fmt::format(R"(<circle cx="{:.1f}" cy="{:.1f}" r="2.5" fill="{}"/>)" "\n", X(s.x[i]), Y(s.y[i]), s.color);
+          out += fmt::format(R"(<circle cx="{:.1f}" cy="{:.1f}" r="2.5" fill="{}"/>)"
+                             "\n",
+                             X(s.x[i]), Y(s.y[i]), s.color);
       continue;
     }
     std::string d;
@@ -146,32 +164,41 @@ std::string Panel::render(double ox, double oy, double w, double h) const {
       d += fmt::format("{}{:.1f},{:.1f} ", pen ? "L" : "M", X(s.x[i]), Y(s.y[i]));
       pen = true;
     }
-    out += fmt::format(R"(<path d="{}" fill="none" stroke="{}" stroke-width="{:.1f}"{} stroke-linejoin="round"/>)" "\n", d, s.color,
-                       s.width, s.dashed ? R"( stroke-dasharray="6,4")" : "");
+    out += fmt::format(R"(<path d="{}" fill="none" stroke="{}" stroke-width="{:.1f}"{} stroke-linejoin="round"/>)"
+                       "\n",
+                       d, s.color, s.width, s.dashed ? R"( stroke-dasharray="6,4")" : "");
   }
   for (const auto& l : labels_)
-    out += fmt::format(R"(<text x="{:.1f}" y="{:.1f}" font-size="11">{}</text>)" "\n", X(l.x), Y(l.y), escape(l.s));
+    out += fmt::format(R"(<text x="{:.1f}" y="{:.1f}" font-size="11">{}</text>)"
+                       "\n",
+                       X(l.x), Y(l.y), escape(l.s));
   out += "</g>\n";
-  out += fmt::format(R"(<text x="{:.1f}" y="{:.1f}" font-size="14" font-weight="bold" text-anchor="middle">{}</text>)" "\n",
+  out += fmt::format(R"(<text x="{:.1f}" y="{:.1f}" font-size="14" font-weight="bold" text-anchor="middle">{}</text>)"
+                     "\n",
                      left + pw / 2, oy + 20, escape(title_));
-  out += fmt::format(R"(<text x="{:.1f}" y="{:.1f}" font-size="12" text-anchor="middle">{}</text>)" "\n", left + pw / 2, bottom + 32,
-                     escape(xlabel_));
-  out += fmt::format(R"svg(<text x="{0:.1f}" y="{1:.1f}" font-size="12" text-anchor="middle" transform="rotate(-90 {0:.1f} {1:.1f})">{2}</text>)svg"
-                     "\n", ox + 16, top + ph / 2, escape(ylabel_));
+  out += fmt::format(R"(<text x="{:.1f}" y="{:.1f}" font-size="12" text-anchor="middle">{}</text>)"
+                     "\n",
+                     left + pw / 2, bottom + 32, escape(xlabel_));
+  out += fmt::format(
+      R"svg(<text x="{0:.1f}" y="{1:.1f}" font-size="12" text-anchor="middle" transform="rotate(-90 {0:.1f} {1:.1f})">{2}</text>)svg"
+      "\n",
+      ox + 16, top + ph / 2, escape(ylabel_));
   // Legend.
   double ly = top + 14;
   for (const auto& s : series_) {
     if (s.label.empty()) continue;
     out += fmt::format(R"(<line x1="{:.1f}" y1="{:.1f}" x2="{:.1f}" y2="{:.1f}" stroke="{}" stroke-width="2.5"{}/>)"
-                       R"(<text x="{:.1f}" y="{:.1f}" font-size="11">{}</text>)" "\n",
-                       right - 150, ly - 4, right - 130, ly - 4, s.color, s.dashed ? R"( stroke-dasharray="6,4")" : "", right - 125, ly,
-                       escape(s.label));
+                       R"(<text x="{:.1f}" y="{:.1f}" font-size="11">{}</text>)"
+                       "\n",
+                       right - 150, ly - 4, right - 130, ly - 4, s.color, s.dashed ? R"( stroke-dasharray="6,4")" : "",
+                       right - 125, ly, escape(s.label));
     ly += 15;
   }
   for (const auto& s : shapes_) {
     if (s.label.empty()) continue;
     out += fmt::format(R"(<rect x="{:.1f}" y="{:.1f}" width="14" height="10" fill="{}" fill-opacity="0.55" stroke="#333"/>)"
-                       R"(<text x="{:.1f}" y="{:.1f}" font-size="11">{}</text>)" "\n",
+                       R"(<text x="{:.1f}" y="{:.1f}" font-size="11">{}</text>)"
+                       "\n",
                        right - 147, ly - 11, s.fill, right - 125, ly, escape(s.label));
     ly += 15;
   }

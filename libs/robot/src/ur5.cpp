@@ -116,15 +116,15 @@ std::array<Capsule, kUr5Capsules> ur5LinkCapsules(const Ur5Kinematics& kinematic
   };
   const double fore_z = shoulder_offset - elbow_offset;
   return {{
-      {at(0, 0, 0, 0), at(0, 0, 0, p.d1), 0.075 + padding},                           // base and shoulder pan
-      {at(1, 0, 0, 0), at(1, 0, 0, shoulder_offset), 0.075 + padding},                // shoulder housing
+      {at(0, 0, 0, 0), at(0, 0, 0, p.d1), 0.075 + padding},                              // base and shoulder pan
+      {at(1, 0, 0, 0), at(1, 0, 0, shoulder_offset), 0.075 + padding},                   // shoulder housing
       {at(2, -p.a2, 0, shoulder_offset), at(2, 0, 0, shoulder_offset), 0.06 + padding},  // upper arm
-      {at(2, 0, 0, fore_z), at(2, 0, 0, shoulder_offset), 0.06 + padding},            // elbow housing
-      {at(3, -p.a3, 0, fore_z), at(3, 0, 0, fore_z), 0.05 + padding},                 // forearm
-      {at(3, 0, 0, fore_z), at(3, 0, 0, p.d4), 0.045 + padding},                      // wrist 1
-      {at(4, 0, 0, 0), at(4, 0, 0, p.d5), 0.045 + padding},                           // wrist 2
-      {at(5, 0, 0, 0), at(5, 0, 0, p.d6), 0.045 + padding},                           // wrist 3
-      {at(6, 0, 0, 0), at(6, 0, 0, 0.02), 0.04 + padding},                            // flange / tool mount
+      {at(2, 0, 0, fore_z), at(2, 0, 0, shoulder_offset), 0.06 + padding},               // elbow housing
+      {at(3, -p.a3, 0, fore_z), at(3, 0, 0, fore_z), 0.05 + padding},                    // forearm
+      {at(3, 0, 0, fore_z), at(3, 0, 0, p.d4), 0.045 + padding},                         // wrist 1
+      {at(4, 0, 0, 0), at(4, 0, 0, p.d5), 0.045 + padding},                              // wrist 2
+      {at(5, 0, 0, 0), at(5, 0, 0, p.d6), 0.045 + padding},                              // wrist 3
+      {at(6, 0, 0, 0), at(6, 0, 0, 0.02), 0.04 + padding},                               // flange / tool mount
   }};
 }
 

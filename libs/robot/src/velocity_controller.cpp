@@ -32,8 +32,8 @@ ControlOutput VelocityController::compute(const Pose& target, const Joints& q) {
     if (std::abs(v[i]) > vmax[i]) scale = std::min(scale, vmax[i] / std::abs(v[i]));
   if (scale < 1.0) out.status = ControlStatus::VelocityLimited;
   if (out.manipulability < config_.singularity_slowdown) {
-    const double s = config_.singularity_min_scale +
-                     (1.0 - config_.singularity_min_scale) * out.manipulability / config_.singularity_slowdown;
+    const double s =
+        config_.singularity_min_scale + (1.0 - config_.singularity_min_scale) * out.manipulability / config_.singularity_slowdown;
     scale *= s;
     out.status = ControlStatus::NearSingularity;
   }

@@ -63,14 +63,15 @@ RuntimeConfig parseRuntimeConfig(const std::string& yaml, const std::string& sou
          {"harmonic",
           [&](const YAML::Node& n, const std::string& k) {
             auto& h = s.harmonic;
-            r.section(n, k,
-                      {{"workspace_min_m", [&](const YAML::Node& m, const std::string& q) { h.min = r.vector(m, q, 3, -10, 10); }},
-                       {"workspace_max_m", [&](const YAML::Node& m, const std::string& q) { h.max = r.vector(m, q, 3, -10, 10); }},
-                       {"resolution_m", [&](const YAML::Node& m, const std::string& q) { h.resolution = r.number(m, q, 0.005, 0.2); }},
-                       {"obstacle_padding_m",
-                        [&](const YAML::Node& m, const std::string& q) { h.obstacle_padding = r.number(m, q, 0.0, 0.3); }},
-                       {"max_iterations",
-                        [&](const YAML::Node& m, const std::string& q) { h.max_iterations = r.integer(m, q, 1, 1000000); }}});
+            r.section(
+                n, k,
+                {{"workspace_min_m", [&](const YAML::Node& m, const std::string& q) { h.min = r.vector(m, q, 3, -10, 10); }},
+                 {"workspace_max_m", [&](const YAML::Node& m, const std::string& q) { h.max = r.vector(m, q, 3, -10, 10); }},
+                 {"resolution_m", [&](const YAML::Node& m, const std::string& q) { h.resolution = r.number(m, q, 0.005, 0.2); }},
+                 {"obstacle_padding_m",
+                  [&](const YAML::Node& m, const std::string& q) { h.obstacle_padding = r.number(m, q, 0.0, 0.3); }},
+                 {"max_iterations",
+                  [&](const YAML::Node& m, const std::string& q) { h.max_iterations = r.integer(m, q, 1, 1000000); }}});
           }},
          {"repulsion",
           [&](const YAML::Node& n, const std::string& k) {
@@ -147,7 +148,8 @@ std::string formatRuntimeConfig(const RuntimeConfig& c) {
   const auto& h = s.harmonic;
   y += fmt::format(
       "field: {}              # potential (straight to the goal) | harmonic (around the other objects, no local minima)\n"
-      "harmonic:                     # grid for field: harmonic, solved when a scene is set\n  workspace_min_m: [{:g}, {:g}, {:g}]\n"
+      "harmonic:                     # grid for field: harmonic, solved when a scene is set\n  workspace_min_m: [{:g}, {:g}, "
+      "{:g}]\n"
       "  workspace_max_m: [{:g}, {:g}, {:g}]\n  resolution_m: {:g}\n  obstacle_padding_m: {:g}\n  max_iterations: {}\n",
       toString(s.field), h.min.x(), h.min.y(), h.min.z(), h.max.x(), h.max.y(), h.max.z(), h.resolution, h.obstacle_padding,
       h.max_iterations);

@@ -5,7 +5,8 @@
 
 namespace intentguide::runtime {
 
-LoopStats::LoopStats(std::size_t capacity) : compute_(std::max<std::size_t>(capacity, 1)), jitter_(std::max<std::size_t>(capacity, 1)) {}
+LoopStats::LoopStats(std::size_t capacity)
+    : compute_(std::max<std::size_t>(capacity, 1)), jitter_(std::max<std::size_t>(capacity, 1)) {}
 
 void LoopStats::record(double compute_us, double jitter_us) noexcept {
   const std::size_t i = count_ % compute_.size();
@@ -20,7 +21,9 @@ TimingSummary summarise(std::vector<double> v) {
   s.samples = v.size();
   if (v.empty()) return s;
   std::sort(v.begin(), v.end());
-  auto at = [&](double q) { return v[std::min(v.size() - 1, static_cast<std::size_t>(std::llround(q * static_cast<double>(v.size() - 1))))]; };
+  auto at = [&](double q) {
+    return v[std::min(v.size() - 1, static_cast<std::size_t>(std::llround(q * static_cast<double>(v.size() - 1))))];
+  };
   s.p50_us = at(0.5);
   s.p99_us = at(0.99);
   s.max_us = v.back();

@@ -54,11 +54,16 @@ const ControlOutput& GuidanceStage::guide(double t, double dt, const InputSnapsh
   Fault fault = Fault::None;
   bool valid = in.count >= 1 && in.count <= kMaxObjects && in.ee_position.allFinite() && in.ee_rotation.coeffs().allFinite();
   for (int k = 0; valid && k < in.count; ++k) valid = in.objects[k].allFinite();
-  if (in.count < 1) fault = Fault::NoObjects;
-  else if (!valid) fault = Fault::InvalidInput;
-  else if (t - in.ee_stamp > config_.ee_timeout) fault = Fault::StaleEe;
-  else if (t - p.stamp > config_.prediction_timeout || p.count != in.count) fault = Fault::StalePrediction;
-  else if (!in.clutch) fault = Fault::ClutchReleased;
+  if (in.count < 1)
+    fault = Fault::NoObjects;
+  else if (!valid)
+    fault = Fault::InvalidInput;
+  else if (t - in.ee_stamp > config_.ee_timeout)
+    fault = Fault::StaleEe;
+  else if (t - p.stamp > config_.prediction_timeout || p.count != in.count)
+    fault = Fault::StalePrediction;
+  else if (!in.clutch)
+    fault = Fault::ClutchReleased;
   Eigen::Vector3d world = Eigen::Vector3d::Zero();
   out_.goal = p.goal;
   out_.confidence = 0.0;
@@ -79,12 +84,16 @@ const ControlOutput& GuidanceStage::guide(double t, double dt, const InputSnapsh
 }
 
 SharedControl::SharedControl(std::unique_ptr<intent::Predictor> predictor, const SharedControlConfig& config, int max_objects)
-    : config_(config), max_objects_(std::min(max_objects, kMaxObjects)), prediction_stage_(std::move(predictor), config.estimate), guidance_(config) {
+    : config_(config),
+      max_objects_(std::min(max_objects, kMaxObjects)),
+      prediction_stage_(std::move(predictor), config.estimate),
+      guidance_(config) {
   if (max_objects < 1 || max_objects > kMaxObjects) throw std::invalid_argument("SharedControl: max_objects must be in [1, 16]");
 }
 
 void SharedControl::reset(int num_objects) {
-  if (num_objects < 1 || num_objects > max_objects_) throw std::invalid_argument("SharedControl: object count outside [1, max_objects]");
+  if (num_objects < 1 || num_objects > max_objects_)
+    throw std::invalid_argument("SharedControl: object count outside [1, max_objects]");
   prediction_stage_.reset(num_objects);
   guidance_.reset();
   input_ = {};
@@ -106,7 +115,8 @@ void SharedControl::setScene(const std::vector<Object>& objects) {
 }
 
 void SharedControl::restartPrediction(int num_objects) {
-  if (num_objects < 1 || num_objects > max_objects_) throw std::invalid_argument("SharedControl: object count outside [1, max_objects]");
+  if (num_objects < 1 || num_objects > max_objects_)
+    throw std::invalid_argument("SharedControl: object count outside [1, max_objects]");
   prediction_stage_.reset(num_objects);
   prediction_ = {};
   next_prediction_ = 0.0;

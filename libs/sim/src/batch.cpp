@@ -73,7 +73,8 @@ std::vector<TrialSummary> runBatch(const BatchOptions& o, std::vector<TrialResul
         Rng order(o.seed ^ 0x676f616cULL);
         std::vector<int> perm(static_cast<std::size_t>(k));
         for (int j = 0; j < k; ++j) perm[static_cast<std::size_t>(j)] = j;
-        for (int j = k - 1; j > 0; --j) std::swap(perm[static_cast<std::size_t>(j)], perm[static_cast<std::size_t>(order.index(j + 1))]);
+        for (int j = k - 1; j > 0; --j)
+          std::swap(perm[static_cast<std::size_t>(j)], perm[static_cast<std::size_t>(order.index(j + 1))]);
         const int goal = perm[static_cast<std::size_t>(i % k)];
         TrialResult r = runTrial(scene, profile, goal, seed, o.config);
         r.trial.setMeta("trial", fmt::format("{}", i));

@@ -93,8 +93,7 @@ double OperatorModel::lastSegmentEnd() const {
   return end;
 }
 
-void OperatorModel::addSegment(double t0, const Eigen::Vector3d& delta, double duration, double bump_scale,
-                               double lift_scale) {
+void OperatorModel::addSegment(double t0, const Eigen::Vector3d& delta, double duration, double bump_scale, double lift_scale) {
   Segment s;
   s.t0 = t0;
   s.duration = duration;

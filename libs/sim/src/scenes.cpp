@@ -76,7 +76,8 @@ void SceneSpec::objectsAt(double t, std::vector<Object>& out) const {
       case ObjectMotion::Kind::Static: break;
       case ObjectMotion::Kind::Oscillate: out[i].center += s.motion.amplitude * std::sin(w); break;
       case ObjectMotion::Kind::Circle:
-        out[i].center += s.motion.amplitude.x() * Eigen::Vector3d(std::cos(w) - std::cos(s.motion.phase), std::sin(w) - std::sin(s.motion.phase), 0.0);
+        out[i].center += s.motion.amplitude.x() *
+                         Eigen::Vector3d(std::cos(w) - std::cos(s.motion.phase), std::sin(w) - std::sin(s.motion.phase), 0.0);
         break;
     }
   }

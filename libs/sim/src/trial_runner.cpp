@@ -17,12 +17,13 @@ TrialResult runTrial(const SceneSpec& scene, const OperatorProfile& profile, int
   robot::KinematicArm arm;
 
   // Start pose: tool pointing down above the table, found by IK from the classic home joints.
-  const robot::Joints home_q = (robot::Joints() << 0.0, -std::numbers::pi / 2, std::numbers::pi / 2, -std::numbers::pi / 2,
-                                -std::numbers::pi / 2, 0.0).finished();
+  const robot::Joints home_q =
+      (robot::Joints() << 0.0, -std::numbers::pi / 2, std::numbers::pi / 2, -std::numbers::pi / 2, -std::numbers::pi / 2, 0.0)
+          .finished();
   Pose start = kin.fk(home_q);
-  start.position = config.start_position + Eigen::Vector3d(rng.normal(0.0, config.start_jitter),
-                                                           rng.normal(0.0, config.start_jitter),
-                                                           rng.normal(0.0, 0.5 * config.start_jitter));
+  start.position =
+      config.start_position + Eigen::Vector3d(rng.normal(0.0, config.start_jitter), rng.normal(0.0, config.start_jitter),
+                                              rng.normal(0.0, 0.5 * config.start_jitter));
   if (kin.ik(start, home_q, arm.q) != robot::IkResult::Success)
     throw std::runtime_error(fmt::format("simulator: start pose ({:.3f}, {:.3f}, {:.3f}) unreachable", start.position.x(),
                                          start.position.y(), start.position.z()));
@@ -38,7 +39,7 @@ TrialResult runTrial(const SceneSpec& scene, const OperatorProfile& profile, int
   tr.num_objects = static_cast<int>(scene.objects.size());
   tr.has_orientation = true;
   tr.extra_names = {"handle_x", "handle_y", "handle_z", "clutch", "force_x", "force_y", "force_z",
-                    "q0", "q1", "q2", "q3", "q4", "q5", "manipulability"};
+                    "q0",       "q1",       "q2",       "q3",     "q4",      "q5",      "manipulability"};
   const double dt = 1.0 / config.device_rate;
   const double robot_dt = 1.0 / config.robot_rate;
   std::vector<Object> objects;
@@ -67,8 +68,20 @@ TrialResult runTrial(const SceneSpec& scene, const OperatorProfile& profile, int
     tr.ee_orientation.push_back(ee.orientation);
     tr.goal.push_back(cmd.goal);
     for (const auto& o : objects) tr.object_position.push_back(o.center);
-    const double extras[] = {cmd.handle.position.x(), cmd.handle.position.y(), cmd.handle.position.z(), cmd.clutch ? 1.0 : 0.0,
-                             f.x(), f.y(), f.z(), arm.q[0], arm.q[1], arm.q[2], arm.q[3], arm.q[4], arm.q[5], u.manipulability};
+    const double extras[] = {cmd.handle.position.x(),
+                             cmd.handle.position.y(),
+                             cmd.handle.position.z(),
+                             cmd.clutch ? 1.0 : 0.0,
+                             f.x(),
+                             f.y(),
+                             f.z(),
+                             arm.q[0],
+                             arm.q[1],
+                             arm.q[2],
+                             arm.q[3],
+                             arm.q[4],
+                             arm.q[5],
+                             u.manipulability};
     tr.extra.insert(tr.extra.end(), std::begin(extras), std::end(extras));
     res.path_length += (ee.position - last_ee).norm();
     last_ee = ee.position;
@@ -98,9 +111,10 @@ TrialResult runTrial(const SceneSpec& scene, const OperatorProfile& profile, int
   tr.setMeta("robot_rate_hz", fmt::format("{:g}", config.robot_rate));
   tr.setMeta("device_rate_hz", fmt::format("{:g}", config.device_rate));
   for (const auto& so : scene.objects)
-    tr.setMeta(fmt::format("object{}", so.object.id),
-               fmt::format("{} {} size {:.3f} {:.3f} {:.3f}{}", so.object.name, toString(so.object.shape), so.object.size.x(),
-                           so.object.size.y(), so.object.size.z(), so.motion.kind == ObjectMotion::Kind::Static ? "" : " moving"));
+    tr.setMeta(
+        fmt::format("object{}", so.object.id),
+        fmt::format("{} {} size {:.3f} {:.3f} {:.3f}{}", so.object.name, toString(so.object.shape), so.object.size.x(),
+                    so.object.size.y(), so.object.size.z(), so.motion.kind == ObjectMotion::Kind::Static ? "" : " moving"));
   tr.setMeta("initial_goal", fmt::format("{}", goal));
   tr.setMeta("final_goal", fmt::format("{}", res.final_goal));
   tr.setMeta("outcome", toString(res.outcome));

@@ -27,7 +27,10 @@ void appendWindows(const Trial& raw, const DatasetConfig& c, Windows& out) {
     if (t.goal[r] < 0) continue;
     for (int k = 0; k < n; ++k) {
       for (int s = 0; s < w; ++s) {
-        const float* f = feats.data() + ((r + 1 - static_cast<std::size_t>(w) + static_cast<std::size_t>(s)) * static_cast<std::size_t>(n) + static_cast<std::size_t>(k)) * 2;
+        const float* f =
+            feats.data() + ((r + 1 - static_cast<std::size_t>(w) + static_cast<std::size_t>(s)) * static_cast<std::size_t>(n) +
+                            static_cast<std::size_t>(k)) *
+                               2;
         out.x.push_back(f[0]);
         out.x.push_back(f[1]);
       }
@@ -37,12 +40,15 @@ void appendWindows(const Trial& raw, const DatasetConfig& c, Windows& out) {
 }
 
 Dataset buildDataset(const std::vector<Trial>& trials, const DatasetConfig& c) {
-  if (trials.size() < 2) throw std::invalid_argument("training needs at least 2 trials (split by trial into training and validation)");
+  if (trials.size() < 2)
+    throw std::invalid_argument("training needs at least 2 trials (split by trial into training and validation)");
   std::vector<std::size_t> order(trials.size());
   std::iota(order.begin(), order.end(), 0);
   Rng rng(c.seed);
-  for (std::size_t i = order.size() - 1; i > 0; --i) std::swap(order[i], order[static_cast<std::size_t>(rng.index(static_cast<int>(i + 1)))]);
-  const auto n_val = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(c.validation_fraction * static_cast<double>(trials.size()))));
+  for (std::size_t i = order.size() - 1; i > 0; --i)
+    std::swap(order[i], order[static_cast<std::size_t>(rng.index(static_cast<int>(i + 1)))]);
+  const auto n_val =
+      std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(c.validation_fraction * static_cast<double>(trials.size()))));
   Dataset d;
   for (std::size_t i = 0; i < order.size(); ++i) {
     const Trial& t = trials[order[i]];

@@ -154,14 +154,16 @@ intent::IntentModel train(const Dataset& data, const DatasetConfig& dc, const Tr
   std::vector<std::int64_t> order(static_cast<std::size_t>(n));
   std::iota(order.begin(), order.end(), 0);
   Rng rng(c.seed ^ 0x7472616eULL);
-  std::vector<float> bx(static_cast<std::size_t>(c.batch) * static_cast<std::size_t>(w) * 2), by(static_cast<std::size_t>(c.batch));
+  std::vector<float> bx(static_cast<std::size_t>(c.batch) * static_cast<std::size_t>(w) * 2),
+      by(static_cast<std::size_t>(c.batch));
   TrainReport rep;
   std::optional<intent::Network> best;
   int since_best = 0;
   ProgressBar bar("train", static_cast<std::size_t>(c.epochs), "epochs", c.progress);
   for (int epoch = 1; epoch <= c.epochs; ++epoch) {
     net->train();
-    for (std::size_t i = order.size() - 1; i > 0; --i) std::swap(order[i], order[static_cast<std::size_t>(rng.index(static_cast<int>(i + 1)))]);
+    for (std::size_t i = order.size() - 1; i > 0; --i)
+      std::swap(order[i], order[static_cast<std::size_t>(rng.index(static_cast<int>(i + 1)))]);
     double total = 0;
     for (std::int64_t i = 0; i < n; i += c.batch) {
       const std::int64_t b = std::min<std::int64_t>(c.batch, n - i);

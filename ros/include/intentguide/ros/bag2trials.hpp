@@ -9,10 +9,10 @@
 namespace intentguide::rosbridge {
 
 struct BagTopics {
-  std::string ee{"/intentguide/ee/pose"};          ///< geometry_msgs/PoseStamped, world frame
-  std::string objects{"/intentguide/objects"};     ///< geometry_msgs/PoseArray, world frame
+  std::string ee{"/intentguide/ee/pose"};            ///< geometry_msgs/PoseStamped, world frame
+  std::string objects{"/intentguide/objects"};       ///< geometry_msgs/PoseArray, world frame
   std::string clutch{"/intentguide/handle/clutch"};  ///< std_msgs/Bool: each press..release is one trial
-  std::string goal{"/intentguide/sim/goal"};       ///< std_msgs/Int32 (optional): the intended object
+  std::string goal{"/intentguide/sim/goal"};         ///< std_msgs/Int32 (optional): the intended object
 };
 
 struct BagOptions {

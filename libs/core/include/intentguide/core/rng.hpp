@@ -47,9 +47,7 @@ class Rng {
   /// Uniform in [lo, hi).
   [[nodiscard]] double uniform(double lo, double hi) noexcept { return lo + (hi - lo) * uniform(); }
   /// Uniform integer in [0, n) (n > 0).
-  [[nodiscard]] int index(int n) noexcept {
-    return static_cast<int>(uniform() * static_cast<double>(n)) % (n > 0 ? n : 1);
-  }
+  [[nodiscard]] int index(int n) noexcept { return static_cast<int>(uniform() * static_cast<double>(n)) % (n > 0 ? n : 1); }
   /// True with probability p.
   [[nodiscard]] bool bernoulli(double p) noexcept { return uniform() < p; }
   /// Normal(mean, stddev) by Box-Muller.

@@ -10,11 +10,11 @@ enum class Shape { Box, Cylinder };
 
 /// One object on the table, in the world (robot base) frame.
 struct Object {
-  int id{0};                                          ///< stable id (index in trial files)
-  std::string name;                                   ///< human-readable label
-  Shape shape{Shape::Box};                            ///< box: axis-aligned; cylinder: vertical axis
-  Eigen::Vector3d size{0.05, 0.05, 0.10};             ///< full extents x, y, z (m); cylinder: diameter, diameter, height
-  Eigen::Vector3d center{Eigen::Vector3d::Zero()};    ///< geometric centre (m)
+  int id{0};                                        ///< stable id (index in trial files)
+  std::string name;                                 ///< human-readable label
+  Shape shape{Shape::Box};                          ///< box: axis-aligned; cylinder: vertical axis
+  Eigen::Vector3d size{0.05, 0.05, 0.10};           ///< full extents x, y, z (m); cylinder: diameter, diameter, height
+  Eigen::Vector3d center{Eigen::Vector3d::Zero()};  ///< geometric centre (m)
 };
 
 /// Distance (m) from point `p` to the surface of `object` (0 inside it).

@@ -19,11 +19,11 @@ struct Trial {
   int num_objects{0};                                         ///< K >= 1 object columns per row
   bool has_orientation{false};                                ///< true when ee_q* columns exist
 
-  std::vector<double> t;                            ///< seconds, strictly increasing, any rate
-  std::vector<Eigen::Vector3d> ee_position;         ///< EE position, world frame (m)
-  std::vector<Eigen::Quaterniond> ee_orientation;   ///< unit, world frame; empty if !has_orientation
-  std::vector<int> goal;                            ///< intended object index at that row, -1 = unknown
-  std::vector<Eigen::Vector3d> object_position;     ///< row-major: [row * num_objects + k] (m)
+  std::vector<double> t;                           ///< seconds, strictly increasing, any rate
+  std::vector<Eigen::Vector3d> ee_position;        ///< EE position, world frame (m)
+  std::vector<Eigen::Quaterniond> ee_orientation;  ///< unit, world frame; empty if !has_orientation
+  std::vector<int> goal;                           ///< intended object index at that row, -1 = unknown
+  std::vector<Eigen::Vector3d> object_position;    ///< row-major: [row * num_objects + k] (m)
 
   /// Extra columns written after the contract columns (forces, joints, ...). Writers emit
   /// them; readers do not fill them (extra columns are ignored by the contract).

@@ -20,9 +20,9 @@ inline constexpr int kFeaturesPerObject = 2;  ///< distance, direction angle
 
 struct FeatureConfig {
   FeatureMode mode{FeatureMode::EeAxis};
-  double rate{100.0};          ///< Hz, samples fed to update()
-  double heading_tau{0.08};    ///< s, velocity low-pass time constant (heading mode)
-  double still_speed{0.01};    ///< m/s, below this the heading is held
+  double rate{100.0};        ///< Hz, samples fed to update()
+  double heading_tau{0.08};  ///< s, velocity low-pass time constant (heading mode)
+  double still_speed{0.01};  ///< m/s, below this the heading is held
 };
 
 /// Streaming feature computer for up to `max_objects` objects.
@@ -37,8 +37,8 @@ class FeatureExtractor {
   /// Writes count × 2 values [d_0, a_0, d_1, a_1, ...] into `out`. Returns false (and writes
   /// nothing) when count exceeds max_objects or any input is not finite.
   /// Real-time safe: no allocation, no exceptions, no locks.
-  bool update(const Eigen::Vector3d& ee_position, const Eigen::Quaterniond& ee_rotation, const Eigen::Vector3d* objects, int count,
-              float* out) noexcept;
+  bool update(const Eigen::Vector3d& ee_position, const Eigen::Quaterniond& ee_rotation, const Eigen::Vector3d* objects,
+              int count, float* out) noexcept;
 
   /// The axis used at the last update (unit, or zero before any motion in heading mode).
   [[nodiscard]] const Eigen::Vector3d& axis() const noexcept { return axis_; }

@@ -14,12 +14,12 @@ struct ShapingConfig {
   ForceFrame frame{ForceFrame::Mapping};
   Eigen::Matrix3d device_to_robot{Eigen::Matrix3d::Identity()};  ///< R_dr, same as the clutch mapping
   Eigen::Matrix3d ee_to_device{Eigen::Matrix3d::Identity()};     ///< R_ed, EeThenFixed only
-  double gain{1.0};              ///< user gain (−), clamped to [0, max_gain]
+  double gain{1.0};                                              ///< user gain (−), clamped to [0, max_gain]
   double max_gain{3.0};
-  double max_force{12.0};        ///< N, device saturation (omega.7: 12 N)
-  double slew_rate{1500.0};      ///< N/s, largest change of the command per second
-  double fault_ramp_time{0.01};  ///< s, a fault brings the force to zero within this
-  bool confidence_scaling{true}; ///< scale by (p_top − 1/N)/(1 − 1/N): an undecided prediction pushes gently
+  double max_force{12.0};         ///< N, device saturation (omega.7: 12 N)
+  double slew_rate{1500.0};       ///< N/s, largest change of the command per second
+  double fault_ramp_time{0.01};   ///< s, a fault brings the force to zero within this
+  bool confidence_scaling{true};  ///< scale by (p_top − 1/N)/(1 − 1/N): an undecided prediction pushes gently
 };
 
 enum class ShapeStatus {
@@ -38,8 +38,8 @@ class ForceShaper {
   /// `top_probability` of the predicted goal among `num_objects`, `healthy` false on any
   /// fault (stale input, NaN, clutch released, old prediction). Returns the status; the
   /// command (N, device frame) is command(). Real-time safe: no allocation, no exceptions, no locks.
-  ShapeStatus step(const Eigen::Vector3d& world_force, const Eigen::Quaterniond& ee_rotation, double top_probability, int num_objects,
-                   bool healthy, double dt) noexcept;
+  ShapeStatus step(const Eigen::Vector3d& world_force, const Eigen::Quaterniond& ee_rotation, double top_probability,
+                   int num_objects, bool healthy, double dt) noexcept;
   [[nodiscard]] const Eigen::Vector3d& command() const noexcept { return command_; }
   [[nodiscard]] const ShapingConfig& config() const noexcept { return config_; }
   void setGain(double g) noexcept;

@@ -14,13 +14,13 @@
 namespace intentguide::guidance {
 
 struct HarmonicConfig {
-  Eigen::Vector3d min{0.0, -0.7, 0.0};   ///< workspace box, world frame (m); z min = table
+  Eigen::Vector3d min{0.0, -0.7, 0.0};  ///< workspace box, world frame (m); z min = table
   Eigen::Vector3d max{0.95, 0.7, 0.6};
-  double resolution{0.02};               ///< m per cell
-  double obstacle_padding{0.02};         ///< m added around non-goal objects
+  double resolution{0.02};        ///< m per cell
+  double obstacle_padding{0.02};  ///< m added around non-goal objects
   int max_iterations{3000};
-  double tolerance{1e-9};                ///< largest update of an iteration to stop at
-  double omega{1.9};                     ///< SOR relaxation factor in (1, 2)
+  double tolerance{1e-9};  ///< largest update of an iteration to stop at
+  double omega{1.9};       ///< SOR relaxation factor in (1, 2)
 };
 
 class HarmonicField {
@@ -43,7 +43,8 @@ class HarmonicField {
 
  private:
   [[nodiscard]] std::size_t index(int i, int j, int k) const noexcept {
-    return (static_cast<std::size_t>(k) * static_cast<std::size_t>(ny_) + static_cast<std::size_t>(j)) * static_cast<std::size_t>(nx_) +
+    return (static_cast<std::size_t>(k) * static_cast<std::size_t>(ny_) + static_cast<std::size_t>(j)) *
+               static_cast<std::size_t>(nx_) +
            static_cast<std::size_t>(i);
   }
   [[nodiscard]] double at(int i, int j, int k) const noexcept;

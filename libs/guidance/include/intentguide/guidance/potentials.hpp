@@ -40,19 +40,21 @@ struct PotentialConfig {
 [[nodiscard]] double forceMagnitude(const PotentialConfig& c, double d) noexcept;
 /// Force on the EE at x toward goal g (N, world frame). Real-time safe: no allocation, no
 /// exceptions, no locks.
-[[nodiscard]] Eigen::Vector3d attractiveForce(const PotentialConfig& c, const Eigen::Vector3d& x, const Eigen::Vector3d& g) noexcept;
+[[nodiscard]] Eigen::Vector3d attractiveForce(const PotentialConfig& c, const Eigen::Vector3d& x,
+                                              const Eigen::Vector3d& g) noexcept;
 /// k_att of the dual-phase law (1/(N·m)).
 [[nodiscard]] double dualPhaseKatt(const PotentialConfig& c) noexcept;
 
 /// Khatib repulsion from an obstacle at distance rho (m) with influence rho0:
 /// |F| = η (1/ρ − 1/ρ0) / ρ² for ρ < ρ0, directed away from the obstacle.
 struct RepulsionConfig {
-  bool enabled{false};   ///< off in thesis mode
-  double eta{0.002};     ///< N·m²
-  double rho0{0.08};     ///< m
-  double max_force{4.0}; ///< N, cap per obstacle
+  bool enabled{false};    ///< off in thesis mode
+  double eta{0.002};      ///< N·m²
+  double rho0{0.08};      ///< m
+  double max_force{4.0};  ///< N, cap per obstacle
 };
 /// Real-time safe: no allocation, no exceptions, no locks.
-[[nodiscard]] Eigen::Vector3d repulsiveForce(const RepulsionConfig& c, const Eigen::Vector3d& x, const Eigen::Vector3d& obstacle) noexcept;
+[[nodiscard]] Eigen::Vector3d repulsiveForce(const RepulsionConfig& c, const Eigen::Vector3d& x,
+                                             const Eigen::Vector3d& obstacle) noexcept;
 
 }  // namespace intentguide::guidance

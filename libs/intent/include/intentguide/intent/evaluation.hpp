@@ -9,33 +9,33 @@
 namespace intentguide::intent {
 
 struct EvaluationConfig {
-  double rate{100.0};         ///< trials are resampled to this rate first
-  int window{40};             ///< rows are scored from the first full window on (sample window−1)
+  double rate{100.0};  ///< trials are resampled to this rate first
+  int window{40};      ///< rows are scored from the first full window on (sample window−1)
   GoalEstimateConfig estimate{};
 };
 
 struct TrialScore {
   std::string source;
-  int scored_rows{0};         ///< rows from the first full window on with a known goal
+  int scored_rows{0};  ///< rows from the first full window on with a known goal
   int correct_rows{0};
-  double tpr{0.0};            ///< correct / scored
-  double earliness{0.0};      ///< s from trial start until right and staying right (duration if never)
-  bool settled{false};        ///< right at the end of the trial
-  int switches{0};            ///< changes of the predicted goal
-  double duration{0.0};       ///< s
-  int goal_changes{0};        ///< changes of the labelled goal within the trial (the operator changed their mind)
+  double tpr{0.0};                       ///< correct / scored
+  double earliness{0.0};                 ///< s from trial start until right and staying right (duration if never)
+  bool settled{false};                   ///< right at the end of the trial
+  int switches{0};                       ///< changes of the predicted goal
+  double duration{0.0};                  ///< s
+  int goal_changes{0};                   ///< changes of the labelled goal within the trial (the operator changed their mind)
   std::vector<double> switch_latencies;  ///< s from each followed goal change until the prediction is right and stays right
 };
 
 struct MethodScore {
   std::string method;
   int trials{0};
-  double tpr_pooled{0.0};     ///< Σ correct / Σ scored
-  double tpr_mean{0.0};       ///< mean of per-trial TPR
-  double earliness_s{0.0};    ///< mean
+  double tpr_pooled{0.0};   ///< Σ correct / Σ scored
+  double tpr_mean{0.0};     ///< mean of per-trial TPR
+  double earliness_s{0.0};  ///< mean
   double switches_per_trial{0.0};
-  int goal_changes{0};               ///< over all trials
-  int goal_changes_followed{0};      ///< the prediction reached the new goal before the next change or the end
+  int goal_changes{0};                  ///< over all trials
+  int goal_changes_followed{0};         ///< the prediction reached the new goal before the next change or the end
   double switch_latency_median_s{0.0};  ///< median over the followed changes (0 when none)
   std::vector<TrialScore> per_trial;
 };
@@ -43,6 +43,7 @@ struct MethodScore {
 /// Runs `predictor` causally over `trial` (resampled to config.rate).
 [[nodiscard]] TrialScore evaluateTrial(Predictor& predictor, const Trial& trial, const EvaluationConfig& config = {});
 /// Runs it over every trial and pools the scores.
-[[nodiscard]] MethodScore evaluateMethod(Predictor& predictor, const std::vector<Trial>& trials, const EvaluationConfig& config = {});
+[[nodiscard]] MethodScore evaluateMethod(Predictor& predictor, const std::vector<Trial>& trials,
+                                         const EvaluationConfig& config = {});
 
 }  // namespace intentguide::intent

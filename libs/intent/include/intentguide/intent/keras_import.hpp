@@ -10,8 +10,8 @@
 namespace intentguide::intent {
 
 struct KerasImportOptions {
-  int window{0};             ///< 0: from the model's input shape (or 40 when unspecified)
-  double rate{100.0};        ///< Hz the model expects
+  int window{0};       ///< 0: from the model's input shape (or 40 when unspecified)
+  double rate{100.0};  ///< Hz the model expects
   features::FeatureMode feature_mode{features::FeatureMode::EeAxis};
 };
 

@@ -11,8 +11,8 @@
 #include <string>
 #include <variant>
 
-#include "intentguide/core/rng.hpp"
 #include <vector>
+#include "intentguide/core/rng.hpp"
 
 namespace intentguide::intent {
 
@@ -25,12 +25,12 @@ enum class Activation { Linear, Tanh, Sigmoid, HardSigmoid, Relu, Softmax };
 
 struct LstmLayer {
   int input{0}, units{0};
-  std::vector<float> kernel;     ///< [input][4·units]
-  std::vector<float> recurrent;  ///< [units][4·units]
-  std::vector<float> bias;       ///< [4·units]
-  Activation activation{Activation::Tanh};            ///< cell and output activation
+  std::vector<float> kernel;                             ///< [input][4·units]
+  std::vector<float> recurrent;                          ///< [units][4·units]
+  std::vector<float> bias;                               ///< [4·units]
+  Activation activation{Activation::Tanh};               ///< cell and output activation
   Activation recurrent_activation{Activation::Sigmoid};  ///< gates; Keras < 2.3 default: hard_sigmoid
-  bool return_sequences{false};  ///< false: only the last step goes on
+  bool return_sequences{false};                          ///< false: only the last step goes on
 };
 
 struct DenseLayer {

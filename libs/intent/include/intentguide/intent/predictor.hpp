@@ -10,11 +10,11 @@ namespace intentguide::intent {
 
 /// One synchronised sample at the model rate (100 Hz by default).
 struct Sample {
-  double t{0.0};                                                  ///< s
-  Eigen::Vector3d ee{Eigen::Vector3d::Zero()};                    ///< EE position, world (m)
-  Eigen::Quaterniond rotation{Eigen::Quaterniond::Identity()};    ///< EE orientation (if has_rotation)
+  double t{0.0};                                                ///< s
+  Eigen::Vector3d ee{Eigen::Vector3d::Zero()};                  ///< EE position, world (m)
+  Eigen::Quaterniond rotation{Eigen::Quaterniond::Identity()};  ///< EE orientation (if has_rotation)
   bool has_rotation{false};
-  const Eigen::Vector3d* objects{nullptr};                        ///< `count` object centres, world (m)
+  const Eigen::Vector3d* objects{nullptr};  ///< `count` object centres, world (m)
   int count{0};
 };
 
@@ -36,25 +36,25 @@ struct NearestConfig {
 };
 /// Fastest relative closing speed r_k = (−ḋ_k)/d_k, low-pass filtered: p ∝ exp(r_k / scale).
 struct ClosingConfig {
-  double rate{100.0};   ///< Hz of the samples
-  double tau{0.15};     ///< s, smoothing of r_k
-  double scale{0.3};    ///< 1/s
+  double rate{100.0};  ///< Hz of the samples
+  double tau{0.15};    ///< s, smoothing of r_k
+  double scale{0.3};   ///< 1/s
 };
 /// MaxEnt goal inference (Dragan & Srinivasa 2013; Javdani et al. 2015) with path-length
 /// cost and straight-line value V_g(x) = |g − x|: P(g | ξ_S→U) ∝ exp(β(−C(ξ) − V_g(U) + V_g(S))).
 /// C(ξ) is common to all goals and cancels in the normalisation.
 struct BayesConfig {
-  double beta{25.0};    ///< rationality (1/m)
+  double beta{25.0};  ///< rationality (1/m)
 };
 /// HMM over the goal: stay with probability exp(−λ dt), else switch uniformly; observation
 /// log-likelihood κ_v·cos(heading→k)·min(1, speed/v_ref) + κ_a·cos(EE axis→k) − d_k/σ_d.
 struct HmmConfig {
-  double rate{100.0};     ///< Hz
-  double lambda{0.5};     ///< 1/s, switching rate
-  double kappa_v{3.0};    ///< heading concentration
-  double v_ref{0.05};     ///< m/s, speed at which the heading counts fully
-  double kappa_a{1.0};    ///< EE-axis concentration (0 when there is no orientation)
-  double sigma_d{0.5};    ///< m
+  double rate{100.0};        ///< Hz
+  double lambda{0.5};        ///< 1/s, switching rate
+  double kappa_v{3.0};       ///< heading concentration
+  double v_ref{0.05};        ///< m/s, speed at which the heading counts fully
+  double kappa_a{1.0};       ///< EE-axis concentration (0 when there is no orientation)
+  double sigma_d{0.5};       ///< m
   double heading_tau{0.08};  ///< s, velocity smoothing
 };
 

@@ -17,16 +17,16 @@ namespace intentguide::perception {
 struct SyntheticTable {
   Eigen::Vector2d min{-0.4, -0.8};  ///< table top extent in world x, y (m)
   Eigen::Vector2d max{1.0, 0.8};
-  double height{0.0};               ///< world z of the table top (m)
+  double height{0.0};  ///< world z of the table top (m)
 };
 
 struct SyntheticScene {
   SyntheticTable table{};
-  std::vector<Object> objects;              ///< world frame; they stand on the table (box or vertical cylinder)
-  std::optional<robot::Joints> arm;         ///< the UR5 at these joints (base at the world origin)
-  double spacing{0.005};                    ///< m between samples on every surface
-  double noise{0.002};                      ///< m, standard deviation per coordinate
-  int clutter_points{0};                    ///< uniform random points in the volume above the table
+  std::vector<Object> objects;       ///< world frame; they stand on the table (box or vertical cylinder)
+  std::optional<robot::Joints> arm;  ///< the UR5 at these joints (base at the world origin)
+  double spacing{0.005};             ///< m between samples on every surface
+  double noise{0.002};               ///< m, standard deviation per coordinate
+  int clutter_points{0};             ///< uniform random points in the volume above the table
   Eigen::Isometry3d camera_to_world{Eigen::Isometry3d::Identity()};  ///< sensor pose
   std::uint64_t seed{1};
 };

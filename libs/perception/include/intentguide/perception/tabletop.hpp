@@ -21,25 +21,25 @@ namespace intentguide::perception {
 
 struct TabletopConfig {
   // Pass-through on the camera's z (depth) and an optional crop box, camera frame.
-  double min_depth{0.0};                                     ///< m
-  double max_depth{1.5};                                     ///< m
-  bool crop{false};                                          ///< apply the crop box below
+  double min_depth{0.0};                                      ///< m
+  double max_depth{1.5};                                      ///< m
+  bool crop{false};                                           ///< apply the crop box below
   Eigen::Vector3d crop_min{Eigen::Vector3d::Constant(-1.0)};  ///< m, camera frame
   Eigen::Vector3d crop_max{Eigen::Vector3d::Constant(1.0)};   ///< m, camera frame
-  double voxel_leaf{0.005};  ///< m; 0 keeps every point (the published tests use 0)
+  double voxel_leaf{0.005};                                   ///< m; 0 keeps every point (the published tests use 0)
   // Table plane.
-  double plane_threshold{0.01};     ///< RANSAC inlier distance (m)
-  int plane_iterations{200};        ///< RANSAC iterations
-  bool plane_normals{false};        ///< SACMODEL_NORMAL_PLANE on estimated normals (slower)
-  int normal_neighbours{50};        ///< K for the normal estimation
-  double normal_weight{0.1};        ///< angular weight of SACMODEL_NORMAL_PLANE
-  int min_plane_inliers{500};       ///< fewer: "no table found", empty scene
+  double plane_threshold{0.01};  ///< RANSAC inlier distance (m)
+  int plane_iterations{200};     ///< RANSAC iterations
+  bool plane_normals{false};     ///< SACMODEL_NORMAL_PLANE on estimated normals (slower)
+  int normal_neighbours{50};     ///< K for the normal estimation
+  double normal_weight{0.1};     ///< angular weight of SACMODEL_NORMAL_PLANE
+  int min_plane_inliers{500};    ///< fewer: "no table found", empty scene
   // Objects: points between these heights above the table, inside its convex hull.
-  double min_height{0.01};          ///< m above the plane
-  double max_height{0.5};           ///< m above the plane
-  double cluster_tolerance{0.02};   ///< m, Euclidean clustering
-  int min_cluster_points{50};       ///< smaller clusters are noise
-  int max_cluster_points{250000};   ///< larger clusters are not objects
+  double min_height{0.01};         ///< m above the plane
+  double max_height{0.5};          ///< m above the plane
+  double cluster_tolerance{0.02};  ///< m, Euclidean clustering
+  int min_cluster_points{50};      ///< smaller clusters are noise
+  int max_cluster_points{250000};  ///< larger clusters are not objects
   // Robot self-filter.
   double self_filter_padding{0.03};  ///< m added to every link capsule radius
   /// Sensor pose in the world (robot base) frame: world_p = camera_to_world * camera_p.
@@ -48,10 +48,10 @@ struct TabletopConfig {
 
 /// One object above the table, world frame.
 struct DetectedObject {
-  Eigen::Vector3d center{Eigen::Vector3d::Zero()};       ///< box centre (m)
+  Eigen::Vector3d center{Eigen::Vector3d::Zero()};        ///< box centre (m)
   Eigen::Matrix3d rotation{Eigen::Matrix3d::Identity()};  ///< box axes (columns); z = table normal
-  Eigen::Vector3d size{Eigen::Vector3d::Zero()};         ///< box extents along its axes (m); z from the table up
-  Eigen::Vector3d centroid{Eigen::Vector3d::Zero()};     ///< mean of the cluster's points (m)
+  Eigen::Vector3d size{Eigen::Vector3d::Zero()};          ///< box extents along its axes (m); z from the table up
+  Eigen::Vector3d centroid{Eigen::Vector3d::Zero()};      ///< mean of the cluster's points (m)
   std::size_t points{0};                                  ///< points in the cluster
 };
 
@@ -64,9 +64,9 @@ struct TabletopResult {
   bool plane_found{false};
   Eigen::Vector4d plane{Eigen::Vector4d::Zero()};  ///< a x + b y + c z + d = 0, unit normal toward the sensor, world frame
   std::size_t plane_inliers{0};
-  std::size_t input_points{0};     ///< points in the cloud (NaN included)
-  std::size_t filtered_points{0};  ///< after pass-through, crop, self-filter and voxel grid
-  std::size_t self_filtered{0};    ///< points removed as the robot's own links
+  std::size_t input_points{0};          ///< points in the cloud (NaN included)
+  std::size_t filtered_points{0};       ///< after pass-through, crop, self-filter and voxel grid
+  std::size_t self_filtered{0};         ///< points removed as the robot's own links
   std::vector<DetectedObject> objects;  ///< largest first
   std::vector<std::string> warnings;    ///< why the scene is empty, if it is
   StageTimes times;

@@ -11,18 +11,18 @@
 namespace intentguide::perception {
 
 struct TrackerConfig {
-  double gate{0.05};        ///< m: a detection farther than this from a track starts a new one
-  int confirm_frames{3};    ///< consecutive frames a new object must be seen before it is published
-  double hold_time{0.5};    ///< s: a confirmed object unseen this long is dropped
-  double smoothing{0.5};    ///< weight of the new measurement in the position (1: no smoothing)
+  double gate{0.05};      ///< m: a detection farther than this from a track starts a new one
+  int confirm_frames{3};  ///< consecutive frames a new object must be seen before it is published
+  double hold_time{0.5};  ///< s: a confirmed object unseen this long is dropped
+  double smoothing{0.5};  ///< weight of the new measurement in the position (1: no smoothing)
 };
 
 struct Track {
   int id{0};
   Eigen::Vector3d center{Eigen::Vector3d::Zero()};  ///< smoothed box centre, world frame (m)
   Eigen::Vector3d size{Eigen::Vector3d::Zero()};    ///< world-axis-aligned extents of the last box (m)
-  int hits{0};              ///< consecutive frames seen (counts up to confirmation)
-  double last_seen{0.0};    ///< s
+  int hits{0};                                      ///< consecutive frames seen (counts up to confirmation)
+  double last_seen{0.0};                            ///< s
   bool confirmed{false};
 };
 

@@ -10,12 +10,12 @@ namespace intentguide::report {
 [[nodiscard]] std::string paletteColor(int index);
 
 struct Series {
-  std::string label;                 ///< legend entry; empty: not in the legend
+  std::string label;  ///< legend entry; empty: not in the legend
   std::vector<double> x, y;
   std::string color{"#000000"};
-  double width{1.5};                 ///< stroke width (px)
+  double width{1.5};  ///< stroke width (px)
   bool dashed{false};
-  bool markers{false};               ///< draw points instead of a line
+  bool markers{false};  ///< draw points instead of a line
 };
 
 /// One panel with axes, ticks, labels and legend. Shapes are given in data coordinates.

@@ -24,25 +24,25 @@ using Jacobian = Eigen::Matrix<double, 6, kJoints>;
 /// Geometry and limits of the arm. Defaults: UR5 CB3.
 struct Ur5Params {
   double d1{0.089159}, a2{-0.425}, a3{-0.39225}, d4{0.10915}, d5{0.09465}, d6{0.0823};  ///< DH (m)
-  Joints lower{Joints::Constant(-2.0 * 3.14159265358979323846)};  ///< joint position limits (rad)
-  Joints upper{Joints::Constant(2.0 * 3.14159265358979323846)};   ///< joint position limits (rad)
+  Joints lower{Joints::Constant(-2.0 * 3.14159265358979323846)};                        ///< joint position limits (rad)
+  Joints upper{Joints::Constant(2.0 * 3.14159265358979323846)};                         ///< joint position limits (rad)
   Joints max_velocity{Joints::Constant(3.14159265358979323846)};  ///< joint speed limits (rad/s), CB3: 180 deg/s
 };
 
 /// Inverse kinematics settings (KDL ChainIkSolverPos_LMA).
 struct IkConfig {
-  double eps{1e-10};            ///< LMA stop criterion on the weighted squared error
-  int max_iterations{500};      ///< LMA iterations per attempt
-  int random_restarts{5};       ///< extra attempts from random seeds after the seeded one fails
+  double eps{1e-10};                   ///< LMA stop criterion on the weighted squared error
+  int max_iterations{500};             ///< LMA iterations per attempt
+  int random_restarts{5};              ///< extra attempts from random seeds after the seeded one fails
   double position_tolerance{1e-5};     ///< accepted residual position error (m)
   double orientation_tolerance{1e-4};  ///< accepted residual orientation error (rad)
-  std::uint64_t seed{1};        ///< seed of the restart generator (deterministic)
+  std::uint64_t seed{1};               ///< seed of the restart generator (deterministic)
 };
 
 enum class IkResult {
-  Success,           ///< solution within tolerance and joint limits
-  NoConvergence,     ///< no attempt reached the tolerance (pose out of reach or singular)
-  OutsideLimits,     ///< converged only outside the joint limits
+  Success,        ///< solution within tolerance and joint limits
+  NoConvergence,  ///< no attempt reached the tolerance (pose out of reach or singular)
+  OutsideLimits,  ///< converged only outside the joint limits
 };
 [[nodiscard]] const char* toString(IkResult r) noexcept;
 
@@ -100,7 +100,6 @@ inline constexpr int kUr5Capsules = 9;
 /// Capsules enclosing the UR5 links (base, shoulder, upper arm, elbow, forearm, wrists 1-3,
 /// flange) at joints `q`, from the ur_description link geometry (shoulder offset 0.13585 m,
 /// elbow offset 0.1197 m along the joint axes) with each radius grown by `padding` (m).
-[[nodiscard]] std::array<Capsule, kUr5Capsules> ur5LinkCapsules(const Ur5Kinematics& kinematics, const Joints& q,
-                                                                double padding);
+[[nodiscard]] std::array<Capsule, kUr5Capsules> ur5LinkCapsules(const Ur5Kinematics& kinematics, const Joints& q, double padding);
 
 }  // namespace intentguide::robot

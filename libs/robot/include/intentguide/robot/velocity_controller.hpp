@@ -7,25 +7,25 @@
 namespace intentguide::robot {
 
 struct VelocityControllerConfig {
-  double gain{8.0};                     ///< joint-space proportional gain (1/s)
-  double max_joint_jump{0.6};           ///< rad: IK solutions farther than this from q are rejected (branch flip)
-  double singularity_slowdown{0.02};    ///< manipulability below which speed is scaled down (Yoshikawa, m³)
-  double singularity_min_scale{0.2};    ///< speed scale reached at manipulability 0
+  double gain{8.0};                   ///< joint-space proportional gain (1/s)
+  double max_joint_jump{0.6};         ///< rad: IK solutions farther than this from q are rejected (branch flip)
+  double singularity_slowdown{0.02};  ///< manipulability below which speed is scaled down (Yoshikawa, m³)
+  double singularity_min_scale{0.2};  ///< speed scale reached at manipulability 0
 };
 
 enum class ControlStatus {
-  Ok,                ///< tracking
-  NearSingularity,   ///< tracking, slowed down (manipulability below the threshold)
-  IkFailed,          ///< target unreachable from here: holding still
-  VelocityLimited,   ///< tracking, scaled to the joint speed limits
+  Ok,               ///< tracking
+  NearSingularity,  ///< tracking, slowed down (manipulability below the threshold)
+  IkFailed,         ///< target unreachable from here: holding still
+  VelocityLimited,  ///< tracking, scaled to the joint speed limits
 };
 [[nodiscard]] const char* toString(ControlStatus s) noexcept;
 
 struct ControlOutput {
   Joints velocity{Joints::Zero()};  ///< commanded joint velocities (rad/s)
   ControlStatus status{ControlStatus::Ok};
-  double manipulability{0.0};       ///< at the current joints
-  double speed_scale{1.0};          ///< applied scale in (0, 1]
+  double manipulability{0.0};  ///< at the current joints
+  double speed_scale{1.0};     ///< applied scale in (0, 1]
 };
 
 class VelocityController {

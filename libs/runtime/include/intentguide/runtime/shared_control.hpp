@@ -40,11 +40,11 @@ inline constexpr int kMaxObjects = 16;  ///< objects per scene the runtime is si
 
 /// Everything the loops read from the outside world, as one copyable value.
 struct InputSnapshot {
-  double ee_stamp{-1e9};                                   ///< s
-  Eigen::Vector3d ee_position{Eigen::Vector3d::Zero()};    ///< world (m)
+  double ee_stamp{-1e9};                                 ///< s
+  Eigen::Vector3d ee_position{Eigen::Vector3d::Zero()};  ///< world (m)
   Eigen::Quaterniond ee_rotation{Eigen::Quaterniond::Identity()};
   int count{0};
-  Eigen::Vector3d objects[kMaxObjects];                    ///< centres, world (m)
+  Eigen::Vector3d objects[kMaxObjects];  ///< centres, world (m)
   bool clutch{false};
 };
 

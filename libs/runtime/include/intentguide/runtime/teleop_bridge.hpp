@@ -14,20 +14,20 @@
 namespace intentguide::runtime {
 
 struct BridgeConfig {
-  RuntimeConfig runtime{};              ///< prediction, guidance and safety (config/intentguide.yaml)
-  double objects_timeout{1.0};          ///< s without a new object list: no objects, force ramps to zero
-  double joints_timeout{0.1};           ///< s without a joint state: the robot command is zero
-  double twist_gain{4.0};               ///< 1/s: twist = gain * (target - EE) for MoveIt Servo
-  double max_twist_speed{0.25};         ///< m/s cap on the linear twist
-  teleop::ClutchMappingConfig mapping{};        ///< handle -> robot target
+  RuntimeConfig runtime{};                       ///< prediction, guidance and safety (config/intentguide.yaml)
+  double objects_timeout{1.0};                   ///< s without a new object list: no objects, force ramps to zero
+  double joints_timeout{0.1};                    ///< s without a joint state: the robot command is zero
+  double twist_gain{4.0};                        ///< 1/s: twist = gain * (target - EE) for MoveIt Servo
+  double max_twist_speed{0.25};                  ///< m/s cap on the linear twist
+  teleop::ClutchMappingConfig mapping{};         ///< handle -> robot target
   robot::VelocityControllerConfig controller{};  ///< target -> joint velocities
 };
 
 /// What one guidance step produced.
 struct BridgeOutput {
-  ControlOutput control{};                   ///< force (N, device frame), goal, confidence, fault
-  int count{0};                              ///< objects in the scene
-  double probabilities[kMaxObjects]{};       ///< per object, sums to 1 once predicted
+  ControlOutput control{};              ///< force (N, device frame), goal, confidence, fault
+  int count{0};                         ///< objects in the scene
+  double probabilities[kMaxObjects]{};  ///< per object, sums to 1 once predicted
 };
 
 /// What one robot period produced.

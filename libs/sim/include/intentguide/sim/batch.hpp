@@ -13,17 +13,17 @@ struct BatchOptions {
   std::string operator_profile{"expert"};
   int trials{26};
   std::uint64_t seed{1};
-  int random_objects{4};        ///< objects per scene for scene "random"
-  std::string out_dir;          ///< empty: do not write files
-  bool force{false};            ///< replace trials already in out_dir
-  bool progress{true};          ///< progress bar on a terminal
-  int threads{1};               ///< worker threads (results do not depend on it)
+  int random_objects{4};  ///< objects per scene for scene "random"
+  std::string out_dir;    ///< empty: do not write files
+  bool force{false};      ///< replace trials already in out_dir
+  bool progress{true};    ///< progress bar on a terminal
+  int threads{1};         ///< worker threads (results do not depend on it)
   SimConfig config{};
 };
 
 /// One line of the batch manifest (DIR/manifest.jsonl).
 struct TrialSummary {
-  std::string file;             ///< file name inside out_dir
+  std::string file;  ///< file name inside out_dir
   int index{0};
   std::uint64_t seed{0};
   int initial_goal{-1}, final_goal{-1};

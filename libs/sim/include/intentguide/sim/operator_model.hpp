@@ -33,26 +33,26 @@ namespace intentguide::sim {
 /// Parameters of an operator's style. Use operatorProfile("expert" | "novice").
 struct OperatorProfile {
   std::string name{"expert"};
-  double reaction_time{0.25};         ///< s, mean delay before the first movement
-  double reaction_jitter{0.05};       ///< s, standard deviation of reaction times
-  double fitts_a{0.6};                ///< s, Fitts intercept
-  double fitts_b{0.45};               ///< s/bit, Fitts slope
-  double duration_cv{0.10};           ///< coefficient of variation of durations (log-normal)
-  double curvature{0.08};             ///< lateral bump, fraction of the reach distance (std)
-  double lift{0.10};                  ///< upward bump, fraction of the reach distance (mean)
-  double via_distractor_prob{0.15};   ///< probability of passing near a distractor first
-  double hesitation_prob{0.10};       ///< probability of a pause within the primary reach
-  double hesitation_min{0.2}, hesitation_max{0.5};  ///< s, pause length range
-  double endpoint_noise{0.04};        ///< endpoint scatter (std), fraction of the reach distance
-  double correction_reaction{0.20};   ///< s, delay before a corrective sub-movement
-  int max_corrections{8};             ///< then the operator stops trying (trial times out)
-  double change_goal_prob{0.10};      ///< probability of switching goal during the primary reach
+  double reaction_time{0.25};                         ///< s, mean delay before the first movement
+  double reaction_jitter{0.05};                       ///< s, standard deviation of reaction times
+  double fitts_a{0.6};                                ///< s, Fitts intercept
+  double fitts_b{0.45};                               ///< s/bit, Fitts slope
+  double duration_cv{0.10};                           ///< coefficient of variation of durations (log-normal)
+  double curvature{0.08};                             ///< lateral bump, fraction of the reach distance (std)
+  double lift{0.10};                                  ///< upward bump, fraction of the reach distance (mean)
+  double via_distractor_prob{0.15};                   ///< probability of passing near a distractor first
+  double hesitation_prob{0.10};                       ///< probability of a pause within the primary reach
+  double hesitation_min{0.2}, hesitation_max{0.5};    ///< s, pause length range
+  double endpoint_noise{0.04};                        ///< endpoint scatter (std), fraction of the reach distance
+  double correction_reaction{0.20};                   ///< s, delay before a corrective sub-movement
+  int max_corrections{8};                             ///< then the operator stops trying (trial times out)
+  double change_goal_prob{0.10};                      ///< probability of switching goal during the primary reach
   double wrist_alpha_min{0.4}, wrist_alpha_max{0.8};  ///< fraction of the turn toward the goal
-  double wrist_noise_deg{4.0};        ///< random wrist tilt (std, degrees)
-  double tremor_amplitude{0.00015};   ///< m, amplitude of each of 3 tremor components per axis (handle)
-  double arm_mass{1.0};               ///< kg, hand + handle
-  double arm_stiffness{350.0};        ///< N/m
-  double arm_damping_ratio{0.8};      ///< ζ, B = 2ζ√(K m)
+  double wrist_noise_deg{4.0};                        ///< random wrist tilt (std, degrees)
+  double tremor_amplitude{0.00015};                   ///< m, amplitude of each of 3 tremor components per axis (handle)
+  double arm_mass{1.0};                               ///< kg, hand + handle
+  double arm_stiffness{350.0};                        ///< N/m
+  double arm_damping_ratio{0.8};                      ///< ζ, B = 2ζ√(K m)
 };
 
 /// "expert" or "novice" (slower, noisier, more erratic); throws std::invalid_argument otherwise.
@@ -61,17 +61,16 @@ struct OperatorProfile {
 
 /// What the operator does with the handle at one instant.
 struct OperatorCommand {
-  Pose handle;       ///< handle pose in the device frame
+  Pose handle;  ///< handle pose in the device frame
   bool clutch{true};
-  int goal{-1};      ///< object the operator intends now (the trial's `goal` column)
+  int goal{-1};  ///< object the operator intends now (the trial's `goal` column)
 };
 
 class OperatorModel {
  public:
   /// `goal`: index into the scene's objects of the first intended object. `handle_rest`:
   /// the handle pose at t = 0 (device frame). `contact_distance`: what counts as touching.
-  OperatorModel(const OperatorProfile& profile, std::uint64_t seed, int goal, const Pose& handle_rest,
-                double contact_distance);
+  OperatorModel(const OperatorProfile& profile, std::uint64_t seed, int goal, const Pose& handle_rest, double contact_distance);
 
   /// Advances by dt (s) to time t. `objects`: the scene now; `ee`: the robot pose the operator
   /// sees; `mapping`: the clutch mapping (to turn a planned robot pose into a handle pose);
@@ -97,8 +96,8 @@ class OperatorModel {
   };
   enum class Phase { Start, Moving, Done };
 
-  void planReach(double t, const Eigen::Vector3d& from, const Eigen::Vector3d& aim, const Object& goal_obj,
-                 double noise_fraction, const std::vector<Object>& objects, bool allow_detours);
+  void planReach(double t, const Eigen::Vector3d& from, const Eigen::Vector3d& aim, const Object& goal_obj, double noise_fraction,
+                 const std::vector<Object>& objects, bool allow_detours);
   void addSegment(double t0, const Eigen::Vector3d& delta, double duration, double bump_scale, double lift_scale);
   /// Turns the wrist during the last added segment so its z axis points part-way from `from` to `to`.
   void addWristTurn(const Eigen::Vector3d& from, const Eigen::Vector3d& to);
@@ -119,7 +118,7 @@ class OperatorModel {
   int switch_goal_{-1};
   int corrections_{0};
   int goal_changes_{0};
-  Pose origin_;            // planned pose at the start of the plan
+  Pose origin_;  // planned pose at the start of the plan
   std::vector<Segment> segments_;
   Pose planned_;
   Eigen::Vector3d tremor_freq_[3], tremor_phase_[3];

@@ -20,14 +20,14 @@ struct ObjectMotion {
 };
 
 struct SceneObjectSpec {
-  Object object;          ///< centre at t = 0
+  Object object;  ///< centre at t = 0
   ObjectMotion motion{};
 };
 
 struct SceneSpec {
   std::string name;
-  double table_z{0.0};                                   ///< m
-  Eigen::Vector2d table_min{0.05, -0.60};                ///< table extent in x, y (m)
+  double table_z{0.0};                     ///< m
+  Eigen::Vector2d table_min{0.05, -0.60};  ///< table extent in x, y (m)
   Eigen::Vector2d table_max{0.95, 0.60};
   std::vector<SceneObjectSpec> objects;
 

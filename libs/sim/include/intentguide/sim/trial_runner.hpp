@@ -14,11 +14,11 @@
 namespace intentguide::sim {
 
 struct SimConfig {
-  double device_rate{1000.0};       ///< Hz, operator/handle/force loop
-  double robot_rate{125.0};         ///< Hz, UR5 CB3 control rate (e-series: 500)
-  double timeout{30.0};             ///< s, trial ends unreached after this
-  double contact_distance{0.02};    ///< m, EE within this of the goal's surface = touched
-  double start_jitter{0.03};        ///< m, random offset of the start position (std per axis)
+  double device_rate{1000.0};                        ///< Hz, operator/handle/force loop
+  double robot_rate{125.0};                          ///< Hz, UR5 CB3 control rate (e-series: 500)
+  double timeout{30.0};                              ///< s, trial ends unreached after this
+  double contact_distance{0.02};                     ///< m, EE within this of the goal's surface = touched
+  double start_jitter{0.03};                         ///< m, random offset of the start position (std per axis)
   Eigen::Vector3d start_position{0.25, 0.11, 0.40};  ///< m, nominal EE start (tool pointing down)
   teleop::ClutchMappingConfig mapping{[] {
     teleop::ClutchMappingConfig m;
@@ -32,8 +32,8 @@ struct SimConfig {
 /// State handed to a force source at each device step.
 struct HandleState {
   double t{0.0};
-  Pose handle;                        ///< device frame
-  Pose ee;                            ///< world frame
+  Pose handle;  ///< device frame
+  Pose ee;      ///< world frame
   const std::vector<Object>* objects{nullptr};
 };
 /// Force on the handle (N, device frame); an empty function means no force.
@@ -43,14 +43,14 @@ enum class TrialOutcome { Reached, Timeout };
 [[nodiscard]] const char* toString(TrialOutcome o) noexcept;
 
 struct TrialResult {
-  Trial trial;                 ///< recorded at the robot rate, contract columns + extras
+  Trial trial;  ///< recorded at the robot rate, contract columns + extras
   TrialOutcome outcome{TrialOutcome::Timeout};
-  double duration{0.0};        ///< s, until contact or timeout
+  double duration{0.0};  ///< s, until contact or timeout
   int final_goal{-1};
   int goal_changes{0};
   int corrections{0};
-  double path_length{0.0};     ///< m, EE path
-  int ik_failures{0};          ///< control periods where the target could not be tracked
+  double path_length{0.0};  ///< m, EE path
+  int ik_failures{0};       ///< control periods where the target could not be tracked
   double min_manipulability{0.0};
 };
 

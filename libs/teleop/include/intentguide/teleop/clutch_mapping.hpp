@@ -12,12 +12,12 @@
 namespace intentguide::teleop {
 
 struct WorkspaceLimits {
-  double table_z{0.0};             ///< table top height in the world frame (m)
-  double min_height{0.02};         ///< lowest allowed target above the table (m)
-  double max_height{0.9};          ///< highest allowed target above the table (m)
+  double table_z{0.0};                           ///< table top height in the world frame (m)
+  double min_height{0.02};                       ///< lowest allowed target above the table (m)
+  double max_height{0.9};                        ///< highest allowed target above the table (m)
   Eigen::Vector3d shoulder{0.0, 0.0, 0.089159};  ///< reach is measured from here (m); UR5 d1
-  double max_reach{0.80};          ///< farthest target from the shoulder (m); UR5 reach 0.85
-  double min_reach{0.15};          ///< nearest target to the shoulder axis (m), keeps off the base singularity
+  double max_reach{0.80};                        ///< farthest target from the shoulder (m); UR5 reach 0.85
+  double min_reach{0.15};                        ///< nearest target to the shoulder axis (m), keeps off the base singularity
 };
 
 struct ClutchMappingConfig {
@@ -28,9 +28,9 @@ struct ClutchMappingConfig {
 };
 
 enum class MappingStatus {
-  Engaged,   ///< clutch pressed: target follows the handle
-  Frozen,    ///< clutch released: target held
-  Clamped,   ///< engaged, target clamped by the workspace limits
+  Engaged,  ///< clutch pressed: target follows the handle
+  Frozen,   ///< clutch released: target held
+  Clamped,  ///< engaged, target clamped by the workspace limits
 };
 
 class ClutchMapping {

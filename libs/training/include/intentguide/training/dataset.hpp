@@ -16,7 +16,7 @@ namespace intentguide::training {
 struct DatasetConfig {
   int window{40};
   double rate{100.0};
-  int stride{2};                  ///< samples between consecutive windows
+  int stride{2};  ///< samples between consecutive windows
   features::FeatureMode mode{features::FeatureMode::EeAxis};
   double validation_fraction{0.2};
   std::uint64_t seed{1};
@@ -26,15 +26,15 @@ struct DatasetConfig {
 struct Windows {
   int window{0};
   std::vector<float> x;
-  std::vector<float> y;           ///< labels 0/1
+  std::vector<float> y;  ///< labels 0/1
   [[nodiscard]] std::size_t count() const noexcept { return y.size(); }
 };
 
 struct Dataset {
   Windows train, validation;
   std::vector<std::string> train_trials, validation_trials;  ///< sources
-  std::array<float, 2> mean{}, stddev{};                      ///< of the training windows
-  double positive_fraction{0.0};                              ///< share of label-1 training windows
+  std::array<float, 2> mean{}, stddev{};                     ///< of the training windows
+  double positive_fraction{0.0};                             ///< share of label-1 training windows
 };
 
 /// Appends the windows of one trial (resampled to config.rate) to `out`.

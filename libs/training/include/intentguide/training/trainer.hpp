@@ -13,14 +13,14 @@
 namespace intentguide::training {
 
 struct TrainConfig {
-  int epochs{40};           ///< maximum epochs
+  int epochs{40};  ///< maximum epochs
   int batch{256};
   double learning_rate{1e-3};
-  int patience{6};          ///< epochs without validation improvement before stopping
+  int patience{6};  ///< epochs without validation improvement before stopping
   std::uint64_t seed{1};
   int lstm1{100}, lstm2{50}, dense{20};
   double dropout{0.25};
-  bool progress{true};      ///< progress bar (epoch, loss, val loss, ETA) on a terminal
+  bool progress{true};  ///< progress bar (epoch, loss, val loss, ETA) on a terminal
 };
 
 struct TrainReport {
