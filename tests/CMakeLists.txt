@@ -90,5 +90,5 @@ intentguide_test(test_bridge guidance/test_bridge.cpp)
 target_link_libraries(test_bridge PRIVATE intentguide::runtime)
 
 intentguide_test(test_soak guidance/test_soak.cpp)
-target_link_libraries(test_soak PRIVATE intentguide::runtime)
+target_link_libraries(test_soak PRIVATE intentguide::runtime intentguide::sim)
 target_compile_definitions(test_soak PRIVATE INTENTGUIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
