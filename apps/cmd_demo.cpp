@@ -80,14 +80,9 @@ void addDemo(CLI::App& app, Registry& registry) {
           time += s[i].duration;
           trials.push_back(std::move(results[i].trial));
         }
-        std::vector<std::unique_ptr<intent::Predictor>> methods;
         int max_objects = 1;
         for (const auto& t : trials) max_objects = std::max(max_objects, t.num_objects);
-        if (model) methods.push_back(std::make_unique<intent::LstmPredictor>(*model, max_objects));
-        methods.push_back(intent::makeBayes());
-        methods.push_back(intent::makeHmm());
-        methods.push_back(intent::makeClosing());
-        methods.push_back(intent::makeNearest());
+        auto methods = intentMethods(model.get(), max_objects);
         nlohmann::ordered_json suite{{"scene", scene},
                                      {"operator", profile},
                                      {"trials", trials.size()},

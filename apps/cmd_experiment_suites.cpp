@@ -52,6 +52,16 @@ report::Panel probabilityPanel(intent::Predictor& p, const Trial& raw, const std
   return panel;
 }
 
+std::vector<std::unique_ptr<intent::Predictor>> intentMethods(const intent::IntentModel* model, int max_objects) {
+  std::vector<std::unique_ptr<intent::Predictor>> methods;
+  if (model) methods.push_back(std::make_unique<intent::LstmPredictor>(*model, max_objects));
+  methods.push_back(intent::makeBayes());
+  methods.push_back(intent::makeHmm());
+  methods.push_back(intent::makeClosing());
+  methods.push_back(intent::makeNearest());
+  return methods;
+}
+
 int runIntentSuites(const ExperimentOptions& o) {
   const fs::path out(o.out);
   if (fs::exists(out / "summary.json") && !o.force)
@@ -99,12 +109,7 @@ int runIntentSuites(const ExperimentOptions& o) {
         max_objects = std::max(max_objects, r.trial.num_objects);
         trials.push_back(std::move(r.trial));
       }
-      std::vector<std::unique_ptr<intent::Predictor>> methods;
-      if (model) methods.push_back(std::make_unique<intent::LstmPredictor>(*model, max_objects));
-      methods.push_back(intent::makeBayes());
-      methods.push_back(intent::makeHmm());
-      methods.push_back(intent::makeClosing());
-      methods.push_back(intent::makeNearest());
+      auto methods = intentMethods(model.get(), max_objects);
       nlohmann::ordered_json suite{{"scene", scene}, {"operator", profile}, {"trials", trials.size()}};
       suite["results"] = nlohmann::ordered_json::array();
       for (auto& m : methods) {

@@ -1,7 +1,10 @@
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <vector>
 #include "intentguide/core/trial.hpp"
+#include "intentguide/intent/model_file.hpp"
 #include "intentguide/intent/predictor.hpp"
 #include "intentguide/report/svg_plot.hpp"
 
@@ -31,6 +34,9 @@ int runCompletionTime(const ExperimentOptions& options);
 /// "tpr_pooled", "earliness_s", "switches_per_trial", "goal_changes", "goal_changes_followed",
 /// "switch_latency_median_s"}]}]}), summary.md and SVG figures.
 int runIntentSuites(const ExperimentOptions& options);
+
+/// Every intent method, the LSTM first when `model` is given, then bayes, hmm, closing, nearest.
+[[nodiscard]] std::vector<std::unique_ptr<intent::Predictor>> intentMethods(const intent::IntentModel* model, int max_objects);
 
 /// Probability of every object over time for one method, as the thesis's figures show it.
 [[nodiscard]] report::Panel probabilityPanel(intent::Predictor& predictor, const Trial& trial, const std::string& title);
