@@ -128,6 +128,24 @@ TEST(PcdHeader, EveryMalformedHeaderNamesItsLineAndField) {
   EXPECT_NE(err("VERSION 0.7\n", "VERSION 0.7\n\v\n").find("bad.pcd:2: a header line holds only whitespace"), std::string::npos);
   EXPECT_NE(err("VERSION 0.7\n", "VERSION 0.7\n \r\n").find("only whitespace"), std::string::npos);
   EXPECT_NE(err("WIDTH 2", "WIDTH\x01 2").find("control or non-ASCII"), std::string::npos);
+  // fuzz_pcd (CI): PCL's reader goes on parsing header lines after DATA, so a binary body that
+  // begins like one (here a comment, then a new POINTS) re-defined the cloud and corrupted the heap.
+  const std::string binary_head =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\n";
+  std::string body = "#\nPOINTS 9\n";
+  body.resize(24, 'a');
+  EXPECT_NE(errorOf([&] {
+              (void)validatePcd(binary_head + body, "b.pcd");
+            }).find("b.pcd:10: field 'DATA': the data begins like a header line ('#')"),
+            std::string::npos);
+  body.erase(0, 1);  // an empty line first: PCL skips it and reads the next
+  body.resize(24, 'a');
+  EXPECT_NE(errorOf([&] {
+              (void)validatePcd(binary_head + body, "b.pcd");
+            }).find("b.pcd:11: field 'DATA': the data begins like a header line ('POINTS')"),
+            std::string::npos);
+  std::string floats(24, '\0');  // a body of zeros is data, not header
+  EXPECT_EQ(validatePcd(binary_head + floats, "b.pcd"), 2u);
 }
 
 TEST(PerceptionConfig, FormatParsesBackAndErrorsNameTheKey) {

@@ -73,6 +73,28 @@ std::size_t validatePcd(const std::string& bytes, const std::string& source) {
       break;
     }
   }
+  // PCL 1.13's reader does not stop at DATA: it goes on reading lines as header until one does
+  // not start with a keyword prefix or '#' (empty lines skipped), so a binary body that begins
+  // like a header line re-defines the cloud after these checks (fuzz_pcd: a corrupted heap).
+  for (std::size_t p = data_start, body_line = line_no; data_start != std::string::npos && p < bytes.size();) {
+    const std::size_t eol = bytes.find('\n', p);
+    const std::string line = bytes.substr(p, eol == std::string::npos ? std::string::npos : eol - p);
+    p = eol == std::string::npos ? bytes.size() : eol + 1;
+    ++body_line;
+    if (line.empty()) continue;
+    const std::size_t first = line.find_first_not_of(" \t\r\v\f");
+    if (first == std::string::npos)
+      throw InputError(source, body_line, "DATA",
+                       "the data begins with a line of only whitespace, which PCL reads as a header line", "field");
+    static const char* prefixes[] = {"#",     "VERSION", "FIELDS", "COLUMNS",   "SIZE",   "TYPE",
+                                     "COUNT", "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+    for (const char* k : prefixes)
+      if (line.compare(first, std::strlen(k), k) == 0)
+        throw InputError(source, body_line, "DATA",
+                         fmt::format("the data begins like a header line ('{}'), which PCL's reader would parse as one", k),
+                         "field");
+    break;
+  }
   auto need = [&](const char* key) -> const std::vector<std::string>& {
     auto it = header.find(key);
     if (it == header.end()) throw InputError(source, line_no, key, "missing from the header (not a PCD file?)", "field");
