@@ -21,5 +21,6 @@ void addExperiment(CLI::App& app, Registry& registry);
 void addConfig(CLI::App& app, Registry& registry);
 void addPerceive(CLI::App& app, Registry& registry);
 void addBag2Trials(CLI::App& app, Registry& registry);
+void addSweep(CLI::App& app, Registry& registry);
 
 }  // namespace intentguide::apps

@@ -19,6 +19,10 @@ struct ExperimentOptions {
   bool force{false};
   bool progress{true};
   bool print{true};
+  // experiment windows only:
+  std::vector<int> windows{20, 40, 60, 80, 100, 120};  ///< samples at 100 Hz
+  int train_trials{32};                                ///< simulated training trials per scene and operator
+  int epochs{12};                                      ///< maximum epochs per model
 };
 
 /// Completion time with and without guidance for expert and novice operators (thesis
@@ -34,6 +38,12 @@ int runCompletionTime(const ExperimentOptions& options);
 /// "tpr_pooled", "earliness_s", "switches_per_trial", "goal_changes", "goal_changes_followed",
 /// "switch_latency_median_s"}]}]}), summary.md and SVG figures.
 int runIntentSuites(const ExperimentOptions& options);
+
+/// Thesis experiment 1 (Tables 5.2-5.5): prediction without guidance for window lengths
+/// 20..120. Simulates training trials (training and random scenes, expert and novice, seeds from
+/// seed + 1000) and held-out suites (the same scenes and operators, seeds from seed), then runs
+/// the sweep (sweep.hpp) into OUT. Needs LibTorch.
+int runWindowExperiment(const ExperimentOptions& options);
 
 /// Every intent method, the LSTM first when `model` is given, then bayes, hmm, closing, nearest.
 [[nodiscard]] std::vector<std::unique_ptr<intent::Predictor>> intentMethods(const intent::IntentModel* model, int max_objects);

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   intentguide::apps::addConfig(app, registry);
   intentguide::apps::addPerceive(app, registry);
   intentguide::apps::addBag2Trials(app, registry);
+  intentguide::apps::addSweep(app, registry);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

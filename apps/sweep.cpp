@@ -1,0 +1,189 @@
+// Window-length sweep: one LibTorch training per window, every method scored on the same
+// held-out suites from the same first scored row (the first full window).
+#include "sweep.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "experiments.hpp"
+#include "intentguide/core/error.hpp"
+#include "intentguide/intent/evaluation.hpp"
+#include "intentguide/sim/batch.hpp"
+#include "intentguide/report/svg_plot.hpp"
+#ifdef INTENTGUIDE_HAVE_TORCH
+#include "intentguide/training/trainer.hpp"
+#endif
+
+namespace intentguide::apps {
+namespace fs = std::filesystem;
+
+int runSweep(const SweepOptions& o) {
+#ifndef INTENTGUIDE_HAVE_TORCH
+  (void)o;
+  throw InputError("", 0, "sweep", "this build has no LibTorch (configure with -DINTENTGUIDE_WITH_TORCH=ON)", "command");
+#else
+  const fs::path out(o.out);
+  if (fs::exists(out / "summary.json") && !o.force)
+    throw InputError(o.out, 0, "--out", "already holds a sweep summary; refusing to overwrite (use --force)", "option");
+  if (o.windows.empty()) throw InputError("", 0, "--window", "no window lengths given", "option");
+  if (o.suites.empty()) throw InputError("", 0, "--test", "no held-out suites given", "option");
+  fs::create_directories(out);
+  int max_objects = 1;
+  for (const auto& [name, trials] : o.suites)
+    for (const auto& t : trials) max_objects = std::max(max_objects, t.num_objects);
+
+  nlohmann::ordered_json summary{{"training_trials", o.train.size()}, {"data", o.data_note}, {"epochs", o.epochs},
+                                 {"stride", o.dataset.stride}, {"feature_mode", features::toString(o.dataset.mode)},
+                                 {"seed", o.dataset.seed}};
+  summary["windows"] = nlohmann::ordered_json::array();
+  std::string table = "| window [samples] | window [s] | best epoch | val loss | val accuracy |";
+  std::string rule = "|---|---|---|---|---|";
+  for (const auto& [name, trials] : o.suites) {
+    table += fmt::format(" {} LSTM | {} best baseline |", name, name);
+    rule += "---|---|";
+  }
+  table += " mean LSTM |\n" + rule + "---|\n";
+  std::map<std::string, report::Series> lstm_curve, baseline_curve;
+  for (const int w : o.windows) {
+    training::DatasetConfig dc = o.dataset;
+    dc.window = w;
+    const training::Dataset data = training::buildDataset(o.train, dc);
+    training::TrainConfig tc;
+    tc.seed = dc.seed;
+    tc.epochs = o.epochs;
+    tc.progress = o.progress;
+    if (o.print)
+      fmt::print("window {} ({:.2f} s): {} / {} windows from {} / {} trials\n", w, w / dc.rate, data.train.count(),
+                 data.validation.count(), data.train_trials.size(), data.validation_trials.size());
+    training::TrainReport rep;
+    intent::IntentModel model = training::train(data, dc, tc, &rep);
+    model.provenance.emplace_back("data", o.data_note);
+    model.provenance.emplace_back("sweep", fmt::format("window {} of {}", w, fmt::join(o.windows, ",")));
+    intent::saveModel((out / fmt::format("model_w{}.igm", w)).string(), model, true);
+
+    nlohmann::ordered_json row{{"window", w},          {"window_s", w / dc.rate},
+                               {"best_epoch", rep.best_epoch}, {"epochs_run", rep.epochs_run},
+                               {"val_loss", rep.best_val_loss}, {"val_accuracy", rep.best_val_accuracy},
+                               {"train_s", rep.seconds}};
+    row["suites"] = nlohmann::ordered_json::array();
+    table += fmt::format("| {} | {:.2f} | {}/{} | {:.4f} | {:.1f}% |", w, w / dc.rate, rep.best_epoch, rep.epochs_run,
+                         rep.best_val_loss, 100 * rep.best_val_accuracy);
+    intent::EvaluationConfig ec;
+    ec.rate = dc.rate;
+    ec.window = w;
+    double lstm_sum = 0;
+    for (const auto& [name, trials] : o.suites) {
+      nlohmann::ordered_json suite{{"suite", name}, {"trials", trials.size()}};
+      suite["results"] = nlohmann::ordered_json::array();
+      double lstm = 0, best = -1;
+      std::string best_name;
+      for (auto& m : intentMethods(&model, max_objects)) {
+        const intent::MethodScore sc = intent::evaluateMethod(*m, trials, ec);
+        suite["results"].push_back({{"method", sc.method},
+                                    {"tpr_pooled", sc.tpr_pooled},
+                                    {"earliness_s", sc.earliness_s},
+                                    {"switches_per_trial", sc.switches_per_trial}});
+        if (sc.method == "lstm") {
+          lstm = sc.tpr_pooled;
+        } else if (sc.tpr_pooled > best) {
+          best = sc.tpr_pooled;
+          best_name = sc.method;
+        }
+      }
+      row["suites"].push_back(suite);
+      table += fmt::format(" {:.1f}% | {:.1f}% ({}) |", 100 * lstm, 100 * best, best_name);
+      lstm_sum += lstm;
+      auto& lc = lstm_curve[name];
+      lc.x.push_back(w);
+      lc.y.push_back(100 * lstm);
+      auto& bc = baseline_curve[name];
+      bc.x.push_back(w);
+      bc.y.push_back(100 * best);
+    }
+    table += fmt::format(" {:.1f}% |\n", 100 * lstm_sum / static_cast<double>(o.suites.size()));
+    summary["windows"].push_back(row);
+    if (o.print) fmt::print("window {}: val loss {:.4f}, mean held-out TPR {:.1f}%\n", w, rep.best_val_loss,
+                            100 * lstm_sum / static_cast<double>(o.suites.size()));
+    // Written after every window, so an interrupted sweep keeps what it measured.
+    std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
+  }
+
+  report::Panel p("Held-out TPR against window length (solid: LSTM, dashed: best baseline)", "window [samples at 100 Hz]",
+                  "TPR pooled [%]");
+  int color = 0;
+  for (const auto& [name, trials] : o.suites) {
+    auto lc = lstm_curve[name];
+    lc.label = name + " LSTM";
+    lc.color = report::paletteColor(color);
+    auto bc = baseline_curve[name];
+    bc.label = name + " best baseline";
+    bc.color = report::paletteColor(color++);
+    bc.dashed = true;
+    p.add(lc);
+    p.add(bc);
+  }
+  report::Figure fig(1, 720, 420);
+  fig.add(std::move(p));
+  fig.save((out / "tpr_vs_window.svg").string());
+  const std::string md = fmt::format(
+      "# Window-length sweep (thesis Tables 5.2-5.5)\n\n{} training trials ({}), split 80/20 by trial; one model per window, "
+      "at most {} epochs, stride {}, feature `{}`, seed {}. Every method is scored on the same held-out suites from the "
+      "first full window on (TPR pooled; the best baseline named in brackets).\n\n{}\n![TPR against window](tpr_vs_window.svg)\n",
+      o.train.size(), o.data_note, o.epochs, o.dataset.stride, features::toString(o.dataset.mode), o.dataset.seed,
+      table);
+  std::ofstream(out / "summary.md") << md;
+  if (o.print) fmt::print("\n{}", md);
+  return 0;
+#endif
+}
+
+}  // namespace intentguide::apps
+
+namespace intentguide::apps {
+
+int runWindowExperiment(const ExperimentOptions& o) {
+  const fs::path out(o.out);
+  if (fs::exists(out / "summary.json") && !o.force)
+    throw InputError(o.out, 0, "--out", "already holds an experiment summary; refusing to overwrite (use --force)", "option");
+  SweepOptions s;
+  s.windows = o.windows;
+  s.epochs = o.epochs;
+  s.out = o.out;
+  s.force = true;  // checked above
+  s.progress = o.progress;
+  s.print = o.print;
+  s.dataset.stride = 8;
+  auto simulate = [&](const std::string& scene, const std::string& profile, int n, std::uint64_t seed, const std::string& dir) {
+    sim::BatchOptions b;
+    b.scene = scene;
+    b.operator_profile = profile;
+    b.trials = n;
+    b.seed = seed;
+    b.out_dir = (out / dir / fmt::format("{}_{}", scene, profile)).string();
+    b.force = o.force;
+    b.threads = 2;
+    b.progress = false;
+    std::vector<sim::TrialResult> results;
+    (void)sim::runBatch(b, &results);
+    std::vector<Trial> trials;
+    for (auto& r : results) trials.push_back(std::move(r.trial));
+    return trials;
+  };
+  std::uint64_t k = 0;
+  for (const std::string scene : {"training", "random"})
+    for (const std::string profile : {"expert", "novice"}) {
+      for (auto& t : simulate(scene, profile, o.train_trials, o.seed + 1000 + k, "train_trials")) s.train.push_back(std::move(t));
+      s.suites.emplace_back(scene + " " + profile, simulate(scene, profile, o.trials, o.seed + k, "trials"));
+      ++k;
+    }
+  s.data_note = fmt::format("simulated: training and random scenes, expert and novice, {} each, seeds {}+", o.train_trials,
+                            o.seed + 1000);
+  return runSweep(s);
+}
+
+}  // namespace intentguide::apps
