@@ -169,12 +169,14 @@ int runCompletionTime(const ExperimentOptions& o) {
 
 void addExperiment(CLI::App& app, Registry& registry) {
   auto opt = std::make_shared<ExperimentOptions>();
-  auto* cmd =
-      app.add_subcommand("experiment",
-                         "Run a thesis experiment on the simulator and write a report: completion-time (guidance vs none), "
-                         "objects (3, 4, 7 objects), moving (moving objects, changes of mind), windows (window lengths 20..120, trains one "
-                         "model each)");
-  cmd->add_option("name", opt->name, "Experiment")->required()->check(CLI::IsMember({"completion-time", "objects", "moving", "windows"}));
+  auto* cmd = app.add_subcommand(
+      "experiment",
+      "Run a thesis experiment on the simulator and write a report: completion-time (guidance vs none), "
+      "objects (3, 4, 7 objects), moving (moving objects, changes of mind), windows (window lengths 20..120, trains one "
+      "model each)");
+  cmd->add_option("name", opt->name, "Experiment")
+      ->required()
+      ->check(CLI::IsMember({"completion-time", "objects", "moving", "windows"}));
   cmd->add_option("--out", opt->out, "Output directory")->required();
   cmd->add_option("--seed", opt->seed, "Seed")->capture_default_str();
   cmd->add_option("--trials", opt->trials, "Trials per operator (and scene)")->check(CLI::Range(2, 10000))->capture_default_str();
@@ -194,7 +196,9 @@ void addExperiment(CLI::App& app, Registry& registry) {
   cmd->add_option("--train-trials", opt->train_trials, "windows: simulated training trials per scene and operator")
       ->check(CLI::Range(4, 10000))
       ->capture_default_str();
-  cmd->add_option("--epochs", opt->epochs, "windows: maximum epochs per model")->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_option("--epochs", opt->epochs, "windows: maximum epochs per model")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   cmd->add_flag("--force", opt->force, "Replace an existing report");
   registry["experiment"] = [opt] {
     if (opt->name == "completion-time") return runCompletionTime(*opt);

@@ -13,8 +13,8 @@
 #include "experiments.hpp"
 #include "intentguide/core/error.hpp"
 #include "intentguide/intent/evaluation.hpp"
-#include "intentguide/sim/batch.hpp"
 #include "intentguide/report/svg_plot.hpp"
+#include "intentguide/sim/batch.hpp"
 #ifdef INTENTGUIDE_HAVE_TORCH
 #include "intentguide/training/trainer.hpp"
 #endif
@@ -37,8 +37,11 @@ int runSweep(const SweepOptions& o) {
   for (const auto& [name, trials] : o.suites)
     for (const auto& t : trials) max_objects = std::max(max_objects, t.num_objects);
 
-  nlohmann::ordered_json summary{{"training_trials", o.train.size()}, {"data", o.data_note}, {"epochs", o.epochs},
-                                 {"stride", o.dataset.stride}, {"feature_mode", features::toString(o.dataset.mode)},
+  nlohmann::ordered_json summary{{"training_trials", o.train.size()},
+                                 {"data", o.data_note},
+                                 {"epochs", o.epochs},
+                                 {"stride", o.dataset.stride},
+                                 {"feature_mode", features::toString(o.dataset.mode)},
                                  {"seed", o.dataset.seed}};
   summary["windows"] = nlohmann::ordered_json::array();
   std::string table = "| window [samples] | window [s] | best epoch | val loss | val accuracy |";
@@ -66,9 +69,12 @@ int runSweep(const SweepOptions& o) {
     model.provenance.emplace_back("sweep", fmt::format("window {} of {}", w, fmt::join(o.windows, ",")));
     intent::saveModel((out / fmt::format("model_w{}.igm", w)).string(), model, true);
 
-    nlohmann::ordered_json row{{"window", w},          {"window_s", w / dc.rate},
-                               {"best_epoch", rep.best_epoch}, {"epochs_run", rep.epochs_run},
-                               {"val_loss", rep.best_val_loss}, {"val_accuracy", rep.best_val_accuracy},
+    nlohmann::ordered_json row{{"window", w},
+                               {"window_s", w / dc.rate},
+                               {"best_epoch", rep.best_epoch},
+                               {"epochs_run", rep.epochs_run},
+                               {"val_loss", rep.best_val_loss},
+                               {"val_accuracy", rep.best_val_accuracy},
                                {"train_s", rep.seconds}};
     row["suites"] = nlohmann::ordered_json::array();
     table += fmt::format("| {} | {:.2f} | {}/{} | {:.4f} | {:.1f}% |", w, w / dc.rate, rep.best_epoch, rep.epochs_run,
@@ -107,8 +113,9 @@ int runSweep(const SweepOptions& o) {
     }
     table += fmt::format(" {:.1f}% |\n", 100 * lstm_sum / static_cast<double>(o.suites.size()));
     summary["windows"].push_back(row);
-    if (o.print) fmt::print("window {}: val loss {:.4f}, mean held-out TPR {:.1f}%\n", w, rep.best_val_loss,
-                            100 * lstm_sum / static_cast<double>(o.suites.size()));
+    if (o.print)
+      fmt::print("window {}: val loss {:.4f}, mean held-out TPR {:.1f}%\n", w, rep.best_val_loss,
+                 100 * lstm_sum / static_cast<double>(o.suites.size()));
     // Written after every window, so an interrupted sweep keeps what it measured.
     std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
   }
@@ -134,8 +141,7 @@ int runSweep(const SweepOptions& o) {
       "# Window-length sweep (thesis Tables 5.2-5.5)\n\n{} training trials ({}), split 80/20 by trial; one model per window, "
       "at most {} epochs, stride {}, feature `{}`, seed {}. Every method is scored on the same held-out suites from the "
       "first full window on (TPR pooled; the best baseline named in brackets).\n\n{}\n![TPR against window](tpr_vs_window.svg)\n",
-      o.train.size(), o.data_note, o.epochs, o.dataset.stride, features::toString(o.dataset.mode), o.dataset.seed,
-      table);
+      o.train.size(), o.data_note, o.epochs, o.dataset.stride, features::toString(o.dataset.mode), o.dataset.seed, table);
   std::ofstream(out / "summary.md") << md;
   if (o.print) fmt::print("\n{}", md);
   return 0;
@@ -181,8 +187,8 @@ int runWindowExperiment(const ExperimentOptions& o) {
       s.suites.emplace_back(scene + " " + profile, simulate(scene, profile, o.trials, o.seed + k, "trials"));
       ++k;
     }
-  s.data_note = fmt::format("simulated: training and random scenes, expert and novice, {} each, seeds {}+", o.train_trials,
-                            o.seed + 1000);
+  s.data_note =
+      fmt::format("simulated: training and random scenes, expert and novice, {} each, seeds {}+", o.train_trials, o.seed + 1000);
   return runSweep(s);
 }
 

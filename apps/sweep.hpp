@@ -11,13 +11,13 @@
 namespace intentguide::apps {
 
 struct SweepOptions {
-  std::vector<int> windows{20, 40, 60, 80, 100, 120};  ///< samples at dataset.rate
-  std::vector<Trial> train;                            ///< training trials (split 80/20 by trial inside)
+  std::vector<int> windows{20, 40, 60, 80, 100, 120};              ///< samples at dataset.rate
+  std::vector<Trial> train;                                        ///< training trials (split 80/20 by trial inside)
   std::vector<std::pair<std::string, std::vector<Trial>>> suites;  ///< held-out suites: name, trials
-  training::DatasetConfig dataset{};  ///< window is overwritten per sweep step
-  int epochs{12};                     ///< maximum epochs per model
-  std::string out;                    ///< report folder: model_wW.igm, summary.json, summary.md, tpr_vs_window.svg
-  std::string data_note;              ///< where the training data came from (model provenance, report)
+  training::DatasetConfig dataset{};                               ///< window is overwritten per sweep step
+  int epochs{12};                                                  ///< maximum epochs per model
+  std::string out;        ///< report folder: model_wW.igm, summary.json, summary.md, tpr_vs_window.svg
+  std::string data_note;  ///< where the training data came from (model provenance, report)
   bool force{false};
   bool progress{true};
   bool print{true};

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 using ::testing::HasSubstr;
@@ -164,4 +165,49 @@ TEST_F(Cli, IntentExperimentsWriteTheirSummaries) {
   EXPECT_THAT(mj, HasSubstr("\"scene\": \"dynamic\""));
   EXPECT_THAT(mj, HasSubstr("\"switch_latency_median_s\""));
   EXPECT_THAT(mj, HasSubstr("\"goal_changes_followed\""));
+}
+
+TEST_F(Cli, WindowSweepTrainsOneModelPerWindowAndScoresEveryMethod) {
+  const std::string out = (dir_ / "windows").string();
+  const CliRun bad = run("sweep --window 10,40 --data x --test y --out " + out);
+  EXPECT_NE(bad.code, 0);
+  EXPECT_THAT(bad.output, HasSubstr("--window"));
+  const CliRun r = run("experiment windows --windows 20,40 --train-trials 4 --trials 2 --epochs 2 --seed 5 --out " + out);
+#ifndef INTENTGUIDE_HAVE_TORCH
+  EXPECT_NE(r.code, 0);
+  EXPECT_THAT(r.output, HasSubstr("no LibTorch"));
+#else
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto js = nlohmann::json::parse(slurp(fs::path(out) / "summary.json"));
+  EXPECT_EQ(js["training_trials"], 16);
+  ASSERT_EQ(js["windows"].size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto& w = js["windows"][i];
+    EXPECT_EQ(w["window"], i == 0 ? 20 : 40);
+    EXPECT_GT(w["val_loss"].get<double>(), 0.0);
+    EXPECT_LT(w["val_loss"].get<double>(), 1.0);
+    ASSERT_EQ(w["suites"].size(), 4u);  // training and random scenes, expert and novice
+    for (const auto& s : w["suites"]) {
+      ASSERT_EQ(s["results"].size(), 5u);  // lstm and the four baselines
+      for (const auto& m : s["results"]) {
+        EXPECT_GE(m["tpr_pooled"].get<double>(), 0.0);
+        EXPECT_LE(m["tpr_pooled"].get<double>(), 1.0);
+      }
+    }
+    EXPECT_TRUE(fs::exists(fs::path(out) / (i == 0 ? "model_w20.igm" : "model_w40.igm")));
+  }
+  EXPECT_TRUE(fs::exists(fs::path(out) / "tpr_vs_window.svg"));
+  EXPECT_THAT(slurp(fs::path(out) / "summary.md"), HasSubstr("| 40 | 0.40 |"));
+  // The sweep's LSTM score is what `evaluate` gives for the saved model on the same suite.
+  const CliRun ev =
+      run("evaluate --json --method lstm --model " + out + "/model_w20.igm --trials " + out + "/trials/random_novice");
+  ASSERT_EQ(ev.code, 0) << ev.output;
+  const auto evj = nlohmann::json::parse(ev.output);
+  const auto& suite = js["windows"][0]["suites"][3];
+  EXPECT_EQ(suite["suite"], "random novice");
+  EXPECT_DOUBLE_EQ(evj["results"][0]["tpr_pooled"].get<double>(), suite["results"][0]["tpr_pooled"].get<double>());
+  const CliRun again = run("experiment windows --windows 20 --train-trials 4 --trials 2 --epochs 1 --out " + out);
+  EXPECT_NE(again.code, 0);
+  EXPECT_THAT(again.output, HasSubstr("refusing to overwrite"));
+#endif
 }
