@@ -16,7 +16,7 @@ void addTrain(CLI::App& app, Registry& registry) {
   struct Options {
     std::vector<std::string> data;
     std::string out, mode{"ee_axis"};
-    bool force{false};
+    bool force{false}, streaming{false};
     training::DatasetConfig dataset;
 #ifdef INTENTGUIDE_HAVE_TORCH
     training::TrainConfig train;
@@ -38,6 +38,14 @@ void addTrain(CLI::App& app, Registry& registry) {
       ->capture_default_str();
   cmd->add_option("--seed", opt->dataset.seed, "Seed (split, initialisation, shuffling)")->capture_default_str();
   cmd->add_option("--epochs", opt->epochs, "Maximum epochs")->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_flag("--streaming", opt->streaming,
+                "Train the streaming variant: whole trials, per-sample labels, truncated BPTT (one engine step per sample "
+                "at run time; --window is then the warm-up before the first prediction)");
+#ifdef INTENTGUIDE_HAVE_TORCH
+  cmd->add_option("--tbptt", opt->train.tbptt, "Streaming: samples per truncated-BPTT chunk")
+      ->check(CLI::Range(5, 1000))
+      ->capture_default_str();
+#endif
   cmd->add_flag("--force", opt->force, "Replace an existing model file");
   registry["train"] = [opt]() -> int {
 #ifndef INTENTGUIDE_HAVE_TORCH
@@ -47,14 +55,23 @@ void addTrain(CLI::App& app, Registry& registry) {
     if (!opt->force && std::filesystem::exists(opt->out))
       throw InputError(opt->out, 0, "--out", "exists; refusing to overwrite (use --force)", "option");
     const std::vector<Trial> trials = loadTrialInputs(opt->data, "--data");
-    const training::Dataset data = training::buildDataset(trials, opt->dataset);
-    fmt::print("{} trials ({} train / {} validation), {} / {} windows of {} samples, {:.1f}% positive\n", trials.size(),
-               data.train_trials.size(), data.validation_trials.size(), data.train.count(), data.validation.count(),
-               opt->dataset.window, 100 * data.positive_fraction);
     opt->train.seed = opt->dataset.seed;
     opt->train.epochs = opt->epochs;
     training::TrainReport rep;
-    intent::IntentModel m = training::train(data, opt->dataset, opt->train, &rep);
+    intent::IntentModel m;
+    if (opt->streaming) {
+      const training::SequenceDataset data = training::buildSequenceDataset(trials, opt->dataset);
+      fmt::print("{} trials ({} train / {} validation), {} / {} object sequences ({} training samples), {:.1f}% positive\n",
+                 trials.size(), data.train_trials.size(), data.validation_trials.size(), data.train.count(),
+                 data.validation.count(), data.train.samples(), 100 * data.positive_fraction);
+      m = training::trainStreaming(data, opt->dataset, opt->train, &rep);
+    } else {
+      const training::Dataset data = training::buildDataset(trials, opt->dataset);
+      fmt::print("{} trials ({} train / {} validation), {} / {} windows of {} samples, {:.1f}% positive\n", trials.size(),
+                 data.train_trials.size(), data.validation_trials.size(), data.train.count(), data.validation.count(),
+                 opt->dataset.window, 100 * data.positive_fraction);
+      m = training::train(data, opt->dataset, opt->train, &rep);
+    }
     std::string sources;
     for (const auto& d : opt->data) sources += (sources.empty() ? "" : " ") + d;
     m.provenance.emplace_back("data", sources);

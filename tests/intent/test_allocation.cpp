@@ -4,6 +4,7 @@
 #include "../support/counting_allocator.hpp"
 #include "intentguide/features/features.hpp"
 #include "intentguide/intent/engine.hpp"
+#include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/intent/predictor.hpp"
 #include "reference_lstm.hpp"
 
@@ -30,6 +31,37 @@ TEST(Allocation, TenThousandPredictionsAllocateNothing) {
   }
   EXPECT_EQ(intentguide::testing_support::allocations() - before, 0);
   EXPECT_GT(out[0], 0.0f);
+}
+
+// The streaming model through the predictor: one engine step per sample, state carried per object.
+TEST(Allocation, TenThousandStreamingPredictionsAllocateNothing) {
+  Rng rng(4);
+  std::vector<Layer> layers = intent::testing_support::thesisNetwork(rng, 2).layers();
+  std::get<LstmLayer>(layers[1]).return_sequences = true;
+  IntentModel model;
+  model.network = std::make_shared<const Network>(2, layers);
+  model.streaming = true;
+  LstmPredictor p(model, 7);
+  EXPECT_EQ(p.name(), "lstm-stream");
+  p.reset(7);
+  std::vector<Eigen::Vector3d> objects(7);
+  for (int k = 0; k < 7; ++k) objects[static_cast<std::size_t>(k)] = Eigen::Vector3d(0.5, -0.3 + 0.1 * k, 0.05);
+  double probs[7];
+  int predicted = 0;
+  const long before = intentguide::testing_support::allocations();
+  for (int i = 0; i < 10000; ++i) {
+    Sample s;
+    s.ee = Eigen::Vector3d(0.3 + 1e-5 * i, 0.1, 0.3);
+    s.objects = objects.data();
+    s.count = 7;
+    predicted += p.update(s, probs);
+  }
+  EXPECT_EQ(intentguide::testing_support::allocations() - before, 0);
+  EXPECT_EQ(predicted, 10000 - 39);  // from the warm-up (window 40) on
+  double sum = 0;
+  for (double v : probs) sum += v;
+  EXPECT_NEAR(sum, 1.0, 1e-9);
+  EXPECT_NE(probs[0], probs[6]);  // the objects differ, so do their scores
 }
 
 TEST(Allocation, BaselineUpdatesAllocateNothingAfterReset) {

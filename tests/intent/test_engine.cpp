@@ -75,6 +75,68 @@ TEST(EngineBatched, ThesisNetworkMatchesFloat64ReferenceForEveryBatchSize) {
   EXPECT_EQ(engine.forward(in.data(), 1, 41, out.data()), EngineStatus::BadWindow);
 }
 
+// Streaming: the Keras oracle again, one step at a time with the state carried in the engine.
+TEST(EngineStreaming, StepByStepMatchesTheKerasOracleOverAll1000Steps) {
+  const auto x = loadTxt("input.txt");
+  const auto expected = loadTxt("output.txt");
+  LstmLayer l{10,
+              100,
+              toFloat(loadTxt("lstm_weights.txt")),
+              toFloat(loadTxt("lstm_recurrent.txt")),
+              toFloat(loadTxt("lstm_bias.txt")),
+              Activation::Tanh,
+              Activation::HardSigmoid,
+              true};
+  InferenceEngine engine(std::make_shared<const Network>(10, std::vector<Layer>{l}), 1, 1);
+  const std::vector<float> in = toFloat(x);
+  std::vector<float> out(100);
+  double worst = 0;
+  for (int t = 0; t < 1000; ++t) {
+    ASSERT_EQ(engine.step(in.data() + t * 10, 1, out.data()), EngineStatus::Ok);
+    for (int j = 0; j < 100; ++j)
+      worst = std::max(worst, std::abs(out[static_cast<std::size_t>(j)] - expected[static_cast<std::size_t>(t * 100 + j)]));
+  }
+  EXPECT_LT(worst, 1e-5) << "max |streamed engine - keras| over 1000 steps x 100 units";
+}
+
+// Each slot carries its own sequence: t steps equal one windowed forward over those t samples,
+// and resetState restarts one slot without touching the others.
+TEST(EngineStreaming, SlotsCarryTheirOwnStateAndResetRestartsOne) {
+  Rng rng(31);
+  const Network net = testing_support::thesisNetwork(rng, 2);
+  auto windowed = std::make_shared<const Network>(net);
+  std::vector<Layer> layers = net.layers();
+  std::get<LstmLayer>(layers[1]).return_sequences = true;  // the streaming model's per-sample output
+  InferenceEngine stream(std::make_shared<const Network>(2, layers), 5, 1);
+  InferenceEngine window(windowed, 5, 60);
+  const int batch = 5, T = 60;
+  std::vector<float> seq(static_cast<std::size_t>(batch * T * 2));  // [n][t][2]
+  for (auto& v : seq) v = static_cast<float>(rng.uniform(-1.5, 1.5));
+  std::vector<float> frame(batch * 2), out(batch), ref(batch);
+  for (int t = 0; t < T; ++t) {
+    for (int n = 0; n < batch; ++n) std::copy_n(seq.data() + (n * T + t) * 2, 2, frame.data() + n * 2);
+    ASSERT_EQ(stream.step(frame.data(), batch, out.data()), EngineStatus::Ok);
+    if (t == 0 || t == 19 || t == T - 1) {
+      // windowed forward over samples 0..t of every sequence
+      std::vector<float> prefix(static_cast<std::size_t>(batch * (t + 1) * 2));
+      for (int n = 0; n < batch; ++n) std::copy_n(seq.data() + n * T * 2, (t + 1) * 2, prefix.data() + n * (t + 1) * 2);
+      ASSERT_EQ(window.forward(prefix.data(), batch, t + 1, ref.data()), EngineStatus::Ok);
+      for (int n = 0; n < batch; ++n)
+        EXPECT_NEAR(out[static_cast<std::size_t>(n)], ref[static_cast<std::size_t>(n)], 1e-5) << "t " << t << " slot " << n;
+    }
+  }
+  // Restart slot 2 only and feed it sample 0 again: it gives step 0's output; slot 0 goes on.
+  stream.resetState(2);
+  for (int n = 0; n < batch; ++n) std::copy_n(seq.data() + (n * T) * 2, 2, frame.data() + n * 2);
+  ASSERT_EQ(stream.step(frame.data(), batch, out.data()), EngineStatus::Ok);
+  std::vector<float> first(2 * batch);
+  for (int n = 0; n < batch; ++n) std::copy_n(seq.data() + n * T * 2, 2, first.data() + n * 2);
+  ASSERT_EQ(window.forward(first.data(), batch, 1, ref.data()), EngineStatus::Ok);
+  EXPECT_NEAR(out[2], ref[2], 1e-5);
+  EXPECT_GT(std::abs(out[0] - ref[0]), 1e-4);  // slot 0 still carries 60 samples of history
+  EXPECT_EQ(stream.step(frame.data(), 6, out.data()), EngineStatus::BadBatch);
+}
+
 TEST(Network, RejectsMismatchedShapesWithTheLayerNamed) {
   LstmLayer l{3, 4, std::vector<float>(3 * 16), std::vector<float>(4 * 16), std::vector<float>(16)};
   DenseLayer d{5, 1, std::vector<float>(5), std::vector<float>(1)};

@@ -131,3 +131,71 @@ TEST(Trainer, LearnsBetterThanChanceAndIsReproducibleFromItsSeed) {
   e.forward(x.data(), 3, 20, o.data());
   EXPECT_NEAR(o[0], t[0], 1e-5);
 }
+
+TEST(Dataset, SequencesKeepWholeTrialsWithPerSampleLabelsAndTheSameSplit) {
+  const auto trials = intentguide::testing_support::simulatedTrials("training", "expert", 10, 5);
+  training::DatasetConfig c;
+  const training::SequenceDataset s = training::buildSequenceDataset(trials, c);
+  const training::Dataset w = training::buildDataset(trials, c);
+  EXPECT_EQ(s.train_trials, w.train_trials) << "same split by trial";
+  EXPECT_EQ(s.validation_trials, w.validation_trials);
+  EXPECT_EQ(s.train.count(), 8u * 4u);  // one sequence per object of every training trial
+  EXPECT_NEAR(s.positive_fraction, 0.25, 1e-9);
+  std::size_t samples = 0;
+  for (std::size_t i = 0; i < s.train.count(); ++i) {
+    EXPECT_EQ(s.train.offset[i], samples);
+    samples += s.train.length[i];
+  }
+  EXPECT_EQ(samples, s.train.samples());
+  EXPECT_EQ(s.train.x.size(), 2 * samples);
+  // Exactly one object is the goal at every labelled row of a trial.
+  for (std::size_t t = 0; t < s.train.length[0]; ++t) {
+    float goals = 0;
+    for (std::size_t k = 0; k < 4; ++k) goals += std::max(s.train.y[s.train.offset[k] + t], 0.0f);
+    EXPECT_EQ(goals, 1.0f) << t;
+  }
+}
+
+// Truncated BPTT over whole trials: learns, is reproducible, and its exported per-sample
+// network stepped by the engine equals LibTorch's windowed forward over the same prefix.
+TEST(Trainer, StreamingLearnsIsReproducibleAndStepsInTheEngine) {
+  auto trials = intentguide::testing_support::simulatedTrials("training", "expert", 12, 9);
+  training::DatasetConfig dc;
+  dc.window = 20;
+  const training::SequenceDataset d = training::buildSequenceDataset(trials, dc);
+  training::TrainConfig tc;
+  tc.epochs = 8;
+  tc.learning_rate = 3e-3;
+  tc.lstm1 = 24;
+  tc.lstm2 = 12;
+  tc.dense = 8;
+  tc.tbptt = 40;
+  tc.stream_batch = 8;
+  tc.progress = false;
+  training::TrainReport r1, r2;
+  const IntentModel a = training::trainStreaming(d, dc, tc, &r1);
+  const IntentModel b = training::trainStreaming(d, dc, tc, &r2);
+  EXPECT_EQ(serialiseModel(a), serialiseModel(b)) << "same seed, same model";
+  EXPECT_TRUE(a.streaming);
+  EXPECT_EQ(parseModel(serialiseModel(a), "mem").streaming, true);
+  EXPECT_LT(r1.best_val_loss, 0.55);  // the 25 % base rate gives BCE 0.562
+  LstmPredictor p(a, 4);
+  EXPECT_EQ(p.name(), "lstm-stream");
+  const TrialScore s = evaluateTrial(p, trials[0], {100.0, 20, {}});
+  EXPECT_GT(s.scored_rows, 0);
+  // 30 engine steps == LibTorch over the 30-sample prefix (the last LSTM's last step).
+  std::vector<Layer> layers = a.network->layers();
+  std::get<LstmLayer>(layers[1]).return_sequences = false;
+  const Network windowed(2, layers);
+  Rng rng(2);
+  std::vector<float> x(3 * 30 * 2);
+  for (auto& v : x) v = static_cast<float>(rng.uniform(-1.5, 1.5));
+  const auto t = training::torchForward(windowed, x.data(), 3, 30);
+  InferenceEngine e(a.network, 3, 1);
+  std::vector<float> frame(6), o(3);
+  for (int step = 0; step < 30; ++step) {
+    for (int n = 0; n < 3; ++n) std::copy_n(x.data() + (n * 30 + step) * 2, 2, frame.data() + n * 2);
+    ASSERT_EQ(e.step(frame.data(), 3, o.data()), EngineStatus::Ok);
+  }
+  for (int n = 0; n < 3; ++n) EXPECT_NEAR(o[static_cast<std::size_t>(n)], t[static_cast<std::size_t>(n)], 1e-5) << n;
+}

@@ -228,11 +228,39 @@ InferenceEngine::InferenceEngine(std::shared_ptr<const Network> network, int max
   xh_.assign(static_cast<std::size_t>(max_batch) * max_k, 0.0f);
   z_.assign(static_cast<std::size_t>(max_window) * static_cast<std::size_t>(max_batch) * max_m, 0.0f);
   c_.assign(static_cast<std::size_t>(max_batch) * max_u, 0.0f);
+  for (const auto& p : lstm_) {
+    state_h_.emplace_back(static_cast<std::size_t>(max_batch) * static_cast<std::size_t>(p.units), 0.0f);
+    state_c_.emplace_back(static_cast<std::size_t>(max_batch) * static_cast<std::size_t>(p.units), 0.0f);
+  }
 }
 
 EngineStatus InferenceEngine::forward(const float* input, int batch, int window, float* output) noexcept {
   if (batch < 1 || batch > max_batch_) return EngineStatus::BadBatch;
   if (window < 1 || window > max_window_) return EngineStatus::BadWindow;
+  run(input, batch, window, output, false);
+  return EngineStatus::Ok;
+}
+
+EngineStatus InferenceEngine::step(const float* input, int batch, float* output) noexcept {
+  if (batch < 1 || batch > max_batch_) return EngineStatus::BadBatch;
+  run(input, batch, 1, output, true);
+  return EngineStatus::Ok;
+}
+
+void InferenceEngine::resetState(int slot) noexcept {
+  for (std::size_t li = 0; li < lstm_.size(); ++li) {
+    const auto u = static_cast<std::size_t>(lstm_[li].units);
+    if (slot < 0) {
+      std::fill(state_h_[li].begin(), state_h_[li].end(), 0.0f);
+      std::fill(state_c_[li].begin(), state_c_[li].end(), 0.0f);
+    } else if (slot < max_batch_) {
+      std::fill_n(state_h_[li].begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(slot) * u), u, 0.0f);
+      std::fill_n(state_c_[li].begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(slot) * u), u, 0.0f);
+    }
+  }
+}
+
+void InferenceEngine::run(const float* input, int batch, int window, float* output, bool carry) noexcept {
   // Current sequence: `steps` × batch vectors of `width` floats, time-major.
   const float* cur = nullptr;
   int width = net_->inputSize();
@@ -248,10 +276,18 @@ EngineStatus InferenceEngine::forward(const float* input, int batch, int window,
   for (const auto& layer : net_->layers()) {
     float* out = bufs[which];
     if (const auto* l = std::get_if<LstmLayer>(&layer)) {
-      const LstmPlan& p = lstm_[li++];
+      const std::size_t layer_index = li++;
+      const LstmPlan& p = lstm_[layer_index];
       const int u = p.units;
-      std::fill_n(c_.data(), static_cast<std::size_t>(batch) * u, 0.0f);
-      for (int n = 0; n < batch; ++n) std::fill_n(xh_.data() + static_cast<std::ptrdiff_t>(n) * p.k + p.input, u, 0.0f);
+      if (carry) {
+        std::copy_n(state_c_[layer_index].data(), static_cast<std::size_t>(batch) * u, c_.data());
+        for (int n = 0; n < batch; ++n)
+          std::copy_n(state_h_[layer_index].data() + static_cast<std::ptrdiff_t>(n) * u, u,
+                      xh_.data() + static_cast<std::ptrdiff_t>(n) * p.k + p.input);
+      } else {
+        std::fill_n(c_.data(), static_cast<std::size_t>(batch) * u, 0.0f);
+        for (int n = 0; n < batch; ++n) std::fill_n(xh_.data() + static_cast<std::ptrdiff_t>(n) * p.k + p.input, u, 0.0f);
+      }
       for (int t = 0; t < steps; ++t) {
         for (int n = 0; n < batch; ++n) {
           std::memcpy(xh_.data() + static_cast<std::ptrdiff_t>(n) * p.k, at(t, n),
@@ -277,6 +313,12 @@ EngineStatus InferenceEngine::forward(const float* input, int batch, int window,
             std::memcpy(out + (static_cast<std::ptrdiff_t>(ot) * batch + n) * u, h, sizeof(float) * static_cast<std::size_t>(u));
           }
         }
+      }
+      if (carry) {
+        std::copy_n(c_.data(), static_cast<std::size_t>(batch) * u, state_c_[layer_index].data());
+        for (int n = 0; n < batch; ++n)
+          std::copy_n(xh_.data() + static_cast<std::ptrdiff_t>(n) * p.k + p.input, u,
+                      state_h_[layer_index].data() + static_cast<std::ptrdiff_t>(n) * u);
       }
       if (!l->return_sequences) steps = 1;
       width = u;
@@ -320,7 +362,6 @@ EngineStatus InferenceEngine::forward(const float* input, int batch, int window,
     for (int t = 0; t < steps; ++t)
       std::memcpy(output + (static_cast<std::ptrdiff_t>(n) * steps + t) * width,
                   cur + (static_cast<std::ptrdiff_t>(t) * batch + n) * width, sizeof(float) * static_cast<std::size_t>(width));
-  return EngineStatus::Ok;
 }
 
 }  // namespace intentguide::intent

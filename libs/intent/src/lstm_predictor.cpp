@@ -8,7 +8,7 @@ namespace {
 const IntentModel& checked(const IntentModel& m) {
   if (!m.network) throw std::invalid_argument("LstmPredictor: model has no network");
   if (m.network->inputSize() != features::kFeaturesPerObject || m.network->outputSize() != 1 ||
-      m.network->outputSteps(m.window) != 1)
+      (!m.streaming && m.network->outputSteps(m.window) != 1))
     throw std::invalid_argument("LstmPredictor: not an intent model (needs 2 features in, one score per window out)");
   return m;
 }
@@ -18,8 +18,8 @@ LstmPredictor::LstmPredictor(IntentModel model, int max_objects)
     : model_(std::move(model)),
       max_objects_(max_objects),
       fx_({checked(model_).feature_mode, model_.rate}, max_objects),
-      window_(model_.window, max_objects),
-      engine_(model_.network, max_objects, model_.window),
+      window_(model_.streaming ? 1 : model_.window, max_objects),
+      engine_(model_.network, max_objects, model_.streaming ? 1 : model_.window),
       frame_(static_cast<std::size_t>(max_objects) * features::kFeaturesPerObject),
       input_(static_cast<std::size_t>(max_objects) * static_cast<std::size_t>(model_.window) * features::kFeaturesPerObject),
       scores_(static_cast<std::size_t>(max_objects)) {}
@@ -30,6 +30,8 @@ void LstmPredictor::reset(int num_objects) {
   n_ = num_objects;
   fx_.reset();
   window_.clear();
+  engine_.resetState();
+  seen_ = 0;
 }
 
 bool LstmPredictor::update(const Sample& s, double* probs) noexcept {
@@ -41,13 +43,16 @@ bool LstmPredictor::update(const Sample& s, double* probs) noexcept {
     uniform();
     return false;
   }
-  window_.push(frame_.data(), n_);
+  window_.push(frame_.data(), n_);  // streaming: a window of one sample, the normalised frame
   if (!window_.full()) {
     uniform();
     return false;
   }
   window_.read(input_.data(), model_.mean.data(), model_.stddev.data());
-  if (engine_.forward(input_.data(), n_, model_.window, scores_.data()) != EngineStatus::Ok) {
+  const EngineStatus status = model_.streaming ? engine_.step(input_.data(), n_, scores_.data())
+                                               : engine_.forward(input_.data(), n_, model_.window, scores_.data());
+  // Streaming: every sample advances the carried state; predictions count from the warm-up on.
+  if (status != EngineStatus::Ok || (model_.streaming && ++seen_ < model_.window)) {
     uniform();
     return false;
   }

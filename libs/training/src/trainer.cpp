@@ -40,6 +40,16 @@ struct NetImpl : torch::nn::Module {
     y = torch::tanh(f1->forward(d1->forward(y)));
     return f2->forward(d2->forward(y)).squeeze(1);
   }
+  using State = std::tuple<torch::Tensor, torch::Tensor>;
+  // Per-step logits [B][L] from x [B][L][F], continuing from and updating the LSTM states.
+  torch::Tensor forwardSteps(const torch::Tensor& x, torch::optional<State>& s1, torch::optional<State>& s2) {
+    auto r1 = l1->forward(x, s1);
+    s1 = std::get<1>(r1);
+    auto r2 = l2->forward(std::get<0>(r1), s2);
+    s2 = std::get<1>(r2);
+    auto y = torch::tanh(f1->forward(d1->forward(std::get<0>(r2))));
+    return f2->forward(d2->forward(y)).squeeze(2);
+  }
 };
 TORCH_MODULE(Net);
 
@@ -73,9 +83,9 @@ DenseLayer exportDense(torch::nn::Linear& m, Activation a) {
   return d;
 }
 
-intent::Network exportNetwork(Net& net) {
+intent::Network exportNetwork(Net& net, bool streaming = false) {
   return intent::Network(static_cast<int>(net->l1->named_parameters()["weight_ih_l0"].size(1)),
-                         {exportLstm(net->l1, true), exportLstm(net->l2, false), exportDense(net->f1, Activation::Tanh),
+                         {exportLstm(net->l1, true), exportLstm(net->l2, streaming), exportDense(net->f1, Activation::Tanh),
                           exportDense(net->f2, Activation::Sigmoid)});
 }
 
@@ -139,7 +149,142 @@ std::pair<double, double> evaluate(Net& net, const Windows& w, const torch::Tens
   return {loss / static_cast<double>(n), correct / static_cast<double>(n)};
 }
 
+// A batch of whole sequences, zero padded to the longest: x [B][L][2] normalised, y and the
+// loss mask [B][L] (mask 1 where labelled, inside the sequence and at or after `first`).
+struct SeqBatch {
+  torch::Tensor x, y, mask;
+  std::int64_t steps{0};
+};
+
+SeqBatch seqBatch(const Sequences& s, const std::vector<std::size_t>& ids, std::size_t from, std::size_t count,
+                  const std::array<float, 2>& mean, const std::array<float, 2>& sd, std::int64_t first) {
+  std::size_t longest = 0;
+  for (std::size_t j = 0; j < count; ++j) longest = std::max(longest, s.length[ids[from + j]]);
+  const auto B = static_cast<std::int64_t>(count), L = static_cast<std::int64_t>(longest);
+  SeqBatch b{torch::zeros({B, L, 2}), torch::zeros({B, L}), torch::zeros({B, L}), L};
+  auto x = b.x.accessor<float, 3>();
+  auto y = b.y.accessor<float, 2>();
+  auto m = b.mask.accessor<float, 2>();
+  for (std::int64_t j = 0; j < B; ++j) {
+    const std::size_t id = ids[from + static_cast<std::size_t>(j)];
+    for (std::size_t t = 0; t < s.length[id]; ++t) {
+      const std::size_t i = s.offset[id] + t;
+      const auto ti = static_cast<std::int64_t>(t);
+      x[j][ti][0] = (s.x[2 * i] - mean[0]) / sd[0];
+      x[j][ti][1] = (s.x[2 * i + 1] - mean[1]) / sd[1];
+      y[j][ti] = std::max(s.y[i], 0.0f);
+      m[j][ti] = s.y[i] >= 0.0f && ti >= first ? 1.0f : 0.0f;
+    }
+  }
+  return b;
+}
+
+// Masked mean BCE and accuracy of the streaming network over whole sequences, eval mode.
+std::pair<double, double> evaluateSequences(Net& net, const Sequences& s, const std::array<float, 2>& mean,
+                                            const std::array<float, 2>& sd, std::int64_t first) {
+  torch::NoGradGuard ng;
+  net->eval();
+  std::vector<std::size_t> ids(s.count());
+  std::iota(ids.begin(), ids.end(), 0);
+  double loss = 0, correct = 0, n = 0;
+  for (std::size_t i = 0; i < ids.size(); i += 64) {
+    const SeqBatch b = seqBatch(s, ids, i, std::min<std::size_t>(64, ids.size() - i), mean, sd, first);
+    torch::optional<NetImpl::State> s1, s2;
+    const auto logits = net->forwardSteps(b.x, s1, s2);
+    loss += (torch::binary_cross_entropy_with_logits(logits, b.y, {}, {}, torch::Reduction::None) * b.mask).sum().item<double>();
+    correct += ((logits.gt(0).to(torch::kFloat32) == b.y).to(torch::kFloat32) * b.mask).sum().item<double>();
+    n += b.mask.sum().item<double>();
+  }
+  return {loss / std::max(n, 1.0), correct / std::max(n, 1.0)};
+}
+
 }  // namespace
+
+intent::IntentModel trainStreaming(const SequenceDataset& data, const DatasetConfig& dc, const TrainConfig& c,
+                                   TrainReport* report) {
+  configureTorch();
+  torch::manual_seed(c.seed);
+  const auto t0 = std::chrono::steady_clock::now();
+  Net net(2, c.lstm1, c.lstm2, c.dense, c.dropout);
+  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(c.learning_rate));
+  std::vector<std::size_t> order(data.train.count());
+  std::iota(order.begin(), order.end(), 0);
+  Rng rng(c.seed ^ 0x73747265616dULL);
+  const std::int64_t warmup = dc.window - 1;
+  TrainReport rep;
+  std::optional<intent::Network> best;
+  int since_best = 0;
+  ProgressBar bar("train (streaming)", static_cast<std::size_t>(c.epochs), "epochs", c.progress);
+  for (int epoch = 1; epoch <= c.epochs; ++epoch) {
+    net->train();
+    for (std::size_t i = order.size() - 1; i > 0; --i)
+      std::swap(order[i], order[static_cast<std::size_t>(rng.index(static_cast<int>(i + 1)))]);
+    double total = 0, labelled = 0;
+    for (std::size_t i = 0; i < order.size(); i += static_cast<std::size_t>(c.stream_batch)) {
+      const SeqBatch b =
+          seqBatch(data.train, order, i, std::min<std::size_t>(static_cast<std::size_t>(c.stream_batch), order.size() - i),
+                   data.mean, data.stddev, 0);
+      torch::optional<NetImpl::State> s1, s2;
+      for (std::int64_t t = 0; t < b.steps; t += c.tbptt) {
+        const std::int64_t len = std::min<std::int64_t>(c.tbptt, b.steps - t);
+        const auto m = b.mask.narrow(1, t, len);
+        const double count = m.sum().item<double>();
+        const auto logits = net->forwardSteps(b.x.narrow(1, t, len), s1, s2);
+        if (count > 0) {
+          auto loss =
+              (torch::binary_cross_entropy_with_logits(logits, b.y.narrow(1, t, len), {}, {}, torch::Reduction::None) * m).sum() /
+              count;
+          opt.zero_grad();
+          loss.backward();
+          opt.step();
+          total += loss.item<double>() * count;
+          labelled += count;
+        }
+        // The state goes on to the next chunk; its gradient does not (truncated BPTT).
+        s1 = NetImpl::State{std::get<0>(*s1).detach(), std::get<1>(*s1).detach()};
+        s2 = NetImpl::State{std::get<0>(*s2).detach(), std::get<1>(*s2).detach()};
+      }
+    }
+    const double train_loss = total / std::max(labelled, 1.0);
+    const auto [val_loss, val_acc] = evaluateSequences(net, data.validation, data.mean, data.stddev, warmup);
+    rep.train_loss.push_back(train_loss);
+    rep.val_loss.push_back(val_loss);
+    rep.epochs_run = epoch;
+    if (!best || val_loss < rep.best_val_loss) {
+      best = exportNetwork(net, true);
+      rep.best_val_loss = val_loss;
+      rep.best_val_accuracy = val_acc;
+      rep.best_epoch = epoch;
+      since_best = 0;
+    } else {
+      ++since_best;
+    }
+    bar.tick(1, fmt::format("loss {:.4f} val {:.4f} acc {:.1f}%", train_loss, val_loss, 100 * val_acc));
+    if (since_best >= c.patience) break;
+  }
+  bar.finish();
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  intent::IntentModel m;
+  m.network = std::make_shared<const intent::Network>(std::move(*best));
+  m.window = dc.window;
+  m.streaming = true;
+  m.rate = dc.rate;
+  m.feature_mode = dc.mode;
+  m.mean = data.mean;
+  m.stddev = data.stddev;
+  m.provenance = {{"trainer", "intentguide train --streaming (LibTorch " TORCH_VERSION ", truncated BPTT)"},
+                  {"seed", fmt::format("{}", c.seed)},
+                  {"tbptt", fmt::format("{}", c.tbptt)},
+                  {"train_trials", fmt::format("{}", data.train_trials.size())},
+                  {"validation_trials", fmt::format("{}", data.validation_trials.size())},
+                  {"train_sequences", fmt::format("{}", data.train.count())},
+                  {"best_epoch", fmt::format("{}", rep.best_epoch)},
+                  {"epochs_run", fmt::format("{}", rep.epochs_run)},
+                  {"best_val_loss", fmt::format("{:.6f}", rep.best_val_loss)},
+                  {"best_val_accuracy", fmt::format("{:.4f}", rep.best_val_accuracy)}};
+  if (report) *report = rep;
+  return m;
+}
 
 intent::IntentModel train(const Dataset& data, const DatasetConfig& dc, const TrainConfig& c, TrainReport* report) {
   configureTorch();

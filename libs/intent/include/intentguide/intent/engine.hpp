@@ -31,6 +31,15 @@ class InferenceEngine {
   /// Real-time safe: no allocation, no exceptions, no locks.
   EngineStatus forward(const float* input, int batch, int window, float* output) noexcept;
 
+  /// Streaming: one time step of `batch` sequences, sequence n continuing from the LSTM state
+  /// carried in slot n (h and c of every LSTM layer, zero after construction or resetState).
+  /// `input`: [batch][inputSize]; `output`: [batch][outputSize]. T calls equal one forward
+  /// over the T steps (with return_sequences on the last LSTM, its last step).
+  /// Real-time safe: no allocation, no exceptions, no locks.
+  EngineStatus step(const float* input, int batch, float* output) noexcept;
+  /// Zeroes the carried state of slot `slot`, or of every slot when `slot` < 0.
+  void resetState(int slot = -1) noexcept;
+
   [[nodiscard]] const Network& network() const noexcept { return *net_; }
   [[nodiscard]] int maxBatch() const noexcept { return max_batch_; }
   [[nodiscard]] int maxWindow() const noexcept { return max_window_; }
@@ -50,8 +59,11 @@ class InferenceEngine {
   int max_batch_, max_window_;
   std::vector<LstmPlan> lstm_;
   std::vector<DensePlan> dense_;
-  std::vector<float> seq_a_, seq_b_;  // [T][B][width] ping-pong sequences
-  std::vector<float> xh_, z_, c_;     // LSTM scratch: [B][k], [B][m_pad], [B][units]
+  std::vector<float> seq_a_, seq_b_;                   // [T][B][width] ping-pong sequences
+  std::vector<float> xh_, z_, c_;                      // LSTM scratch: [B][k], [B][m_pad], [B][units]
+  std::vector<std::vector<float>> state_h_, state_c_;  // streaming state per LSTM layer: [max_batch][units]
+
+  void run(const float* input, int batch, int window, float* output, bool carry) noexcept;
 };
 
 /// Sets flush-to-zero and denormals-are-zero for the calling thread (x86; no-op elsewhere).

@@ -1,6 +1,7 @@
 #pragma once
 // The learned predictor: per-object features → fixed window → one batched engine forward
 // over all objects each sample → per-object sigmoid scores → normalised probabilities.
+// A streaming model skips the window: one engine step per sample, state carried per object.
 #include <memory>
 #include <vector>
 
@@ -16,7 +17,8 @@ class LstmPredictor final : public Predictor {
   /// `max_objects`: buffers are sized for this many objects. Throws std::invalid_argument
   /// when the model is not an intent model (2 features in, 1 score out per window).
   LstmPredictor(IntentModel model, int max_objects = 16);
-  [[nodiscard]] std::string name() const override { return "lstm"; }
+  /// "lstm" (windowed) or "lstm-stream" (streaming model).
+  [[nodiscard]] std::string name() const override { return model_.streaming ? "lstm-stream" : "lstm"; }
   void reset(int num_objects) override;
   bool update(const Sample& sample, double* probs) noexcept override;
   [[nodiscard]] const IntentModel& model() const noexcept { return model_; }
@@ -27,6 +29,7 @@ class LstmPredictor final : public Predictor {
   IntentModel model_;
   int max_objects_;
   int n_{0};
+  int seen_{0};  ///< samples since reset (streaming warm-up)
   features::FeatureExtractor fx_;
   features::WindowBuffer window_;
   InferenceEngine engine_;

@@ -21,8 +21,9 @@ namespace intentguide::intent {
 
 struct IntentModel {
   std::shared_ptr<const Network> network;
-  int window{40};      ///< samples per prediction window
-  double rate{100.0};  ///< Hz the model was trained at
+  int window{40};         ///< samples per prediction window; streaming: warm-up samples before the first prediction
+  bool streaming{false};  ///< true: per-sample network (state carried from sample to sample, one engine step each)
+  double rate{100.0};     ///< Hz the model was trained at
   features::FeatureMode feature_mode{features::FeatureMode::EeAxis};
   std::array<float, 2> mean{0.0f, 0.0f};  ///< per feature (distance m, angle rad)
   std::array<float, 2> stddev{1.0f, 1.0f};

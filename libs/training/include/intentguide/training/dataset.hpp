@@ -37,6 +37,28 @@ struct Dataset {
   double positive_fraction{0.0};                             ///< share of label-1 training windows
 };
 
+/// Whole per-object sequences for the streaming model: sequence i is `length[i]` samples from
+/// `offset[i]` in x ([sample][2], raw) and y (per-sample label: 1 when the object is that row's
+/// goal, 0 when not, -1 when the row has no goal: masked out of the loss).
+struct Sequences {
+  std::vector<float> x, y;
+  std::vector<std::size_t> offset, length;
+  [[nodiscard]] std::size_t count() const noexcept { return length.size(); }
+  [[nodiscard]] std::size_t samples() const noexcept { return y.size(); }
+};
+
+struct SequenceDataset {
+  Sequences train, validation;
+  std::vector<std::string> train_trials, validation_trials;
+  std::array<float, 2> mean{}, stddev{};  ///< of the training samples
+  double positive_fraction{0.0};          ///< share of label-1 training samples
+};
+
+/// Appends one sequence per object of `trial` (resampled to config.rate) to `out`.
+void appendSequences(const Trial& trial, const DatasetConfig& config, Sequences& out);
+/// The same split by trial as buildDataset (same seed, same trials on each side).
+[[nodiscard]] SequenceDataset buildSequenceDataset(const std::vector<Trial>& trials, const DatasetConfig& config);
+
 /// Appends the windows of one trial (resampled to config.rate) to `out`.
 void appendWindows(const Trial& trial, const DatasetConfig& config, Windows& out);
 /// Builds the split dataset. Throws std::invalid_argument when fewer than 2 trials are given

@@ -21,6 +21,9 @@ struct TrainConfig {
   int lstm1{100}, lstm2{50}, dense{20};
   double dropout{0.25};
   bool progress{true};  ///< progress bar (epoch, loss, val loss, ETA) on a terminal
+  // Streaming model (trainStreaming) only:
+  int tbptt{50};         ///< samples per truncated-BPTT chunk (state carried across chunks, gradient not)
+  int stream_batch{32};  ///< object sequences trained side by side
 };
 
 struct TrainReport {
@@ -35,6 +38,13 @@ struct TrainReport {
 /// Trains on `data` and returns the best-validation model, ready to save.
 [[nodiscard]] intent::IntentModel train(const Dataset& data, const DatasetConfig& dataset_config, const TrainConfig& config,
                                         TrainReport* report = nullptr);
+
+/// Trains the streaming variant of the same network on whole per-object sequences: per-sample
+/// labels, the state carried from chunk to chunk (truncated BPTT, `config.tbptt` samples), the
+/// last LSTM returning sequences. Validation loss and accuracy count samples from the warm-up
+/// (dataset_config.window) on, as evaluation does. The model's window is that warm-up.
+[[nodiscard]] intent::IntentModel trainStreaming(const SequenceDataset& data, const DatasetConfig& dataset_config,
+                                                 const TrainConfig& config, TrainReport* report = nullptr);
 
 /// LibTorch's forward of `network` (LSTM/Dense chain ending in one output) on `x`
 /// ([batch][window][inputs]); returns [batch] outputs. For golden tests and benchmarks.
