@@ -42,6 +42,12 @@ void addTrain(CLI::App& app, Registry& registry) {
                 "Train the streaming variant: whole trials, per-sample labels, truncated BPTT (one engine step per sample "
                 "at run time; --window is then the warm-up before the first prediction)");
 #ifdef INTENTGUIDE_HAVE_TORCH
+  cmd->add_option("--patience", opt->train.patience, "Epochs without validation improvement before stopping")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("--learning-rate", opt->train.learning_rate, "Adam learning rate")
+      ->check(CLI::Range(1e-6, 1.0))
+      ->capture_default_str();
   cmd->add_option("--tbptt", opt->train.tbptt, "Streaming: samples per truncated-BPTT chunk")
       ->check(CLI::Range(5, 1000))
       ->capture_default_str();

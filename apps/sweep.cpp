@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -116,6 +117,7 @@ int runSweep(const SweepOptions& o) {
     if (o.print)
       fmt::print("window {}: val loss {:.4f}, mean held-out TPR {:.1f}%\n", w, rep.best_val_loss,
                  100 * lstm_sum / static_cast<double>(o.suites.size()));
+    std::fflush(stdout);
     // Written after every window, so an interrupted sweep keeps what it measured.
     std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
   }
@@ -177,6 +179,7 @@ int runWindowExperiment(const ExperimentOptions& o) {
     std::vector<sim::TrialResult> results;
     (void)sim::runBatch(b, &results);
     std::vector<Trial> trials;
+    trials.reserve(results.size());
     for (auto& r : results) trials.push_back(std::move(r.trial));
     return trials;
   };
@@ -184,7 +187,7 @@ int runWindowExperiment(const ExperimentOptions& o) {
   for (const std::string scene : {"training", "random"})
     for (const std::string profile : {"expert", "novice"}) {
       for (auto& t : simulate(scene, profile, o.train_trials, o.seed + 1000 + k, "train_trials")) s.train.push_back(std::move(t));
-      s.suites.emplace_back(scene + " " + profile, simulate(scene, profile, o.trials, o.seed + k, "trials"));
+      s.suites.emplace_back(fmt::format("{} {}", scene, profile), simulate(scene, profile, o.trials, o.seed + k, "trials"));
       ++k;
     }
   s.data_note =
