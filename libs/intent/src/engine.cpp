@@ -146,54 +146,8 @@ inline float hardSigmoid(float v) noexcept { return std::clamp(0.2f * v + 0.5f, 
   return v;
 }
 
-#if defined(__AVX512F__)
-// The same exp, sigmoid and tanh 16 lanes at a time, with the division replaced by rcp14 and
-// one Newton step (relative error ~1e-7, as the division): the gate activations are a fifth of
-// a step's instructions and vdivps is the slowest of them. The maskz forms with a full mask are
-// the plain instructions; GCC 12's unmasked wrappers trip -Wmaybe-uninitialized in its header.
-constexpr __mmask16 kAll = 0xFFFF;
-inline __m512 exp512(__m512 x) noexcept {
-  x = _mm512_maskz_min_ps(kAll, _mm512_maskz_max_ps(kAll, x, _mm512_set1_ps(-87.0f)), _mm512_set1_ps(88.0f));
-  const __m512 y = _mm512_mul_ps(x, _mm512_set1_ps(1.44269504088896341f));
-  const __m512 n = _mm512_maskz_roundscale_ps(kAll, y, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-  const __m512 f = _mm512_mul_ps(_mm512_sub_ps(y, n), _mm512_set1_ps(0.693147180559945309f));
-  __m512 p = _mm512_set1_ps(1.0f / 720.0f);
-  p = _mm512_fmadd_ps(p, f, _mm512_set1_ps(1.0f / 120.0f));
-  p = _mm512_fmadd_ps(p, f, _mm512_set1_ps(1.0f / 24.0f));
-  p = _mm512_fmadd_ps(p, f, _mm512_set1_ps(1.0f / 6.0f));
-  p = _mm512_fmadd_ps(p, f, _mm512_set1_ps(0.5f));
-  p = _mm512_fmadd_ps(p, f, _mm512_set1_ps(1.0f));
-  p = _mm512_fmadd_ps(p, f, _mm512_set1_ps(1.0f));
-  return _mm512_maskz_scalef_ps(kAll, p, n);
-}
-inline __m512 recip512(__m512 d) noexcept {
-  const __m512 r = _mm512_maskz_rcp14_ps(kAll, d);
-  return _mm512_mul_ps(r, _mm512_fnmadd_ps(d, r, _mm512_set1_ps(2.0f)));  // r·(2 − d·r)
-}
-inline __m512 sigmoid512(__m512 v) noexcept {
-  return recip512(_mm512_add_ps(_mm512_set1_ps(1.0f), exp512(_mm512_sub_ps(_mm512_setzero_ps(), v))));
-}
-inline __m512 tanh512(__m512 v) noexcept {
-  const __m512 e = exp512(_mm512_add_ps(v, v));
-  return _mm512_fnmadd_ps(_mm512_set1_ps(2.0f), recip512(_mm512_add_ps(e, _mm512_set1_ps(1.0f))), _mm512_set1_ps(1.0f));
-}
-template <__m512 (*F)(__m512) noexcept>
-inline void apply512(float* v, int n) noexcept {
-  int i = 0;
-  for (; i + 16 <= n; i += 16) _mm512_storeu_ps(v + i, F(_mm512_loadu_ps(v + i)));
-  if (i < n) {
-    const __mmask16 m = static_cast<__mmask16>((1u << (n - i)) - 1u);
-    _mm512_mask_storeu_ps(v + i, m, F(_mm512_maskz_loadu_ps(m, v + i)));
-  }
-}
-#endif
-
 // One activation over a contiguous block, each case a loop the compiler vectorises.
 void activateBlock(Activation a, float* __restrict v, int n) noexcept {
-#if defined(__AVX512F__)
-  if (a == Activation::Tanh) return apply512<tanh512>(v, n);
-  if (a == Activation::Sigmoid) return apply512<sigmoid512>(v, n);
-#endif
   switch (a) {
     case Activation::Linear: return;
     case Activation::Tanh:

@@ -223,7 +223,7 @@ intent::IntentModel trainStreaming(const SequenceDataset& data, const DatasetCon
     for (std::size_t i = 0; i < order.size(); i += static_cast<std::size_t>(c.stream_batch)) {
       const SeqBatch b =
           seqBatch(data.train, order, i, std::min<std::size_t>(static_cast<std::size_t>(c.stream_batch), order.size() - i),
-                   data.mean, data.stddev, 0);
+                   data.mean, data.stddev, warmup);
       torch::optional<NetImpl::State> s1, s2;
       for (std::int64_t t = 0; t < b.steps; t += c.tbptt) {
         const std::int64_t len = std::min<std::int64_t>(c.tbptt, b.steps - t);

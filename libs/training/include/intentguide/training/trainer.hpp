@@ -40,7 +40,8 @@ struct TrainReport {
                                         TrainReport* report = nullptr);
 
 /// Trains the streaming variant of the same network on whole per-object sequences: per-sample
-/// labels, the state carried from chunk to chunk (truncated BPTT, `config.tbptt` samples), the
+/// labels from the warm-up (dataset_config.window) on, as the windowed model's windows, the
+/// state carried from chunk to chunk (truncated BPTT, `config.tbptt` samples), the
 /// last LSTM returning sequences. Validation loss and accuracy count samples from the warm-up
 /// (dataset_config.window) on, as evaluation does. The model's window is that warm-up.
 [[nodiscard]] intent::IntentModel trainStreaming(const SequenceDataset& data, const DatasetConfig& dataset_config,
