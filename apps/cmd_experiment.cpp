@@ -199,6 +199,7 @@ void addExperiment(CLI::App& app, Registry& registry) {
   cmd->add_option("--epochs", opt->epochs, "windows: maximum epochs per model")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
+  cmd->add_flag("--reuse", opt->reuse, "windows: load OUT/model_wW.igm when present instead of training (with --force)");
   cmd->add_flag("--force", opt->force, "Replace an existing report");
   registry["experiment"] = [opt] {
     if (opt->name == "completion-time") return runCompletionTime(*opt);

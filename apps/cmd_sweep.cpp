@@ -34,6 +34,7 @@ void addSweep(CLI::App& app, Registry& registry) {
       ->check(CLI::IsMember({"ee_axis", "heading"}))
       ->capture_default_str();
   cmd->add_option("--seed", opt->sweep.dataset.seed, "Seed (split, initialisation, shuffling)")->capture_default_str();
+  cmd->add_flag("--reuse", opt->sweep.reuse, "Load OUT/model_wW.igm when present instead of training (re-score)");
   cmd->add_flag("--force", opt->sweep.force, "Replace an existing report");
   registry["sweep"] = [opt] {
     SweepOptions s = opt->sweep;

@@ -23,6 +23,7 @@ struct ExperimentOptions {
   std::vector<int> windows{20, 40, 60, 80, 100, 120};  ///< samples at 100 Hz
   int train_trials{32};                                ///< simulated training trials per scene and operator
   int epochs{12};                                      ///< maximum epochs per model
+  bool reuse{false};                                   ///< reuse the models already in OUT
 };
 
 /// Completion time with and without guidance for expert and novice operators (thesis

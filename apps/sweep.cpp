@@ -23,6 +23,23 @@
 namespace intentguide::apps {
 namespace fs = std::filesystem;
 
+namespace {
+
+// What a saved sweep model says of its training (provenance written by the trainer).
+[[maybe_unused]] training::TrainReport reportFromProvenance(const intent::IntentModel& m) {
+  training::TrainReport r;
+  for (const auto& [k, v] : m.provenance) {
+    if (k == "best_epoch") r.best_epoch = std::stoi(v);
+    if (k == "epochs_run") r.epochs_run = std::stoi(v);
+    if (k == "best_val_loss") r.best_val_loss = std::stod(v);
+    if (k == "best_val_accuracy") r.best_val_accuracy = std::stod(v);
+    if (k == "train_s") r.seconds = std::stod(v);
+  }
+  return r;
+}
+
+}  // namespace
+
 int runSweep(const SweepOptions& o) {
 #ifndef INTENTGUIDE_HAVE_TORCH
   (void)o;
@@ -51,24 +68,36 @@ int runSweep(const SweepOptions& o) {
     table += fmt::format(" {} LSTM | {} best baseline |", name, name);
     rule += "---|---|";
   }
-  table += " mean LSTM |\n" + rule + "---|\n";
+  const int longest = *std::max_element(o.windows.begin(), o.windows.end());
+  table += fmt::format(" mean LSTM | mean LSTM / best baseline, from sample {} |\n", longest) + rule + "---|---|\n";
   std::map<std::string, report::Series> lstm_curve, baseline_curve;
   for (const int w : o.windows) {
     training::DatasetConfig dc = o.dataset;
     dc.window = w;
-    const training::Dataset data = training::buildDataset(o.train, dc);
-    training::TrainConfig tc;
-    tc.seed = dc.seed;
-    tc.epochs = o.epochs;
-    tc.progress = o.progress;
-    if (o.print)
-      fmt::print("window {} ({:.2f} s): {} / {} windows from {} / {} trials\n", w, w / dc.rate, data.train.count(),
-                 data.validation.count(), data.train_trials.size(), data.validation_trials.size());
+    const fs::path model_path = out / fmt::format("model_w{}.igm", w);
     training::TrainReport rep;
-    intent::IntentModel model = training::train(data, dc, tc, &rep);
-    model.provenance.emplace_back("data", o.data_note);
-    model.provenance.emplace_back("sweep", fmt::format("window {} of {}", w, fmt::join(o.windows, ",")));
-    intent::saveModel((out / fmt::format("model_w{}.igm", w)).string(), model, true);
+    intent::IntentModel model;
+    if (o.reuse && fs::exists(model_path)) {
+      model = intent::loadModel(model_path.string());
+      if (model.window != w)
+        throw InputError(model_path.string(), 0, "window", fmt::format("is {}, expected {}", model.window, w), "key");
+      rep = reportFromProvenance(model);
+      if (o.print) fmt::print("window {}: reusing {}\n", w, model_path.string());
+    } else {
+      const training::Dataset data = training::buildDataset(o.train, dc);
+      training::TrainConfig tc;
+      tc.seed = dc.seed;
+      tc.epochs = o.epochs;
+      tc.progress = o.progress;
+      if (o.print)
+        fmt::print("window {} ({:.2f} s): {} / {} windows from {} / {} trials\n", w, w / dc.rate, data.train.count(),
+                   data.validation.count(), data.train_trials.size(), data.validation_trials.size());
+      model = training::train(data, dc, tc, &rep);
+      model.provenance.emplace_back("data", o.data_note);
+      model.provenance.emplace_back("sweep", fmt::format("window {} of {}", w, fmt::join(o.windows, ",")));
+      model.provenance.emplace_back("train_s", fmt::format("{:.1f}", rep.seconds));
+      intent::saveModel(model_path.string(), model, true);
+    }
 
     nlohmann::ordered_json row{{"window", w},
                                {"window_s", w / dc.rate},
@@ -80,28 +109,36 @@ int runSweep(const SweepOptions& o) {
     row["suites"] = nlohmann::ordered_json::array();
     table += fmt::format("| {} | {:.2f} | {}/{} | {:.4f} | {:.1f}% |", w, w / dc.rate, rep.best_epoch, rep.epochs_run,
                          rep.best_val_loss, 100 * rep.best_val_accuracy);
-    intent::EvaluationConfig ec;
-    ec.rate = dc.rate;
+    intent::EvaluationConfig ec, common;
+    ec.rate = common.rate = dc.rate;
     ec.window = w;
-    double lstm_sum = 0;
+    common.window = longest;
+    double lstm_sum = 0, lstm_common_sum = 0, best_common_sum = 0;
     for (const auto& [name, trials] : o.suites) {
       nlohmann::ordered_json suite{{"suite", name}, {"trials", trials.size()}};
       suite["results"] = nlohmann::ordered_json::array();
-      double lstm = 0, best = -1;
+      double lstm = 0, best = -1, best_common = 0;
       std::string best_name;
       for (auto& m : intentMethods(&model, max_objects)) {
         const intent::MethodScore sc = intent::evaluateMethod(*m, trials, ec);
+        const intent::MethodScore cs = intent::evaluateMethod(*m, trials, common);
         suite["results"].push_back({{"method", sc.method},
                                     {"tpr_pooled", sc.tpr_pooled},
+                                    {"tpr_pooled_common_start", cs.tpr_pooled},
                                     {"earliness_s", sc.earliness_s},
                                     {"switches_per_trial", sc.switches_per_trial}});
         if (sc.method == "lstm") {
           lstm = sc.tpr_pooled;
-        } else if (sc.tpr_pooled > best) {
-          best = sc.tpr_pooled;
-          best_name = sc.method;
+          lstm_common_sum += cs.tpr_pooled;
+        } else {
+          best_common = std::max(best_common, cs.tpr_pooled);
+          if (sc.tpr_pooled > best) {
+            best = sc.tpr_pooled;
+            best_name = sc.method;
+          }
         }
       }
+      best_common_sum += best_common;
       row["suites"].push_back(suite);
       table += fmt::format(" {:.1f}% | {:.1f}% ({}) |", 100 * lstm, 100 * best, best_name);
       lstm_sum += lstm;
@@ -112,7 +149,9 @@ int runSweep(const SweepOptions& o) {
       bc.x.push_back(w);
       bc.y.push_back(100 * best);
     }
-    table += fmt::format(" {:.1f}% |\n", 100 * lstm_sum / static_cast<double>(o.suites.size()));
+    const auto suites = static_cast<double>(o.suites.size());
+    table += fmt::format(" {:.1f}% | {:.1f}% / {:.1f}% |\n", 100 * lstm_sum / suites, 100 * lstm_common_sum / suites,
+                         100 * best_common_sum / suites);
     summary["windows"].push_back(row);
     if (o.print)
       fmt::print("window {}: val loss {:.4f}, mean held-out TPR {:.1f}%\n", w, rep.best_val_loss,
@@ -142,7 +181,9 @@ int runSweep(const SweepOptions& o) {
   const std::string md = fmt::format(
       "# Window-length sweep (thesis Tables 5.2-5.5)\n\n{} training trials ({}), split 80/20 by trial; one model per window, "
       "at most {} epochs, stride {}, feature `{}`, seed {}. Every method is scored on the same held-out suites from the "
-      "first full window on (TPR pooled; the best baseline named in brackets).\n\n{}\n![TPR against window](tpr_vs_window.svg)\n",
+      "first full window on (TPR pooled; the best baseline named in brackets). A longer window also starts scoring later, "
+      "past more of the ambiguous start of a reach; the last column scores every window from the same sample (the "
+      "longest window's first), which separates the two effects.\n\n{}\n![TPR against window](tpr_vs_window.svg)\n",
       o.train.size(), o.data_note, o.epochs, o.dataset.stride, features::toString(o.dataset.mode), o.dataset.seed, table);
   std::ofstream(out / "summary.md") << md;
   if (o.print) fmt::print("\n{}", md);
@@ -163,6 +204,7 @@ int runWindowExperiment(const ExperimentOptions& o) {
   s.epochs = o.epochs;
   s.out = o.out;
   s.force = true;  // checked above
+  s.reuse = o.reuse;
   s.progress = o.progress;
   s.print = o.print;
   s.dataset.stride = 8;

@@ -19,14 +19,16 @@ struct SweepOptions {
   std::string out;        ///< report folder: model_wW.igm, summary.json, summary.md, tpr_vs_window.svg
   std::string data_note;  ///< where the training data came from (model provenance, report)
   bool force{false};
+  bool reuse{false};  ///< load OUT/model_wW.igm when present instead of training (re-score on other suites)
   bool progress{true};
   bool print{true};
 };
 
 /// Trains and evaluates one model per window. OUT/summary.json holds {"windows": [{"window",
 /// "window_s", "best_epoch", "epochs_run", "val_loss", "val_accuracy", "train_s", "suites":
-/// [{"suite", "trials", "results": [{"method", "tpr_pooled", "earliness_s",
-/// "switches_per_trial"}]}]}]}. Throws InputError when this build has no LibTorch.
+/// [{"suite", "trials", "results": [{"method", "tpr_pooled", "tpr_pooled_common_start",
+/// "earliness_s", "switches_per_trial"}]}]}]}; tpr_pooled_common_start scores every window
+/// from the longest window's first full window. Throws InputError when this build has no LibTorch.
 int runSweep(const SweepOptions& options);
 
 }  // namespace intentguide::apps

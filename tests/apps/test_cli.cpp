@@ -31,6 +31,13 @@ CliRun run(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
+// The model file keeps the validation loss to 6 decimals.
+std::string fmt_val(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6f", v);
+  return buf;
+}
+
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream ss;
@@ -209,5 +216,17 @@ TEST_F(Cli, WindowSweepTrainsOneModelPerWindowAndScoresEveryMethod) {
   const CliRun again = run("experiment windows --windows 20 --train-trials 4 --trials 2 --epochs 1 --out " + out);
   EXPECT_NE(again.code, 0);
   EXPECT_THAT(again.output, HasSubstr("refusing to overwrite"));
+  // Re-scoring the saved models gives the same figures without training.
+  const CliRun reuse =
+      run("experiment windows --windows 20,40 --train-trials 4 --trials 2 --epochs 2 --seed 5 --force --reuse --out " + out);
+  ASSERT_EQ(reuse.code, 0) << reuse.output;
+  EXPECT_THAT(reuse.output, HasSubstr("window 20: reusing"));
+  const auto js2 = nlohmann::json::parse(slurp(fs::path(out) / "summary.json"));
+  EXPECT_EQ(js2["windows"][1]["suites"][0]["results"][0]["tpr_pooled"],
+            js["windows"][1]["suites"][0]["results"][0]["tpr_pooled"]);
+  EXPECT_EQ(js2["windows"][1]["val_loss"].get<double>(), std::stod(fmt_val(js["windows"][1]["val_loss"].get<double>())));
+  // Scored from the longest window's start, window 40's own figure and the common one agree.
+  EXPECT_EQ(js2["windows"][1]["suites"][2]["results"][1]["tpr_pooled_common_start"],
+            js2["windows"][1]["suites"][2]["results"][1]["tpr_pooled"]);
 #endif
 }
