@@ -71,6 +71,7 @@ int runSweep(const SweepOptions& o) {
   const int longest = *std::max_element(o.windows.begin(), o.windows.end());
   table += fmt::format(" mean LSTM | mean LSTM / best baseline, from sample {} |\n", longest) + rule + "---|---|\n";
   std::map<std::string, report::Series> lstm_curve, baseline_curve;
+  report::Series common_lstm, common_best;
   for (const int w : o.windows) {
     training::DatasetConfig dc = o.dataset;
     dc.window = w;
@@ -152,6 +153,10 @@ int runSweep(const SweepOptions& o) {
     const auto suites = static_cast<double>(o.suites.size());
     table += fmt::format(" {:.1f}% | {:.1f}% / {:.1f}% |\n", 100 * lstm_sum / suites, 100 * lstm_common_sum / suites,
                          100 * best_common_sum / suites);
+    common_lstm.x.push_back(w);
+    common_lstm.y.push_back(100 * lstm_common_sum / suites);
+    common_best.x.push_back(w);
+    common_best.y.push_back(100 * best_common_sum / suites);
     summary["windows"].push_back(row);
     if (o.print)
       fmt::print("window {}: val loss {:.4f}, mean held-out TPR {:.1f}%\n", w, rep.best_val_loss,
@@ -161,22 +166,39 @@ int runSweep(const SweepOptions& o) {
     std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
   }
 
-  report::Panel p("Held-out TPR against window length (solid: LSTM, dashed: best baseline)", "window [samples at 100 Hz]",
-                  "TPR pooled [%]");
+  report::Panel p("TPR from each window's first sample (dashed: best baseline)", "window [samples at 100 Hz]", "TPR pooled [%]");
   int color = 0;
   for (const auto& [name, trials] : o.suites) {
     auto lc = lstm_curve[name];
-    lc.label = name + " LSTM";
+    lc.label = name;
     lc.color = report::paletteColor(color);
     auto bc = baseline_curve[name];
-    bc.label = name + " best baseline";
     bc.color = report::paletteColor(color++);
     bc.dashed = true;
     p.add(lc);
     p.add(bc);
   }
-  report::Figure fig(1, 720, 420);
+  report::Panel q(fmt::format("Mean TPR, every window scored from sample {}", longest), "window [samples at 100 Hz]",
+                  "TPR pooled [%]");
+  // Both panels on one TPR scale, so the flat right one reads as flat.
+  double lo = 100, hi = 0;
+  for (const auto* curves : {&lstm_curve, &baseline_curve})
+    for (const auto& [name, c] : *curves)
+      for (double v : c.y) lo = std::min(lo, v), hi = std::max(hi, v);
+  for (double v : common_lstm.y) lo = std::min(lo, v), hi = std::max(hi, v);
+  const double x0 = o.windows.front() - 5.0, x1 = longest + 5.0;
+  p.setLimits(std::min(x0, *std::min_element(o.windows.begin(), o.windows.end()) - 5.0), x1, lo - 2, hi + 2);
+  q.setLimits(std::min(x0, *std::min_element(o.windows.begin(), o.windows.end()) - 5.0), x1, lo - 2, hi + 2);
+  common_lstm.label = "LSTM";
+  common_lstm.color = report::paletteColor(0);
+  common_best.label = "best baseline";
+  common_best.color = report::paletteColor(1);
+  common_best.dashed = true;
+  q.add(common_lstm);
+  q.add(common_best);
+  report::Figure fig(2, 560, 400);
   fig.add(std::move(p));
+  fig.add(std::move(q));
   fig.save((out / "tpr_vs_window.svg").string());
   const std::string md = fmt::format(
       "# Window-length sweep (thesis Tables 5.2-5.5)\n\n{} training trials ({}), split 80/20 by trial; one model per window, "
