@@ -61,6 +61,16 @@ void addBench(CLI::App& app, Registry& registry) {
     j["intent_n1_us"] = engineAt(1);
     j["intent_n7_us"] = engineAt(7);
     j["intent_n50_us"] = engineAt(50);
+    {
+      // The streaming variant: one step of 7 objects with the state carried (the same layers,
+      // the last LSTM returning sequences).
+      std::vector<intent::Layer> layers = net->layers();
+      std::get<intent::LstmLayer>(layers[1]).return_sequences = true;
+      intent::InferenceEngine e(std::make_shared<const intent::Network>(2, layers), 7, 1);
+      std::vector<float> in(14), out(7);
+      for (auto& v : in) v = static_cast<float>(rng.uniform(-1, 1));
+      j["stream_step_n7_us"] = medianMicros(std::max(1000, opt->reps * 10), [&] { e.step(in.data(), 7, out.data()); });
+    }
 #ifdef INTENTGUIDE_HAVE_TORCH
     {
       training::TorchReference ref(*net);
