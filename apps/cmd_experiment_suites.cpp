@@ -52,6 +52,25 @@ report::Panel probabilityPanel(intent::Predictor& p, const Trial& raw, const std
   return panel;
 }
 
+std::vector<Trial> simulateSuite(const std::string& scene, const std::string& profile, int trials, std::uint64_t seed,
+                                 const std::string& dir, bool force) {
+  sim::BatchOptions b;
+  b.scene = scene;
+  b.operator_profile = profile;
+  b.trials = trials;
+  b.seed = seed;
+  b.out_dir = dir;
+  b.force = force;
+  b.threads = 2;
+  b.progress = false;
+  std::vector<sim::TrialResult> results;
+  (void)sim::runBatch(b, &results);
+  std::vector<Trial> out;
+  out.reserve(results.size());
+  for (auto& r : results) out.push_back(std::move(r.trial));
+  return out;
+}
+
 std::vector<std::unique_ptr<intent::Predictor>> intentMethods(const intent::IntentModel* model, int max_objects) {
   std::vector<std::unique_ptr<intent::Predictor>> methods;
   if (model) methods.push_back(std::make_unique<intent::LstmPredictor>(*model, max_objects));
@@ -92,23 +111,10 @@ int runIntentSuites(const ExperimentOptions& o) {
   int suite_index = 0;
   for (const auto& scene : scenes)
     for (const std::string profile : {"expert", "novice"}) {
-      sim::BatchOptions b;
-      b.scene = scene;
-      b.operator_profile = profile;
-      b.trials = o.trials;
-      b.seed = seed++;
-      b.out_dir = (out / "trials" / fmt::format("{}_{}", scene, profile)).string();
-      b.force = o.force;
-      b.threads = 2;
-      b.progress = false;
-      std::vector<sim::TrialResult> results;
-      (void)sim::runBatch(b, &results);
-      std::vector<Trial> trials;
+      const std::vector<Trial> trials = simulateSuite(scene, profile, o.trials, seed++,
+                                                      (out / "trials" / fmt::format("{}_{}", scene, profile)).string(), o.force);
       int max_objects = 1;
-      for (auto& r : results) {
-        max_objects = std::max(max_objects, r.trial.num_objects);
-        trials.push_back(std::move(r.trial));
-      }
+      for (const auto& t : trials) max_objects = std::max(max_objects, t.num_objects);
       auto methods = intentMethods(model.get(), max_objects);
       nlohmann::ordered_json suite{{"scene", scene}, {"operator", profile}, {"trials", trials.size()}};
       suite["results"] = nlohmann::ordered_json::array();

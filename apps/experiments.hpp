@@ -46,6 +46,11 @@ int runIntentSuites(const ExperimentOptions& options);
 /// the sweep (sweep.hpp) into OUT. Needs LibTorch.
 int runWindowExperiment(const ExperimentOptions& options);
 
+/// Simulates `trials` trials of `scene` with the `profile` operator from batch seed `seed`,
+/// writes them into `dir` (refusing to replace trials there unless `force`) and returns them.
+[[nodiscard]] std::vector<Trial> simulateSuite(const std::string& scene, const std::string& profile, int trials,
+                                               std::uint64_t seed, const std::string& dir, bool force);
+
 /// Every intent method, the LSTM first when `model` is given, then bayes, hmm, closing, nearest.
 [[nodiscard]] std::vector<std::unique_ptr<intent::Predictor>> intentMethods(const intent::IntentModel* model, int max_objects);
 

@@ -15,7 +15,6 @@
 #include "intentguide/core/error.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/report/svg_plot.hpp"
-#include "intentguide/sim/batch.hpp"
 #ifdef INTENTGUIDE_HAVE_TORCH
 #include "intentguide/training/trainer.hpp"
 #endif
@@ -231,21 +230,7 @@ int runWindowExperiment(const ExperimentOptions& o) {
   s.print = o.print;
   s.dataset.stride = 8;
   auto simulate = [&](const std::string& scene, const std::string& profile, int n, std::uint64_t seed, const std::string& dir) {
-    sim::BatchOptions b;
-    b.scene = scene;
-    b.operator_profile = profile;
-    b.trials = n;
-    b.seed = seed;
-    b.out_dir = (out / dir / fmt::format("{}_{}", scene, profile)).string();
-    b.force = o.force;
-    b.threads = 2;
-    b.progress = false;
-    std::vector<sim::TrialResult> results;
-    (void)sim::runBatch(b, &results);
-    std::vector<Trial> trials;
-    trials.reserve(results.size());
-    for (auto& r : results) trials.push_back(std::move(r.trial));
-    return trials;
+    return simulateSuite(scene, profile, n, seed, (out / dir / fmt::format("{}_{}", scene, profile)).string(), o.force);
   };
   std::uint64_t k = 0;
   for (const std::string scene : {"training", "random"})

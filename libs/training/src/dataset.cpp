@@ -26,8 +26,10 @@ std::vector<float> trialFeatures(const Trial& raw, const Trial& t, const Dataset
   return feats;
 }
 
-// Trial indices in split order: the first `validation` ones go to validation.
-std::vector<std::size_t> splitOrder(const std::vector<Trial>& trials, const DatasetConfig& c, std::size_t& validation) {
+// Splits `trials` by trial (seeded shuffle, the first share to validation) into d.train and
+// d.validation through `append` (appendWindows or appendSequences), recording the sources.
+template <class D, class Append>
+void splitByTrial(const std::vector<Trial>& trials, const DatasetConfig& c, D& d, Append append) {
   if (trials.size() < 2)
     throw std::invalid_argument("training needs at least 2 trials (split by trial into training and validation)");
   std::vector<std::size_t> order(trials.size());
@@ -35,9 +37,13 @@ std::vector<std::size_t> splitOrder(const std::vector<Trial>& trials, const Data
   Rng rng(c.seed);
   for (std::size_t i = order.size() - 1; i > 0; --i)
     std::swap(order[i], order[static_cast<std::size_t>(rng.index(static_cast<int>(i + 1)))]);
-  validation =
+  const auto n_val =
       std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(c.validation_fraction * static_cast<double>(trials.size()))));
-  return order;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const Trial& t = trials[order[i]];
+    append(t, c, i < n_val ? d.validation : d.train);
+    (i < n_val ? d.validation_trials : d.train_trials).push_back(t.source);
+  }
 }
 
 // Mean and standard deviation of interleaved [sample][2] features.
@@ -76,14 +82,8 @@ void appendSequences(const Trial& raw, const DatasetConfig& c, Sequences& out) {
 }
 
 SequenceDataset buildSequenceDataset(const std::vector<Trial>& trials, const DatasetConfig& c) {
-  std::size_t n_val = 0;
-  const std::vector<std::size_t> order = splitOrder(trials, c, n_val);
   SequenceDataset d;
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    const Trial& t = trials[order[i]];
-    appendSequences(t, c, i < n_val ? d.validation : d.train);
-    (i < n_val ? d.validation_trials : d.train_trials).push_back(t.source);
-  }
+  splitByTrial(trials, c, d, appendSequences);
   if (d.train.samples() == 0 || d.validation.samples() == 0) throw std::invalid_argument("training: empty trials");
   featureStats(d.train.x, d.mean, d.stddev);
   double pos = 0, labelled = 0;
@@ -118,14 +118,8 @@ void appendWindows(const Trial& raw, const DatasetConfig& c, Windows& out) {
 }
 
 Dataset buildDataset(const std::vector<Trial>& trials, const DatasetConfig& c) {
-  std::size_t n_val = 0;
-  const std::vector<std::size_t> order = splitOrder(trials, c, n_val);
   Dataset d;
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    const Trial& t = trials[order[i]];
-    appendWindows(t, c, i < n_val ? d.validation : d.train);
-    (i < n_val ? d.validation_trials : d.train_trials).push_back(t.source);
-  }
+  splitByTrial(trials, c, d, appendWindows);
   if (d.train.count() == 0 || d.validation.count() == 0) throw std::invalid_argument("training: trials too short for the window");
   featureStats(d.train.x, d.mean, d.stddev);
   double pos = 0;

@@ -149,6 +149,50 @@ std::pair<double, double> evaluate(Net& net, const Windows& w, const torch::Tens
   return {loss / static_cast<double>(n), correct / static_cast<double>(n)};
 }
 
+// Best-validation checkpoint and early stopping, shared by both trainers.
+struct Checkpoint {
+  TrainReport rep;
+  std::optional<intent::Network> best;
+  int since_best{0};
+  // Records one epoch (snapshotting the network when it is the best so far); true = stop.
+  template <class Snapshot>
+  bool epoch(int e, double train_loss, double val_loss, double val_acc, Snapshot snapshot, ProgressBar& bar, int patience) {
+    rep.train_loss.push_back(train_loss);
+    rep.val_loss.push_back(val_loss);
+    rep.epochs_run = e;
+    if (!best || val_loss < rep.best_val_loss) {
+      best = snapshot();
+      rep.best_val_loss = val_loss;
+      rep.best_val_accuracy = val_acc;
+      rep.best_epoch = e;
+      since_best = 0;
+    } else {
+      ++since_best;
+    }
+    bar.tick(1, fmt::format("loss {:.4f} val {:.4f} acc {:.1f}%", train_loss, val_loss, 100 * val_acc));
+    return since_best >= patience;
+  }
+};
+
+// The model file's contents from the best network, the dataset settings and the training record.
+intent::IntentModel assemble(intent::Network best, const DatasetConfig& dc, const std::array<float, 2>& mean,
+                             const std::array<float, 2>& sd, const TrainReport& rep,
+                             std::vector<std::pair<std::string, std::string>> provenance) {
+  intent::IntentModel m;
+  m.network = std::make_shared<const intent::Network>(std::move(best));
+  m.window = dc.window;
+  m.rate = dc.rate;
+  m.feature_mode = dc.mode;
+  m.mean = mean;
+  m.stddev = sd;
+  m.provenance = std::move(provenance);
+  m.provenance.emplace_back("best_epoch", fmt::format("{}", rep.best_epoch));
+  m.provenance.emplace_back("epochs_run", fmt::format("{}", rep.epochs_run));
+  m.provenance.emplace_back("best_val_loss", fmt::format("{:.6f}", rep.best_val_loss));
+  m.provenance.emplace_back("best_val_accuracy", fmt::format("{:.4f}", rep.best_val_accuracy));
+  return m;
+}
+
 // A batch of whole sequences, zero padded to the longest: x [B][L][2] normalised, y and the
 // loss mask [B][L] (mask 1 where labelled, inside the sequence and at or after `first`).
 struct SeqBatch {
@@ -211,9 +255,9 @@ intent::IntentModel trainStreaming(const SequenceDataset& data, const DatasetCon
   std::iota(order.begin(), order.end(), 0);
   Rng rng(c.seed ^ 0x73747265616dULL);
   const std::int64_t warmup = dc.window - 1;
-  TrainReport rep;
-  std::optional<intent::Network> best;
-  int since_best = 0;
+  Checkpoint keeper;
+  TrainReport& rep = keeper.rep;
+  std::optional<intent::Network>& best = keeper.best;
   ProgressBar bar("train (streaming)", static_cast<std::size_t>(c.epochs), "epochs", c.progress);
   for (int epoch = 1; epoch <= c.epochs; ++epoch) {
     net->train();
@@ -247,41 +291,20 @@ intent::IntentModel trainStreaming(const SequenceDataset& data, const DatasetCon
     }
     const double train_loss = total / std::max(labelled, 1.0);
     const auto [val_loss, val_acc] = evaluateSequences(net, data.validation, data.mean, data.stddev, warmup);
-    rep.train_loss.push_back(train_loss);
-    rep.val_loss.push_back(val_loss);
-    rep.epochs_run = epoch;
-    if (!best || val_loss < rep.best_val_loss) {
-      best = exportNetwork(net, true);
-      rep.best_val_loss = val_loss;
-      rep.best_val_accuracy = val_acc;
-      rep.best_epoch = epoch;
-      since_best = 0;
-    } else {
-      ++since_best;
-    }
-    bar.tick(1, fmt::format("loss {:.4f} val {:.4f} acc {:.1f}%", train_loss, val_loss, 100 * val_acc));
-    if (since_best >= c.patience) break;
+    if (keeper.epoch(
+            epoch, train_loss, val_loss, val_acc, [&] { return exportNetwork(net, true); }, bar, c.patience))
+      break;
   }
   bar.finish();
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  intent::IntentModel m;
-  m.network = std::make_shared<const intent::Network>(std::move(*best));
-  m.window = dc.window;
+  intent::IntentModel m = assemble(std::move(*best), dc, data.mean, data.stddev, rep,
+                                   {{"trainer", "intentguide train --streaming (LibTorch " TORCH_VERSION ", truncated BPTT)"},
+                                    {"seed", fmt::format("{}", c.seed)},
+                                    {"tbptt", fmt::format("{}", c.tbptt)},
+                                    {"train_trials", fmt::format("{}", data.train_trials.size())},
+                                    {"validation_trials", fmt::format("{}", data.validation_trials.size())},
+                                    {"train_sequences", fmt::format("{}", data.train.count())}});
   m.streaming = true;
-  m.rate = dc.rate;
-  m.feature_mode = dc.mode;
-  m.mean = data.mean;
-  m.stddev = data.stddev;
-  m.provenance = {{"trainer", "intentguide train --streaming (LibTorch " TORCH_VERSION ", truncated BPTT)"},
-                  {"seed", fmt::format("{}", c.seed)},
-                  {"tbptt", fmt::format("{}", c.tbptt)},
-                  {"train_trials", fmt::format("{}", data.train_trials.size())},
-                  {"validation_trials", fmt::format("{}", data.validation_trials.size())},
-                  {"train_sequences", fmt::format("{}", data.train.count())},
-                  {"best_epoch", fmt::format("{}", rep.best_epoch)},
-                  {"epochs_run", fmt::format("{}", rep.epochs_run)},
-                  {"best_val_loss", fmt::format("{:.6f}", rep.best_val_loss)},
-                  {"best_val_accuracy", fmt::format("{:.4f}", rep.best_val_accuracy)}};
   if (report) *report = rep;
   return m;
 }
@@ -301,9 +324,9 @@ intent::IntentModel train(const Dataset& data, const DatasetConfig& dc, const Tr
   Rng rng(c.seed ^ 0x7472616eULL);
   std::vector<float> bx(static_cast<std::size_t>(c.batch) * static_cast<std::size_t>(w) * 2),
       by(static_cast<std::size_t>(c.batch));
-  TrainReport rep;
-  std::optional<intent::Network> best;
-  int since_best = 0;
+  Checkpoint keeper;
+  TrainReport& rep = keeper.rep;
+  std::optional<intent::Network>& best = keeper.best;
   ProgressBar bar("train", static_cast<std::size_t>(c.epochs), "epochs", c.progress);
   for (int epoch = 1; epoch <= c.epochs; ++epoch) {
     net->train();
@@ -328,39 +351,18 @@ intent::IntentModel train(const Dataset& data, const DatasetConfig& dc, const Tr
     }
     const double train_loss = total / static_cast<double>(n);
     const auto [val_loss, val_acc] = evaluate(net, data.validation, mean, sd, 1024);
-    rep.train_loss.push_back(train_loss);
-    rep.val_loss.push_back(val_loss);
-    rep.epochs_run = epoch;
-    if (!best || val_loss < rep.best_val_loss) {
-      best = exportNetwork(net);
-      rep.best_val_loss = val_loss;
-      rep.best_val_accuracy = val_acc;
-      rep.best_epoch = epoch;
-      since_best = 0;
-    } else {
-      ++since_best;
-    }
-    bar.tick(1, fmt::format("loss {:.4f} val {:.4f} acc {:.1f}%", train_loss, val_loss, 100 * val_acc));
-    if (since_best >= c.patience) break;
+    if (keeper.epoch(
+            epoch, train_loss, val_loss, val_acc, [&] { return exportNetwork(net); }, bar, c.patience))
+      break;
   }
   bar.finish();
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  intent::IntentModel m;
-  m.network = std::make_shared<const intent::Network>(std::move(*best));
-  m.window = dc.window;
-  m.rate = dc.rate;
-  m.feature_mode = dc.mode;
-  m.mean = data.mean;
-  m.stddev = data.stddev;
-  m.provenance = {{"trainer", "intentguide train (LibTorch " TORCH_VERSION ")"},
-                  {"seed", fmt::format("{}", c.seed)},
-                  {"train_trials", fmt::format("{}", data.train_trials.size())},
-                  {"validation_trials", fmt::format("{}", data.validation_trials.size())},
-                  {"train_windows", fmt::format("{}", data.train.count())},
-                  {"best_epoch", fmt::format("{}", rep.best_epoch)},
-                  {"epochs_run", fmt::format("{}", rep.epochs_run)},
-                  {"best_val_loss", fmt::format("{:.6f}", rep.best_val_loss)},
-                  {"best_val_accuracy", fmt::format("{:.4f}", rep.best_val_accuracy)}};
+  intent::IntentModel m = assemble(std::move(*best), dc, data.mean, data.stddev, rep,
+                                   {{"trainer", "intentguide train (LibTorch " TORCH_VERSION ")"},
+                                    {"seed", fmt::format("{}", c.seed)},
+                                    {"train_trials", fmt::format("{}", data.train_trials.size())},
+                                    {"validation_trials", fmt::format("{}", data.validation_trials.size())},
+                                    {"train_windows", fmt::format("{}", data.train.count())}});
   if (report) *report = rep;
   return m;
 }
