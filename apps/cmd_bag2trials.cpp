@@ -29,7 +29,7 @@ void addBag2Trials(CLI::App& app, Registry& registry) {
   cmd->add_option("--clutch-topic", o->clutch, "std_msgs/Bool clutch: one trial per press (default /intentguide/handle/clutch)");
   cmd->add_option("--goal-topic", o->goal,
                   "std_msgs/Int32 intended object (default /intentguide/sim/goal; else nearest at the end)");
-  registry["bag2trials"] = [o] {
+  registry["bag2trials"] = [o]() -> int {
 #ifndef INTENTGUIDE_HAVE_ROS
     (void)o;
     throw std::runtime_error("this build has no ROS support (configure with -DINTENTGUIDE_WITH_ROS=ON)");

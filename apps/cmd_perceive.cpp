@@ -25,7 +25,7 @@ void addPerceive(CLI::App& app, Registry& registry) {
   cmd->add_option("--joints", o->joints, "UR5 joint positions (6, rad): drop points on the arm")->expected(6);
   cmd->add_flag("--json", o->json, "print one JSON object (plane, plane_inliers, objects, warnings, times_ms)");
   cmd->add_flag("--times", o->times, "print the time of each stage");
-  registry["perceive"] = [o] {
+  registry["perceive"] = [o]() -> int {
 #ifndef INTENTGUIDE_HAVE_PCL
     (void)o;
     throw std::runtime_error("this build has no PCL perception (configure with -DINTENTGUIDE_WITH_PCL=ON)");

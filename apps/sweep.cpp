@@ -22,10 +22,11 @@
 namespace intentguide::apps {
 namespace fs = std::filesystem;
 
+#ifdef INTENTGUIDE_HAVE_TORCH
 namespace {
 
 // What a saved sweep model says of its training (provenance written by the trainer).
-[[maybe_unused]] training::TrainReport reportFromProvenance(const intent::IntentModel& m) {
+training::TrainReport reportFromProvenance(const intent::IntentModel& m) {
   training::TrainReport r;
   for (const auto& [k, v] : m.provenance) {
     if (k == "best_epoch") r.best_epoch = std::stoi(v);
@@ -38,6 +39,7 @@ namespace {
 }
 
 }  // namespace
+#endif
 
 int runSweep(const SweepOptions& o) {
 #ifndef INTENTGUIDE_HAVE_TORCH
@@ -217,6 +219,10 @@ int runSweep(const SweepOptions& o) {
 namespace intentguide::apps {
 
 int runWindowExperiment(const ExperimentOptions& o) {
+#ifndef INTENTGUIDE_HAVE_TORCH
+  throw InputError("", 0, "experiment windows", "this build has no LibTorch (configure with -DINTENTGUIDE_WITH_TORCH=ON)",
+                   "command");
+#endif
   const fs::path out(o.out);
   if (fs::exists(out / "summary.json") && !o.force)
     throw InputError(o.out, 0, "--out", "already holds an experiment summary; refusing to overwrite (use --force)", "option");
