@@ -32,7 +32,7 @@ CliRun run(const std::string& args) {
 }
 
 // The model file keeps the validation loss to 6 decimals.
-std::string fmt_val(double v) {
+[[maybe_unused]] std::string fmt_val(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6f", v);
   return buf;
