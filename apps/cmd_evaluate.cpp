@@ -27,13 +27,13 @@ void addEvaluate(CLI::App& app, Registry& registry) {
   auto* cmd = app.add_subcommand("evaluate", "Score intent methods causally on trial files (TPR, earliness, switches)");
   cmd->add_option("--trials", opt->trials, "Trial files or directories")->required();
   cmd->add_option("--method", opt->method, "Method")
-      ->check(CLI::IsMember({"all", "lstm", "bayes", "hmm", "closing", "nearest"}))
+      ->check(CLI::IsMember({"all", "fusion", "lstm", "lstm+filter", "bayes", "hmm", "closing", "nearest", "heading", "angle"}))
       ->capture_default_str();
   cmd->add_option("--model", opt->model, "Intent model file (lstm)");
   cmd->add_option("--window", opt->config.window, "Window (samples): rows are scored from the first full window")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  cmd->add_option("--hysteresis", opt->config.estimate.hysteresis, "Goal switch margin")
+  cmd->add_option("--hysteresis", opt->config.estimate.hysteresis, "Goal switch margin (default: the runtime's)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_flag("--json", opt->json, "Print one JSON object");
@@ -41,7 +41,10 @@ void addEvaluate(CLI::App& app, Registry& registry) {
     const std::vector<Trial> trials = loadTrialInputs(opt->trials, "--trials");
     std::vector<std::unique_ptr<intent::Predictor>> methods;
     const bool all = opt->method == "all";
-    if (all || opt->method == "lstm") {
+    int max_objects = 1;
+    for (const auto& t : trials) max_objects = std::max(max_objects, t.num_objects);
+    if (all || opt->method == "fusion") methods.push_back(intent::makeFusion());
+    if (all || opt->method == "lstm" || opt->method == "lstm+filter") {
       bool orientation = true;
       for (const auto& t : trials) orientation = orientation && t.has_orientation;
       const std::string model = opt->model.empty() ? shippedModel(orientation) : opt->model;
@@ -49,32 +52,48 @@ void addEvaluate(CLI::App& app, Registry& registry) {
       if (m.feature_mode == features::FeatureMode::EeAxis && !orientation)
         throw InputError(model, 0, "--model",
                          "model uses the EE-axis feature but some trials have no orientation (use a heading model)", "option");
-      int max_objects = 1;
-      for (const auto& t : trials) max_objects = std::max(max_objects, t.num_objects);
       opt->config.window = m.window;
-      methods.push_back(std::make_unique<intent::LstmPredictor>(std::move(m), max_objects));
+      if (all || opt->method == "lstm") methods.push_back(std::make_unique<intent::LstmPredictor>(m, max_objects));
+      if (all || opt->method == "lstm+filter")
+        methods.push_back(
+            intent::makeGoalFilter(std::make_unique<intent::LstmPredictor>(std::move(m), max_objects), {}, max_objects));
     }
     if (all || opt->method == "bayes") methods.push_back(intent::makeBayes());
     if (all || opt->method == "hmm") methods.push_back(intent::makeHmm());
     if (all || opt->method == "closing") methods.push_back(intent::makeClosing());
     if (all || opt->method == "nearest") methods.push_back(intent::makeNearest());
+    if (all || opt->method == "heading") methods.push_back(intent::makeHeading());
+    if (all || opt->method == "angle") methods.push_back(intent::makeAngle());
     nlohmann::ordered_json out;
     out["results"] = nlohmann::ordered_json::array();
     if (!opt->json)
-      fmt::print("{} trials, window {} at {:g} Hz\n{:<10} {:>8} {:>10} {:>9} {:>13} {:>10}\n", trials.size(), opt->config.window,
-                 opt->config.rate, "method", "trials", "TPR pooled", "TPR mean", "earliness [s]", "switches");
+      fmt::print(
+          "{} trials, window {} at {:g} Hz, goal estimator cap {:g} hysteresis {:g}\n{:<12} {:>6} {:>10} {:>9} {:>13} {:>9} "
+          "{:>8} {:>9} {:>11}\n",
+          trials.size(), opt->config.window, opt->config.rate, opt->config.estimate.cap, opt->config.estimate.hysteresis,
+          "method", "trials", "TPR pooled", "TPR mean", "earliness [s]", "switches", "steady", "followed", "latency [s]");
     for (auto& m : methods) {
       const intent::MethodScore s = intent::evaluateMethod(*m, trials, opt->config);
+      int steady = 0, steady_switches = 0;
+      for (const auto& t : s.per_trial)
+        if (t.goal_changes == 0) ++steady, steady_switches += t.switches;
+      const double steady_rate = steady ? static_cast<double>(steady_switches) / steady : 0.0;
       if (opt->json) {
         out["results"].push_back({{"method", s.method},
                                   {"trials", s.trials},
                                   {"tpr_pooled", s.tpr_pooled},
                                   {"tpr_mean", s.tpr_mean},
                                   {"earliness_s", s.earliness_s},
-                                  {"switches_per_trial", s.switches_per_trial}});
+                                  {"switches_per_trial", s.switches_per_trial},
+                                  {"switches_per_steady_trial", steady_rate},
+                                  {"goal_changes", s.goal_changes},
+                                  {"goal_changes_followed", s.goal_changes_followed},
+                                  {"follow_latency_median_s", s.switch_latency_median_s}});
       } else {
-        fmt::print("{:<10} {:>8} {:>9.2f}% {:>8.2f}% {:>13.2f} {:>10.2f}\n", s.method, s.trials, 100 * s.tpr_pooled,
-                   100 * s.tpr_mean, s.earliness_s, s.switches_per_trial);
+        fmt::print("{:<12} {:>6} {:>9.2f}% {:>8.2f}% {:>13.2f} {:>9.2f} {:>8.2f} {:>9} {:>11}\n", s.method, s.trials,
+                   100 * s.tpr_pooled, 100 * s.tpr_mean, s.earliness_s, s.switches_per_trial, steady_rate,
+                   fmt::format("{}/{}", s.goal_changes_followed, s.goal_changes),
+                   s.goal_changes_followed ? fmt::format("{:.2f}", s.switch_latency_median_s) : "-");
       }
     }
     if (opt->json) fmt::print("{}\n", out.dump());

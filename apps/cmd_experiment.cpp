@@ -30,9 +30,11 @@ constexpr int kMaxObjectsInScenes = 12;
 
 std::unique_ptr<intent::Predictor> makePredictor(const ExperimentOptions& o, int max_objects, std::string& used) {
   std::string method = o.method;
-  if (method == "auto")
-    method = (!o.model.empty() || fs::exists(fs::path(INTENTGUIDE_MODEL_DIR) / "intent_ee_axis.igm")) ? "lstm" : "bayes";
+  if (method == "auto") method = o.model.empty() ? "fusion" : "lstm";
   used = method;
+  if (method == "fusion") return intent::makeFusion();
+  if (method == "heading") return intent::makeHeading();
+  if (method == "angle") return intent::makeAngle();
   if (method == "lstm") {
     // Read and verified once per run, not once per trial.
     static std::map<std::string, intent::IntentModel> loaded;
@@ -173,16 +175,16 @@ void addExperiment(CLI::App& app, Registry& registry) {
       "experiment",
       "Run a thesis experiment on the simulator and write a report: completion-time (guidance vs none), "
       "objects (3, 4, 7 objects), moving (moving objects, changes of mind), windows (window lengths 20..120, trains one "
-      "model each)");
+      "model each), generalization (leave one operator family out, every method)");
   cmd->add_option("name", opt->name, "Experiment")
       ->required()
-      ->check(CLI::IsMember({"completion-time", "objects", "moving", "windows"}));
+      ->check(CLI::IsMember({"completion-time", "objects", "moving", "windows", "generalization"}));
   cmd->add_option("--out", opt->out, "Output directory")->required();
   cmd->add_option("--seed", opt->seed, "Seed")->capture_default_str();
   cmd->add_option("--trials", opt->trials, "Trials per operator (and scene)")->check(CLI::Range(2, 10000))->capture_default_str();
   cmd->add_option("--scene", opt->scene, "Scene")->check(CLI::IsMember(sim::sceneNames()))->capture_default_str();
   cmd->add_option("--method", opt->method, "Predictor driving the guidance")
-      ->check(CLI::IsMember({"auto", "lstm", "bayes", "hmm", "closing", "nearest"}))
+      ->check(CLI::IsMember({"auto", "fusion", "lstm", "bayes", "hmm", "closing", "nearest", "heading", "angle"}))
       ->capture_default_str();
   cmd->add_option("--model", opt->model, "Intent model file (method lstm)");
   cmd->add_option("--gain", opt->gain, "Guidance gain")->check(CLI::Range(0.0, 3.0))->capture_default_str();
@@ -204,6 +206,7 @@ void addExperiment(CLI::App& app, Registry& registry) {
   registry["experiment"] = [opt] {
     if (opt->name == "completion-time") return runCompletionTime(*opt);
     if (opt->name == "windows") return runWindowExperiment(*opt);
+    if (opt->name == "generalization") return runGeneralization(*opt);
     return runIntentSuites(*opt);
   };
 }

@@ -74,10 +74,13 @@ std::vector<Trial> simulateSuite(const std::string& scene, const std::string& pr
 std::vector<std::unique_ptr<intent::Predictor>> intentMethods(const intent::IntentModel* model, int max_objects) {
   std::vector<std::unique_ptr<intent::Predictor>> methods;
   if (model) methods.push_back(std::make_unique<intent::LstmPredictor>(*model, max_objects));
+  methods.push_back(intent::makeFusion());
   methods.push_back(intent::makeBayes());
   methods.push_back(intent::makeHmm());
   methods.push_back(intent::makeClosing());
   methods.push_back(intent::makeNearest());
+  methods.push_back(intent::makeHeading());
+  methods.push_back(intent::makeAngle());
   return methods;
 }
 

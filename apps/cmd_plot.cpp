@@ -1,18 +1,23 @@
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 
 #include "commands.hpp"
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/trial.hpp"
+#include "experiments.hpp"
+#include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/report/trial_figure.hpp"
+#include "shipped_models.hpp"
 
 namespace intentguide::apps {
 
 void addPlot(CLI::App& app, Registry& registry) {
   struct Options {
-    std::string file, out;
+    std::string file, out, model;
+    std::vector<std::string> methods;
     bool force{false};
   };
   auto opt = std::make_shared<Options>();
@@ -20,12 +25,41 @@ void addPlot(CLI::App& app, Registry& registry) {
   cmd->add_option("file", opt->file, "Trial CSV")->required();
   cmd->add_option("--out", opt->out, "Output SVG (default: the trial's name with .svg)");
   cmd->add_flag("--force", opt->force, "Replace an existing output file");
+  cmd->add_option("--method", opt->methods,
+                  "Add a panel of p(object) over time per method: fusion, lstm, lstm+filter, bayes, hmm, closing, nearest, "
+                  "heading, angle, or all")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"all", "fusion", "lstm", "lstm+filter", "bayes", "hmm", "closing", "nearest", "heading", "angle"}));
+  cmd->add_option("--model", opt->model, "Intent model for lstm (default: the shipped one for the trial's input)");
   registry["plot"] = [opt] {
     const Trial t = readTrialCsv(opt->file);
+    if (!opt->model.empty() && opt->methods.empty()) opt->methods = {"lstm"};
     std::string out = opt->out.empty() ? std::filesystem::path(opt->file).replace_extension(".svg").string() : opt->out;
     if (!opt->force && std::filesystem::exists(out))
       throw InputError(out, 0, "--out", "exists; refusing to overwrite (use --force)", "option");
-    report::trialFigure(t).save(out);
+    report::Figure fig = report::trialFigure(t);
+    std::vector<std::unique_ptr<intent::Predictor>> predictors;
+    const bool all = std::find(opt->methods.begin(), opt->methods.end(), "all") != opt->methods.end();
+    auto wants = [&](const std::string& m) {
+      return all || std::find(opt->methods.begin(), opt->methods.end(), m) != opt->methods.end();
+    };
+    if (wants("fusion")) predictors.push_back(intent::makeFusion());
+    if (wants("lstm") || wants("lstm+filter")) {
+      intent::IntentModel m = intent::loadModel(opt->model.empty() ? shippedModel(t.has_orientation) : opt->model);
+      if (m.feature_mode == features::FeatureMode::EeAxis && !t.has_orientation)
+        throw InputError(opt->model, 0, "--model", "model uses the EE-axis feature but the trial has no orientation", "option");
+      if (wants("lstm")) predictors.push_back(std::make_unique<intent::LstmPredictor>(m, t.num_objects));
+      if (wants("lstm+filter"))
+        predictors.push_back(intent::makeGoalFilter(std::make_unique<intent::LstmPredictor>(m, t.num_objects), {}, t.num_objects));
+    }
+    if (wants("bayes")) predictors.push_back(intent::makeBayes());
+    if (wants("hmm")) predictors.push_back(intent::makeHmm());
+    if (wants("closing")) predictors.push_back(intent::makeClosing());
+    if (wants("nearest")) predictors.push_back(intent::makeNearest());
+    if (wants("heading")) predictors.push_back(intent::makeHeading());
+    if (wants("angle")) predictors.push_back(intent::makeAngle());
+    for (auto& p : predictors) fig.add(probabilityPanel(*p, t, fmt::format("p(object) over time: {}", p->name())));
+    fig.save(out);
     fmt::print("wrote {}\n", out);
     return 0;
   };

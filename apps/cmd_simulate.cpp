@@ -1,15 +1,20 @@
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <memory>
 
 #include "commands.hpp"
+#include "intentguide/core/error.hpp"
 #include "intentguide/sim/batch.hpp"
+#include "intentguide/sim/families.hpp"
 #include "intentguide/sim/scenes.hpp"
 
 namespace intentguide::apps {
 
 void addSimulate(CLI::App& app, Registry& registry) {
   auto opt = std::make_shared<sim::BatchOptions>();
+  auto family = std::make_shared<std::string>();
+  auto family_objects = std::make_shared<std::vector<int>>(std::vector<int>{3, 7});
   auto* cmd = app.add_subcommand("simulate", "Simulate teleoperation trials and write trial CSV files");
   cmd->add_option("--scene", opt->scene, "Scene")->check(CLI::IsMember(sim::sceneNames()))->capture_default_str();
   cmd->add_option("--operator", opt->operator_profile, "Operator profile")
@@ -28,7 +33,27 @@ void addSimulate(CLI::App& app, Registry& registry) {
       ->capture_default_str();
   cmd->add_option("--timeout", opt->config.timeout, "Trial timeout (s)")->check(CLI::Range(1.0, 600.0))->capture_default_str();
   cmd->add_flag("!--no-progress", opt->progress, "Do not draw a progress bar");
-  registry["simulate"] = [opt] {
+  cmd->add_option("--family", *family,
+                  "Instead of the UR5 simulator: an operator family of sim/families.hpp (minjerk, ofc, viapoint, hesitant, "
+                  "teleop) under randomised sensor conditions")
+      ->check(CLI::IsMember({"minjerk", "ofc", "viapoint", "hesitant", "teleop"}));
+  cmd->add_option("--family-objects", *family_objects, "--family: least and most objects per trial")
+      ->expected(2)
+      ->check(CLI::Range(2, 16));
+  registry["simulate"] = [opt, family, family_objects] {
+    if (!family->empty()) {
+      namespace fs = std::filesystem;
+      sim::FamilyTrialOptions f;
+      f.family = sim::familyFromString(*family);
+      f.min_objects = std::min((*family_objects)[0], (*family_objects)[1]);
+      f.max_objects = std::max((*family_objects)[0], (*family_objects)[1]);
+      const auto trials = sim::generateFamilySuite(f, opt->trials, opt->seed);
+      fs::create_directories(opt->out_dir);
+      for (std::size_t i = 0; i < trials.size(); ++i)
+        writeTrialCsv((fs::path(opt->out_dir) / fmt::format("trial_{:03d}.csv", i)).string(), trials[i], opt->force);
+      fmt::print("wrote {} {} trials to {}\n", trials.size(), *family, opt->out_dir);
+      return 0;
+    }
     const auto summaries = sim::runBatch(*opt);
     int reached = 0;
     double total = 0.0;

@@ -46,12 +46,23 @@ int runIntentSuites(const ExperimentOptions& options);
 /// the sweep (sweep.hpp) into OUT. Needs LibTorch.
 int runWindowExperiment(const ExperimentOptions& options);
 
+/// Leave-one-family-out over operator families (sim/families.hpp) and our UR5 simulator,
+/// under randomised sensor conditions: per fold, fusion's parameters are selected on the other
+/// families, then every method is scored on the held-out one (mixed and static 4-object
+/// suites, `trials` each). Writes OUT/summary.json ({"folds": [{"held_out", "fusion_selected",
+/// "suites": [{"suite", "trials", "results": [{"method", "tpr_pooled", "earliness_s",
+/// "switches_per_trial", "switches_per_steady_trial", "goal_changes", "goal_changes_followed",
+/// "follow_latency_median_s"}]}]}], "fusion_selected_on_all_families", ...}), summary.md and
+/// generalization.svg.
+int runGeneralization(const ExperimentOptions& options);
+
 /// Simulates `trials` trials of `scene` with the `profile` operator from batch seed `seed`,
 /// writes them into `dir` (refusing to replace trials there unless `force`) and returns them.
 [[nodiscard]] std::vector<Trial> simulateSuite(const std::string& scene, const std::string& profile, int trials,
                                                std::uint64_t seed, const std::string& dir, bool force);
 
-/// Every intent method, the LSTM first when `model` is given, then bayes, hmm, closing, nearest.
+/// Every intent method: the LSTM first when `model` is given, fusion (the shipped method),
+/// then bayes, hmm, closing, nearest, heading and angle.
 [[nodiscard]] std::vector<std::unique_ptr<intent::Predictor>> intentMethods(const intent::IntentModel* model, int max_objects);
 
 /// Probability of every object over time for one method, as the thesis's figures show it.

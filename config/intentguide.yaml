@@ -3,6 +3,21 @@ guidance_rate_hz: 1000        # guidance loop rate (thesis: 100)
 prediction_period_s: 0.01     # prediction every ... (thesis: 0.06)
 ee_timeout_s: 0.05            # no EE pose for longer: force ramps to zero
 prediction_timeout_s: 0.05    # prediction older than this: force ramps to zero
+intent:
+  method: fusion                # fusion (shipped: leads on held-out operator families) | lstm (needs a model)
+  fusion:                     # Bayes goal filter, intent/predictor.hpp FusionConfig
+    position_tau_s: 0.05        # causal low-pass of the EE position
+    step_m: 0.005               # evidence every this much path
+    beta_per_m: 80             # rationality on the progress toward each object
+    hazard_per_m: 4            # change-of-mind rate per metre of path
+    hazard_per_s: 0.02         # and per second
+    w_heading: 1               # heading of the last step
+    heading_fade_s: 0.5        # heading cue fades after the hand stops
+    kappa_axis_per_m: 50        # EE axis concentration of an informative wrist
+    axis_prior: 0.5            # prior that the wrist points at the goal
+    w_axis: 5                  # EE axis in the score, times P(informative)^3
+    w_near: 1                  # proximity, -w ln(d + near_m)
+    near_m: 0.02
 estimate:
   cap: 0.99                   # top goal probability cap
   hysteresis: 0.05            # margin to switch goal

@@ -15,7 +15,7 @@ target_link_libraries(test_robot PRIVATE intentguide::robot)
 intentguide_test(test_teleop teleop/test_clutch.cpp)
 target_link_libraries(test_teleop PRIVATE intentguide::teleop)
 
-intentguide_test(test_sim sim/test_sim.cpp)
+intentguide_test(test_sim sim/test_sim.cpp sim/test_families.cpp)
 target_link_libraries(test_sim PRIVATE intentguide::sim)
 
 intentguide_test(test_cli apps/test_cli.cpp)
@@ -28,7 +28,7 @@ add_dependencies(test_cli intentguide)
 intentguide_test(test_intent intent/test_engine.cpp)
 target_link_libraries(test_intent PRIVATE intentguide::intent)
 
-intentguide_test(test_intent_methods intent/test_features_baselines.cpp)
+intentguide_test(test_intent_methods intent/test_features_baselines.cpp intent/test_fusion.cpp)
 target_link_libraries(test_intent_methods PRIVATE intentguide::intent intentguide::sim)
 
 intentguide_test(test_allocation intent/test_allocation.cpp)

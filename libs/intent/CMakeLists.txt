@@ -1,5 +1,5 @@
 intentguide_module(intent
-  SOURCES src/network.cpp src/engine.cpp src/baselines.cpp src/evaluation.cpp src/model_file.cpp src/lstm_predictor.cpp src/fma_peak.cpp
+  SOURCES src/network.cpp src/engine.cpp src/baselines.cpp src/fusion.cpp src/evaluation.cpp src/model_file.cpp src/lstm_predictor.cpp src/fma_peak.cpp
   PUBLIC_DEPS intentguide::core intentguide::features
   PRIVATE_DEPS fmt::fmt nlohmann_json::nlohmann_json)
 # The engine TU holds no Eigen types (ABI-safe to build for the host CPU alone).

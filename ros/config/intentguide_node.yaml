@@ -2,7 +2,7 @@
 sim: false                 # true: drive the project's simulated UR5 and operator, no other node needed
 config: ""                 # runtime YAML (prediction, guidance, safety): "" = defaults, see config/intentguide.yaml
 perception_config: ""      # perception YAML for ~points: "" = defaults, see config/perception.yaml
-model: ""                  # intent model (.igm): "" = the shipped EE-axis model ($INTENTGUIDE_MODELS or models/)
+model: ""                  # intent model (.igm) when the runtime config says intent.method: lstm; "" = the shipped EE-axis model
 frame_id: world            # world frame of EE pose, objects and markers
 ee_source: topic           # topic (~ee/pose) | joints (FK of ~joint_states) | tf (frame_id -> ee_frame)
 ee_frame: tool0            # EE frame for ee_source: tf

@@ -71,7 +71,8 @@ geometry_msgs::Pose toMsg(const ig::Pose& p) {
 
 class Node {
  public:
-  Node(ros::NodeHandle& pnh, const Params& p, const ig::runtime::BridgeConfig& bc, ig::intent::IntentModel model)
+  /// `model`: only for the lstm method (null otherwise).
+  Node(ros::NodeHandle& pnh, const Params& p, const ig::runtime::BridgeConfig& bc, std::unique_ptr<ig::intent::IntentModel> model)
       : p_(p), bridge_config_(bc), model_(std::move(model)) {
     force_pub_ = pnh.advertise<geometry_msgs::WrenchStamped>("handle/force", 10);
     prob_pub_ = pnh.advertise<std_msgs::Float32MultiArray>("intent/probabilities", 10);
@@ -83,7 +84,8 @@ class Node {
   }
 
   void resetBridge() {
-    bridge_ = std::make_unique<ig::runtime::TeleopBridge>(std::make_unique<ig::intent::LstmPredictor>(model_), bridge_config_);
+    bridge_ = std::make_unique<ig::runtime::TeleopBridge>(
+        ig::runtime::makeIntentPredictor(bridge_config_.runtime.intent, model_.get(), ig::runtime::kMaxObjects), bridge_config_);
   }
   ig::runtime::TeleopBridge& bridge() { return *bridge_; }
 
@@ -198,7 +200,7 @@ class Node {
  private:
   Params p_;
   ig::runtime::BridgeConfig bridge_config_;
-  ig::intent::IntentModel model_;
+  std::unique_ptr<ig::intent::IntentModel> model_;
   std::unique_ptr<ig::runtime::TeleopBridge> bridge_;
   ros::Publisher force_pub_, prob_pub_, goal_pub_, marker_pub_, joint_vel_pub_, twist_pub_;
   long steps_{0};
@@ -412,9 +414,15 @@ int main(int argc, char** argv) {
     bc.joints_timeout = p.joints_timeout;
     bc.mapping.device_to_robot = bc.runtime.control.shaping.device_to_robot;
     bc.mapping.position_scale = p.position_scale;
-    const std::string model = p.model.empty() ? ig::apps::shippedModel(true) : p.model;
-    Node node(pnh, p, bc, ig::intent::loadModel(model));
-    ROS_INFO("intentguide: model %s", model.c_str());
+    std::unique_ptr<ig::intent::IntentModel> model;
+    if (bc.runtime.intent.method == ig::runtime::IntentMethod::Lstm) {
+      const std::string path = p.model.empty() ? ig::apps::shippedModel(true) : p.model;
+      model = std::make_unique<ig::intent::IntentModel>(ig::intent::loadModel(path));
+      ROS_INFO("intentguide: intent method lstm, model %s", path.c_str());
+    } else {
+      ROS_INFO("intentguide: intent method %s", ig::runtime::toString(bc.runtime.intent.method));
+    }
+    Node node(pnh, p, bc, std::move(model));
     if (p.sim)
       runSim(pnh, node);
     else

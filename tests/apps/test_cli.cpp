@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -195,7 +196,7 @@ TEST_F(Cli, WindowSweepTrainsOneModelPerWindowAndScoresEveryMethod) {
     EXPECT_LT(w["val_loss"].get<double>(), 1.0);
     ASSERT_EQ(w["suites"].size(), 4u);  // training and random scenes, expert and novice
     for (const auto& s : w["suites"]) {
-      ASSERT_EQ(s["results"].size(), 5u);  // lstm and the four baselines
+      ASSERT_EQ(s["results"].size(), 8u);  // lstm, fusion and the six baselines
       for (const auto& m : s["results"]) {
         EXPECT_GE(m["tpr_pooled"].get<double>(), 0.0);
         EXPECT_LE(m["tpr_pooled"].get<double>(), 1.0);
@@ -229,4 +230,76 @@ TEST_F(Cli, WindowSweepTrainsOneModelPerWindowAndScoresEveryMethod) {
   EXPECT_EQ(js2["windows"][1]["suites"][2]["results"][1]["tpr_pooled_common_start"],
             js2["windows"][1]["suites"][2]["results"][1]["tpr_pooled"]);
 #endif
+}
+
+TEST_F(Cli, GeneralizationHoldsOutEveryFamilyAndScoresEveryMethod) {
+  const std::string out = (dir_ / "gen").string();
+  const CliRun r = run("experiment generalization --trials 4 --seed 3 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto js = nlohmann::json::parse(slurp(fs::path(out) / "summary.json"));
+  ASSERT_EQ(js["folds"].size(), 6u);  // five generated families and our UR5 simulator
+  std::set<std::string> held;
+  for (const auto& fold : js["folds"]) {
+    held.insert(fold["held_out"].get<std::string>());
+    ASSERT_EQ(fold["suites"].size(), 2u);  // mixed and static4
+    for (const auto& suite : fold["suites"]) {
+      const auto& res = suite["results"];
+      ASSERT_EQ(res.size(), 9u);  // fusion, lstm, lstm+filter and six baselines
+      EXPECT_EQ(res[0]["method"], "fusion");
+      for (const auto& m : res) {
+        EXPECT_GE(m["tpr_pooled"].get<double>(), 0.0);
+        EXPECT_LE(m["tpr_pooled"].get<double>(), 1.0);
+        EXPECT_GE(m["switches_per_trial"].get<double>(), 0.0);
+      }
+    }
+  }
+  EXPECT_EQ(held, (std::set<std::string>{"minjerk", "ofc", "viapoint", "hesitant", "teleop", "ur5sim"}));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "generalization.svg"));
+  EXPECT_THAT(slurp(fs::path(out) / "summary.md"), HasSubstr("## Overview: pooled TPR"));
+  // The same seed gives the same report.
+  const std::string again = (dir_ / "gen2").string();
+  ASSERT_EQ(run("experiment generalization --trials 4 --seed 3 --out " + again).code, 0);
+  EXPECT_EQ(slurp(fs::path(out) / "summary.json"), slurp(fs::path(again) / "summary.json"));
+}
+
+TEST_F(Cli, EvaluateScoresFusionFirstWithTheRuntimeEstimatorAndReadsAByteOrderMark) {
+  const std::string trials = (dir_ / "fam").string();
+  const CliRun sim = run("simulate --family ofc --trials 3 --seed 4 --out " + trials);
+  ASSERT_EQ(sim.code, 0) << sim.output;
+  // A spreadsheet export of one trial: the same bytes behind a UTF-8 byte-order mark.
+  const std::string original = slurp(fs::path(trials) / "trial_000.csv");
+  fs::create_directories(dir_ / "bom");
+  std::ofstream(dir_ / "bom" / "trial_000.csv", std::ios::binary) << "\xEF\xBB\xBF" << original;
+  const CliRun bom = run("evaluate --json --method fusion --trials " + (dir_ / "bom").string());
+  ASSERT_EQ(bom.code, 0) << bom.output;
+  const CliRun plain = run("evaluate --json --method fusion --trials " + (fs::path(trials) / "trial_000.csv").string());
+  ASSERT_EQ(plain.code, 0) << plain.output;
+  EXPECT_EQ(nlohmann::json::parse(bom.output), nlohmann::json::parse(plain.output));
+
+  const CliRun all = run("evaluate --trials " + trials);
+  ASSERT_EQ(all.code, 0) << all.output;
+  EXPECT_THAT(all.output, HasSubstr("hysteresis 0.05"));
+  const CliRun js = run("evaluate --json --trials " + trials);
+  const auto j = nlohmann::json::parse(js.output);
+  EXPECT_EQ(j["results"][0]["method"], "fusion");
+  std::set<std::string> methods;
+  for (const auto& m : j["results"]) methods.insert(m["method"].get<std::string>());
+  for (const char* m : {"lstm", "lstm+filter", "bayes", "hmm", "closing", "nearest", "heading", "angle"})
+    EXPECT_TRUE(methods.count(m)) << m;
+  EXPECT_TRUE(j["results"][0].contains("switches_per_steady_trial"));
+  EXPECT_TRUE(j["results"][0].contains("follow_latency_median_s"));
+}
+
+TEST_F(Cli, PlotDrawsProbabilitiesOfTheChosenMethods) {
+  const std::string trials = (dir_ / "fam").string();
+  ASSERT_EQ(run("simulate --family minjerk --trials 1 --seed 2 --out " + trials).code, 0);
+  const std::string svg = (dir_ / "p.svg").string();
+  const CliRun r = run("plot " + trials + "/trial_000.csv --method fusion,bayes --out " + svg);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string text = slurp(svg);
+  EXPECT_THAT(text, HasSubstr("p(object) over time: fusion"));
+  EXPECT_THAT(text, HasSubstr("p(object) over time: bayes"));
+  EXPECT_THAT(text, ::testing::Not(HasSubstr("p(object) over time: hmm")));
+  const CliRun bad = run("plot " + trials + "/trial_000.csv --method oracle --out " + svg + " --force");
+  EXPECT_NE(bad.code, 0);
 }

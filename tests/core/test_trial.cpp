@@ -46,6 +46,21 @@ TEST(TrialCsv, ParsesContractColumnsAndMetadata) {
   EXPECT_DOUBLE_EQ(t.object(1, 1).y(), 0.3);
 }
 
+TEST(TrialCsv, AcceptsAUtf8ByteOrderMarkBeforeTheFirstLine) {
+  // Spreadsheet exports start with EF BB BF; before the fix the first column read "\xEF\xBB\xBFt".
+  const Trial with_bom = parseTrialCsv("\xEF\xBB\xBF" + goodCsv(), "bom.csv");
+  const Trial plain = parseTrialCsv(goodCsv(), "plain.csv");
+  ASSERT_EQ(with_bom.rows(), 3u);
+  EXPECT_EQ(with_bom.meta("scene").value_or(""), "unit");
+  EXPECT_EQ(with_bom.ee_position, plain.ee_position);
+  // Header first (no metadata line), as a spreadsheet writes it.
+  const Trial header_first = parseTrialCsv(std::string("\xEF\xBB\xBF") + kHeader + "0,0.1,0.2,0.3,0,0,0,1,0,0.5,0,0.05,0.5,0.3,0.05\n", "bom2.csv");
+  EXPECT_EQ(header_first.rows(), 1u);
+  // Only at the very start: a BOM inside the header is still an unknown column.
+  EXPECT_THAT(parseError(std::string("t,ee_x,\xEF\xBB\xBF" "ee_y,ee_z,goal,obj0_x,obj0_y,obj0_z\n0,0,0,0,0,1,1,1\n")),
+              HasSubstr("column 'ee_y': missing required column in header"));
+}
+
 TEST(TrialCsv, IgnoresExtraColumnsInAnyOrderAndSpaces) {
   const std::string text =
       "goal, force_x, obj0_z, obj0_y, obj0_x, ee_z, ee_y, ee_x, t, note\n"

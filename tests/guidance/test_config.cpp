@@ -65,3 +65,23 @@ TEST(RuntimeConfig, ErrorsNameFileLineAndKey) {
   EXPECT_THAT(err("[a, b]: 1\n"), HasSubstr("plain names"));
   EXPECT_THAT(err("shaping:\n  {x: 1}: 2\n"), AllOf(HasSubstr("'shaping'"), HasSubstr("plain names")));
 }
+
+TEST(RuntimeConfig, IntentSectionSelectsTheMethodAndFusionParameters) {
+  const RuntimeConfig d = parseRuntimeConfig("", "empty.yaml");
+  EXPECT_EQ(d.intent.method, IntentMethod::Fusion);  // the shipped default
+  const RuntimeConfig c = parseRuntimeConfig(
+      "intent:\n  method: lstm\n  fusion:\n    beta_per_m: 12.5\n    hazard_per_m: 0\n    w_axis: 0\n", "cfg.yaml");
+  EXPECT_EQ(c.intent.method, IntentMethod::Lstm);
+  EXPECT_DOUBLE_EQ(c.intent.fusion.beta, 12.5);
+  EXPECT_DOUBLE_EQ(c.intent.fusion.hazard_per_m, 0.0);
+  EXPECT_DOUBLE_EQ(c.intent.fusion.w_axis, 0.0);
+  const RuntimeConfig back = parseRuntimeConfig(formatRuntimeConfig(c), "back.yaml");
+  EXPECT_EQ(back.intent.method, IntentMethod::Lstm);
+  EXPECT_DOUBLE_EQ(back.intent.fusion.beta, 12.5);
+  EXPECT_THAT(err("intent:\n  method: oracle\n"), AllOf(HasSubstr("cfg.yaml:2"), HasSubstr("'intent.method'"), HasSubstr("fusion or lstm")));
+  EXPECT_THAT(err("intent:\n  fusion:\n    beta: 3\n"), AllOf(HasSubstr("'intent.fusion.beta'"), HasSubstr("unknown key")));
+  EXPECT_THAT(err("intent:\n  fusion:\n    axis_prior: 2\n"), HasSubstr("out of range"));
+  // The factory: fusion needs nothing, lstm needs a model.
+  EXPECT_EQ(makeIntentPredictor(d.intent, nullptr, 7)->name(), "fusion");
+  EXPECT_THROW((void)makeIntentPredictor(c.intent, nullptr, 7), std::invalid_argument);
+}

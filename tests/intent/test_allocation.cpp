@@ -82,3 +82,27 @@ TEST(Allocation, BaselineUpdatesAllocateNothingAfterReset) {
     EXPECT_EQ(intentguide::testing_support::allocations() - before, 0) << p->name();
   }
 }
+
+// The shipped method and the goal filter, 7 objects, with orientation: nothing allocated after reset.
+TEST(Allocation, FusionAndGoalFilterAllocateNothing) {
+  auto fusion = makeFusion();
+  auto filtered = makeGoalFilter(makeHeading(), {}, 7);
+  fusion->reset(7);
+  filtered->reset(7);
+  std::vector<Eigen::Vector3d> objects(7);
+  for (int k = 0; k < 7; ++k) objects[static_cast<std::size_t>(k)] = Eigen::Vector3d(0.5, -0.3 + 0.1 * k, 0.05);
+  double probs[7];
+  const long before = intentguide::testing_support::allocations();
+  for (int i = 0; i < 10000; ++i) {
+    Sample s;
+    s.t = 0.01 * i;
+    s.ee = Eigen::Vector3d(0.2 + 3e-5 * i, 0.1 * std::sin(1e-3 * i), 0.3);
+    s.has_rotation = true;
+    s.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(1e-4 * i, Eigen::Vector3d::UnitY()));
+    s.objects = objects.data();
+    s.count = 7;
+    ASSERT_TRUE(fusion->update(s, probs));
+    (void)filtered->update(s, probs);
+  }
+  EXPECT_EQ(intentguide::testing_support::allocations() - before, 0);
+}

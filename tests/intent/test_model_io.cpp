@@ -3,6 +3,7 @@
 
 #include <H5Cpp.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -170,4 +171,41 @@ TEST(KerasImport, BadFilesGiveClearErrors) {
               ::testing::ThrowsMessage<InputError>(HasSubstr("model_config")));
   EXPECT_THROW((void)importKeras((dir / "missing.h5").string()), InputError);
   fs::remove_all(dir);
+}
+
+// ../shared/data/regressions/keras-oom-4k.h5: 4,179 bytes that made HDF5 allocate 2.1 GB and
+// take 16 s inside H5Aexists before failing (found by fuzz_keras with another seed).
+TEST(KerasImport, CraftedFileIsRefusedWithinTheMemoryAndTimeBound) {
+  const std::string path = std::string(INTENTGUIDE_SHARED_DATA) + "/regressions/keras-oom-4k.h5";
+  ASSERT_TRUE(fs::exists(path));
+  KerasImportOptions bounded;
+  bounded.memory_limit_mb = 256;
+  bounded.time_limit_s = 5;
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_THAT([&] { (void)importKeras(path, bounded); },
+              ::testing::ThrowsMessage<InputError>(AllOf(HasSubstr("keras-oom-4k.h5"), HasSubstr("256 MiB"))));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 6.0);
+}
+
+TEST(KerasImport, BoundedImportGivesTheSameModelAndTheSameErrorsAsInProcess) {
+  KerasImportOptions in_process;
+  in_process.memory_limit_mb = 0;
+  const std::string file = kDl4j + "lstm_functional_tf_keras_2.h5";
+  EXPECT_EQ(serialiseModel(importKeras(file)), serialiseModel(importKeras(file, in_process)));
+  // An error raised in the child keeps its file, key and message.
+  const std::string no_config = kDl4j + "simple_flatten_lstm_tf_keras_2_inputs_and_outputs.h5";
+  std::string bounded_msg, direct_msg;
+  try {
+    (void)importKeras(no_config);
+  } catch (const InputError& e) {
+    bounded_msg = e.what();
+    EXPECT_EQ(e.column(), "model_config");
+  }
+  try {
+    (void)importKeras(no_config, in_process);
+  } catch (const InputError& e) {
+    direct_msg = e.what();
+  }
+  EXPECT_FALSE(bounded_msg.empty());
+  EXPECT_EQ(bounded_msg, direct_msg);
 }

@@ -18,6 +18,8 @@ InputError::InputError(std::string file, std::size_t line, std::string column, c
     : std::runtime_error(compose(file, line, column, message, label)),
       file_(std::move(file)),
       line_(line),
-      column_(std::move(column)) {}
+      column_(std::move(column)),
+      message_(message),
+      label_(label) {}
 
 }  // namespace intentguide

@@ -155,7 +155,8 @@ Trial parseTrialCsv(std::string_view text, const std::string& source) {
   trial.source = source;
   std::optional<Columns> cols;
   std::size_t lineno = 0;
-  std::size_t pos = 0;
+  // A UTF-8 byte-order mark (spreadsheet exports write one) is not part of the first line.
+  std::size_t pos = text.starts_with("\xEF\xBB\xBF") ? 3 : 0;
   while (pos < text.size()) {
     std::size_t end = text.find('\n', pos);
     if (end == std::string_view::npos) end = text.size();

@@ -4,29 +4,14 @@
 
 #include "intentguide/core/geometry.hpp"
 #include "intentguide/intent/predictor.hpp"
+#include "probability_utils.hpp"
 
 namespace intentguide::intent {
 namespace {
 
-// probs ∝ exp(logits), in place, stable.
-void softmaxInPlace(double* v, int n) noexcept {
-  double mx = v[0];
-  for (int i = 1; i < n; ++i) mx = std::max(mx, v[i]);
-  double s = 0;
-  for (int i = 0; i < n; ++i) s += (v[i] = std::exp(v[i] - mx));
-  for (int i = 0; i < n; ++i) v[i] /= s;
-}
-
-void uniform(double* v, int n) noexcept {
-  for (int i = 0; i < n; ++i) v[i] = 1.0 / n;
-}
-
-bool validSample(const Sample& s, int expected) noexcept {
-  if (s.count != expected || s.count < 1 || !s.ee.allFinite()) return false;
-  for (int k = 0; k < s.count; ++k)
-    if (!s.objects[k].allFinite()) return false;
-  return true;
-}
+using detail::softmaxInPlace;
+using detail::uniform;
+using detail::validSample;
 
 class Nearest final : public Predictor {
  public:

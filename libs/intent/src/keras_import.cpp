@@ -3,7 +3,18 @@
 #include <H5Cpp.h>
 #include <fmt/format.h>
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <csignal>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <new>
 #include <nlohmann/json.hpp>
 
 #include "intentguide/core/error.hpp"
@@ -12,6 +23,8 @@ namespace intentguide::intent {
 namespace {
 
 using nlohmann::json;
+
+IntentModel importInProcess(const std::string& path, const KerasImportOptions& options);
 
 std::string readStringAttribute(const H5::H5Object& obj, const std::string& name) {
   H5::Attribute a = obj.openAttribute(name);
@@ -59,9 +72,123 @@ std::vector<float> readDataset(const H5::Group& g, const std::string& path, std:
   return v;
 }
 
+// Bytes of address space this process has mapped now (VmSize), 0 when unknown.
+std::size_t mappedBytes() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmSize:") {
+      std::size_t kb = 0;
+      status >> kb;
+      return kb * 1024;
+    }
+    status.ignore(4096, '\n');
+  }
+  return 0;
+}
+
+void writeAll(int fd, const std::string& bytes) noexcept {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) return;
+    done += static_cast<std::size_t>(w);
+  }
+}
+
+// The child's answer: 'M' + model file bytes, or 'E' + file \0 line \0 column \0 label \0 message,
+// or 'O' (out of memory).
+std::string childAnswer(const std::string& path, const KerasImportOptions& options) {
+  try {
+    std::string a(1, 'M');
+    a += serialiseModel(importInProcess(path, options));
+    return a;
+  } catch (const InputError& e) {
+    std::string a = "E";
+    for (const std::string& part : {e.file(), std::to_string(e.line()), e.column(), e.label(), e.message()}) {
+      a += part;
+      a += '\0';
+    }
+    return a;
+  } catch (const std::bad_alloc&) {
+    return "O";
+  } catch (const std::exception& e) {
+    return std::string("E") + path + '\0' + "0" + '\0' + '\0' + "column" + '\0' + e.what() + '\0';
+  }
+}
+
+IntentModel importBounded(const std::string& path, const KerasImportOptions& options) {
+  int fds[2];
+  if (::pipe(fds) != 0) throw std::runtime_error(std::string("import-keras: pipe: ") + std::strerror(errno));
+  const std::size_t limit = options.memory_limit_mb * 1024 * 1024;
+  const std::size_t base = mappedBytes();
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw std::runtime_error(std::string("import-keras: fork: ") + std::strerror(errno));
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    rlimit as{};
+    if (::getrlimit(RLIMIT_AS, &as) == 0 && base > 0) {
+      const rlim_t want = base + limit;
+      if (as.rlim_cur == RLIM_INFINITY || want < as.rlim_cur) as.rlim_cur = want;
+      ::setrlimit(RLIMIT_AS, &as);
+    }
+    ::alarm(static_cast<unsigned>(std::max(1.0, std::ceil(options.time_limit_s))));
+    writeAll(fds[1], childAnswer(path, options));
+    ::close(fds[1]);
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string answer;
+  char buf[65536];
+  for (;;) {
+    const ssize_t r = ::read(fds[0], buf, sizeof buf);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) break;
+    answer.append(buf, static_cast<std::size_t>(r));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  const std::string bounds = fmt::format("(bounds: {} MiB of memory, {:g} s)", options.memory_limit_mb, options.time_limit_s);
+  if (WIFSIGNALED(status) && WTERMSIG(status) == SIGALRM)
+    throw InputError(path, 0, "", "the import took longer than its time limit " + bounds + "; the file is not a sane Keras model");
+  if (answer.empty() || answer[0] == 'O' || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw InputError(path, 0, "",
+                     "the import ran out of its memory limit " + bounds +
+                         " inside HDF5: sizes in the file are not those of a Keras model");
+  if (answer[0] == 'M') return parseModel(answer.substr(1), path);
+  std::vector<std::string> parts;
+  std::size_t at = 1;
+  while (parts.size() < 5) {
+    const std::size_t end = answer.find('\0', at);
+    if (end == std::string::npos) break;
+    parts.push_back(answer.substr(at, end - at));
+    at = end + 1;
+  }
+  if (parts.size() != 5) throw InputError(path, 0, "", "the import failed without a message");
+  // HDF5 reports a failed allocation as a failed call: say that the bound may be why.
+  const bool hdf5 = parts[4].starts_with("HDF5 error");
+  throw InputError(parts[0], static_cast<std::size_t>(std::stoul(parts[1])), parts[2],
+                   hdf5 ? parts[4] + " " + bounds + "; a size in the file beyond the memory bound fails like this" : parts[4],
+                   parts[3]);
+}
+
 }  // namespace
 
 IntentModel importKeras(const std::string& path, const KerasImportOptions& options) {
+  if (options.memory_limit_mb == 0 || options.time_limit_s <= 0) return importInProcess(path, options);
+  return importBounded(path, options);
+}
+
+namespace {
+
+IntentModel importInProcess(const std::string& path, const KerasImportOptions& options) {
   H5::Exception::dontPrint();
   if (!std::filesystem::is_regular_file(path)) throw InputError(path, 0, "", "no such file");
   std::string layer_name;  // for messages
@@ -178,5 +305,7 @@ IntentModel importKeras(const std::string& path, const KerasImportOptions& optio
     throw InputError(path, 0, layer_name, e.what(), "layer");
   }
 }
+
+}  // namespace
 
 }  // namespace intentguide::intent

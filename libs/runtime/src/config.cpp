@@ -23,6 +23,42 @@ RuntimeConfig parseRuntimeConfig(const std::string& yaml, const std::string& sou
          {"ee_timeout_s", [&](const YAML::Node& n, const std::string& k) { s.ee_timeout = r.number(n, k, 1e-3, 1.0); }},
          {"prediction_timeout_s",
           [&](const YAML::Node& n, const std::string& k) { s.prediction_timeout = r.number(n, k, 1e-3, 2.0); }},
+         {"intent",
+          [&](const YAML::Node& n, const std::string& k) {
+            auto& f = c.intent.fusion;
+            r.section(
+                n, k,
+                {{"method",
+                  [&](const YAML::Node& m, const std::string& q) {
+                    const std::string v = r.text(m, q);
+                    if (v == "fusion")
+                      c.intent.method = IntentMethod::Fusion;
+                    else if (v == "lstm")
+                      c.intent.method = IntentMethod::Lstm;
+                    else
+                      r.fail(m, q, "expected fusion or lstm, found '" + v + "'");
+                  }},
+                 {"fusion", [&](const YAML::Node& m, const std::string& q) {
+                    r.section(
+                        m, q,
+                        {{"position_tau_s", [&](const YAML::Node& x, const std::string& y) { f.position_tau = r.number(x, y, 0.0, 2.0); }},
+                         {"step_m", [&](const YAML::Node& x, const std::string& y) { f.step = r.number(x, y, 1e-4, 0.1); }},
+                         {"beta_per_m", [&](const YAML::Node& x, const std::string& y) { f.beta = r.number(x, y, 0.0, 1e4); }},
+                         {"hazard_per_m",
+                          [&](const YAML::Node& x, const std::string& y) { f.hazard_per_m = r.number(x, y, 0.0, 1e3); }},
+                         {"hazard_per_s",
+                          [&](const YAML::Node& x, const std::string& y) { f.hazard_per_s = r.number(x, y, 0.0, 1e3); }},
+                         {"w_heading", [&](const YAML::Node& x, const std::string& y) { f.w_heading = r.number(x, y, 0.0, 100.0); }},
+                         {"heading_fade_s",
+                          [&](const YAML::Node& x, const std::string& y) { f.heading_fade = r.number(x, y, 1e-3, 60.0); }},
+                         {"kappa_axis_per_m",
+                          [&](const YAML::Node& x, const std::string& y) { f.kappa_axis = r.number(x, y, 0.0, 1e4); }},
+                         {"axis_prior", [&](const YAML::Node& x, const std::string& y) { f.axis_prior = r.number(x, y, 0.0, 1.0); }},
+                         {"w_axis", [&](const YAML::Node& x, const std::string& y) { f.w_axis = r.number(x, y, 0.0, 100.0); }},
+                         {"w_near", [&](const YAML::Node& x, const std::string& y) { f.w_near = r.number(x, y, 0.0, 100.0); }},
+                         {"near_m", [&](const YAML::Node& x, const std::string& y) { f.near_m = r.number(x, y, 1e-4, 1.0); }}});
+                  }}});
+          }},
          {"estimate",
           [&](const YAML::Node& n, const std::string& k) {
             r.section(n, k,
@@ -131,6 +167,24 @@ std::string formatRuntimeConfig(const RuntimeConfig& c) {
   y += fmt::format("prediction_period_s: {:g}     # prediction every ... (thesis: 0.06)\n", s.prediction_period);
   y += fmt::format("ee_timeout_s: {:g}            # no EE pose for longer: force ramps to zero\n", s.ee_timeout);
   y += fmt::format("prediction_timeout_s: {:g}    # prediction older than this: force ramps to zero\n", s.prediction_timeout);
+  const auto& f = c.intent.fusion;
+  y += fmt::format(
+      "intent:\n  method: {}                # fusion (shipped: leads on held-out operator families) | lstm (needs a model)\n"
+      "  fusion:                     # Bayes goal filter, intent/predictor.hpp FusionConfig\n"
+      "    position_tau_s: {:g}        # causal low-pass of the EE position\n"
+      "    step_m: {:g}               # evidence every this much path\n"
+      "    beta_per_m: {:g}             # rationality on the progress toward each object\n"
+      "    hazard_per_m: {:g}            # change-of-mind rate per metre of path\n"
+      "    hazard_per_s: {:g}         # and per second\n"
+      "    w_heading: {:g}               # heading of the last step\n"
+      "    heading_fade_s: {:g}        # heading cue fades after the hand stops\n"
+      "    kappa_axis_per_m: {:g}        # EE axis concentration of an informative wrist\n"
+      "    axis_prior: {:g}            # prior that the wrist points at the goal\n"
+      "    w_axis: {:g}                  # EE axis in the score, times P(informative)^3\n"
+      "    w_near: {:g}                  # proximity, -w ln(d + near_m)\n"
+      "    near_m: {:g}\n",
+      toString(c.intent.method), f.position_tau, f.step, f.beta, f.hazard_per_m, f.hazard_per_s, f.w_heading, f.heading_fade,
+      f.kappa_axis, f.axis_prior, f.w_axis, f.w_near, f.near_m);
   y += fmt::format(
       "estimate:\n  cap: {:g}                   # top goal probability cap\n  hysteresis: {:g}            # margin to switch "
       "goal\n",

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "intentguide/intent/lstm_predictor.hpp"
+#include "intentguide/runtime/threaded_runtime.hpp"
+
 namespace intentguide::runtime {
 
 const char* toString(Fault f) noexcept {
@@ -19,6 +22,15 @@ const char* toString(Fault f) noexcept {
 }
 
 const char* toString(Field f) noexcept { return f == Field::Harmonic ? "harmonic" : "potential"; }
+
+const char* toString(IntentMethod m) noexcept { return m == IntentMethod::Lstm ? "lstm" : "fusion"; }
+
+std::unique_ptr<intent::Predictor> makeIntentPredictor(const IntentSettings& settings, const intent::IntentModel* model,
+                                                       int max_objects) {
+  if (settings.method == IntentMethod::Fusion) return intent::makeFusion(settings.fusion);
+  if (!model) throw std::invalid_argument("intent method lstm needs a model file");
+  return std::make_unique<intent::LstmPredictor>(*model, max_objects);
+}
 
 PredictionStage::PredictionStage(std::unique_ptr<intent::Predictor> predictor, const intent::GoalEstimateConfig& estimate)
     : predictor_(std::move(predictor)), estimator_(estimate) {

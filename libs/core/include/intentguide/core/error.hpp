@@ -19,11 +19,17 @@ class InputError : public std::runtime_error {
   [[nodiscard]] std::size_t line() const noexcept { return line_; }
   /// Column or key name, empty when not applicable.
   [[nodiscard]] const std::string& column() const noexcept { return column_; }
+  /// The message without the "FILE:LINE: label 'COL': " prefix.
+  [[nodiscard]] const std::string& message() const noexcept { return message_; }
+  /// "column", "key", "option", ...
+  [[nodiscard]] const std::string& label() const noexcept { return label_; }
 
  private:
   std::string file_;
   std::size_t line_;
   std::string column_;
+  std::string message_;
+  std::string label_;
 };
 
 }  // namespace intentguide

@@ -11,7 +11,7 @@ namespace intentguide::intent {
 struct EvaluationConfig {
   double rate{100.0};  ///< trials are resampled to this rate first
   int window{40};      ///< rows are scored from the first full window on (sample window−1)
-  GoalEstimateConfig estimate{};
+  GoalEstimateConfig estimate{kRuntimeGoalEstimate};  ///< the runtime's settings, so scores are what guidance sees
 };
 
 struct TrialScore {

@@ -58,10 +58,72 @@ struct HmmConfig {
   double heading_tau{0.08};  ///< s, velocity smoothing
 };
 
+/// Smallest angle between the EE axis (tool z) and the direction to each object:
+/// p ∝ exp(−θ_k / scale); uniform (and false) without orientation.
+struct AngleConfig {
+  double scale{0.15};  ///< rad
+};
+/// Motion heading: angle θ_k between the low-pass velocity and the direction to each object,
+/// p ∝ exp(−θ_k / scale); the last heading is held while slower than `min_speed`.
+struct HeadingConfig {
+  double tau{0.1};         ///< s, velocity smoothing
+  double scale{0.15};      ///< rad
+  double min_speed{0.01};  ///< m/s
+};
+
+/// The shipped method: a Bayes filter over the goal whose evidence does not depend on who
+/// moves or how fast. Per object k it keeps a log-belief L_k:
+///  - evidence comes in space, not time: each time the low-pass EE position has moved `step`
+///    from the last anchor, L_k += β·(d_k(anchor) − d_k(now)) (MaxEnt's path-length cost,
+///    Dragan & Srinivasa 2013, accumulated stroke by stroke; objects at their current
+///    positions, so their own motion is no evidence); standing still, pauses, slow or fast
+///    operators, 9 Hz or 200 Hz, give the same evidence for the same path, and sensor noise
+///    below `step` gives none;
+///  - changes of mind: before each update the belief leaks toward uniform with hazard
+///    `hazard_per_m` per metre travelled plus `hazard_per_s` per second;
+///  - the EE axis (tool z) is evidence only as far as this operator's wrist has shown to point
+///    at the goal: the filter runs over (goal, wrist) pairs, wrist ∈ {uninformative,
+///    informative} with prior `axis_prior`; each step of length s adds κs·cos θ_k − ln Σ_j exp(κs·cos θ_j)
+///    to the informative states only, so a wrist that never turns, lags or points elsewhere
+///    loses its weight as the motion evidence accrues (position-only input: no axis evidence);
+///  - the reported score adds cues that are not accumulated: the heading of the last step
+///    (w_heading·cos θ_k, fading over `heading_fade` s once the hand stops), the EE axis as the
+///    angle rule reads it, weighted by the posterior that the wrist is informative
+///    (w_axis·P(informative)³·cos θ_k: a wrist that merely follows the motion is not trusted), and proximity (−w_near·ln(d_k + near_m)).
+/// With hazards, κ and weights 0 it is MaxEnt inference on the low-pass path. Defaults are the
+/// values `intentguide experiment generalization` selects on held-out operator families.
+struct FusionConfig {
+  double position_tau{0.05};  ///< s, causal low-pass of the EE position
+  double step{0.005};         ///< m, spatial evidence step
+  double beta{80.0};          ///< 1/m, rationality on the progress toward each object
+  double hazard_per_m{4.0};   ///< 1/m of path, change-of-mind rate
+  double hazard_per_s{0.02};  ///< 1/s
+  double w_heading{1.0};      ///< weight of cos(last step's heading → k)
+  double heading_fade{0.5};   ///< s, the heading cue fades linearly to 0 this long after the last step
+  double kappa_axis{50.0};    ///< 1/m of path: concentration of an informative wrist's axis on the goal
+  double axis_prior{0.5};     ///< prior probability that the wrist points at the goal
+  double w_axis{5.0};         ///< weight of cos(EE axis → k) in the reported score, times P(informative wrist)³
+  double w_near{1.0};         ///< weight of −ln(d_k + near_m)
+  double near_m{0.02};        ///< m
+};
+
+/// A temporal filter on top of any scorer (an HMM whose observation likelihood is the
+/// scorer's probability): b_k ← (stay·b_k + (1 − stay)/N)·p_k^(dt/obs_tau), stay = exp(−λ dt).
+struct GoalFilterConfig {
+  double switch_rate{0.5};  ///< λ, 1/s
+  double obs_tau{0.2};      ///< s: one scorer output counts as dt/obs_tau of an observation
+};
+
 [[nodiscard]] std::unique_ptr<Predictor> makeNearest(const NearestConfig& c = {});
 [[nodiscard]] std::unique_ptr<Predictor> makeClosing(const ClosingConfig& c = {});
 [[nodiscard]] std::unique_ptr<Predictor> makeBayes(const BayesConfig& c = {});
 [[nodiscard]] std::unique_ptr<Predictor> makeHmm(const HmmConfig& c = {});
+[[nodiscard]] std::unique_ptr<Predictor> makeAngle(const AngleConfig& c = {});
+[[nodiscard]] std::unique_ptr<Predictor> makeHeading(const HeadingConfig& c = {});
+[[nodiscard]] std::unique_ptr<Predictor> makeFusion(const FusionConfig& c = {});
+/// `inner` filtered; named "<inner>+filter". Sized for up to `max_objects`.
+[[nodiscard]] std::unique_ptr<Predictor> makeGoalFilter(std::unique_ptr<Predictor> inner, const GoalFilterConfig& c = {},
+                                                        int max_objects = 16);
 
 /// Turns scores into the reported estimate: top probability capped at `cap` (the rest
 /// rescaled), and a predicted goal that only changes when another object beats the current
@@ -70,6 +132,8 @@ struct GoalEstimateConfig {
   double cap{0.99};
   double hysteresis{0.0};
 };
+/// What the runtime runs (SharedControlConfig::estimate) and so what `evaluate` scores by default.
+inline constexpr GoalEstimateConfig kRuntimeGoalEstimate{0.99, 0.05};
 class GoalEstimator {
  public:
   explicit GoalEstimator(const GoalEstimateConfig& c = {}) : config_(c) {}

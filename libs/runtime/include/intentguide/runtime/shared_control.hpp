@@ -25,7 +25,7 @@ struct SharedControlConfig {
   double prediction_period{0.01};   ///< s (thesis: 0.06)
   double ee_timeout{0.05};          ///< s without a new EE pose → fault
   double prediction_timeout{0.05};  ///< s without a new prediction → fault
-  intent::GoalEstimateConfig estimate{0.99, 0.05};
+  intent::GoalEstimateConfig estimate{intent::kRuntimeGoalEstimate};
   guidance::PotentialConfig potential{};
   guidance::RepulsionConfig repulsion{};
   guidance::ShapingConfig shaping{};

@@ -1,0 +1,307 @@
+// experiment generalization: leave-one-family-out over operator families (sim/families.hpp
+// and our UR5 simulator), every method, under randomised sensor conditions. The fusion
+// method's parameters are selected on the training families of each fold only; the LSTMs are
+// the shipped models (trained on our simulator alone).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "experiments.hpp"
+#include "intentguide/core/error.hpp"
+#include "intentguide/core/progress.hpp"
+#include "intentguide/intent/evaluation.hpp"
+#include "intentguide/intent/lstm_predictor.hpp"
+#include "intentguide/report/svg_plot.hpp"
+#include "intentguide/sim/families.hpp"
+#include "shipped_models.hpp"
+
+namespace intentguide::apps {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Pooled {
+  std::string method;
+  int trials{0};
+  double tpr{0}, earliness{0}, switches{0}, switches_steady{0};
+  int steady_trials{0}, changes{0}, followed{0};
+  double latency_median{0};
+};
+
+Pooled pool(const std::string& method, const std::vector<intent::TrialScore>& scores) {
+  Pooled p;
+  p.method = method;
+  long scored = 0, correct = 0;
+  std::vector<double> lat;
+  for (const auto& s : scores) {
+    scored += s.scored_rows;
+    correct += s.correct_rows;
+    p.earliness += s.earliness;
+    p.switches += s.switches;
+    if (s.goal_changes == 0) {
+      p.switches_steady += s.switches;
+      ++p.steady_trials;
+    }
+    p.changes += s.goal_changes;
+    p.followed += static_cast<int>(s.switch_latencies.size());
+    lat.insert(lat.end(), s.switch_latencies.begin(), s.switch_latencies.end());
+  }
+  p.trials = static_cast<int>(scores.size());
+  if (p.trials) {
+    p.earliness /= p.trials;
+    p.switches /= p.trials;
+  }
+  if (p.steady_trials) p.switches_steady /= p.steady_trials;
+  p.tpr = scored ? static_cast<double>(correct) / static_cast<double>(scored) : 0.0;
+  if (!lat.empty()) {
+    std::nth_element(lat.begin(), lat.begin() + static_cast<std::ptrdiff_t>(lat.size() / 2), lat.end());
+    p.latency_median = lat[lat.size() / 2];
+  }
+  return p;
+}
+
+using Factory = std::function<std::unique_ptr<intent::Predictor>(bool has_orientation)>;
+
+// Scores one method on trials; a factory per input kind (the LSTM model depends on it).
+std::vector<intent::TrialScore> score(const Factory& make, const std::vector<Trial>& trials, bool orientation_only = false) {
+  std::vector<intent::TrialScore> out;
+  std::map<bool, std::unique_ptr<intent::Predictor>> by_kind;
+  for (const auto& t : trials) {
+    if (orientation_only && !t.has_orientation) continue;
+    auto& p = by_kind[t.has_orientation];
+    if (!p) p = make(t.has_orientation);
+    out.push_back(intent::evaluateTrial(*p, t));
+  }
+  return out;
+}
+
+// Selection objective: pooled TPR less a cost for goal switches (guidance follows every one).
+double objective(const Pooled& p) { return p.tpr - 0.01 * p.switches; }
+
+std::vector<intent::FusionConfig> fusionGrid() {
+  std::vector<intent::FusionConfig> grid;
+  for (double beta : {40.0, 80.0, 160.0})
+    for (double hazard : {2.0, 4.0, 8.0})
+      for (double wh : {0.0, 1.0})
+        for (double wa : {0.0, 5.0})
+          for (double wn : {0.5, 1.0, 2.0}) {
+            intent::FusionConfig c;
+            c.beta = beta;
+            c.hazard_per_m = hazard;
+            c.w_heading = wh;
+            c.w_axis = wa;
+            c.w_near = wn;
+            grid.push_back(c);
+          }
+  return grid;
+}
+
+std::string describe(const intent::FusionConfig& c) {
+  return fmt::format("beta {:g}/m, hazard {:g}/m, w_heading {:g}, w_axis {:g}, w_near {:g}", c.beta, c.hazard_per_m,
+                     c.w_heading, c.w_axis, c.w_near);
+}
+
+// The grid point that scores best on `train` (mean objective over the families given).
+intent::FusionConfig selectFusion(const std::vector<const std::vector<Trial>*>& train) {
+  const auto grid = fusionGrid();
+  double best = -1e9;
+  intent::FusionConfig chosen;
+  for (const auto& c : grid) {
+    double sum = 0;
+    for (const auto* trials : train) sum += objective(pool("fusion", score([&](bool) { return intent::makeFusion(c); }, *trials)));
+    if (sum > best) best = sum, chosen = c;
+  }
+  return chosen;
+}
+
+struct Family {
+  std::string name;
+  std::vector<Trial> train, mixed, static4;
+};
+
+}  // namespace
+
+int runGeneralization(const ExperimentOptions& o) {
+  const fs::path out(o.out);
+  if (fs::exists(out / "summary.json") && !o.force)
+    throw InputError(o.out, 0, "--out", "already holds an experiment summary; refusing to overwrite (use --force)", "option");
+  fs::create_directories(out);
+  const int n_test = o.trials, n_train = std::max(8, o.trials / 2);
+
+  // Suites: each generated family, and our UR5 simulator (random scenes, both profiles).
+  std::vector<Family> families;
+  ProgressBar gen("generate", sim::allFamilies().size() + 1, "families", o.progress);
+  std::uint64_t seed = o.seed * 7777 + 1;
+  for (sim::Family f : sim::allFamilies()) {
+    Family fam{sim::toString(f), {}, {}, {}};
+    sim::FamilyTrialOptions mixed;
+    mixed.family = f;
+    fam.train = sim::generateFamilySuite(mixed, n_train, seed++);
+    fam.mixed = sim::generateFamilySuite(mixed, n_test, seed++);
+    sim::FamilyTrialOptions s4 = mixed;
+    s4.min_objects = s4.max_objects = 4;
+    s4.change_of_mind_probability = 0.0;
+    s4.moving_probability = 0.0;
+    fam.static4 = sim::generateFamilySuite(s4, n_test, seed++);
+    families.push_back(std::move(fam));
+    gen.tick();
+  }
+  {
+    Family ours{"ur5sim", {}, {}, {}};
+    for (const std::string profile : {"expert", "novice"}) {
+      auto add = [&](std::vector<Trial>& to, const std::string& scene, int count) {
+        auto t = simulateSuite(scene, profile, count, seed++, "", true);
+        to.insert(to.end(), std::make_move_iterator(t.begin()), std::make_move_iterator(t.end()));
+      };
+      add(ours.train, "random", n_train / 2);
+      add(ours.mixed, "dynamic", n_test / 4);
+      add(ours.mixed, "objects7", n_test / 4);
+      add(ours.static4, "random", n_test / 2);
+    }
+    families.push_back(std::move(ours));
+    gen.tick();
+  }
+  gen.finish();
+
+  const bool have_models = fs::exists(fs::path(shippedModel(true))) && fs::exists(fs::path(shippedModel(false)));
+  std::unique_ptr<intent::IntentModel> ee_model, heading_model;
+  if (have_models) {
+    ee_model = std::make_unique<intent::IntentModel>(intent::loadModel(shippedModel(true)));
+    heading_model = std::make_unique<intent::IntentModel>(intent::loadModel(shippedModel(false)));
+  }
+  constexpr int kMax = 16;
+  auto lstm = [&](bool orientation) -> std::unique_ptr<intent::Predictor> {
+    return std::make_unique<intent::LstmPredictor>(orientation ? *ee_model : *heading_model, kMax);
+  };
+
+  nlohmann::ordered_json summary{{"experiment", "generalization"}, {"seed", o.seed}, {"trials_per_suite", n_test},
+                                 {"training_trials_per_family", n_train}};
+  summary["folds"] = nlohmann::ordered_json::array();
+  std::string md = fmt::format(
+      "# Generalization: leave one operator family out\n\n"
+      "Seed {}. Each fold holds one family out: `fusion`'s parameters are selected (grid of {} points, objective pooled "
+      "TPR − 0.01 · switches/trial) on the other families' training trials only, then every method is scored on the "
+      "held-out family's trials. The LSTMs are the shipped models, trained on our UR5 simulator only (EE-axis model for "
+      "trials with orientation, heading model without). Sensor conditions are randomised per trial "
+      "(`randomSensorConditions`: 20–200 Hz, 0.5–3 mm noise with drift, 1–5° orientation noise, jitter, drops, "
+      "perception noise and flicker, 30 % position only). `mixed`: 3–7 objects, 20 % changes of mind, 20 % moving "
+      "objects; `static4`: 4 static objects, no change of mind. Scored with the runtime's goal estimator (cap 0.99, "
+      "hysteresis 0.05), from the first full 40-sample window on. `angle` is scored on trials with orientation only. "
+      "steady switches = switches per trial on trials without a change of mind.\n\n",
+      o.seed, fusionGrid().size());
+  std::map<std::string, std::map<std::string, double>> tpr_table;  // suite -> method -> TPR
+  std::vector<std::string> suite_order;
+  std::vector<std::string> method_order;
+  ProgressBar bar("folds", families.size(), "folds", o.progress);
+  for (std::size_t held = 0; held < families.size(); ++held) {
+    std::vector<const std::vector<Trial>*> train;
+    for (std::size_t j = 0; j < families.size(); ++j)
+      if (j != held) train.push_back(&families[j].train);
+    const intent::FusionConfig chosen = selectFusion(train);
+    nlohmann::ordered_json fold{{"held_out", families[held].name}, {"fusion_selected", describe(chosen)}};
+    fold["suites"] = nlohmann::ordered_json::array();
+    md += fmt::format("## held out: {}\n\nfusion selected on the others: {}\n\n", families[held].name, describe(chosen));
+    md += "| suite | method | TPR pooled | earliness [s] | switches/trial | steady switches | changes followed | follow latency [s] |\n"
+          "|---|---|---|---|---|---|---|---|\n";
+    for (const auto& [suite_name, trials] :
+         {std::pair{std::string("mixed"), &families[held].mixed}, std::pair{std::string("static4"), &families[held].static4}}) {
+      std::vector<std::pair<std::string, std::vector<intent::TrialScore>>> rows;
+      rows.emplace_back("fusion", score([&](bool) { return intent::makeFusion(chosen); }, *trials));
+      if (have_models) {
+        rows.emplace_back("lstm", score(lstm, *trials));
+        rows.emplace_back("lstm+filter", score([&](bool o2) { return intent::makeGoalFilter(lstm(o2), {}, kMax); }, *trials));
+      }
+      rows.emplace_back("bayes", score([](bool) { return intent::makeBayes(); }, *trials));
+      rows.emplace_back("hmm", score([](bool) { return intent::makeHmm(); }, *trials));
+      rows.emplace_back("closing", score([](bool) { return intent::makeClosing(); }, *trials));
+      rows.emplace_back("nearest", score([](bool) { return intent::makeNearest(); }, *trials));
+      rows.emplace_back("heading", score([](bool) { return intent::makeHeading(); }, *trials));
+      rows.emplace_back("angle", score([](bool) { return intent::makeAngle(); }, *trials, true));
+      const std::string key = families[held].name + "/" + suite_name;
+      suite_order.push_back(key);
+      nlohmann::ordered_json suite{{"suite", suite_name}, {"trials", trials->size()}};
+      suite["results"] = nlohmann::ordered_json::array();
+      double best_other = 0;
+      for (const auto& [m, s] : rows)
+        if (m != "fusion") best_other = std::max(best_other, pool(m, s).tpr);
+      for (const auto& [m, s] : rows) {
+        const Pooled p = pool(m, s);
+        if (std::find(method_order.begin(), method_order.end(), m) == method_order.end()) method_order.push_back(m);
+        tpr_table[key][m] = p.tpr;
+        suite["results"].push_back({{"method", m},
+                                    {"trials", p.trials},
+                                    {"tpr_pooled", p.tpr},
+                                    {"earliness_s", p.earliness},
+                                    {"switches_per_trial", p.switches},
+                                    {"switches_per_steady_trial", p.switches_steady},
+                                    {"goal_changes", p.changes},
+                                    {"goal_changes_followed", p.followed},
+                                    {"follow_latency_median_s", p.latency_median}});
+        const bool bold = m == "fusion" ? p.tpr >= best_other : p.tpr >= best_other && p.tpr > tpr_table[key]["fusion"];
+        md += fmt::format("| {} | {} | {}{:.1f}%{} | {:.2f} | {:.2f} | {:.2f} | {} / {} | {} |\n", suite_name, m, bold ? "**" : "",
+                          100 * p.tpr, bold ? "**" : "", p.earliness, p.switches, p.switches_steady, p.followed, p.changes,
+                          p.followed ? fmt::format("{:.2f}", p.latency_median) : "-");
+      }
+      fold["suites"].push_back(suite);
+    }
+    md += "\n";
+    summary["folds"].push_back(fold);
+    bar.tick();
+  }
+  bar.finish();
+  // Overview table and the parameters selected on every family (what ships).
+  std::vector<const std::vector<Trial>*> all;
+  for (const auto& f : families) all.push_back(&f.train);
+  const intent::FusionConfig on_all = selectFusion(all);
+  summary["fusion_selected_on_all_families"] = describe(on_all);
+  std::string table = "| held-out suite | " + fmt::format("{}", fmt::join(method_order, " | ")) + " |\n|---|";
+  for (std::size_t i = 0; i < method_order.size(); ++i) table += "---|";
+  table += "\n";
+  int fusion_first = 0;
+  for (const auto& key : suite_order) {
+    double best = 0;
+    for (const auto& m : method_order) best = std::max(best, tpr_table[key][m]);
+    if (tpr_table[key]["fusion"] >= best) ++fusion_first;
+    table += "| " + key + " |";
+    for (const auto& m : method_order) {
+      const double v = tpr_table[key].count(m) ? tpr_table[key][m] : 0.0;
+      table += v >= best ? fmt::format(" **{:.1f}** |", 100 * v) : fmt::format(" {:.1f} |", 100 * v);
+    }
+    table += "\n";
+  }
+  summary["fusion_first_on_suites"] = fusion_first;
+  summary["suites"] = suite_order.size();
+  const std::string head = fmt::format(
+      "## Overview: pooled TPR [%] on each held-out family\n\n{}\n`fusion` is first (or tied) on {} of {} held-out "
+      "suites. Selected on all families (the shipped defaults should match): {}.\n\n![TPR per held-out "
+      "suite](generalization.svg)\n\n",
+      table, fusion_first, suite_order.size(), describe(on_all));
+  md.insert(md.find("## held out"), head);
+
+  report::Figure fig(1, 900, 380);
+  report::Panel panel("Pooled TPR on the held-out family (leave-one-family-out)", "held-out suite", "TPR pooled [%]");
+  const double width = 0.8 / static_cast<double>(method_order.size());
+  for (std::size_t m = 0; m < method_order.size(); ++m) {
+    for (std::size_t s = 0; s < suite_order.size(); ++s) {
+      const double x0 = static_cast<double>(s) - 0.4 + width * static_cast<double>(m);
+      panel.rect(x0, 0, x0 + width * 0.9, 100 * tpr_table[suite_order[s]][method_order[m]], report::paletteColor(static_cast<int>(m)),
+                 s == 0 ? method_order[m] : std::string());
+    }
+  }
+  for (std::size_t s = 0; s < suite_order.size(); ++s) panel.text(static_cast<double>(s) - 0.4, 3, suite_order[s]);
+  panel.setLimits(-0.6, static_cast<double>(suite_order.size()) - 0.4, 0, 105);
+  fig.add(std::move(panel));
+  fig.save((out / "generalization.svg").string());
+  std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
+  std::ofstream(out / "summary.md") << md;
+  if (o.print) fmt::print("{}", md);
+  return 0;
+}
+
+}  // namespace intentguide::apps

@@ -1,0 +1,248 @@
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "intentguide/core/geometry.hpp"
+#include "intentguide/intent/predictor.hpp"
+#include "probability_utils.hpp"
+
+namespace intentguide::intent {
+namespace {
+
+using detail::softmaxInPlace;
+using detail::uniform;
+using detail::validSample;
+
+// Interval since the last sample, bounded (first sample, stamps going back, long gaps).
+double stepTime(double& last_t, double t) noexcept {
+  if (!std::isfinite(t)) return 0.0;
+  const double dt = last_t > -1e17 ? std::clamp(t - last_t, 0.0, 1.0) : 0.0;
+  last_t = t;
+  return dt;
+}
+
+class Angle final : public Predictor {
+ public:
+  explicit Angle(const AngleConfig& c) : c_(c) {}
+  std::string name() const override { return "angle"; }
+  void reset(int n) override { n_ = n; }
+  bool update(const Sample& s, double* p) noexcept override {
+    if (!validSample(s, n_) || !s.has_rotation) {
+      uniform(p, std::max(n_, 1));
+      return false;
+    }
+    const Eigen::Vector3d axis = s.rotation * Eigen::Vector3d::UnitZ();
+    for (int k = 0; k < n_; ++k) p[k] = -angleBetween(axis, s.objects[k] - s.ee) / c_.scale;
+    softmaxInPlace(p, n_);
+    return true;
+  }
+
+ private:
+  AngleConfig c_;
+  int n_{0};
+};
+
+class Heading final : public Predictor {
+ public:
+  explicit Heading(const HeadingConfig& c) : c_(c) {}
+  std::string name() const override { return "heading"; }
+  void reset(int n) override {
+    n_ = n;
+    last_t_ = -1e18;
+    velocity_.setZero();
+    heading_.setZero();
+  }
+  bool update(const Sample& s, double* p) noexcept override {
+    if (!validSample(s, n_)) {
+      uniform(p, std::max(n_, 1));
+      return false;
+    }
+    const double dt = stepTime(last_t_, s.t);
+    if (dt > 0) velocity_ += dt / (c_.tau + dt) * ((s.ee - last_) / dt - velocity_);
+    last_ = s.ee;
+    if (velocity_.norm() >= c_.min_speed) heading_ = velocity_.normalized();
+    if (heading_.squaredNorm() == 0) {
+      uniform(p, n_);
+      return false;
+    }
+    for (int k = 0; k < n_; ++k) p[k] = -angleBetween(heading_, s.objects[k] - s.ee) / c_.scale;
+    softmaxInPlace(p, n_);
+    return true;
+  }
+
+ private:
+  HeadingConfig c_;
+  int n_{0};
+  double last_t_{-1e18};
+  Eigen::Vector3d last_{Eigen::Vector3d::Zero()}, velocity_{Eigen::Vector3d::Zero()}, heading_{Eigen::Vector3d::Zero()};
+};
+
+class Fusion final : public Predictor {
+ public:
+  explicit Fusion(const FusionConfig& c) : c_(c) {}
+  std::string name() const override { return "fusion"; }
+  // belief_[m·n + k]: log P(goal k, wrist m), m = 0 uninformative, 1 informative.
+  void reset(int n) override {
+    n_ = n;
+    const double prior = std::clamp(c_.axis_prior, 1e-6, 1.0 - 1e-6);
+    const double ln_n = std::log(static_cast<double>(std::max(n, 1)));
+    belief_.assign(2 * static_cast<std::size_t>(std::max(n, 0)), 0.0);
+    for (int k = 0; k < n; ++k) {
+      belief_[static_cast<std::size_t>(k)] = std::log(1.0 - prior) - ln_n;
+      belief_[static_cast<std::size_t>(n + k)] = std::log(prior) - ln_n;
+    }
+    last_t_ = -1e18;
+    started_ = false;
+    since_step_ = 1e9;
+    heading_.setZero();
+  }
+  bool update(const Sample& s, double* p) noexcept override {
+    if (!validSample(s, n_)) {
+      uniform(p, std::max(n_, 1));
+      return false;
+    }
+    const double dt = stepTime(last_t_, s.t);
+    if (!started_) {
+      filtered_ = anchor_ = s.ee;
+      started_ = true;
+    } else {
+      filtered_ += dt / (c_.position_tau + dt) * (s.ee - filtered_);
+    }
+    since_step_ += dt;
+    leak(c_.hazard_per_s * dt);
+    const Eigen::Vector3d moved = filtered_ - anchor_;
+    const double len = moved.norm();
+    const Eigen::Vector3d axis = s.rotation * Eigen::Vector3d::UnitZ();
+    if (len >= c_.step) {
+      leak(c_.hazard_per_m * len);
+      const bool use_axis = s.has_rotation && c_.kappa_axis > 0;
+      const double kappa = c_.kappa_axis * len;  // per metre travelled
+      const double ln_n = std::log(static_cast<double>(n_));
+      double ln_z = 0;
+      if (use_axis) {  // normaliser of the axis likelihood over the goals
+        double mx = -1e300;
+        for (int k = 0; k < n_; ++k) mx = std::max(mx, kappa * cosTo(axis, s.objects[k] - filtered_));
+        double sum = 0;
+        for (int k = 0; k < n_; ++k) sum += std::exp(kappa * cosTo(axis, s.objects[k] - filtered_) - mx);
+        ln_z = mx + std::log(sum);
+      }
+      for (int k = 0; k < n_; ++k) {
+        const double progress = c_.beta * ((s.objects[k] - anchor_).norm() - (s.objects[k] - filtered_).norm());
+        belief_[static_cast<std::size_t>(k)] += progress - (use_axis ? ln_n : 0.0);  // uninformative: axis uniform
+        belief_[static_cast<std::size_t>(n_ + k)] +=
+            progress + (use_axis ? kappa * cosTo(axis, s.objects[k] - filtered_) - ln_z : 0.0);
+      }
+      normalise();
+      heading_ = moved / len;
+      anchor_ = filtered_;
+      since_step_ = 0.0;
+    }
+    const double heading_w =
+        heading_.squaredNorm() > 0 ? c_.w_heading * std::max(0.0, 1.0 - since_step_ / std::max(c_.heading_fade, 1e-6)) : 0.0;
+    double informative = 0;
+    if (s.has_rotation && c_.w_axis != 0) {
+      double total = 0;
+      for (int k = 0; k < n_; ++k) {
+        const double b1 = std::exp(belief_[static_cast<std::size_t>(n_ + k)]);
+        informative += b1;
+        total += b1 + std::exp(belief_[static_cast<std::size_t>(k)]);
+      }
+      informative = total > 0 ? c_.w_axis * std::pow(informative / total, 3.0) : 0.0;
+    }
+    for (int k = 0; k < n_; ++k) {
+      const Eigen::Vector3d rel = s.objects[k] - filtered_;
+      const double marginal =
+          std::exp(belief_[static_cast<std::size_t>(k)]) + std::exp(belief_[static_cast<std::size_t>(n_ + k)]);
+      double score = std::log(std::max(marginal, 1e-300)) - c_.w_near * std::log(rel.norm() + c_.near_m);
+      if (heading_w > 0) score += heading_w * cosTo(heading_, rel);
+      if (informative > 0) score += informative * cosTo(axis, rel);
+      p[k] = score;
+    }
+    softmaxInPlace(p, n_);
+    return true;
+  }
+
+ private:
+  static double cosTo(const Eigen::Vector3d& unit, const Eigen::Vector3d& rel) noexcept {
+    const double d = rel.norm();
+    return d > 1e-9 ? unit.dot(rel) / d : 0.0;
+  }
+  // Within each wrist hypothesis: belief ← stay·belief + (1 − stay)·(its mass)/n, in log space.
+  void leak(double hazard) noexcept {
+    if (hazard <= 0 || n_ < 2) return;
+    const double stay = std::exp(-hazard);
+    for (int m = 0; m < 2; ++m) {
+      double* b = belief_.data() + static_cast<std::ptrdiff_t>(m) * n_;
+      double mass = 0;
+      for (int k = 0; k < n_; ++k) mass += std::exp(b[k]);
+      const double move = (1.0 - stay) * mass / n_;
+      for (int k = 0; k < n_; ++k) b[k] = std::log(stay * std::exp(b[k]) + move + 1e-300);
+    }
+  }
+  void normalise() noexcept {
+    double mx = belief_[0];
+    for (double l : belief_) mx = std::max(mx, l);
+    double sum = 0;
+    for (double l : belief_) sum += std::exp(l - mx);
+    const double log_z = mx + std::log(sum);
+    for (auto& l : belief_) l = std::max(l - log_z, -700.0);
+  }
+
+  FusionConfig c_;
+  int n_{0};
+  std::vector<double> belief_;
+  double last_t_{-1e18};
+  bool started_{false};
+  double since_step_{1e9};
+  Eigen::Vector3d filtered_{Eigen::Vector3d::Zero()}, anchor_{Eigen::Vector3d::Zero()}, heading_{Eigen::Vector3d::Zero()};
+};
+
+class GoalFilter final : public Predictor {
+ public:
+  GoalFilter(std::unique_ptr<Predictor> inner, const GoalFilterConfig& c, int max_objects)
+      : inner_(std::move(inner)), c_(c), scratch_(static_cast<std::size_t>(std::max(max_objects, 1))) {}
+  std::string name() const override { return inner_->name() + "+filter"; }
+  void reset(int n) override {
+    inner_->reset(n);
+    n_ = n;
+    if (scratch_.size() < static_cast<std::size_t>(n)) scratch_.resize(static_cast<std::size_t>(n));
+    belief_.assign(static_cast<std::size_t>(n), 1.0 / std::max(n, 1));
+    last_t_ = -1e18;
+  }
+  bool update(const Sample& s, double* p) noexcept override {
+    const bool ok = inner_->update(s, scratch_.data());
+    const double dt = stepTime(last_t_, s.t);
+    if (!ok || n_ < 1 || static_cast<std::size_t>(n_) > scratch_.size()) {
+      for (int k = 0; k < n_; ++k) p[k] = belief_[static_cast<std::size_t>(k)];
+      return false;
+    }
+    const double stay = std::exp(-c_.switch_rate * dt);
+    const double alpha = dt / std::max(c_.obs_tau, 1e-6);
+    double sum = 0;
+    for (int k = 0; k < n_; ++k) {
+      auto& b = belief_[static_cast<std::size_t>(k)];
+      b = (stay * b + (1.0 - stay) / n_) * std::pow(std::max(scratch_[static_cast<std::size_t>(k)], 1e-6), alpha);
+      sum += b;
+    }
+    for (int k = 0; k < n_; ++k) p[k] = belief_[static_cast<std::size_t>(k)] /= sum;
+    return true;
+  }
+
+ private:
+  std::unique_ptr<Predictor> inner_;
+  GoalFilterConfig c_;
+  int n_{0};
+  std::vector<double> scratch_, belief_;
+  double last_t_{-1e18};
+};
+
+}  // namespace
+
+std::unique_ptr<Predictor> makeAngle(const AngleConfig& c) { return std::make_unique<Angle>(c); }
+std::unique_ptr<Predictor> makeHeading(const HeadingConfig& c) { return std::make_unique<Heading>(c); }
+std::unique_ptr<Predictor> makeFusion(const FusionConfig& c) { return std::make_unique<Fusion>(c); }
+std::unique_ptr<Predictor> makeGoalFilter(std::unique_ptr<Predictor> inner, const GoalFilterConfig& c, int max_objects) {
+  return std::make_unique<GoalFilter>(std::move(inner), c, max_objects);
+}
+
+}  // namespace intentguide::intent

@@ -1,0 +1,226 @@
+// The shipped intent method (fusion), the angle and heading rules, and the goal filter.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "intentguide/core/rng.hpp"
+#include "intentguide/intent/evaluation.hpp"
+#include "intentguide/intent/predictor.hpp"
+#include "intentguide/sim/families.hpp"
+
+using namespace intentguide;
+using namespace intentguide::intent;
+
+namespace {
+
+// A straight reach from `start` toward objects[goal] sampled at `rate`, then `hold` s still.
+Trial straightReach(const std::vector<Eigen::Vector3d>& objects, int goal, double rate, double seconds, double hold = 0.0,
+                    double noise = 0.0, std::uint64_t seed = 1) {
+  Rng rng(seed);
+  Trial t;
+  t.num_objects = static_cast<int>(objects.size());
+  const Eigen::Vector3d start(0.2, 0.0, 0.3);
+  const Eigen::Vector3d end = objects[static_cast<std::size_t>(goal)] + Eigen::Vector3d(0, 0, 0.02);
+  const int n = static_cast<int>((seconds + hold) * rate);
+  for (int i = 0; i <= n; ++i) {
+    const double time = i / rate;
+    const double s = std::min(1.0, time / seconds);
+    const double mj = s * s * s * (10 - 15 * s + 6 * s * s);
+    t.t.push_back(time);
+    t.ee_position.push_back(start + mj * (end - start) + Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()) * noise);
+    t.goal.push_back(goal);
+    for (const auto& o : objects) t.object_position.push_back(o);
+  }
+  return t;
+}
+
+std::vector<double> finalProbabilities(Predictor& p, const Trial& t) {
+  std::vector<double> probs(static_cast<std::size_t>(t.num_objects));
+  p.reset(t.num_objects);
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    Sample s;
+    s.t = t.t[r];
+    s.ee = t.ee_position[r];
+    s.has_rotation = t.has_orientation;
+    if (t.has_orientation) s.rotation = t.ee_orientation[r];
+    std::vector<Eigen::Vector3d> objs;
+    for (int k = 0; k < t.num_objects; ++k) objs.push_back(t.object(r, k));
+    s.objects = objs.data();
+    s.count = t.num_objects;
+    p.update(s, probs.data());
+  }
+  return probs;
+}
+
+const std::vector<Eigen::Vector3d> kObjects{{0.6, -0.2, 0.05}, {0.6, 0.0, 0.05}, {0.6, 0.2, 0.05}, {0.45, 0.3, 0.05}};
+
+}  // namespace
+
+// With the extra cues and hazards off, no low-pass and an infinitesimal step, fusion is MaxEnt
+// goal inference: the same probabilities as the independent `bayes` implementation.
+TEST(Fusion, ReducesToMaxEntInferenceWithTheCuesOff) {
+  FusionConfig c;
+  c.position_tau = 0.0;
+  c.step = 1e-12;
+  c.hazard_per_m = c.hazard_per_s = 0.0;
+  c.w_heading = c.w_axis = c.w_near = 0.0;
+  c.kappa_axis = 0.0;
+  c.beta = 25.0;
+  auto fusion = makeFusion(c);
+  auto bayes = makeBayes(BayesConfig{25.0});
+  const Trial t = straightReach(kObjects, 1, 100.0, 1.5, 0.0, 0.001, 3);
+  for (std::size_t upto : {10u, 60u, 150u}) {
+    Trial prefix = t;
+    prefix.t.resize(upto);
+    prefix.ee_position.resize(upto);
+    prefix.goal.resize(upto);
+    prefix.object_position.resize(upto * kObjects.size());
+    const auto a = finalProbabilities(*fusion, prefix);
+    const auto b = finalProbabilities(*bayes, prefix);
+    for (std::size_t k = 0; k < a.size(); ++k) EXPECT_NEAR(a[k], b[k], 1e-9) << "row " << upto << " object " << k;
+  }
+}
+
+TEST(Fusion, SameEvidenceAtAnySampleRateAndSpeed) {
+  auto fusion = makeFusion();
+  const auto fast = finalProbabilities(*fusion, straightReach(kObjects, 2, 200.0, 1.0));
+  const auto slow = finalProbabilities(*fusion, straightReach(kObjects, 2, 10.0, 30.0));
+  EXPECT_GT(fast[2], 0.9);
+  for (std::size_t k = 0; k < fast.size(); ++k) EXPECT_NEAR(fast[k], slow[k], 0.03) << k;
+}
+
+TEST(Fusion, StandingStillWithSensorNoiseAddsNoEvidence) {
+  // Reach half-way toward object 0, then stand for 40 s with 2 mm position noise.
+  auto fusion = makeFusion();
+  Trial t = straightReach(kObjects, 0, 100.0, 1.0);
+  const auto after_reach = finalProbabilities(*fusion, t);
+  Trial still = straightReach(kObjects, 0, 100.0, 1.0, 40.0, 0.002, 5);
+  const auto after_wait = finalProbabilities(*fusion, still);
+  EXPECT_EQ(std::max_element(after_wait.begin(), after_wait.end()) - after_wait.begin(), 0);
+  EXPECT_GT(after_wait[0], 0.8);
+  EXPECT_NEAR(after_wait[0], after_reach[0], 0.1);
+  // The HMM baseline, whose evidence comes per second, drifts in the same wait.
+  auto hmm = makeHmm();
+  EXPECT_GT(std::abs(finalProbabilities(*hmm, still)[0] - finalProbabilities(*hmm, t)[0]), 0.0);
+}
+
+TEST(Fusion, FollowsAChangeOfMind) {
+  // Toward object 0 for 15 cm, then to object 2.
+  Trial a = straightReach(kObjects, 0, 100.0, 1.0);
+  const Eigen::Vector3d mid = a.ee_position[40];
+  Trial t;
+  t.num_objects = static_cast<int>(kObjects.size());
+  for (int i = 0; i <= 40; ++i) {
+    t.t.push_back(a.t[static_cast<std::size_t>(i)]);
+    t.ee_position.push_back(a.ee_position[static_cast<std::size_t>(i)]);
+    t.goal.push_back(0);
+    for (const auto& o : kObjects) t.object_position.push_back(o);
+  }
+  for (int i = 1; i <= 150; ++i) {
+    const double s = i / 150.0, mj = s * s * s * (10 - 15 * s + 6 * s * s);
+    t.t.push_back(0.4 + i / 100.0);
+    t.ee_position.push_back(mid + mj * (kObjects[2] + Eigen::Vector3d(0, 0, 0.02) - mid));
+    t.goal.push_back(2);
+    for (const auto& o : kObjects) t.object_position.push_back(o);
+  }
+  auto fusion = makeFusion();
+  const TrialScore s = evaluateTrial(*fusion, t);
+  EXPECT_EQ(s.goal_changes, 1);
+  ASSERT_EQ(s.switch_latencies.size(), 1u);
+  EXPECT_LT(s.switch_latencies[0], 1.0);
+  EXPECT_LE(s.switches, 3);
+}
+
+TEST(Fusion, AWristThatPointsElsewhereDoesNotOverrideTheMotion) {
+  // The axis stays on object 3 the whole reach to object 1.
+  Trial t = straightReach(kObjects, 1, 100.0, 1.5, 0.3);
+  t.has_orientation = true;
+  for (std::size_t r = 0; r < t.rows(); ++r)
+    t.ee_orientation.push_back(Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), kObjects[3] - t.ee_position[0]));
+  auto fusion = makeFusion();
+  const auto p = finalProbabilities(*fusion, t);
+  EXPECT_EQ(std::max_element(p.begin(), p.end()) - p.begin(), 1);
+  EXPECT_GT(evaluateTrial(*fusion, t).tpr, 0.6);
+  auto angle = makeAngle();
+  EXPECT_LT(evaluateTrial(*angle, t).tpr, 0.1);  // the angle rule is fooled
+}
+
+TEST(Fusion, AnInformativeWristMakesItEarlier) {
+  // The axis points at the goal from the first sample: fusion is right earlier with it than without.
+  Trial t = straightReach(kObjects, 2, 100.0, 2.0);
+  Trial with = t;
+  with.has_orientation = true;
+  for (std::size_t r = 0; r < t.rows(); ++r)
+    with.ee_orientation.push_back(Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), kObjects[2] - t.ee_position[r]));
+  auto fusion = makeFusion();
+  EvaluationConfig ec;
+  ec.window = 1;
+  const TrialScore plain = evaluateTrial(*fusion, t, ec), axis = evaluateTrial(*fusion, with, ec);
+  EXPECT_GT(axis.tpr, plain.tpr);
+  EXPECT_LT(axis.earliness, plain.earliness);
+}
+
+TEST(Baselines, AngleAndHeadingRules) {
+  const Trial t = straightReach(kObjects, 0, 100.0, 1.0);
+  auto heading = makeHeading();
+  const auto ph = finalProbabilities(*heading, t);  // the last heading is held when the hand stops
+  EXPECT_EQ(std::max_element(ph.begin(), ph.end()) - ph.begin(), 0);
+  auto angle = makeAngle();
+  double probs[4];
+  angle->reset(4);
+  Sample s;
+  s.ee = Eigen::Vector3d(0.2, 0, 0.3);
+  s.objects = kObjects.data();
+  s.count = 4;
+  EXPECT_FALSE(angle->update(s, probs));  // no orientation: not applicable
+  EXPECT_DOUBLE_EQ(probs[0], 0.25);
+  s.has_rotation = true;
+  s.rotation = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), kObjects[3] - s.ee);
+  EXPECT_TRUE(angle->update(s, probs));
+  EXPECT_GT(probs[3], 0.9);
+}
+
+TEST(GoalFilter, SmoothsAFlickeringScorerIntoFewSwitches) {
+  // A scorer that is right 70 % of the samples, at random, and otherwise picks another object.
+  class Flicker final : public Predictor {
+   public:
+    std::string name() const override { return "flicker"; }
+    void reset(int n) override { n_ = n; }
+    bool update(const Sample&, double* p) noexcept override {
+      const int pick = rng_.bernoulli(0.7) ? 0 : 1 + rng_.index(n_ - 1);
+      for (int k = 0; k < n_; ++k) p[k] = k == pick ? 0.7 : 0.3 / (n_ - 1);
+      return true;
+    }
+
+   private:
+    Rng rng_{9};
+    int n_{1};
+  };
+  const Trial t = straightReach(kObjects, 0, 100.0, 3.0);
+  Flicker raw;
+  auto filtered = makeGoalFilter(std::make_unique<Flicker>(), {}, 4);
+  EXPECT_EQ(filtered->name(), "flicker+filter");
+  const TrialScore a = evaluateTrial(raw, t), b = evaluateTrial(*filtered, t);
+  EXPECT_GT(a.switches, 20);
+  EXPECT_LE(b.switches, 2);
+  EXPECT_GT(b.tpr, 0.95);
+}
+
+TEST(Fusion, InvalidInputGivesUniformAndRecovers) {
+  auto fusion = makeFusion();
+  fusion->reset(4);
+  double p[4];
+  Sample s;
+  s.objects = kObjects.data();
+  s.count = 4;
+  s.ee = Eigen::Vector3d(std::nan(""), 0, 0);
+  EXPECT_FALSE(fusion->update(s, p));
+  EXPECT_DOUBLE_EQ(p[2], 0.25);
+  s.ee = Eigen::Vector3d(0.2, 0, 0.3);
+  s.t = std::nan("");
+  EXPECT_TRUE(fusion->update(s, p));
+  double sum = 0;
+  for (double x : p) sum += x;
+  EXPECT_NEAR(sum, 1.0, 1e-12);
+}
