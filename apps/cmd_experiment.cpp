@@ -61,6 +61,48 @@ double sd(const std::vector<double>& v) {
   return v.size() > 1 ? std::sqrt(s / static_cast<double>(v.size() - 1)) : 0.0;
 }
 
+struct OnlineScore {
+  long scored{0}, right{0};
+  [[nodiscard]] double tpr() const { return scored ? static_cast<double>(right) / static_cast<double>(scored) : 0.0; }
+};
+
+// TPR over normalised time: each trial's scored rows split into `bins` equal spans of its
+// duration, the share of right rows per span, averaged over spans and trials. A faster
+// (guided) trial has fewer of the easy rows near the goal; this does not weigh them by count.
+double normalisedTpr(intent::Predictor& p, const std::vector<Trial>& trials, int bins = 10) {
+  double sum = 0;
+  int counted = 0;
+  for (const auto& raw : trials) {
+    const Trial t = resampleTrial(raw, 100.0);
+    const int n = t.num_objects;
+    p.reset(n);
+    intent::GoalEstimator estimator(intent::kRuntimeGoalEstimate);
+    std::vector<double> probs(static_cast<std::size_t>(n));
+    std::vector<Eigen::Vector3d> objects(static_cast<std::size_t>(n));
+    std::vector<int> right(static_cast<std::size_t>(bins)), rows(static_cast<std::size_t>(bins));
+    const std::size_t first = 39;
+    if (t.rows() <= first + 1) continue;
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      for (int k = 0; k < n; ++k) objects[static_cast<std::size_t>(k)] = t.object(r, k);
+      intent::Sample s{t.t[r], t.ee_position[r], t.has_orientation ? t.ee_orientation[r] : Eigen::Quaterniond::Identity(),
+                       t.has_orientation, objects.data(), n};
+      p.update(s, probs.data());
+      const int g = estimator.update(probs.data(), n);
+      if (r < first || t.goal[r] < 0) continue;
+      const auto bin = std::min<std::size_t>(static_cast<std::size_t>(bins) - 1,
+                                             (r - first) * static_cast<std::size_t>(bins) / (t.rows() - first));
+      ++rows[bin];
+      right[bin] += g == t.goal[r] ? 1 : 0;
+    }
+    for (int b = 0; b < bins; ++b)
+      if (rows[static_cast<std::size_t>(b)] > 0) {
+        sum += static_cast<double>(right[static_cast<std::size_t>(b)]) / rows[static_cast<std::size_t>(b)];
+        ++counted;
+      }
+  }
+  return counted ? sum / counted : 0.0;
+}
+
 }  // namespace
 
 int runCompletionTime(const ExperimentOptions& o) {
@@ -73,8 +115,8 @@ int runCompletionTime(const ExperimentOptions& o) {
   std::string md = fmt::format(
       "# Completion time with and without guidance\n\nScene `{}`, {} trials per operator, seed {}, field `{}`. Same seeded "
       "operators in both conditions; only the handle force differs.\n\n"
-      "| operator | no guidance [s] | guidance [s] | change | trials reached (no / with) | TPR (no / with) "
-      "|\n|---|---|---|---|---|---|\n",
+      "| operator | no guidance [s] | guidance [s] | change | trials reached (no / with) | TPR (no / with) | TPR over "
+      "normalised time (no / with) | online TPR (no / with) |\n|---|---|---|---|---|---|---|---|\n",
       o.scene, o.trials, o.seed, o.field);
   report::Figure fig(2);
   ProgressBar bar("completion-time", static_cast<std::size_t>(2 * o.trials), "trial pairs", o.progress);
@@ -83,32 +125,53 @@ int runCompletionTime(const ExperimentOptions& o) {
     std::vector<double> without, with;
     std::vector<Trial> trials_without, trials_with;
     int reached_without = 0, reached_with = 0;
+    OnlineScore online_without, online_with;
     for (int i = 0; i < o.trials; ++i) {
       const std::uint64_t seed = sim::trialSeed(o.seed, i);
       Rng rng(seed);
       const sim::SceneSpec scene = sim::makeScene(o.scene, rng);
       const int goal = i % static_cast<int>(scene.objects.size());
       sim::SimConfig cfg;
-      const auto a = sim::runTrial(scene, profile, goal, seed, cfg);
-      runtime::SharedControlConfig sc;
-      sc.shaping.device_to_robot = cfg.mapping.device_to_robot;
-      sc.shaping.gain = o.gain;
-      sc.field = o.field == "harmonic" ? runtime::Field::Harmonic : runtime::Field::Potential;
-      runtime::SharedControl control(makePredictor(o, static_cast<int>(scene.objects.size()), used), sc,
-                                     static_cast<int>(scene.objects.size()));
-      control.reset(static_cast<int>(scene.objects.size()));
-      std::vector<Object> start_objects;
-      scene.objectsAt(0.0, start_objects);
-      control.setScene(start_objects);  // harmonic: fields of the scene at its start
-      std::vector<Eigen::Vector3d> centres;
-      const double dt = 1.0 / cfg.device_rate;
-      const sim::ForceSource guidance = [&](const sim::HandleState& s) {
-        control.setEePose(s.t, s.ee.position, s.ee.orientation);
-        centres.resize(s.objects->size());
-        for (std::size_t k = 0; k < centres.size(); ++k) centres[k] = (*s.objects)[k].center;
-        return control.step(s.t, dt, centres.data(), static_cast<int>(centres.size()), true).force;
+      // The same shared control runs in both conditions (gain 0 without guidance: it predicts
+      // online but pushes nothing, so the hand reproduces the plain trial exactly).
+      const int n_objects = static_cast<int>(scene.objects.size());
+      auto runWith = [&](double gain, OnlineScore& online) {
+        runtime::SharedControlConfig sc;
+        sc.shaping.device_to_robot = cfg.mapping.device_to_robot;
+        sc.shaping.gain = gain;
+        sc.field = o.field == "harmonic" ? runtime::Field::Harmonic : runtime::Field::Potential;
+        runtime::SharedControl control(makePredictor(o, n_objects, used), sc, n_objects);
+        control.reset(n_objects);
+        std::vector<Object> start_objects;
+        scene.objectsAt(0.0, start_objects);
+        control.setScene(start_objects);  // harmonic: fields of the scene at its start
+        std::vector<Eigen::Vector3d> centres;
+        std::vector<std::pair<double, int>> predicted;  // (t, goal) at each guidance step
+        const double dt = 1.0 / cfg.device_rate;
+        const sim::ForceSource source = [&](const sim::HandleState& s) {
+          control.setEePose(s.t, s.ee.position, s.ee.orientation);
+          centres.resize(s.objects->size());
+          for (std::size_t k = 0; k < centres.size(); ++k) centres[k] = (*s.objects)[k].center;
+          const Eigen::Vector3d f = control.step(s.t, dt, centres.data(), static_cast<int>(centres.size()), true).force;
+          predicted.emplace_back(s.t, control.prediction().goal);
+          return f;
+        };
+        auto result = sim::runTrial(scene, profile, goal, seed, cfg, source);
+        // Online TPR: the runtime's own goal against the operator's, from the first 0.39 s on (the windowed
+        // methods' first full window).
+        const Trial& tr = result.trial;
+        for (const auto& [t, g] : predicted) {
+          if (t < tr.t.front() + 0.39) continue;
+          const auto it = std::upper_bound(tr.t.begin(), tr.t.end(), t);
+          const std::size_t row = it == tr.t.begin() ? 0 : static_cast<std::size_t>(it - tr.t.begin() - 1);
+          if (tr.goal[row] < 0) continue;
+          ++online.scored;
+          online.right += g == tr.goal[row] ? 1 : 0;
+        }
+        return result;
       };
-      const auto b = sim::runTrial(scene, profile, goal, seed, cfg, guidance);
+      const auto a = runWith(0.0, online_without);
+      const auto b = runWith(o.gain, online_with);
       without.push_back(a.duration);
       with.push_back(b.duration);
       trials_without.push_back(a.trial);
@@ -127,12 +190,21 @@ int runCompletionTime(const ExperimentOptions& o) {
       std::string unused;
       auto p = makePredictor(o, kMaxObjectsInScenes, unused);
       summary["tpr"][profile_name] = {{"guidance", intent::evaluateMethod(*p, trials_with).tpr_pooled},
-                                      {"no_guidance", intent::evaluateMethod(*p, trials_without).tpr_pooled}};
+                                      {"no_guidance", intent::evaluateMethod(*p, trials_without).tpr_pooled},
+                                      {"guidance_normalised_time", normalisedTpr(*p, trials_with)},
+                                      {"no_guidance_normalised_time", normalisedTpr(*p, trials_without)},
+                                      {"guidance_online", online_with.tpr()},
+                                      {"no_guidance_online", online_without.tpr()}};
     }
-    md += fmt::format("| {} | {:.2f} ± {:.2f} | {:.2f} ± {:.2f} | {:+.1f}% | {} / {} | {:.1f}% / {:.1f}% |\n", profile_name,
-                      mean(without), sd(without), mean(with), sd(with), 100.0 * (mean(with) / mean(without) - 1.0),
-                      reached_without, reached_with, 100 * summary["tpr"][profile_name]["no_guidance"].get<double>(),
-                      100 * summary["tpr"][profile_name]["guidance"].get<double>());
+    const auto& tpr = summary["tpr"][profile_name];
+    md += fmt::format(
+        "| {} | {:.2f} ± {:.2f} | {:.2f} ± {:.2f} | {:+.1f}% | {} / {} | {:.1f}% / {:.1f}% | {:.1f}% / {:.1f}% | {:.1f}% / "
+        "{:.1f}% |\n",
+                      profile_name, mean(without), sd(without), mean(with), sd(with),
+                      100.0 * (mean(with) / mean(without) - 1.0), reached_without, reached_with,
+                      100 * tpr["no_guidance"].get<double>(), 100 * tpr["guidance"].get<double>(),
+                      100 * tpr["no_guidance_normalised_time"].get<double>(), 100 * tpr["guidance_normalised_time"].get<double>(),
+                      100 * online_without.tpr(), 100 * online_with.tpr());
     report::Panel p(fmt::format("{}: completion time per trial", profile_name), "without guidance [s]", "with guidance [s]");
     report::Series pts;
     pts.markers = true;

@@ -88,9 +88,9 @@ std::vector<intent::FusionConfig> fusionGrid() {
   std::vector<intent::FusionConfig> grid;
   for (double beta : {40.0, 80.0, 160.0})
     for (double hazard : {2.0, 4.0, 8.0})
-      for (double wh : {0.0, 1.0})
+      for (double wh : {1.0})
         for (double wa : {0.0, 5.0})
-          for (double wn : {0.5, 1.0, 2.0}) {
+          for (double wn : {1.0, 2.0}) {
             intent::FusionConfig c;
             c.beta = beta;
             c.hazard_per_m = hazard;
@@ -168,6 +168,10 @@ int runGeneralization(const ExperimentOptions& o) {
     gen.tick();
   }
   gen.finish();
+  // Resampled once to the model rate (what evaluation would do for every method and grid point).
+  for (auto& f : families)
+    for (auto* suite : {&f.train, &f.mixed, &f.static4})
+      for (auto& t : *suite) t = resampleTrial(t, 100.0);
 
   const bool have_models = fs::exists(fs::path(shippedModel(true))) && fs::exists(fs::path(shippedModel(false)));
   std::unique_ptr<intent::IntentModel> ee_model, heading_model;

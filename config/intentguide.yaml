@@ -8,15 +8,15 @@ intent:
   fusion:                     # Bayes goal filter, intent/predictor.hpp FusionConfig
     position_tau_s: 0.05        # causal low-pass of the EE position
     step_m: 0.005               # evidence every this much path
-    beta_per_m: 80             # rationality on the progress toward each object
-    hazard_per_m: 4            # change-of-mind rate per metre of path
+    beta_per_m: 160             # rationality on the progress toward each object
+    hazard_per_m: 2            # change-of-mind rate per metre of path
     hazard_per_s: 0.02         # and per second
     w_heading: 1               # heading of the last step
     heading_fade_s: 0.5        # heading cue fades after the hand stops
     kappa_axis_per_m: 50        # EE axis concentration of an informative wrist
     axis_prior: 0.5            # prior that the wrist points at the goal
     w_axis: 5                  # EE axis in the score, times P(informative)^3
-    w_near: 1                  # proximity, -w ln(d + near_m)
+    w_near: 2                  # proximity, -w ln(d + near_m)
     near_m: 0.02
 estimate:
   cap: 0.99                   # top goal probability cap

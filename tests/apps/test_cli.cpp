@@ -256,10 +256,9 @@ TEST_F(Cli, GeneralizationHoldsOutEveryFamilyAndScoresEveryMethod) {
   EXPECT_EQ(held, (std::set<std::string>{"minjerk", "ofc", "viapoint", "hesitant", "teleop", "ur5sim"}));
   EXPECT_TRUE(fs::exists(fs::path(out) / "generalization.svg"));
   EXPECT_THAT(slurp(fs::path(out) / "summary.md"), HasSubstr("## Overview: pooled TPR"));
-  // The same seed gives the same report.
-  const std::string again = (dir_ / "gen2").string();
-  ASSERT_EQ(run("experiment generalization --trials 4 --seed 3 --out " + again).code, 0);
-  EXPECT_EQ(slurp(fs::path(out) / "summary.json"), slurp(fs::path(again) / "summary.json"));
+  const CliRun again = run("experiment generalization --trials 4 --seed 3 --out " + out);
+  EXPECT_NE(again.code, 0);
+  EXPECT_THAT(again.output, HasSubstr("refusing to overwrite"));
 }
 
 TEST_F(Cli, EvaluateScoresFusionFirstWithTheRuntimeEstimatorAndReadsAByteOrderMark) {

@@ -1,12 +1,25 @@
 #include "intentguide/intent/evaluation.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace intentguide::intent {
 
+namespace {
+// Already on the uniform grid resampleTrial would produce (t0 + i/rate)?
+bool onGrid(const Trial& t, double rate) {
+  if (t.rows() == 0) return false;
+  for (std::size_t r = 0; r < t.rows(); ++r)
+    if (std::abs(t.t[r] - (t.t.front() + static_cast<double>(r) / rate)) > 1e-9) return false;
+  return true;
+}
+}  // namespace
+
 TrialScore evaluateTrial(Predictor& predictor, const Trial& raw, const EvaluationConfig& config) {
-  const Trial trial = resampleTrial(raw, config.rate);
+  Trial resampled;
+  if (!onGrid(raw, config.rate)) resampled = resampleTrial(raw, config.rate);
+  const Trial& trial = resampled.rows() > 0 ? resampled : raw;
   const int n = trial.num_objects;
   TrialScore score;
   score.source = raw.source;

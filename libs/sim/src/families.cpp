@@ -382,7 +382,10 @@ Trial generateFamilyTrial(const FamilyTrialOptions& o, std::uint64_t seed) {
     for (int i = 0; i < dwell; ++i) truth.push(truth.p.back(), truth.goal.back());
   }
   // Wrist.
-  const Wrist wrist = static_cast<Wrist>(rng.index(3));
+  // Half the operators aim the tool at the goal (people orient a grasp toward the object while
+  // reaching); a quarter lag behind the motion, a quarter never turn the wrist.
+  const double wrist_draw = rng.uniform();
+  const Wrist wrist = wrist_draw < 0.5 ? Wrist::Lead : (wrist_draw < 0.75 ? Wrist::Lag : Wrist::Fixed);
   const double el = rng.uniform(0.5, 1.5), az = rng.uniform(-0.7, 0.7);
   const Vector3d a0 = Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), -std::sin(el)).normalized();
   const double roll = rng.uniform(-kPi, kPi);

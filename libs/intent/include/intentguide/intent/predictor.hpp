@@ -95,15 +95,15 @@ struct HeadingConfig {
 struct FusionConfig {
   double position_tau{0.05};  ///< s, causal low-pass of the EE position
   double step{0.005};         ///< m, spatial evidence step
-  double beta{80.0};          ///< 1/m, rationality on the progress toward each object
-  double hazard_per_m{4.0};   ///< 1/m of path, change-of-mind rate
+  double beta{160.0};         ///< 1/m, rationality on the progress toward each object
+  double hazard_per_m{2.0};   ///< 1/m of path, change-of-mind rate
   double hazard_per_s{0.02};  ///< 1/s
   double w_heading{1.0};      ///< weight of cos(last step's heading → k)
   double heading_fade{0.5};   ///< s, the heading cue fades linearly to 0 this long after the last step
   double kappa_axis{50.0};    ///< 1/m of path: concentration of an informative wrist's axis on the goal
   double axis_prior{0.5};     ///< prior probability that the wrist points at the goal
   double w_axis{5.0};         ///< weight of cos(EE axis → k) in the reported score, times P(informative wrist)³
-  double w_near{1.0};         ///< weight of −ln(d_k + near_m)
+  double w_near{2.0};         ///< weight of −ln(d_k + near_m)
   double near_m{0.02};        ///< m
 };
 

@@ -22,8 +22,9 @@
 //               before moving, then strokes of 20–55 % of the remaining distance with a
 //               heading error, separated by clutch pauses in which the arm stands still;
 //               trials of 4–60 s (a last stroke when 60 s pass).
-// Wrist (EE axis = tool z): Lead (turns to the goal within 0.2–0.5 s of onset), Lag (turns
-// part-way toward the motion direction with a 1–3 s time constant), Fixed (never turns).
+// Wrist (EE axis = tool z), drawn per trial: Lead, half the trials (turns to the goal within
+// 0.2–0.5 s of onset), Lag, a quarter (turns part-way toward the motion direction with a 1–3 s
+// time constant), Fixed, a quarter (never turns).
 // Changes of mind: the goal switches at 25–60 % of the reach; the new reach is superposed
 // on the aborted one (velocity blend), or the controller takes the new target (Ofc, Teleop).
 #include <cstdint>
