@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -90,6 +91,28 @@ void addBench(CLI::App& app, Registry& registry) {
     j["bound_n7_us"] = 2.0 * macs / (peak * 1e3);
     j["engine_vs_bound_n7"] = j["intent_n7_us"].get<double>() / j["bound_n7_us"].get<double>();
     if (j.contains("torch_n7_us")) j["torch_over_engine_n7"] = j["torch_n7_us"].get<double>() / j["intent_n7_us"].get<double>();
+    // The shipped method (fusion) on 7 objects, one prediction, against the LSTM window forward
+    // measured above in the same run; and its share of one core at the 10 ms prediction period.
+    {
+      auto fusion = intent::makeFusion();
+      fusion->reset(7);
+      std::vector<Eigen::Vector3d> objects(7);
+      for (int k = 0; k < 7; ++k) objects[static_cast<std::size_t>(k)] = Eigen::Vector3d(0.5 + 0.02 * k, -0.3 + 0.1 * k, 0.05);
+      double probs[7];
+      double t = 0.0;
+      j["fusion_n7_us"] = medianMicros(std::max(1000, opt->reps * 10), [&] {
+        t += 0.01;
+        intent::Sample s;
+        s.t = t;
+        s.ee = Eigen::Vector3d(0.25 + 0.002 * std::fmod(t, 10.0), 0.1, 0.3);  // 2 mm per sample: an evidence step each
+        s.has_rotation = true;
+        s.objects = objects.data();
+        s.count = 7;
+        (void)fusion->update(s, probs);
+      });
+      j["lstm_over_fusion_n7"] = j["intent_n7_us"].get<double>() / j["fusion_n7_us"].get<double>();
+      j["fusion_core_share_at_10ms"] = j["fusion_n7_us"].get<double>() / 1e4;
+    }
     // One guidance update (fault checks, dual-phase force, shaping), single-threaded.
     {
       runtime::GuidanceStage g(runtime::SharedControlConfig{});

@@ -75,25 +75,18 @@ double normalisedTpr(intent::Predictor& p, const std::vector<Trial>& trials, int
   for (const auto& raw : trials) {
     const Trial t = resampleTrial(raw, 100.0);
     const int n = t.num_objects;
-    p.reset(n);
     intent::GoalEstimator estimator(intent::kRuntimeGoalEstimate);
-    std::vector<double> probs(static_cast<std::size_t>(n));
-    std::vector<Eigen::Vector3d> objects(static_cast<std::size_t>(n));
     std::vector<int> right(static_cast<std::size_t>(bins)), rows(static_cast<std::size_t>(bins));
     const std::size_t first = 39;
     if (t.rows() <= first + 1) continue;
-    for (std::size_t r = 0; r < t.rows(); ++r) {
-      for (int k = 0; k < n; ++k) objects[static_cast<std::size_t>(k)] = t.object(r, k);
-      intent::Sample s{t.t[r], t.ee_position[r], t.has_orientation ? t.ee_orientation[r] : Eigen::Quaterniond::Identity(),
-                       t.has_orientation, objects.data(), n};
-      p.update(s, probs.data());
-      const int g = estimator.update(probs.data(), n);
-      if (r < first || t.goal[r] < 0) continue;
+    intent::replayTrial(p, t, [&](std::size_t r, double* probs) {
+      const int g = estimator.update(probs, n);
+      if (r < first || t.goal[r] < 0) return;
       const auto bin = std::min<std::size_t>(static_cast<std::size_t>(bins) - 1,
                                              (r - first) * static_cast<std::size_t>(bins) / (t.rows() - first));
       ++rows[bin];
       right[bin] += g == t.goal[r] ? 1 : 0;
-    }
+    });
     for (int b = 0; b < bins; ++b)
       if (rows[static_cast<std::size_t>(b)] > 0) {
         sum += static_cast<double>(right[static_cast<std::size_t>(b)]) / rows[static_cast<std::size_t>(b)];
@@ -152,7 +145,7 @@ int runCompletionTime(const ExperimentOptions& o) {
           control.setEePose(s.t, s.ee.position, s.ee.orientation);
           centres.resize(s.objects->size());
           for (std::size_t k = 0; k < centres.size(); ++k) centres[k] = (*s.objects)[k].center;
-          const Eigen::Vector3d f = control.step(s.t, dt, centres.data(), static_cast<int>(centres.size()), true).force;
+          Eigen::Vector3d f = control.step(s.t, dt, centres.data(), static_cast<int>(centres.size()), true).force;
           predicted.emplace_back(s.t, control.prediction().goal);
           return f;
         };
@@ -200,11 +193,10 @@ int runCompletionTime(const ExperimentOptions& o) {
     md += fmt::format(
         "| {} | {:.2f} ± {:.2f} | {:.2f} ± {:.2f} | {:+.1f}% | {} / {} | {:.1f}% / {:.1f}% | {:.1f}% / {:.1f}% | {:.1f}% / "
         "{:.1f}% |\n",
-                      profile_name, mean(without), sd(without), mean(with), sd(with),
-                      100.0 * (mean(with) / mean(without) - 1.0), reached_without, reached_with,
-                      100 * tpr["no_guidance"].get<double>(), 100 * tpr["guidance"].get<double>(),
-                      100 * tpr["no_guidance_normalised_time"].get<double>(), 100 * tpr["guidance_normalised_time"].get<double>(),
-                      100 * online_without.tpr(), 100 * online_with.tpr());
+        profile_name, mean(without), sd(without), mean(with), sd(with), 100.0 * (mean(with) / mean(without) - 1.0),
+        reached_without, reached_with, 100 * tpr["no_guidance"].get<double>(), 100 * tpr["guidance"].get<double>(),
+        100 * tpr["no_guidance_normalised_time"].get<double>(), 100 * tpr["guidance_normalised_time"].get<double>(),
+        100 * online_without.tpr(), 100 * online_with.tpr());
     report::Panel p(fmt::format("{}: completion time per trial", profile_name), "without guidance [s]", "with guidance [s]");
     report::Series pts;
     pts.markers = true;

@@ -103,8 +103,8 @@ std::vector<intent::FusionConfig> fusionGrid() {
 }
 
 std::string describe(const intent::FusionConfig& c) {
-  return fmt::format("beta {:g}/m, hazard {:g}/m, w_heading {:g}, w_axis {:g}, w_near {:g}", c.beta, c.hazard_per_m,
-                     c.w_heading, c.w_axis, c.w_near);
+  return fmt::format("beta {:g}/m, hazard {:g}/m, w_heading {:g}, w_axis {:g}, w_near {:g}", c.beta, c.hazard_per_m, c.w_heading,
+                     c.w_axis, c.w_near);
 }
 
 // The grid point that scores best on `train` (mean objective over the families given).
@@ -114,7 +114,8 @@ intent::FusionConfig selectFusion(const std::vector<const std::vector<Trial>*>& 
   intent::FusionConfig chosen;
   for (const auto& c : grid) {
     double sum = 0;
-    for (const auto* trials : train) sum += objective(pool("fusion", score([&](bool) { return intent::makeFusion(c); }, *trials)));
+    for (const auto* trials : train)
+      sum += objective(pool("fusion", score([&](bool) { return intent::makeFusion(c); }, *trials)));
     if (sum > best) best = sum, chosen = c;
   }
   return chosen;
@@ -184,8 +185,8 @@ int runGeneralization(const ExperimentOptions& o) {
     return std::make_unique<intent::LstmPredictor>(orientation ? *ee_model : *heading_model, kMax);
   };
 
-  nlohmann::ordered_json summary{{"experiment", "generalization"}, {"seed", o.seed}, {"trials_per_suite", n_test},
-                                 {"training_trials_per_family", n_train}};
+  nlohmann::ordered_json summary{
+      {"experiment", "generalization"}, {"seed", o.seed}, {"trials_per_suite", n_test}, {"training_trials_per_family", n_train}};
   summary["folds"] = nlohmann::ordered_json::array();
   std::string md = fmt::format(
       "# Generalization: leave one operator family out\n\n"
@@ -205,14 +206,17 @@ int runGeneralization(const ExperimentOptions& o) {
   ProgressBar bar("folds", families.size(), "folds", o.progress);
   for (std::size_t held = 0; held < families.size(); ++held) {
     std::vector<const std::vector<Trial>*> train;
+    train.reserve(families.size());
     for (std::size_t j = 0; j < families.size(); ++j)
       if (j != held) train.push_back(&families[j].train);
     const intent::FusionConfig chosen = selectFusion(train);
     nlohmann::ordered_json fold{{"held_out", families[held].name}, {"fusion_selected", describe(chosen)}};
     fold["suites"] = nlohmann::ordered_json::array();
     md += fmt::format("## held out: {}\n\nfusion selected on the others: {}\n\n", families[held].name, describe(chosen));
-    md += "| suite | method | TPR pooled | earliness [s] | switches/trial | steady switches | changes followed | follow latency [s] |\n"
-          "|---|---|---|---|---|---|---|---|\n";
+    md +=
+        "| suite | method | TPR pooled | earliness [s] | switches/trial | steady switches | changes followed | follow latency "
+        "[s] |\n"
+        "|---|---|---|---|---|---|---|---|\n";
     for (const auto& [suite_name, trials] :
          {std::pair{std::string("mixed"), &families[held].mixed}, std::pair{std::string("static4"), &families[held].static4}}) {
       std::vector<std::pair<std::string, std::vector<intent::TrialScore>>> rows;
@@ -248,9 +252,9 @@ int runGeneralization(const ExperimentOptions& o) {
                                     {"goal_changes_followed", p.followed},
                                     {"follow_latency_median_s", p.latency_median}});
         const bool bold = m == "fusion" ? p.tpr >= best_other : p.tpr >= best_other && p.tpr > tpr_table[key]["fusion"];
-        md += fmt::format("| {} | {} | {}{:.1f}%{} | {:.2f} | {:.2f} | {:.2f} | {} / {} | {} |\n", suite_name, m, bold ? "**" : "",
-                          100 * p.tpr, bold ? "**" : "", p.earliness, p.switches, p.switches_steady, p.followed, p.changes,
-                          p.followed ? fmt::format("{:.2f}", p.latency_median) : "-");
+        md += fmt::format("| {} | {} | {}{:.1f}%{} | {:.2f} | {:.2f} | {:.2f} | {} / {} | {} |\n", suite_name, m,
+                          bold ? "**" : "", 100 * p.tpr, bold ? "**" : "", p.earliness, p.switches, p.switches_steady, p.followed,
+                          p.changes, p.followed ? fmt::format("{:.2f}", p.latency_median) : "-");
       }
       fold["suites"].push_back(suite);
     }
@@ -261,6 +265,7 @@ int runGeneralization(const ExperimentOptions& o) {
   bar.finish();
   // Overview table and the parameters selected on every family (what ships).
   std::vector<const std::vector<Trial>*> all;
+  all.reserve(families.size());
   for (const auto& f : families) all.push_back(&f.train);
   const intent::FusionConfig on_all = selectFusion(all);
   summary["fusion_selected_on_all_families"] = describe(on_all);
@@ -294,8 +299,8 @@ int runGeneralization(const ExperimentOptions& o) {
   for (std::size_t m = 0; m < method_order.size(); ++m) {
     for (std::size_t s = 0; s < suite_order.size(); ++s) {
       const double x0 = static_cast<double>(s) - 0.4 + width * static_cast<double>(m);
-      panel.rect(x0, 0, x0 + width * 0.9, 100 * tpr_table[suite_order[s]][method_order[m]], report::paletteColor(static_cast<int>(m)),
-                 s == 0 ? method_order[m] : std::string());
+      panel.rect(x0, 0, x0 + width * 0.9, 100 * tpr_table[suite_order[s]][method_order[m]],
+                 report::paletteColor(static_cast<int>(m)), s == 0 ? method_order[m] : std::string());
     }
   }
   for (std::size_t s = 0; s < suite_order.size(); ++s) panel.text(static_cast<double>(s) - 0.4, 3, suite_order[s]);

@@ -31,23 +31,12 @@ report::Panel probabilityPanel(intent::Predictor& p, const Trial& raw, const std
     s[static_cast<std::size_t>(k)].label = fmt::format("object {}", k);
     s[static_cast<std::size_t>(k)].color = report::paletteColor(k);
   }
-  p.reset(n);
-  std::vector<double> probs(static_cast<std::size_t>(n));
-  std::vector<Eigen::Vector3d> objs(static_cast<std::size_t>(n));
-  for (std::size_t r = 0; r < t.rows(); ++r) {
-    for (int k = 0; k < n; ++k) objs[static_cast<std::size_t>(k)] = t.object(r, k);
-    intent::Sample smp{t.t[r],
-                       t.ee_position[r],
-                       t.has_orientation ? t.ee_orientation[r] : Eigen::Quaterniond::Identity(),
-                       t.has_orientation,
-                       objs.data(),
-                       n};
-    p.update(smp, probs.data());
+  intent::replayTrial(p, t, [&](std::size_t r, const double* probs) {
     for (int k = 0; k < n; ++k) {
       s[static_cast<std::size_t>(k)].x.push_back(t.t[r]);
-      s[static_cast<std::size_t>(k)].y.push_back(probs[static_cast<std::size_t>(k)]);
+      s[static_cast<std::size_t>(k)].y.push_back(probs[k]);
     }
-  }
+  });
   for (auto& x : s) panel.add(std::move(x));
   return panel;
 }

@@ -5,9 +5,9 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "experiments.hpp"
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/trial.hpp"
-#include "experiments.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/report/trial_figure.hpp"
 #include "shipped_models.hpp"
@@ -50,7 +50,8 @@ void addPlot(CLI::App& app, Registry& registry) {
         throw InputError(opt->model, 0, "--model", "model uses the EE-axis feature but the trial has no orientation", "option");
       if (wants("lstm")) predictors.push_back(std::make_unique<intent::LstmPredictor>(m, t.num_objects));
       if (wants("lstm+filter"))
-        predictors.push_back(intent::makeGoalFilter(std::make_unique<intent::LstmPredictor>(m, t.num_objects), {}, t.num_objects));
+        predictors.push_back(
+            intent::makeGoalFilter(std::make_unique<intent::LstmPredictor>(m, t.num_objects), {}, t.num_objects));
     }
     if (wants("bayes")) predictors.push_back(intent::makeBayes());
     if (wants("hmm")) predictors.push_back(intent::makeHmm());

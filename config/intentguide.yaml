@@ -28,6 +28,11 @@ potential:
   sigma_m: 0.15
   threshold_m: 0.5             # dual_phase switch distance
   goal_radius_m: 0.01          # force tapers to zero inside
+agreement:                    # pull scaled by how far the operator's own motion heads to the predicted goal
+  enabled: true
+  min_cos: 0.5                # cos of the angle at which the pull is zero
+  tau_s: 0.1                  # velocity low-pass
+  speed_m_per_s: 0.02         # slower: no gating
 field: potential              # potential (straight to the goal) | harmonic (around the other objects, no local minima)
 harmonic:                     # grid for field: harmonic, solved when a scene is set
   workspace_min_m: [0, -0.7, 0]

@@ -54,10 +54,12 @@ TEST(TrialCsv, AcceptsAUtf8ByteOrderMarkBeforeTheFirstLine) {
   EXPECT_EQ(with_bom.meta("scene").value_or(""), "unit");
   EXPECT_EQ(with_bom.ee_position, plain.ee_position);
   // Header first (no metadata line), as a spreadsheet writes it.
-  const Trial header_first = parseTrialCsv(std::string("\xEF\xBB\xBF") + kHeader + "0,0.1,0.2,0.3,0,0,0,1,0,0.5,0,0.05,0.5,0.3,0.05\n", "bom2.csv");
+  const Trial header_first =
+      parseTrialCsv(std::string("\xEF\xBB\xBF") + kHeader + "0,0.1,0.2,0.3,0,0,0,1,0,0.5,0,0.05,0.5,0.3,0.05\n", "bom2.csv");
   EXPECT_EQ(header_first.rows(), 1u);
   // Only at the very start: a BOM inside the header is still an unknown column.
-  EXPECT_THAT(parseError(std::string("t,ee_x,\xEF\xBB\xBF" "ee_y,ee_z,goal,obj0_x,obj0_y,obj0_z\n0,0,0,0,0,1,1,1\n")),
+  EXPECT_THAT(parseError(std::string("t,ee_x,\xEF\xBB\xBF"
+                                     "ee_y,ee_z,goal,obj0_x,obj0_y,obj0_z\n0,0,0,0,0,1,1,1\n")),
               HasSubstr("column 'ee_y': missing required column in header"));
 }
 

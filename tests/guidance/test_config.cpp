@@ -78,7 +78,8 @@ TEST(RuntimeConfig, IntentSectionSelectsTheMethodAndFusionParameters) {
   const RuntimeConfig back = parseRuntimeConfig(formatRuntimeConfig(c), "back.yaml");
   EXPECT_EQ(back.intent.method, IntentMethod::Lstm);
   EXPECT_DOUBLE_EQ(back.intent.fusion.beta, 12.5);
-  EXPECT_THAT(err("intent:\n  method: oracle\n"), AllOf(HasSubstr("cfg.yaml:2"), HasSubstr("'intent.method'"), HasSubstr("fusion or lstm")));
+  EXPECT_THAT(err("intent:\n  method: oracle\n"),
+              AllOf(HasSubstr("cfg.yaml:2"), HasSubstr("'intent.method'"), HasSubstr("fusion or lstm")));
   EXPECT_THAT(err("intent:\n  fusion:\n    beta: 3\n"), AllOf(HasSubstr("'intent.fusion.beta'"), HasSubstr("unknown key")));
   EXPECT_THAT(err("intent:\n  fusion:\n    axis_prior: 2\n"), HasSubstr("out of range"));
   // The factory: fusion needs nothing, lstm needs a model.

@@ -152,3 +152,39 @@ TEST(SharedControl, HarmonicFieldSteersAroundTheObjectInTheWay) {
   EXPECT_GT(around.x(), 0.0) << around.transpose();                         // still toward the goal's side
   EXPECT_LT(around.normalized().dot(to_goal), 0.95) << around.transpose();  // but not through the obstacle
 }
+
+// Agreement gating: a prediction of object 0 pulls an operator heading there, not one who
+// turns away toward object 1, and a standing operator is pulled as without gating.
+TEST(SharedControl, AgreementGatingPullsOnlyAnOperatorHeadingToTheGoal) {
+  Fixture f;
+  InputSnapshot in;
+  in.count = 3;
+  std::copy(f.objects.begin(), f.objects.end(), in.objects);
+  in.clutch = true;
+  PredictionResult p;
+  p.count = 3;
+  p.goal = 0;
+  p.probabilities[0] = 0.8;
+  p.probabilities[1] = p.probabilities[2] = 0.1;
+  auto drive = [&](const SharedControlConfig& config, const Eigen::Vector3d& from, const Eigen::Vector3d& velocity,
+                   double seconds) {
+    GuidanceStage g(config);
+    double force = 0;
+    for (double t = 0; t < seconds; t += 1e-3) {
+      in.ee_position = from + velocity * t;
+      in.ee_stamp = p.stamp = t;
+      force = g.guide(t, 1e-3, in, p).force.norm();
+    }
+    return force;
+  };
+  const Eigen::Vector3d start(0.3, 0.05, 0.2);
+  const double toward = drive(f.config(), start, 0.1 * (f.objects[0] - start).normalized(), 0.3);
+  const double away = drive(f.config(), start, 0.1 * (f.objects[1] - start).normalized(), 0.3);
+  const double still = drive(f.config(), start, Eigen::Vector3d::Zero(), 0.3);
+  EXPECT_GT(toward, 0.5);
+  EXPECT_LT(away, 1e-9);
+  EXPECT_GT(still, 0.5);
+  SharedControlConfig off = f.config();
+  off.agreement_gating = false;
+  EXPECT_GT(drive(off, start, 0.1 * (f.objects[1] - start).normalized(), 0.3), 0.5);
+}

@@ -129,7 +129,7 @@ TEST(Fusion, FollowsAChangeOfMind) {
   EXPECT_EQ(s.goal_changes, 1);
   ASSERT_EQ(s.switch_latencies.size(), 1u);
   EXPECT_LT(s.switch_latencies[0], 1.0);
-  EXPECT_LE(s.switches, 3);
+  EXPECT_LE(s.switches, 4);  // the second path sweeps past object 1 on its way to object 2
 }
 
 TEST(Fusion, AWristThatPointsElsewhereDoesNotOverrideTheMotion) {

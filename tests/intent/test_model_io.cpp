@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <H5Cpp.h>
+#include <sys/resource.h>
 
 #include <chrono>
 #include <filesystem>
@@ -173,6 +174,9 @@ TEST(KerasImport, BadFilesGiveClearErrors) {
   fs::remove_all(dir);
 }
 
+// Under AddressSanitizer (the asan preset) an allocation past the bound must fail as malloc does.
+extern "C" const char* __asan_default_options() { return "allocator_may_return_null=1"; }
+
 // ../shared/data/regressions/keras-oom-4k.h5: 4,179 bytes that made HDF5 allocate 2.1 GB and
 // take 16 s inside H5Aexists before failing (found by fuzz_keras with another seed).
 TEST(KerasImport, CraftedFileIsRefusedWithinTheMemoryAndTimeBound) {
@@ -208,4 +212,20 @@ TEST(KerasImport, BoundedImportGivesTheSameModelAndTheSameErrorsAsInProcess) {
   }
   EXPECT_FALSE(bounded_msg.empty());
   EXPECT_EQ(bounded_msg, direct_msg);
+}
+
+TEST(KerasImport, InProcessBoundRefusesTheCraftedFileAndRestoresTheLimit) {
+  rlimit before{};
+  ASSERT_EQ(getrlimit(RLIMIT_AS, &before), 0);
+  KerasImportOptions o;
+  o.memory_limit_mb = 256;
+  o.isolation = KerasIsolation::InProcess;
+  const std::string path = std::string(INTENTGUIDE_SHARED_DATA) + "/regressions/keras-oom-4k.h5";
+  EXPECT_THAT([&] { (void)importKeras(path, o); },
+              ::testing::ThrowsMessage<InputError>(AllOf(HasSubstr("keras-oom-4k.h5"), HasSubstr("256 MiB"))));
+  rlimit after{};
+  ASSERT_EQ(getrlimit(RLIMIT_AS, &after), 0);
+  EXPECT_EQ(after.rlim_cur, before.rlim_cur);
+  // A real model imports under the same bound.
+  EXPECT_NO_THROW((void)importKeras(kDl4j + "lstm_functional_tf_keras_2.h5", o));
 }

@@ -24,10 +24,7 @@ TrialScore evaluateTrial(Predictor& predictor, const Trial& raw, const Evaluatio
   TrialScore score;
   score.source = raw.source;
   score.duration = trial.t.back() - trial.t.front();
-  predictor.reset(n);
   GoalEstimator estimator(config.estimate);
-  std::vector<double> probs(static_cast<std::size_t>(n));
-  std::vector<Eigen::Vector3d> objects(static_cast<std::size_t>(n));
   double last_wrong = -1.0;  // time of the last wrong scored row
   bool any_scored = false;
   double change_at = -1.0, right_since = -1.0;  // the open goal change, and since when the prediction is right
@@ -35,17 +32,8 @@ TrialScore evaluateTrial(Predictor& predictor, const Trial& raw, const Evaluatio
     if (change_at >= 0.0 && right_since >= 0.0) score.switch_latencies.push_back(right_since - change_at);
     change_at = right_since = -1.0;
   };
-  for (std::size_t r = 0; r < trial.rows(); ++r) {
-    for (int k = 0; k < n; ++k) objects[static_cast<std::size_t>(k)] = trial.object(r, k);
-    Sample s;
-    s.t = trial.t[r];
-    s.ee = trial.ee_position[r];
-    s.has_rotation = trial.has_orientation;
-    if (trial.has_orientation) s.rotation = trial.ee_orientation[r];
-    s.objects = objects.data();
-    s.count = n;
-    predictor.update(s, probs.data());
-    const int predicted = estimator.update(probs.data(), n);
+  replayTrial(predictor, trial, [&](std::size_t r, double* probs) {
+    const int predicted = estimator.update(probs, n);
     if (r > 0 && trial.goal[r] >= 0 && trial.goal[r - 1] >= 0 && trial.goal[r] != trial.goal[r - 1]) {
       closeChange();
       ++score.goal_changes;
@@ -57,7 +45,7 @@ TrialScore evaluateTrial(Predictor& predictor, const Trial& raw, const Evaluatio
       else if (right_since < 0.0)
         right_since = trial.t[r];
     }
-    if (static_cast<int>(r) < config.window - 1 || trial.goal[r] < 0) continue;
+    if (static_cast<int>(r) < config.window - 1 || trial.goal[r] < 0) return;
     any_scored = true;
     ++score.scored_rows;
     if (predicted == trial.goal[r]) {
@@ -65,7 +53,7 @@ TrialScore evaluateTrial(Predictor& predictor, const Trial& raw, const Evaluatio
     } else {
       last_wrong = trial.t[r];
     }
-  }
+  });
   closeChange();
   score.switches = estimator.switches();
   score.tpr = score.scored_rows > 0 ? static_cast<double>(score.correct_rows) / score.scored_rows : 0.0;

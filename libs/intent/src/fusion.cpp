@@ -13,6 +13,12 @@ using detail::softmaxInPlace;
 using detail::uniform;
 using detail::validSample;
 
+// The angle rules: p_k ∝ exp(−∠(direction, object k − ee) / scale).
+void angleRule(const Eigen::Vector3d& direction, const Sample& s, double scale, double* p) noexcept {
+  for (int k = 0; k < s.count; ++k) p[k] = -angleBetween(direction, s.objects[k] - s.ee) / scale;
+  softmaxInPlace(p, s.count);
+}
+
 // Interval since the last sample, bounded (first sample, stamps going back, long gaps).
 double stepTime(double& last_t, double t) noexcept {
   if (!std::isfinite(t)) return 0.0;
@@ -31,9 +37,7 @@ class Angle final : public Predictor {
       uniform(p, std::max(n_, 1));
       return false;
     }
-    const Eigen::Vector3d axis = s.rotation * Eigen::Vector3d::UnitZ();
-    for (int k = 0; k < n_; ++k) p[k] = -angleBetween(axis, s.objects[k] - s.ee) / c_.scale;
-    softmaxInPlace(p, n_);
+    angleRule(s.rotation * Eigen::Vector3d::UnitZ(), s, c_.scale, p);
     return true;
   }
 
@@ -65,8 +69,7 @@ class Heading final : public Predictor {
       uniform(p, n_);
       return false;
     }
-    for (int k = 0; k < n_; ++k) p[k] = -angleBetween(heading_, s.objects[k] - s.ee) / c_.scale;
-    softmaxInPlace(p, n_);
+    angleRule(heading_, s, c_.scale, p);
     return true;
   }
 
@@ -88,8 +91,8 @@ class Fusion final : public Predictor {
     const double ln_n = std::log(static_cast<double>(std::max(n, 1)));
     belief_.assign(2 * static_cast<std::size_t>(std::max(n, 0)), 0.0);
     for (int k = 0; k < n; ++k) {
-      belief_[static_cast<std::size_t>(k)] = std::log(1.0 - prior) - ln_n;
-      belief_[static_cast<std::size_t>(n + k)] = std::log(prior) - ln_n;
+      uninformativeAt(k) = std::log(1.0 - prior) - ln_n;
+      informativeAt(k) = std::log(prior) - ln_n;
     }
     last_t_ = -1e18;
     started_ = false;
@@ -128,9 +131,8 @@ class Fusion final : public Predictor {
       }
       for (int k = 0; k < n_; ++k) {
         const double progress = c_.beta * ((s.objects[k] - anchor_).norm() - (s.objects[k] - filtered_).norm());
-        belief_[static_cast<std::size_t>(k)] += progress - (use_axis ? ln_n : 0.0);  // uninformative: axis uniform
-        belief_[static_cast<std::size_t>(n_ + k)] +=
-            progress + (use_axis ? kappa * cosTo(axis, s.objects[k] - filtered_) - ln_z : 0.0);
+        uninformativeAt(k) += progress - (use_axis ? ln_n : 0.0);  // uninformative: axis uniform
+        informativeAt(k) += progress + (use_axis ? kappa * cosTo(axis, s.objects[k] - filtered_) - ln_z : 0.0);
       }
       normalise();
       heading_ = moved / len;
@@ -143,16 +145,15 @@ class Fusion final : public Predictor {
     if (s.has_rotation && c_.w_axis != 0) {
       double total = 0;
       for (int k = 0; k < n_; ++k) {
-        const double b1 = std::exp(belief_[static_cast<std::size_t>(n_ + k)]);
+        const double b1 = std::exp(informativeAt(k));
         informative += b1;
-        total += b1 + std::exp(belief_[static_cast<std::size_t>(k)]);
+        total += b1 + std::exp(uninformativeAt(k));
       }
       informative = total > 0 ? c_.w_axis * std::pow(informative / total, 3.0) : 0.0;
     }
     for (int k = 0; k < n_; ++k) {
       const Eigen::Vector3d rel = s.objects[k] - filtered_;
-      const double marginal =
-          std::exp(belief_[static_cast<std::size_t>(k)]) + std::exp(belief_[static_cast<std::size_t>(n_ + k)]);
+      const double marginal = std::exp(uninformativeAt(k)) + std::exp(informativeAt(k));
       double score = std::log(std::max(marginal, 1e-300)) - c_.w_near * std::log(rel.norm() + c_.near_m);
       if (heading_w > 0) score += heading_w * cosTo(heading_, rel);
       if (informative > 0) score += informative * cosTo(axis, rel);
@@ -163,6 +164,9 @@ class Fusion final : public Predictor {
   }
 
  private:
+  // log P(goal k, wrist uninformative) and log P(goal k, wrist informative).
+  double& uninformativeAt(int k) noexcept { return belief_[static_cast<std::size_t>(k)]; }
+  double& informativeAt(int k) noexcept { return belief_[static_cast<std::size_t>(n_) + static_cast<std::size_t>(k)]; }
   static double cosTo(const Eigen::Vector3d& unit, const Eigen::Vector3d& rel) noexcept {
     const double d = rel.norm();
     return d > 1e-9 ? unit.dot(rel) / d : 0.0;

@@ -11,11 +11,11 @@
 #include <cerrno>
 #include <cmath>
 #include <csignal>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <new>
 #include <nlohmann/json.hpp>
+#include <system_error>
 
 #include "intentguide/core/error.hpp"
 
@@ -120,14 +120,14 @@ std::string childAnswer(const std::string& path, const KerasImportOptions& optio
 
 IntentModel importBounded(const std::string& path, const KerasImportOptions& options) {
   int fds[2];
-  if (::pipe(fds) != 0) throw std::runtime_error(std::string("import-keras: pipe: ") + std::strerror(errno));
+  if (::pipe(fds) != 0) throw std::runtime_error("import-keras: pipe: " + std::generic_category().message(errno));
   const std::size_t limit = options.memory_limit_mb * 1024 * 1024;
   const std::size_t base = mappedBytes();
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(fds[0]);
     ::close(fds[1]);
-    throw std::runtime_error(std::string("import-keras: fork: ") + std::strerror(errno));
+    throw std::runtime_error("import-keras: fork: " + std::generic_category().message(errno));
   }
   if (pid == 0) {
     ::close(fds[0]);
@@ -157,11 +157,12 @@ IntentModel importBounded(const std::string& path, const KerasImportOptions& opt
   }
   const std::string bounds = fmt::format("(bounds: {} MiB of memory, {:g} s)", options.memory_limit_mb, options.time_limit_s);
   if (WIFSIGNALED(status) && WTERMSIG(status) == SIGALRM)
-    throw InputError(path, 0, "", "the import took longer than its time limit " + bounds + "; the file is not a sane Keras model");
-  if (answer.empty() || answer[0] == 'O' || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw InputError(path, 0, "",
-                     "the import ran out of its memory limit " + bounds +
-                         " inside HDF5: sizes in the file are not those of a Keras model");
+                     "the import took longer than its time limit " + bounds + "; the file is not a sane Keras model");
+  if (answer.empty() || answer[0] == 'O' || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw InputError(
+        path, 0, "",
+        "the import ran out of its memory limit " + bounds + " inside HDF5: sizes in the file are not those of a Keras model");
   if (answer[0] == 'M') return parseModel(answer.substr(1), path);
   std::vector<std::string> parts;
   std::size_t at = 1;
@@ -179,11 +180,47 @@ IntentModel importBounded(const std::string& path, const KerasImportOptions& opt
                    parts[3]);
 }
 
+// Lowers this process's soft address-space limit to the mapped size + `extra` bytes for its
+// lifetime (the soft limit may be raised back up to the hard one by any process).
+class AddressSpaceLimit {
+ public:
+  explicit AddressSpaceLimit(std::size_t extra) {
+    const std::size_t base = mappedBytes();
+    if (base == 0 || ::getrlimit(RLIMIT_AS, &saved_) != 0) return;
+    rlimit lower = saved_;
+    const rlim_t want = base + extra;
+    if (lower.rlim_cur != RLIM_INFINITY && lower.rlim_cur <= want) return;
+    lower.rlim_cur = want;
+    active_ = ::setrlimit(RLIMIT_AS, &lower) == 0;
+  }
+  ~AddressSpaceLimit() {
+    if (active_) ::setrlimit(RLIMIT_AS, &saved_);
+  }
+  AddressSpaceLimit(const AddressSpaceLimit&) = delete;
+  AddressSpaceLimit& operator=(const AddressSpaceLimit&) = delete;
+
+ private:
+  rlimit saved_{};
+  bool active_{false};
+};
+
 }  // namespace
 
 IntentModel importKeras(const std::string& path, const KerasImportOptions& options) {
-  if (options.memory_limit_mb == 0 || options.time_limit_s <= 0) return importInProcess(path, options);
-  return importBounded(path, options);
+  if (options.memory_limit_mb == 0) return importInProcess(path, options);
+  if (options.isolation == KerasIsolation::ChildProcess && options.time_limit_s > 0) return importBounded(path, options);
+  try {
+    const AddressSpaceLimit limit(options.memory_limit_mb * 1024 * 1024);
+    return importInProcess(path, options);
+  } catch (const InputError& e) {
+    if (!e.message().starts_with("HDF5 error")) throw;
+    throw InputError(e.file(), e.line(), e.column(),
+                     e.message() + fmt::format(" (bound: {} MiB of memory); a size in the file beyond the bound fails like this",
+                                               options.memory_limit_mb),
+                     e.label());
+  } catch (const std::bad_alloc&) {
+    throw InputError(path, 0, "", fmt::format("the import ran out of its memory limit ({} MiB)", options.memory_limit_mb));
+  }
 }
 
 namespace {

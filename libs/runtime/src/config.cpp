@@ -41,19 +41,22 @@ RuntimeConfig parseRuntimeConfig(const std::string& yaml, const std::string& sou
                  {"fusion", [&](const YAML::Node& m, const std::string& q) {
                     r.section(
                         m, q,
-                        {{"position_tau_s", [&](const YAML::Node& x, const std::string& y) { f.position_tau = r.number(x, y, 0.0, 2.0); }},
+                        {{"position_tau_s",
+                          [&](const YAML::Node& x, const std::string& y) { f.position_tau = r.number(x, y, 0.0, 2.0); }},
                          {"step_m", [&](const YAML::Node& x, const std::string& y) { f.step = r.number(x, y, 1e-4, 0.1); }},
                          {"beta_per_m", [&](const YAML::Node& x, const std::string& y) { f.beta = r.number(x, y, 0.0, 1e4); }},
                          {"hazard_per_m",
                           [&](const YAML::Node& x, const std::string& y) { f.hazard_per_m = r.number(x, y, 0.0, 1e3); }},
                          {"hazard_per_s",
                           [&](const YAML::Node& x, const std::string& y) { f.hazard_per_s = r.number(x, y, 0.0, 1e3); }},
-                         {"w_heading", [&](const YAML::Node& x, const std::string& y) { f.w_heading = r.number(x, y, 0.0, 100.0); }},
+                         {"w_heading",
+                          [&](const YAML::Node& x, const std::string& y) { f.w_heading = r.number(x, y, 0.0, 100.0); }},
                          {"heading_fade_s",
                           [&](const YAML::Node& x, const std::string& y) { f.heading_fade = r.number(x, y, 1e-3, 60.0); }},
                          {"kappa_axis_per_m",
                           [&](const YAML::Node& x, const std::string& y) { f.kappa_axis = r.number(x, y, 0.0, 1e4); }},
-                         {"axis_prior", [&](const YAML::Node& x, const std::string& y) { f.axis_prior = r.number(x, y, 0.0, 1.0); }},
+                         {"axis_prior",
+                          [&](const YAML::Node& x, const std::string& y) { f.axis_prior = r.number(x, y, 0.0, 1.0); }},
                          {"w_axis", [&](const YAML::Node& x, const std::string& y) { f.w_axis = r.number(x, y, 0.0, 100.0); }},
                          {"w_near", [&](const YAML::Node& x, const std::string& y) { f.w_near = r.number(x, y, 0.0, 100.0); }},
                          {"near_m", [&](const YAML::Node& x, const std::string& y) { f.near_m = r.number(x, y, 1e-4, 1.0); }}});
@@ -85,6 +88,16 @@ RuntimeConfig parseRuntimeConfig(const std::string& yaml, const std::string& sou
                  {"threshold_m", [&](const YAML::Node& m, const std::string& q) { p.threshold = r.number(m, q, 1e-3, 10.0); }},
                  {"goal_radius_m",
                   [&](const YAML::Node& m, const std::string& q) { p.goal_radius = r.number(m, q, 0.0, 0.5); }}});
+          }},
+         {"agreement",
+          [&](const YAML::Node& n, const std::string& k) {
+            r.section(
+                n, k,
+                {{"enabled", [&](const YAML::Node& m, const std::string& q) { s.agreement_gating = r.boolean(m, q); }},
+                 {"min_cos", [&](const YAML::Node& m, const std::string& q) { s.agreement_cos = r.number(m, q, -1.0, 0.99); }},
+                 {"tau_s", [&](const YAML::Node& m, const std::string& q) { s.agreement_tau = r.number(m, q, 1e-3, 2.0); }},
+                 {"speed_m_per_s",
+                  [&](const YAML::Node& m, const std::string& q) { s.agreement_speed = r.number(m, q, 0.0, 2.0); }}});
           }},
          {"field",
           [&](const YAML::Node& n, const std::string& k) {
@@ -199,6 +212,11 @@ std::string formatRuntimeConfig(const RuntimeConfig& c) {
       "  sigma_m: {:g}\n  threshold_m: {:g}             # dual_phase switch distance\n  goal_radius_m: {:g}          # force "
       "tapers to zero inside\n",
       s.potential.sigma, s.potential.threshold, s.potential.goal_radius);
+  y += fmt::format(
+      "agreement:                    # pull scaled by how far the operator's own motion heads to the predicted goal\n"
+      "  enabled: {}\n  min_cos: {:g}                # cos of the angle at which the pull is zero\n"
+      "  tau_s: {:g}                  # velocity low-pass\n  speed_m_per_s: {:g}         # slower: no gating\n",
+      s.agreement_gating, s.agreement_cos, s.agreement_tau, s.agreement_speed);
   const auto& h = s.harmonic;
   y += fmt::format(
       "field: {}              # potential (straight to the goal) | harmonic (around the other objects, no local minima)\n"

@@ -60,6 +60,8 @@ GuidanceStage::GuidanceStage(const SharedControlConfig& config) : config_(config
 void GuidanceStage::reset() {
   shaper_.reset();
   out_ = {};
+  has_last_ = false;
+  velocity_.setZero();
 }
 
 const ControlOutput& GuidanceStage::guide(double t, double dt, const InputSnapshot& in, const PredictionResult& p) noexcept {
@@ -76,6 +78,11 @@ const ControlOutput& GuidanceStage::guide(double t, double dt, const InputSnapsh
     fault = Fault::StalePrediction;
   else if (!in.clutch)
     fault = Fault::ClutchReleased;
+  if (in.ee_position.allFinite() && dt > 0) {
+    if (has_last_) velocity_ += dt / (config_.agreement_tau + dt) * ((in.ee_position - last_ee_) / dt - velocity_);
+    last_ee_ = in.ee_position;
+    has_last_ = true;
+  }
   Eigen::Vector3d world = Eigen::Vector3d::Zero();
   out_.goal = p.goal;
   out_.confidence = 0.0;
@@ -87,6 +94,12 @@ const ControlOutput& GuidanceStage::guide(double t, double dt, const InputSnapsh
     for (int k = 0; k < in.count; ++k)
       if (k != p.goal) world += guidance::repulsiveForce(config_.repulsion, in.ee_position, in.objects[k]);
     out_.confidence = p.probabilities[p.goal];
+    const Eigen::Vector3d to_goal = in.objects[p.goal] - in.ee_position;
+    const double speed = velocity_.norm();
+    if (config_.agreement_gating && speed > config_.agreement_speed && to_goal.norm() > 1e-6) {
+      const double c = velocity_.dot(to_goal) / (speed * to_goal.norm());
+      world *= std::clamp((c - config_.agreement_cos) / (1.0 - config_.agreement_cos), 0.0, 1.0);
+    }
   }
   shaper_.step(world, in.ee_rotation, out_.confidence, std::max(in.count, 1), fault == Fault::None, dt);
   out_.force = shaper_.command();

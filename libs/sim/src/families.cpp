@@ -51,7 +51,8 @@ SceneLayout makeLayout(Rng& rng, int n, bool moving) {
   double spacing = rng.uniform(0.08, 0.40);
   const bool clusters = rng.bernoulli(0.3);
   const bool heights = rng.bernoulli(0.35);
-  Vector3d centres[2] = {{rng.uniform(0.4, 0.7), rng.uniform(-0.3, 0.0), 0.0}, {rng.uniform(0.4, 0.7), rng.uniform(0.0, 0.3), 0.0}};
+  Vector3d centres[2] = {{rng.uniform(0.4, 0.7), rng.uniform(-0.3, 0.0), 0.0},
+                         {rng.uniform(0.4, 0.7), rng.uniform(0.0, 0.3), 0.0}};
   for (int attempt = 0; static_cast<int>(s.objects0.size()) < n; ++attempt) {
     if (attempt > 300) {  // does not fit: tighten the spacing and start over
       spacing = std::max(0.08, spacing * 0.85);
@@ -184,8 +185,7 @@ int otherGoal(Rng& rng, int n, int current) {
 
 // MinJerk, ViaPoint, Hesitant: planned strokes; a change of mind superposes the new stroke on
 // the aborted one (velocity blend over 0.2-0.35 s), then a correction closes what is left.
-void planned(Family f, const SceneLayout& scene, int goal, double change_frac, Rng& rng, const Operator& op,
-             Truth& out) {
+void planned(Family f, const SceneLayout& scene, int goal, double change_frac, Rng& rng, const Operator& op, Truth& out) {
   const double reach_t = fittsDuration((scene.approach(goal, 0) - scene.start).norm(), op.fitts_b, op.speed);
   auto a = planStroke(f, scene.start, scene.approach(goal, reach_t), scene, goal, 0.0, rng, op);
   int g = goal;
@@ -202,8 +202,8 @@ void planned(Family f, const SceneLayout& scene, int goal, double change_frac, R
     const Vector3d here = out.p.back();
     const double t0 = out.time();
     const double tb = fittsDuration((scene.approach(g, t0) - here).norm(), op.fitts_b, op.speed);
-    const auto b = planStroke(f == Family::Hesitant ? Family::MinJerk : f, here, scene.approach(g, t0 + tb), scene, g, t0,
-                              rng, op);
+    const auto b =
+        planStroke(f == Family::Hesitant ? Family::MinJerk : f, here, scene.approach(g, t0 + tb), scene, g, t0, rng, op);
     const double blend = rng.uniform(0.2, 0.35);
     Vector3d x = here;
     for (std::size_t i = 1; i < b.size(); ++i) {
@@ -281,9 +281,9 @@ void ofc(const SceneLayout& scene, int goal, double change_frac, Rng& rng, const
 
 // Slow clutch teleoperation: a long pause, then strokes and clutch pauses.
 void teleop(const SceneLayout& scene, int goal, double change_frac, Rng& rng, Truth& out) {
-  const double v = rng.uniform(0.02, 0.07);             // m/s stroke speed
-  const double heading_sd = rng.uniform(0.25, 0.5);     // rad
-  const double pause_max = rng.uniform(1.0, 4.0);       // s
+  const double v = rng.uniform(0.02, 0.07);          // m/s stroke speed
+  const double heading_sd = rng.uniform(0.25, 0.5);  // rad
+  const double pause_max = rng.uniform(1.0, 4.0);    // s
   int g = goal;
   out.push(scene.start, g);
   auto hold = [&](double seconds) {
@@ -317,7 +317,8 @@ void teleop(const SceneLayout& scene, int goal, double change_frac, Rng& rng, Tr
 }
 
 Eigen::Quaterniond axisToQuaternion(const Vector3d& axis, double roll) {
-  return Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), axis) * Eigen::Quaterniond(Eigen::AngleAxisd(roll, Vector3d::UnitZ()));
+  return Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), axis) *
+         Eigen::Quaterniond(Eigen::AngleAxisd(roll, Vector3d::UnitZ()));
 }
 
 }  // namespace
@@ -443,7 +444,8 @@ Trial generateFamilyTrial(const FamilyTrialOptions& o, std::uint64_t seed) {
       const Vector3d ax = ((1 - w) * axis[i0] + w * axis[i1]).normalized();
       const Vector3d noise_axis = Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized();
       trial.ee_orientation.push_back(
-          (Eigen::Quaterniond(Eigen::AngleAxisd(rng.normal(0.0, sc.orientation_noise_rad), noise_axis)) * axisToQuaternion(ax, roll))
+          (Eigen::Quaterniond(Eigen::AngleAxisd(rng.normal(0.0, sc.orientation_noise_rad), noise_axis)) *
+           axisToQuaternion(ax, roll))
               .normalized());
     }
     const int g = truth.goal[i0];
@@ -464,8 +466,8 @@ Trial generateFamilyTrial(const FamilyTrialOptions& o, std::uint64_t seed) {
   trial.setMeta("sensor", fmt::format("rate {:.1f} Hz, jitter {:.2f}, drop {:.3f}, noise {:.1f} mm, drift {:.1f} mm/sqrt(s), "
                                       "orientation {:.1f} deg, objects {:.1f} mm, flicker {:.3f}, position only {}",
                                       sc.rate_hz, sc.jitter, sc.drop_probability, sc.position_noise_m * 1e3,
-                                      sc.drift_m_per_sqrt_s * 1e3, sc.orientation_noise_rad * 180 / kPi,
-                                      sc.object_noise_m * 1e3, sc.flicker_probability, sc.position_only));
+                                      sc.drift_m_per_sqrt_s * 1e3, sc.orientation_noise_rad * 180 / kPi, sc.object_noise_m * 1e3,
+                                      sc.flicker_probability, sc.position_only));
   trial.checkConsistent();
   return trial;
 }

@@ -9,8 +9,8 @@
 namespace intentguide::intent {
 
 struct EvaluationConfig {
-  double rate{100.0};  ///< trials are resampled to this rate first
-  int window{40};      ///< rows are scored from the first full window on (sample window−1)
+  double rate{100.0};                                 ///< trials are resampled to this rate first
+  int window{40};                                     ///< rows are scored from the first full window on (sample window−1)
   GoalEstimateConfig estimate{kRuntimeGoalEstimate};  ///< the runtime's settings, so scores are what guidance sees
 };
 
@@ -39,6 +39,28 @@ struct MethodScore {
   double switch_latency_median_s{0.0};  ///< median over the followed changes (0 when none)
   std::vector<TrialScore> per_trial;
 };
+
+/// Runs `predictor` causally over `trial` as it is (no resampling), from reset(): after each
+/// row, `visit(row, probs)` with the row's probabilities (num_objects values).
+template <class Visit>
+void replayTrial(Predictor& predictor, const Trial& trial, Visit&& visit) {
+  const int n = trial.num_objects;
+  predictor.reset(n);
+  std::vector<double> probs(static_cast<std::size_t>(n));
+  std::vector<Eigen::Vector3d> objects(static_cast<std::size_t>(n));
+  for (std::size_t r = 0; r < trial.rows(); ++r) {
+    for (int k = 0; k < n; ++k) objects[static_cast<std::size_t>(k)] = trial.object(r, k);
+    Sample s;
+    s.t = trial.t[r];
+    s.ee = trial.ee_position[r];
+    s.has_rotation = trial.has_orientation;
+    if (trial.has_orientation) s.rotation = trial.ee_orientation[r];
+    s.objects = objects.data();
+    s.count = n;
+    predictor.update(s, probs.data());
+    visit(r, probs.data());
+  }
+}
 
 /// Runs `predictor` causally over `trial` (resampled to config.rate).
 [[nodiscard]] TrialScore evaluateTrial(Predictor& predictor, const Trial& trial, const EvaluationConfig& config = {});

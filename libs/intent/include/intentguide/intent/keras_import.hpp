@@ -10,6 +10,11 @@
 
 namespace intentguide::intent {
 
+/// Where the bounded import runs: a child process (memory and time bounded, the default), or
+/// this process with its address space bounded for the call (no time bound; for fuzzing and
+/// callers that cannot fork: the soft RLIMIT_AS is process-wide while it runs).
+enum class KerasIsolation { ChildProcess, InProcess };
+
 struct KerasImportOptions {
   int window{0};       ///< 0: from the model's input shape (or 40 when unspecified)
   double rate{100.0};  ///< Hz the model expects
@@ -21,6 +26,7 @@ struct KerasImportOptions {
   /// either: import in this process, unbounded.
   std::size_t memory_limit_mb{512};
   double time_limit_s{10.0};
+  KerasIsolation isolation{KerasIsolation::ChildProcess};
 };
 
 /// Reads `path`; throws InputError naming the file and, where known, the layer or key, and

@@ -89,7 +89,8 @@ struct HeadingConfig {
 ///  - the reported score adds cues that are not accumulated: the heading of the last step
 ///    (w_heading·cos θ_k, fading over `heading_fade` s once the hand stops), the EE axis as the
 ///    angle rule reads it, weighted by the posterior that the wrist is informative
-///    (w_axis·P(informative)³·cos θ_k: a wrist that merely follows the motion is not trusted), and proximity (−w_near·ln(d_k + near_m)).
+///    (w_axis·P(informative)³·cos θ_k: a wrist that merely follows the motion is not trusted), and proximity (−w_near·ln(d_k +
+///    near_m)).
 /// With hazards, κ and weights 0 it is MaxEnt inference on the low-pass path. Defaults are the
 /// values `intentguide experiment generalization` selects on held-out operator families.
 struct FusionConfig {

@@ -31,6 +31,15 @@ struct SharedControlConfig {
   guidance::ShapingConfig shaping{};
   Field field{Field::Potential};
   guidance::HarmonicConfig harmonic{};  ///< grid for Field::Harmonic
+  /// Agreement gating: the pull is scaled by how far the operator's own motion heads to the
+  /// predicted goal, clamp((cos θ − agreement_cos)/(1 − agreement_cos), 0, 1), θ between the
+  /// low-pass EE velocity (agreement_tau) and the direction to the goal; full while slower
+  /// than agreement_speed. An operator going elsewhere is not pulled toward an early wrong
+  /// guess, so the guidance cannot steer the motion that the predictor then reads as evidence.
+  bool agreement_gating{true};
+  double agreement_cos{0.5};     ///< cos θ at and below which the pull is zero (0.5: 60°)
+  double agreement_tau{0.1};     ///< s, velocity low-pass
+  double agreement_speed{0.02};  ///< m/s, below this the motion says nothing: no gating
 };
 
 /// One harmonic field per object of a scene (object k as the goal, the others as obstacles).
@@ -101,6 +110,8 @@ class GuidanceStage {
   guidance::ForceShaper shaper_;
   ControlOutput out_;
   long fault_counts_[6]{};
+  Eigen::Vector3d last_ee_{Eigen::Vector3d::Zero()}, velocity_{Eigen::Vector3d::Zero()};
+  bool has_last_{false};
 };
 
 /// Both halves stepped in one thread, deterministically (simulation, tests).

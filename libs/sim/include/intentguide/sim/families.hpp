@@ -54,9 +54,9 @@ struct SensorConditions {
   double position_noise_m{0.0};    ///< σ of white EE position noise (m)
   double drift_m_per_sqrt_s{0.0};  ///< EE position random walk (m/√s)
   double orientation_noise_rad{0.0};
-  double object_noise_m{0.0};        ///< σ of white object position noise (perception)
-  double flicker_probability{0.0};   ///< per object and sample: a 1–3 cm jump held 2–8 samples
-  bool position_only{false};         ///< no orientation columns
+  double object_noise_m{0.0};       ///< σ of white object position noise (perception)
+  double flicker_probability{0.0};  ///< per object and sample: a 1–3 cm jump held 2–8 samples
+  bool position_only{false};        ///< no orientation columns
 };
 
 /// Randomised sensor conditions across the ranges of real setups: rate 20–200 Hz (log),
@@ -66,10 +66,10 @@ struct SensorConditions {
 
 struct FamilyTrialOptions {
   Family family{Family::MinJerk};
-  int min_objects{3}, max_objects{7};   ///< object count, uniform in [min, max]
+  int min_objects{3}, max_objects{7};  ///< object count, uniform in [min, max]
   double change_of_mind_probability{0.2};
-  double moving_probability{0.2};       ///< objects translate at 1–4 cm/s
-  bool random_sensors{true};            ///< randomSensorConditions(); else `sensors`
+  double moving_probability{0.2};  ///< objects translate at 1–4 cm/s
+  bool random_sensors{true};       ///< randomSensorConditions(); else `sensors`
   SensorConditions sensors{};
 };
 
@@ -78,7 +78,6 @@ struct FamilyTrialOptions {
 [[nodiscard]] Trial generateFamilyTrial(const FamilyTrialOptions& options, std::uint64_t seed);
 
 /// `count` trials from seeds derived from `batch_seed`.
-[[nodiscard]] std::vector<Trial> generateFamilySuite(const FamilyTrialOptions& options, int count,
-                                                     std::uint64_t batch_seed);
+[[nodiscard]] std::vector<Trial> generateFamilySuite(const FamilyTrialOptions& options, int count, std::uint64_t batch_seed);
 
 }  // namespace intentguide::sim
