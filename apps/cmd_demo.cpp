@@ -53,7 +53,10 @@ void addDemo(CLI::App& app, Registry& registry) {
     summary["suites"] = nlohmann::ordered_json::array();
     std::string md =
         "# intentguide demo report\n\nHeld-out simulated trials (seeds never used for training), every method causal.\n"
-        "TPR = share of rows, from the first full 40-sample window on, whose predicted goal is the row's goal.\n\n"
+        "TPR = share of rows, from the first full 40-sample window on, whose predicted goal is the row's goal.\n"
+        "These suites come from the UR5 simulator the shipped LSTMs were trained on (other seeds), so they flatter the "
+        "LSTM; guidance runs `fusion`, the method that leads on operator families never trained on (`intentguide "
+        "experiment generalization`, README).\n\n"
         "| scene | operator | trials | reached | mean time [s] | method | TPR pooled | earliness [s] | switches/trial |\n"
         "|---|---|---|---|---|---|---|---|---|\n";
     fmt::print("{:<9} {:<7} {:>6} {:>8} {:>9}  {:<8} {:>10} {:>13} {:>9}\n", "scene", "operator", "trials", "reached", "time [s]",
