@@ -133,7 +133,7 @@ int runGeneralization(const ExperimentOptions& o) {
   if (fs::exists(out / "summary.json") && !o.force)
     throw InputError(o.out, 0, "--out", "already holds an experiment summary; refusing to overwrite (use --force)", "option");
   fs::create_directories(out);
-  const int n_test = o.trials, n_train = std::max(8, o.trials / 2);
+  const int n_test = o.trials, n_train = std::max(4, o.trials / 2);
 
   // Suites: each generated family, and our UR5 simulator (random scenes, both profiles).
   std::vector<Family> families;
@@ -161,9 +161,9 @@ int runGeneralization(const ExperimentOptions& o) {
         to.insert(to.end(), std::make_move_iterator(t.begin()), std::make_move_iterator(t.end()));
       };
       add(ours.train, "random", n_train / 2);
-      add(ours.mixed, "dynamic", n_test / 4);
-      add(ours.mixed, "objects7", n_test / 4);
-      add(ours.static4, "random", n_test / 2);
+      add(ours.mixed, "dynamic", std::max(1, n_test / 4));
+      add(ours.mixed, "objects7", std::max(1, n_test / 4));
+      add(ours.static4, "random", std::max(1, n_test / 2));
     }
     families.push_back(std::move(ours));
     gen.tick();

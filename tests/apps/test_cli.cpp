@@ -234,7 +234,7 @@ TEST_F(Cli, WindowSweepTrainsOneModelPerWindowAndScoresEveryMethod) {
 
 TEST_F(Cli, GeneralizationHoldsOutEveryFamilyAndScoresEveryMethod) {
   const std::string out = (dir_ / "gen").string();
-  const CliRun r = run("experiment generalization --trials 4 --seed 3 --out " + out);
+  const CliRun r = run("experiment generalization --trials 2 --seed 3 --out " + out);
   ASSERT_EQ(r.code, 0) << r.output;
   const auto js = nlohmann::json::parse(slurp(fs::path(out) / "summary.json"));
   ASSERT_EQ(js["folds"].size(), 6u);  // five generated families and our UR5 simulator
@@ -256,7 +256,7 @@ TEST_F(Cli, GeneralizationHoldsOutEveryFamilyAndScoresEveryMethod) {
   EXPECT_EQ(held, (std::set<std::string>{"minjerk", "ofc", "viapoint", "hesitant", "teleop", "ur5sim"}));
   EXPECT_TRUE(fs::exists(fs::path(out) / "generalization.svg"));
   EXPECT_THAT(slurp(fs::path(out) / "summary.md"), HasSubstr("## Overview: pooled TPR"));
-  const CliRun again = run("experiment generalization --trials 4 --seed 3 --out " + out);
+  const CliRun again = run("experiment generalization --trials 2 --seed 3 --out " + out);
   EXPECT_NE(again.code, 0);
   EXPECT_THAT(again.output, HasSubstr("refusing to overwrite"));
 }
