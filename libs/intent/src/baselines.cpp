@@ -9,9 +9,8 @@
 namespace intentguide::intent {
 namespace {
 
+using detail::acceptSample;
 using detail::softmaxInPlace;
-using detail::uniform;
-using detail::validSample;
 
 class Nearest final : public Predictor {
  public:
@@ -19,10 +18,7 @@ class Nearest final : public Predictor {
   std::string name() const override { return "nearest"; }
   void reset(int n) override { n_ = n; }
   bool update(const Sample& s, double* p) noexcept override {
-    if (!validSample(s, n_)) {
-      uniform(p, std::max(n_, 1));
-      return false;
-    }
+    if (!acceptSample(s, n_, p)) return false;
     for (int k = 0; k < n_; ++k) p[k] = -(s.objects[k] - s.ee).norm() / c_.scale;
     softmaxInPlace(p, n_);
     return true;
@@ -44,10 +40,7 @@ class Closing final : public Predictor {
     samples_ = 0;
   }
   bool update(const Sample& s, double* p) noexcept override {
-    if (!validSample(s, n_)) {
-      uniform(p, std::max(n_, 1));
-      return false;
-    }
+    if (!acceptSample(s, n_, p)) return false;
     const double dt = 1.0 / c_.rate;
     const double a = dt / (c_.tau + dt);
     for (int k = 0; k < n_; ++k) {
@@ -78,10 +71,7 @@ class Bayes final : public Predictor {
     started_ = false;
   }
   bool update(const Sample& s, double* p) noexcept override {
-    if (!validSample(s, n_)) {
-      uniform(p, std::max(n_, 1));
-      return false;
-    }
+    if (!acceptSample(s, n_, p)) return false;
     if (!started_) {
       start_ = s.ee;
       started_ = true;
@@ -109,10 +99,7 @@ class Hmm final : public Predictor {
     velocity_.setZero();
   }
   bool update(const Sample& s, double* p) noexcept override {
-    if (!validSample(s, n_)) {
-      uniform(p, std::max(n_, 1));
-      return false;
-    }
+    if (!acceptSample(s, n_, p)) return false;
     const double dt = 1.0 / c_.rate;
     if (has_last_) velocity_ += dt / (c_.heading_tau + dt) * ((s.ee - last_) / dt - velocity_);
     last_ = s.ee;

@@ -9,6 +9,7 @@
 namespace intentguide::intent {
 namespace {
 
+using detail::acceptSample;
 using detail::softmaxInPlace;
 using detail::uniform;
 using detail::validSample;
@@ -57,10 +58,7 @@ class Heading final : public Predictor {
     heading_.setZero();
   }
   bool update(const Sample& s, double* p) noexcept override {
-    if (!validSample(s, n_)) {
-      uniform(p, std::max(n_, 1));
-      return false;
-    }
+    if (!acceptSample(s, n_, p)) return false;
     const double dt = stepTime(last_t_, s.t);
     if (dt > 0) velocity_ += dt / (c_.tau + dt) * ((s.ee - last_) / dt - velocity_);
     last_ = s.ee;
@@ -90,6 +88,7 @@ class Fusion final : public Predictor {
     const double prior = std::clamp(c_.axis_prior, 1e-6, 1.0 - 1e-6);
     const double ln_n = std::log(static_cast<double>(std::max(n, 1)));
     belief_.assign(2 * static_cast<std::size_t>(std::max(n, 0)), 0.0);
+    axis_cos_.assign(static_cast<std::size_t>(std::max(n, 0)), 0.0);
     for (int k = 0; k < n; ++k) {
       uninformativeAt(k) = std::log(1.0 - prior) - ln_n;
       informativeAt(k) = std::log(prior) - ln_n;
@@ -100,10 +99,7 @@ class Fusion final : public Predictor {
     heading_.setZero();
   }
   bool update(const Sample& s, double* p) noexcept override {
-    if (!validSample(s, n_)) {
-      uniform(p, std::max(n_, 1));
-      return false;
-    }
+    if (!acceptSample(s, n_, p)) return false;
     const double dt = stepTime(last_t_, s.t);
     if (!started_) {
       filtered_ = anchor_ = s.ee;
@@ -124,15 +120,18 @@ class Fusion final : public Predictor {
       double ln_z = 0;
       if (use_axis) {  // normaliser of the axis likelihood over the goals
         double mx = -1e300;
-        for (int k = 0; k < n_; ++k) mx = std::max(mx, kappa * cosTo(axis, s.objects[k] - filtered_));
+        for (int k = 0; k < n_; ++k) {
+          axis_cos_[static_cast<std::size_t>(k)] = cosTo(axis, s.objects[k] - filtered_);
+          mx = std::max(mx, kappa * axis_cos_[static_cast<std::size_t>(k)]);
+        }
         double sum = 0;
-        for (int k = 0; k < n_; ++k) sum += std::exp(kappa * cosTo(axis, s.objects[k] - filtered_) - mx);
+        for (int k = 0; k < n_; ++k) sum += std::exp(kappa * axis_cos_[static_cast<std::size_t>(k)] - mx);
         ln_z = mx + std::log(sum);
       }
       for (int k = 0; k < n_; ++k) {
         const double progress = c_.beta * ((s.objects[k] - anchor_).norm() - (s.objects[k] - filtered_).norm());
         uninformativeAt(k) += progress - (use_axis ? ln_n : 0.0);  // uninformative: axis uniform
-        informativeAt(k) += progress + (use_axis ? kappa * cosTo(axis, s.objects[k] - filtered_) - ln_z : 0.0);
+        informativeAt(k) += progress + (use_axis ? kappa * axis_cos_[static_cast<std::size_t>(k)] - ln_z : 0.0);
       }
       normalise();
       heading_ = moved / len;
@@ -141,20 +140,17 @@ class Fusion final : public Predictor {
     }
     const double heading_w =
         heading_.squaredNorm() > 0 ? c_.w_heading * std::max(0.0, 1.0 - since_step_ / std::max(c_.heading_fade, 1e-6)) : 0.0;
-    double informative = 0;
-    if (s.has_rotation && c_.w_axis != 0) {
-      double total = 0;
-      for (int k = 0; k < n_; ++k) {
-        const double b1 = std::exp(informativeAt(k));
-        informative += b1;
-        total += b1 + std::exp(uninformativeAt(k));
-      }
-      informative = total > 0 ? c_.w_axis * std::pow(informative / total, 3.0) : 0.0;
+    // p[k] holds P(goal k) first; the score is built on it.
+    double informative = 0, total = 0;
+    for (int k = 0; k < n_; ++k) {
+      const double b1 = std::exp(informativeAt(k));
+      informative += b1;
+      total += (p[k] = std::exp(uninformativeAt(k)) + b1);
     }
+    informative = s.has_rotation && c_.w_axis != 0 && total > 0 ? c_.w_axis * std::pow(informative / total, 3.0) : 0.0;
     for (int k = 0; k < n_; ++k) {
       const Eigen::Vector3d rel = s.objects[k] - filtered_;
-      const double marginal = std::exp(uninformativeAt(k)) + std::exp(informativeAt(k));
-      double score = std::log(std::max(marginal, 1e-300)) - c_.w_near * std::log(rel.norm() + c_.near_m);
+      double score = std::log(std::max(p[k], 1e-300)) - c_.w_near * std::log(rel.norm() + c_.near_m);
       if (heading_w > 0) score += heading_w * cosTo(heading_, rel);
       if (informative > 0) score += informative * cosTo(axis, rel);
       p[k] = score;
@@ -195,6 +191,7 @@ class Fusion final : public Predictor {
   FusionConfig c_;
   int n_{0};
   std::vector<double> belief_;
+  std::vector<double> axis_cos_;  ///< cos(EE axis → k) of the current step
   double last_t_{-1e18};
   bool started_{false};
   double since_step_{1e9};

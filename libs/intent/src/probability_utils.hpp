@@ -28,4 +28,11 @@ inline bool validSample(const Sample& s, int expected) noexcept {
   return true;
 }
 
+/// The guard every method starts with: an invalid sample gives uniform probabilities and false.
+inline bool acceptSample(const Sample& s, int expected, double* p) noexcept {
+  if (validSample(s, expected)) return true;
+  uniform(p, std::max(expected, 1));
+  return false;
+}
+
 }  // namespace intentguide::intent::detail

@@ -22,8 +22,9 @@ struct KerasImportOptions {
   /// HDF5 trusts sizes written in the file: a crafted 4 KB file made it allocate 2.1 GB and
   /// spend 16 s before failing. The import therefore runs in a child process whose address
   /// space may grow by at most `memory_limit_mb` (RLIMIT_AS) and that is killed after
-  /// `time_limit_s`; the model comes back through a pipe in the model-file format. 0 for
-  /// either: import in this process, unbounded.
+  /// `time_limit_s`; the model comes back through a pipe in the model-file format.
+  /// memory_limit_mb 0: import in this process, unbounded; time_limit_s 0 (or
+  /// KerasIsolation::InProcess): in this process with the memory bound only.
   std::size_t memory_limit_mb{512};
   double time_limit_s{10.0};
   KerasIsolation isolation{KerasIsolation::ChildProcess};
