@@ -61,10 +61,46 @@ double sd(const std::vector<double>& v) {
   return v.size() > 1 ? std::sqrt(s / static_cast<double>(v.size() - 1)) : 0.0;
 }
 
+// The runtime's own goal at each guidance step against the operator's, from the first 0.39 s
+// on (the windowed methods' first full window). `wrong_s` is the time spent on a wrong goal:
+// unlike a TPR, it does not drop when guidance shortens the part of a reach that is already
+// right. `progress_*` samples the goal at equal shares of the reach (1 − distance to the goal
+// / distance at the start, levels 0.05, 0.15, …, 0.95), so a faster trial weighs the same.
 struct OnlineScore {
   long scored{0}, right{0};
+  double wrong_s{0.0};
+  int trials{0};
+  long progress_samples{0}, progress_right{0};
   [[nodiscard]] double tpr() const { return scored ? static_cast<double>(right) / static_cast<double>(scored) : 0.0; }
+  [[nodiscard]] double wrongPerTrial() const { return trials ? wrong_s / trials : 0.0; }
+  [[nodiscard]] double progressTpr() const {
+    return progress_samples ? static_cast<double>(progress_right) / static_cast<double>(progress_samples) : 0.0;
+  }
 };
+
+void scoreOnline(const Trial& tr, const std::vector<std::pair<double, int>>& predicted, double dt, OnlineScore& online) {
+  ++online.trials;
+  constexpr int kLevels = 10;
+  int next_level = 0;
+  double d0 = -1.0;
+  for (const auto& [t, g] : predicted) {
+    if (t < tr.t.front() + 0.39) continue;
+    const auto it = std::upper_bound(tr.t.begin(), tr.t.end(), t);
+    const std::size_t row = it == tr.t.begin() ? 0 : static_cast<std::size_t>(it - tr.t.begin() - 1);
+    const int truth = tr.goal[row];
+    if (truth < 0) continue;
+    ++online.scored;
+    online.right += g == truth ? 1 : 0;
+    online.wrong_s += g == truth ? 0.0 : dt;
+    const double d = (tr.ee_position[row] - tr.object(row, truth)).norm();
+    if (d0 < 0.0) d0 = std::max(d, 1e-6);
+    const double progress = 1.0 - d / d0;
+    for (; next_level < kLevels && progress >= (next_level + 0.5) / kLevels; ++next_level) {
+      ++online.progress_samples;
+      online.progress_right += g == truth ? 1 : 0;
+    }
+  }
+}
 
 // TPR over normalised time: each trial's scored rows split into `bins` equal spans of its
 // duration, the share of right rows per span, averaged over spans and trials. A faster
@@ -109,7 +145,9 @@ int runCompletionTime(const ExperimentOptions& o) {
       "# Completion time with and without guidance\n\nScene `{}`, {} trials per operator, seed {}, field `{}`. Same seeded "
       "operators in both conditions; only the handle force differs.\n\n"
       "| operator | no guidance [s] | guidance [s] | change | trials reached (no / with) | TPR (no / with) | TPR over "
-      "normalised time (no / with) | online TPR (no / with) |\n|---|---|---|---|---|---|---|---|\n",
+      "normalised time (no / with) | online TPR (no / with) | online TPR at equal progress (no / with) | time on a wrong goal "
+      "[s/trial] (no / "
+      "with) |\n|---|---|---|---|---|---|---|---|---|---|\n",
       o.scene, o.trials, o.seed, o.field);
   report::Figure fig(2);
   ProgressBar bar("completion-time", static_cast<std::size_t>(2 * o.trials), "trial pairs", o.progress);
@@ -150,17 +188,7 @@ int runCompletionTime(const ExperimentOptions& o) {
           return f;
         };
         auto result = sim::runTrial(scene, profile, goal, seed, cfg, source);
-        // Online TPR: the runtime's own goal against the operator's, from the first 0.39 s on (the windowed
-        // methods' first full window).
-        const Trial& tr = result.trial;
-        for (const auto& [t, g] : predicted) {
-          if (t < tr.t.front() + 0.39) continue;
-          const auto it = std::upper_bound(tr.t.begin(), tr.t.end(), t);
-          const std::size_t row = it == tr.t.begin() ? 0 : static_cast<std::size_t>(it - tr.t.begin() - 1);
-          if (tr.goal[row] < 0) continue;
-          ++online.scored;
-          online.right += g == tr.goal[row] ? 1 : 0;
-        }
+        scoreOnline(result.trial, predicted, dt, online);
         return result;
       };
       const auto a = runWith(0.0, online_without);
@@ -187,16 +215,21 @@ int runCompletionTime(const ExperimentOptions& o) {
                                       {"guidance_normalised_time", normalisedTpr(*p, trials_with)},
                                       {"no_guidance_normalised_time", normalisedTpr(*p, trials_without)},
                                       {"guidance_online", online_with.tpr()},
-                                      {"no_guidance_online", online_without.tpr()}};
+                                      {"no_guidance_online", online_without.tpr()},
+                                      {"guidance_online_progress", online_with.progressTpr()},
+                                      {"no_guidance_online_progress", online_without.progressTpr()}};
+      summary["wrong_goal_s_per_trial"][profile_name] = {{"guidance", online_with.wrongPerTrial()},
+                                                         {"no_guidance", online_without.wrongPerTrial()}};
     }
     const auto& tpr = summary["tpr"][profile_name];
     md += fmt::format(
         "| {} | {:.2f} ± {:.2f} | {:.2f} ± {:.2f} | {:+.1f}% | {} / {} | {:.1f}% / {:.1f}% | {:.1f}% / {:.1f}% | {:.1f}% / "
-        "{:.1f}% |\n",
+        "{:.1f}% | {:.1f}% / {:.1f}% | {:.2f} / {:.2f} |\n",
         profile_name, mean(without), sd(without), mean(with), sd(with), 100.0 * (mean(with) / mean(without) - 1.0),
         reached_without, reached_with, 100 * tpr["no_guidance"].get<double>(), 100 * tpr["guidance"].get<double>(),
         100 * tpr["no_guidance_normalised_time"].get<double>(), 100 * tpr["guidance_normalised_time"].get<double>(),
-        100 * online_without.tpr(), 100 * online_with.tpr());
+        100 * online_without.tpr(), 100 * online_with.tpr(), 100 * online_without.progressTpr(), 100 * online_with.progressTpr(),
+        online_without.wrongPerTrial(), online_with.wrongPerTrial());
     report::Panel p(fmt::format("{}: completion time per trial", profile_name), "without guidance [s]", "with guidance [s]");
     report::Series pts;
     pts.markers = true;

@@ -302,3 +302,22 @@ TEST_F(Cli, PlotDrawsProbabilitiesOfTheChosenMethods) {
   const CliRun bad = run("plot " + trials + "/trial_000.csv --method oracle --out " + svg + " --force");
   EXPECT_NE(bad.code, 0);
 }
+
+// Guidance must not fool the predictor: with the same seeded operators, the time the runtime
+// spends on a wrong goal is no longer with the force than without, and the guided reach is faster.
+TEST_F(Cli, CompletionTimeGuidanceDoesNotAddTimeOnAWrongGoal) {
+  const std::string out = (dir_ / "ct").string();
+  const CliRun r = run("experiment completion-time --seed 3 --trials 6 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto js = nlohmann::json::parse(slurp(fs::path(out) / "summary.json"));
+  for (const char* op : {"expert", "novice"}) {
+    SCOPED_TRACE(op);
+    const auto& wrong = js["wrong_goal_s_per_trial"][op];
+    EXPECT_GT(wrong["no_guidance"].get<double>(), 0.0);
+    EXPECT_LE(wrong["guidance"].get<double>(), wrong["no_guidance"].get<double>() + 0.1);
+    const auto& tpr = js["tpr"][op];
+    EXPECT_GE(tpr["guidance_online_progress"].get<double>(), tpr["no_guidance_online_progress"].get<double>() - 0.02);
+    EXPECT_LT(js["completion_time_s"][op]["guidance"].get<double>(), js["completion_time_s"][op]["no_guidance"].get<double>());
+  }
+  EXPECT_THAT(slurp(fs::path(out) / "summary.md"), HasSubstr("time on a wrong goal"));
+}
