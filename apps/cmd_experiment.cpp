@@ -18,6 +18,7 @@
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/report/svg_plot.hpp"
 #include "intentguide/runtime/shared_control.hpp"
+#include "intentguide/session/session.hpp"
 #include "intentguide/sim/batch.hpp"
 #include "shipped_models.hpp"
 
@@ -167,28 +168,17 @@ int runCompletionTime(const ExperimentOptions& o) {
       // online but pushes nothing, so the hand reproduces the plain trial exactly).
       const int n_objects = static_cast<int>(scene.objects.size());
       auto runWith = [&](double gain, OnlineScore& online) {
-        runtime::SharedControlConfig sc;
-        sc.shaping.device_to_robot = cfg.mapping.device_to_robot;
-        sc.shaping.gain = gain;
-        sc.field = o.field == "harmonic" ? runtime::Field::Harmonic : runtime::Field::Potential;
-        runtime::SharedControl control(makePredictor(o, n_objects, used), sc, n_objects);
-        control.reset(n_objects);
-        std::vector<Object> start_objects;
-        scene.objectsAt(0.0, start_objects);
-        control.setScene(start_objects);  // harmonic: fields of the scene at its start
-        std::vector<Eigen::Vector3d> centres;
+        sim::SimConfig guided = cfg;
+        auto& control = guided.session.runtime.control;
+        control.shaping.gain = gain;
+        control.field = o.field == "harmonic" ? runtime::Field::Harmonic : runtime::Field::Potential;
         std::vector<std::pair<double, int>> predicted;  // (t, goal) at each guidance step
-        const double dt = 1.0 / cfg.device_rate;
-        const sim::ForceSource source = [&](const sim::HandleState& s) {
-          control.setEePose(s.t, s.ee.position, s.ee.orientation);
-          centres.resize(s.objects->size());
-          for (std::size_t k = 0; k < centres.size(); ++k) centres[k] = (*s.objects)[k].center;
-          Eigen::Vector3d f = control.step(s.t, dt, centres.data(), static_cast<int>(centres.size()), true).force;
-          predicted.emplace_back(s.t, control.prediction().goal);
-          return f;
+        const session::LoopObserver observe = [&](const session::LoopEvent& e) {
+          predicted.emplace_back(e.t, e.out.control.goal);
+          return true;
         };
-        auto result = sim::runTrial(scene, profile, goal, seed, cfg, source);
-        scoreOnline(result.trial, predicted, dt, online);
+        auto result = sim::runTrial(scene, profile, goal, seed, guided, makePredictor(o, n_objects, used), observe);
+        scoreOnline(result.trial, predicted, 1.0 / guided.session.runtime.guidance_rate, online);
         return result;
       };
       const auto a = runWith(0.0, online_without);

@@ -28,7 +28,7 @@ void addSimulate(CLI::App& app, Registry& registry) {
   cmd->add_option("--out", opt->out_dir, "Output directory")->required();
   cmd->add_flag("--force", opt->force, "Replace trial files already in the output directory");
   cmd->add_option("--threads", opt->threads, "Worker threads")->check(CLI::Range(1, 64))->capture_default_str();
-  cmd->add_option("--robot-rate", opt->config.robot_rate, "Robot control rate (Hz): 125 CB3, 500 e-series")
+  cmd->add_option("--robot-rate", opt->config.session.robot_rate, "Robot control rate (Hz): 125 CB3, 500 e-series")
       ->check(CLI::Range(10.0, 1000.0))
       ->capture_default_str();
   cmd->add_option("--timeout", opt->config.timeout, "Trial timeout (s)")->check(CLI::Range(1.0, 600.0))->capture_default_str();

@@ -4,7 +4,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ROS REQUIRED IMPORTED_TARGET GLOBAL roscpp std_msgs geometry_msgs sensor_msgs visualization_msgs tf2_ros)
 
 add_executable(intentguide_node src/node.cpp)
-target_link_libraries(intentguide_node PRIVATE intentguide::runtime intentguide::sim intentguide::intent PkgConfig::ROS
+target_link_libraries(intentguide_node PRIVATE intentguide::session intentguide::runtime intentguide::sim intentguide::intent PkgConfig::ROS
                       intentguide::warnings)
 target_include_directories(intentguide_node PRIVATE ${CMAKE_SOURCE_DIR}/apps)
 target_compile_definitions(intentguide_node PRIVATE INTENTGUIDE_MODEL_DIR="${CMAKE_SOURCE_DIR}/models")

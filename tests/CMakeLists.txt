@@ -88,9 +88,9 @@ if(INTENTGUIDE_WITH_ROS)
                        PASS_REGULAR_EXPRESSION "intentguide_node.*__name:=intentguide")
 endif()
 
-intentguide_test(test_bridge guidance/test_bridge.cpp)
-target_link_libraries(test_bridge PRIVATE intentguide::runtime)
+intentguide_test(test_session session/test_session.cpp)
+target_link_libraries(test_session PRIVATE intentguide::session intentguide::sim)
 
 intentguide_test(test_soak guidance/test_soak.cpp)
-target_link_libraries(test_soak PRIVATE intentguide::runtime intentguide::sim)
+target_link_libraries(test_soak PRIVATE intentguide::session intentguide::sim)
 target_compile_definitions(test_soak PRIVATE INTENTGUIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,5 +1,6 @@
-// intentguide_node: the ROS 1 bridge. Converts messages to the ROS-free TeleopBridge and
-// back; no algorithm code lives here. `_sim:=true` runs the project's simulated UR5 and
+// intentguide_node: the ROS 1 driver of the session core. Converts messages to the ROS-free
+// session::Session and back; no algorithm or loop logic lives here (prediction runs on the
+// session's own thread, so the force timer never waits for it). `_sim:=true` runs the project's simulated UR5 and
 // operator instead of subscribing, publishing the same topics a real setup would.
 #include <geometry_msgs/PoseArray.h>
 #include <geometry_msgs/PoseStamped.h>
@@ -23,7 +24,7 @@
 
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/runtime/config.hpp"
-#include "intentguide/runtime/teleop_bridge.hpp"
+#include "intentguide/session/session.hpp"
 #include "intentguide/sim/operator_model.hpp"
 #include "intentguide/sim/scenes.hpp"
 #include "intentguide/sim/trial_runner.hpp"
@@ -34,7 +35,7 @@
 #endif
 
 namespace ig = intentguide;
-using ig::runtime::BridgeOutput;
+using ig::session::TickOutput;
 
 namespace {
 
@@ -72,25 +73,22 @@ geometry_msgs::Pose toMsg(const ig::Pose& p) {
 class Node {
  public:
   /// `model`: only for the lstm method (null otherwise).
-  Node(ros::NodeHandle& pnh, const Params& p, const ig::runtime::BridgeConfig& bc, std::unique_ptr<ig::intent::IntentModel> model)
-      : p_(p), bridge_config_(bc), model_(std::move(model)) {
+  Node(ros::NodeHandle& pnh, const Params& p, const ig::session::SessionConfig& sc, std::unique_ptr<ig::intent::IntentModel> model)
+      : p_(p), session_config_(sc), model_(std::move(model)) {
     force_pub_ = pnh.advertise<geometry_msgs::WrenchStamped>("handle/force", 10);
     prob_pub_ = pnh.advertise<std_msgs::Float32MultiArray>("intent/probabilities", 10);
     goal_pub_ = pnh.advertise<std_msgs::Int32>("intent/goal", 10);
     marker_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 2);
     joint_vel_pub_ = pnh.advertise<std_msgs::Float64MultiArray>("robot/joint_velocity", 10);
     twist_pub_ = pnh.advertise<geometry_msgs::TwistStamped>("robot/twist", 10);
-    resetBridge();
   }
 
-  void resetBridge() {
-    bridge_ = std::make_unique<ig::runtime::TeleopBridge>(
-        ig::runtime::makeIntentPredictor(bridge_config_.runtime.intent, model_.get(), ig::runtime::kMaxObjects), bridge_config_);
+  [[nodiscard]] std::unique_ptr<ig::intent::Predictor> predictor() const {
+    return ig::runtime::makeIntentPredictor(session_config_.runtime.intent, model_.get(), ig::runtime::kMaxObjects);
   }
-  ig::runtime::TeleopBridge& bridge() { return *bridge_; }
 
   // Publishes one guidance step's outputs (force every step, intent at the marker rate or faster).
-  void publish(const BridgeOutput& out, const ros::Time& stamp) {
+  void publish(const TickOutput& out, const ros::Time& stamp) {
     geometry_msgs::WrenchStamped w;
     w.header.stamp = stamp;
     w.header.frame_id = "handle";
@@ -116,7 +114,7 @@ class Node {
     goal_pub_.publish(goal);
   }
 
-  void publishMarkers(const BridgeOutput& out, const std::vector<Eigen::Vector3d>& objects, const ig::Pose& ee,
+  void publishMarkers(const TickOutput& out, const std::vector<Eigen::Vector3d>& objects, const ig::Pose& ee,
                       const ros::Time& stamp) {
     visualization_msgs::MarkerArray arr;
     for (std::size_t i = 0; i < objects.size() && static_cast<int>(i) < out.count; ++i) {
@@ -156,7 +154,7 @@ class Node {
     f.id = 0;
     f.type = visualization_msgs::Marker::ARROW;
     f.pose.orientation.w = 1;
-    const Eigen::Vector3d world = bridge_config_.runtime.control.shaping.device_to_robot * out.control.force;
+    const Eigen::Vector3d world = session_config_.runtime.control.shaping.device_to_robot * out.control.force;
     geometry_msgs::Point a, b;
     a.x = ee.position.x();
     a.y = ee.position.y();
@@ -174,7 +172,7 @@ class Node {
     marker_pub_.publish(arr);
   }
 
-  void publishCommand(const ig::runtime::RobotCommand& c, const ros::Time& stamp) {
+  void publishCommand(const ig::session::RobotCommand& c, const ros::Time& stamp) {
     if (p_.robot_output == "joint_velocity" || p_.robot_output == "both") {
       std_msgs::Float64MultiArray v;
       v.data.assign(c.joint_velocity.data(), c.joint_velocity.data() + 6);
@@ -195,33 +193,32 @@ class Node {
   }
 
   const Params& params() const { return p_; }
-  const ig::runtime::BridgeConfig& bridgeConfig() const { return bridge_config_; }
+  const ig::session::SessionConfig& sessionConfig() const { return session_config_; }
 
  private:
   Params p_;
-  ig::runtime::BridgeConfig bridge_config_;
+  ig::session::SessionConfig session_config_;
   std::unique_ptr<ig::intent::IntentModel> model_;
-  std::unique_ptr<ig::runtime::TeleopBridge> bridge_;
   ros::Publisher force_pub_, prob_pub_, goal_pub_, marker_pub_, joint_vel_pub_, twist_pub_;
   long steps_{0};
   ig::runtime::Fault last_fault_{ig::runtime::Fault::None};
 };
 
-// Real setup: subscribe, step the bridge on steady timers.
+// Real setup: subscribe, tick the session on a steady timer.
 void runLive(ros::NodeHandle& pnh, Node& node) {
   const Params& p = node.params();
-  auto& bridge = node.bridge();
+  ig::session::Session session(node.predictor(), node.sessionConfig());
   const ros::Time t0 = ros::Time::now();
   auto rel = [t0](const ros::Time& stamp) { return (stamp.isZero() ? ros::Time::now() : stamp).toSec() - t0.toSec(); };
   std::vector<Eigen::Vector3d> objects;
   std::vector<ros::Subscriber> subs;
   subs.push_back(pnh.subscribe<geometry_msgs::PoseStamped>(
-      "handle/pose", 10, [&](const geometry_msgs::PoseStamped::ConstPtr& m) { bridge.setHandle(fromMsg(m->pose)); }));
+      "handle/pose", 10, [&](const geometry_msgs::PoseStamped::ConstPtr& m) { session.setHandle(fromMsg(m->pose)); }));
   subs.push_back(
-      pnh.subscribe<std_msgs::Bool>("handle/clutch", 10, [&](const std_msgs::Bool::ConstPtr& m) { bridge.setClutch(m->data); }));
+      pnh.subscribe<std_msgs::Bool>("handle/clutch", 10, [&](const std_msgs::Bool::ConstPtr& m) { session.setClutch(m->data); }));
   if (p.ee_source == "topic")
     subs.push_back(pnh.subscribe<geometry_msgs::PoseStamped>("ee/pose", 10, [&](const geometry_msgs::PoseStamped::ConstPtr& m) {
-      bridge.setEePose(rel(m->header.stamp), fromMsg(m->pose));
+      session.setEePose(rel(m->header.stamp), fromMsg(m->pose));
     }));
   subs.push_back(pnh.subscribe<sensor_msgs::JointState>("joint_states", 10, [&](const sensor_msgs::JointState::ConstPtr& m) {
     ig::robot::Joints q;
@@ -230,12 +227,12 @@ void runLive(ros::NodeHandle& pnh, Node& node) {
       if (it == m->name.end() || static_cast<std::size_t>(it - m->name.begin()) >= m->position.size()) return;
       q[j] = m->position[static_cast<std::size_t>(it - m->name.begin())];
     }
-    bridge.setJoints(rel(m->header.stamp), q, p.ee_source == "joints");
+    session.setJoints(rel(m->header.stamp), q, p.ee_source == "joints");
   }));
   subs.push_back(pnh.subscribe<geometry_msgs::PoseArray>("objects", 2, [&](const geometry_msgs::PoseArray::ConstPtr& m) {
     objects.clear();
     for (const auto& pose : m->poses) objects.emplace_back(pose.position.x, pose.position.y, pose.position.z);
-    bridge.setObjects(rel(m->header.stamp), objects);
+    session.setObjects(rel(m->header.stamp), objects);
   }));
 #ifdef INTENTGUIDE_HAVE_PCL
   ig::perception::PerceptionConfig pc = p.perception_config.empty() ? ig::perception::PerceptionConfig{}
@@ -255,7 +252,7 @@ void runLive(ros::NodeHandle& pnh, Node& node) {
         const auto& scene = tracker->update(rel(m->header.stamp), res.objects);
         objects.clear();
         for (const auto& o : scene.objects) objects.push_back(o.center);
-        bridge.setObjects(rel(m->header.stamp), objects);
+        session.setObjects(rel(m->header.stamp), objects);
       }));
 #endif
   std::unique_ptr<tf2_ros::Buffer> tf_buffer;
@@ -264,8 +261,10 @@ void runLive(ros::NodeHandle& pnh, Node& node) {
     tf_buffer = std::make_unique<tf2_ros::Buffer>();
     tf_listener = std::make_unique<tf2_ros::TransformListener>(*tf_buffer);
   }
-  const double rate = node.bridgeConfig().runtime.guidance_rate;
-  const BridgeOutput* last = nullptr;
+  const double rate = node.sessionConfig().runtime.guidance_rate;
+  const TickOutput* last = nullptr;
+  // One timer: the session's tick runs the force every period and the robot command on its
+  // robot periods.
   ros::SteadyTimer guidance = pnh.createSteadyTimer(ros::WallDuration(1.0 / rate), [&](const ros::SteadyTimerEvent&) {
     if (tf_buffer) {
       try {
@@ -275,22 +274,20 @@ void runLive(ros::NodeHandle& pnh, Node& node) {
         pose.position.y = tr.transform.translation.y;
         pose.position.z = tr.transform.translation.z;
         pose.orientation = tr.transform.rotation;
-        bridge.setEePose(rel(tr.header.stamp), fromMsg(pose));
+        session.setEePose(rel(tr.header.stamp), fromMsg(pose));
       } catch (const tf2::TransformException&) {
       }
     }
     const ros::Time now = ros::Time::now();
-    last = &bridge.step(now.toSec() - t0.toSec(), 1.0 / rate);
+    last = &session.tick(now.toSec() - t0.toSec());
     node.publish(*last, now);
-  });
-  ros::SteadyTimer robot = pnh.createSteadyTimer(ros::WallDuration(1.0 / p.robot_rate), [&](const ros::SteadyTimerEvent&) {
-    const ros::Time now = ros::Time::now();
-    node.publishCommand(bridge.command(now.toSec() - t0.toSec()), now);
+    if (last->robot_period) node.publishCommand(session.command(), now);
   });
   ros::SteadyTimer markers = pnh.createSteadyTimer(ros::WallDuration(1.0 / p.marker_rate), [&](const ros::SteadyTimerEvent&) {
-    if (last) node.publishMarkers(*last, objects, bridge.ee(), ros::Time::now());
+    if (last) node.publishMarkers(*last, objects, session.ee(), ros::Time::now());
   });
-  ROS_INFO("intentguide: live, guidance %.0f Hz, robot %.0f Hz, EE from %s", rate, p.robot_rate, p.ee_source.c_str());
+  ROS_INFO("intentguide: live, guidance %.0f Hz, robot %.0f Hz, EE from %s, prediction on its own thread", rate,
+           node.sessionConfig().robot_rate, p.ee_source.c_str());
   ros::spin();
 }
 
@@ -308,65 +305,58 @@ void runSim(ros::NodeHandle& pnh, Node& node) {
     ig::Rng rng(static_cast<std::uint64_t>(p.sim_seed));
     const auto profile = ig::sim::operatorProfile(p.sim_operator);
     ig::sim::SimConfig sc;
-    sc.mapping.device_to_robot = node.bridgeConfig().runtime.control.shaping.device_to_robot;
+    sc.session = node.sessionConfig();
     for (int trial = 0; ros::ok() && !stop; ++trial) {
       const ig::sim::SceneSpec scene = ig::sim::makeScene(p.sim_scene, rng);
       const int goal = rng.index(static_cast<int>(scene.objects.size()));
-      node.resetBridge();
-      auto& bridge = node.bridge();
       std_msgs::Int32 g;
       g.data = goal;
       goal_pub.publish(g);
       std_msgs::Bool on;
       on.data = true;
       clutch_pub.publish(on);
-      bridge.setClutch(true);
       const auto wall0 = std::chrono::steady_clock::now();
       std::vector<Eigen::Vector3d> centres;
       long step = 0;
-      ig::sim::ForceSource force = [&](const ig::sim::HandleState& hs) -> Eigen::Vector3d {
-        if (stop || !ros::ok()) throw std::runtime_error("stopped");
-        std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(hs.t));
+      // The observer paces the simulated loop to the wall clock and publishes what a real
+      // setup's drivers would (handle, EE, objects) beside the node's own outputs.
+      const ig::session::LoopObserver publish = [&](const ig::session::LoopEvent& e) {
+        if (stop || !ros::ok()) return false;
+        std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(e.t));
         const ros::Time now = ros::Time::now();
-        centres.clear();
-        for (const auto& o : *hs.objects) centres.push_back(o.center);
-        bridge.setEePose(hs.t, hs.ee);
-        if (step % 10 == 0) bridge.setObjects(hs.t, centres);  // a 100 Hz object stream
-        const BridgeOutput& out = bridge.step(hs.t, 1.0 / sc.device_rate);
-        node.publish(out, now);
-        if (step % 8 == 0) {  // the robot's 125 Hz
+        node.publish(e.out, now);
+        if (e.out.robot_period) {
+          node.publishCommand(e.session.command(), now);
           geometry_msgs::PoseStamped ee, handle;
           ee.header.stamp = handle.header.stamp = now;
           ee.header.frame_id = p.frame;
           handle.header.frame_id = "handle";
-          ee.pose = toMsg(hs.ee);
-          handle.pose = toMsg(hs.handle);
+          ee.pose = toMsg(e.session.ee());
+          handle.pose = toMsg(e.handle.handle);
           ee_pub.publish(ee);
           handle_pub.publish(handle);
         }
-        if (step % 10 == 0) {
+        if (step % 10 == 0) {  // a 100 Hz object stream
           geometry_msgs::PoseArray arr;
           arr.header.stamp = now;
           arr.header.frame_id = p.frame;
-          for (const auto& c : centres) {
-            ig::Pose o;
-            o.position = c;
-            arr.poses.push_back(toMsg(o));
+          centres.clear();
+          for (const auto& o : e.objects) {
+            centres.push_back(o.center);
+            ig::Pose op;
+            op.position = o.center;
+            arr.poses.push_back(toMsg(op));
           }
           objects_pub.publish(arr);
         }
-        if (step % 100 == 0) node.publishMarkers(out, centres, hs.ee, now);
+        if (step % 100 == 0) node.publishMarkers(e.out, centres, e.session.ee(), now);
         ++step;
-        return out.control.force;
+        return true;
       };
-      try {
-        const auto res =
-            ig::sim::runTrial(scene, profile, goal, static_cast<std::uint64_t>(p.sim_seed) * 1000 + trial, sc, force);
-        ROS_INFO("intentguide sim: trial %d, goal %d, %s after %.2f s", trial, goal, ig::sim::toString(res.outcome),
-                 res.duration);
-      } catch (const std::runtime_error&) {
-        break;
-      }
+      const auto res = ig::sim::runTrial(scene, profile, goal, static_cast<std::uint64_t>(p.sim_seed) * 1000 + trial, sc,
+                                         node.predictor(), publish);
+      if (stop || !ros::ok()) break;
+      ROS_INFO("intentguide sim: trial %d, goal %d, %s after %.2f s", trial, goal, ig::sim::toString(res.outcome), res.duration);
       std_msgs::Bool off;
       off.data = false;
       clutch_pub.publish(off);
@@ -408,12 +398,14 @@ int main(int argc, char** argv) {
     if (p.robot_output != "joint_velocity" && p.robot_output != "twist" && p.robot_output != "both")
       throw std::runtime_error("~robot_output must be joint_velocity, twist or both, found '" + p.robot_output + "'");
     if (p.joint_names.size() != 6) throw std::runtime_error("~joint_names must list the 6 UR5 joints");
-    ig::runtime::BridgeConfig bc;
+    ig::session::SessionConfig bc;
     if (!p.config.empty()) bc.runtime = ig::runtime::loadRuntimeConfig(p.config);
     bc.objects_timeout = p.objects_timeout;
     bc.joints_timeout = p.joints_timeout;
-    bc.mapping.device_to_robot = bc.runtime.control.shaping.device_to_robot;
+    bc.robot_rate = p.robot_rate;
     bc.mapping.position_scale = p.position_scale;
+    bc.prediction_mode = ig::session::PredictionMode::Thread;
+    ig::session::checkSessionConfig(bc);
     std::unique_ptr<ig::intent::IntentModel> model;
     if (bc.runtime.intent.method == ig::runtime::IntentMethod::Lstm) {
       const std::string path = p.model.empty() ? ig::apps::shippedModel(true) : p.model;

@@ -89,17 +89,7 @@ TEST(SharedControl, GuidanceShortensNoviceReachesInClosedLoop) {
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     const int goal = static_cast<int>(seed % 4);
     without += sim::runTrial(scene, sim::operatorProfile("novice"), goal, seed, cfg).duration;
-    SharedControlConfig sc;
-    sc.shaping.device_to_robot = cfg.mapping.device_to_robot;
-    SharedControl control(intent::makeBayes(), sc, 4);
-    control.reset(4);
-    std::vector<Eigen::Vector3d> c(4);
-    const sim::ForceSource guidance = [&](const sim::HandleState& s) {
-      control.setEePose(s.t, s.ee.position, s.ee.orientation);
-      for (std::size_t k = 0; k < 4; ++k) c[k] = (*s.objects)[k].center;
-      return control.step(s.t, 1e-3, c.data(), 4, true).force;
-    };
-    with += sim::runTrial(scene, sim::operatorProfile("novice"), goal, seed, cfg, guidance).duration;
+    with += sim::runTrial(scene, sim::operatorProfile("novice"), goal, seed, cfg, intent::makeBayes()).duration;
   }
   EXPECT_LT(with, 0.95 * without) << "with " << with << " s, without " << without << " s";
 }

@@ -13,7 +13,7 @@
 #include "../support/counting_allocator.hpp"
 #include "intentguide/core/rng.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
-#include "intentguide/runtime/teleop_bridge.hpp"
+#include "intentguide/session/closed_loop.hpp"
 #include "intentguide/sim/operator_model.hpp"
 #include "intentguide/sim/scenes.hpp"
 #include "intentguide/sim/trial_runner.hpp"
@@ -55,18 +55,18 @@ struct Wander {
 }  // namespace
 
 TEST(Soak, TenSecondsOfSteadyStateAllocateNothing) {
-  BridgeConfig c;
-  TeleopBridge bridge(std::make_unique<intent::LstmPredictor>(model()), c);
+  session::SessionConfig c;
+  session::Session ses(std::make_unique<intent::LstmPredictor>(model()), c);
   Rng rng(5);
   const auto objects = randomScene(rng, 7);
   const Wander w(rng);
-  bridge.setClutch(true);
-  bridge.setObjects(0.0, objects);
+  ses.setClutch(true);
+  ses.setObjects(0.0, objects);
   double t = 0;
   auto step = [&] {
-    bridge.setEePose(t, w.at(t));
-    if (std::fmod(t, 0.1) < 5e-4) bridge.setObjects(t, objects);
-    const auto& out = bridge.step(t, 1e-3);
+    ses.setEePose(t, w.at(t));
+    if (std::fmod(t, 0.1) < 5e-4) ses.setObjects(t, objects);
+    const auto& out = ses.tick(t);
     t += 1e-3;
     return out.control.force.norm();
   };
@@ -78,32 +78,59 @@ TEST(Soak, TenSecondsOfSteadyStateAllocateNothing) {
   EXPECT_GT(max_force, 0.1) << "the loop was guiding";
 }
 
+namespace {
+enum class Kind { StaleEe, NanPose, Vanish, Clutch, Count };
+Fault faultOf(Kind k) {
+  return k == Kind::StaleEe   ? Fault::StaleEe
+         : k == Kind::NanPose ? Fault::InvalidInput
+         : k == Kind::Vanish  ? Fault::NoObjects
+                              : Fault::ClutchReleased;
+}
+struct Episode {
+  Kind kind;
+  double start, length;
+  bool disturbed{false};  // a change of object count near it (the prediction restarts); a vanish causes its own
+  long count_before{0};
+  bool seen{false};
+  bool started{false};
+};
+
+// The faults sit where a real setup has them: between the arm and the session (a silent
+// joint-state stream, NaN joints), in the perception (no object list), at the handle (clutch).
+struct FaultyPlant final : session::Plant {
+  session::KinematicUr5 real;
+  const Episode* const* active;
+  robot::Joints nan_q;
+  FaultyPlant(const robot::Joints& q0, const Episode* const* a) : real(q0), active(a) { nan_q.setConstant(std::nan("")); }
+  void apply(const session::RobotCommand& c, double dt) override { real.apply(c, dt); }
+  [[nodiscard]] const robot::Joints& joints() const override {
+    return *active && (*active)->kind == Kind::NanPose ? nan_q : real.joints();
+  }
+  [[nodiscard]] bool hasNewState() const override { return !(*active && (*active)->kind == Kind::StaleEe); }
+};
+struct FaultyOperator final : session::Operator {
+  sim::SimulatedOperator real;
+  const Episode* const* active;
+  long allocations_after{0};
+  FaultyOperator(sim::SimulatedOperator op, const Episode* const* a) : real(std::move(op)), active(a) {}
+  session::HandleCommand step(const session::OperatorView& v) override {
+    session::HandleCommand c = real.step(v);
+    if (*active && (*active)->kind == Kind::Clutch) c.clutch = false;
+    allocations_after = testing_support::allocations();  // what follows, up to the observer, is tick()
+    return c;
+  }
+};
+}  // namespace
+
 // The simulated closed loop (operator model -> handle -> clutch mapping -> UR5, the handle
 // force fed back through the operator's arm) over back-to-back trials of random scenes,
-// operators and goals for 10 minutes of simulated time, with faults injected between the
-// simulator and the bridge.
+// operators and goals for 10 minutes of simulated time, one session throughout, with faults
+// injected at the plant, the perception and the handle.
 TEST(Soak, TenMinutesClosedLoopWithFaultsStaysWithinLimitsAndCountsEveryFaultOnce) {
-  const sim::SimConfig sc;
-  BridgeConfig c;
-  c.runtime.control.shaping.device_to_robot = sc.mapping.device_to_robot;
+  session::SessionConfig c = sim::simSessionConfig();
   const auto& shaping = c.runtime.control.shaping;
-  TeleopBridge bridge(std::make_unique<intent::LstmPredictor>(model()), c);
+  session::Session ses(std::make_unique<intent::LstmPredictor>(model()), c);
   Rng rng(2024);
-  enum class Kind { StaleEe, NanPose, Vanish, Clutch, Count };
-  auto faultOf = [](Kind k) {
-    return k == Kind::StaleEe   ? Fault::StaleEe
-           : k == Kind::NanPose ? Fault::InvalidInput
-           : k == Kind::Vanish  ? Fault::NoObjects
-                                : Fault::ClutchReleased;
-  };
-  struct Episode {
-    Kind kind;
-    double start, length;
-    bool disturbed{false};  // a change of object count near it (the prediction restarts); a vanish causes its own
-    long count_before{0};
-    bool seen{false};
-    bool started{false};
-  };
   std::vector<Episode> episodes;  // every 4-7 s, never overlapping
   for (double t = 3.0; t < 590.0;) {
     const Kind k = static_cast<Kind>(rng.index(static_cast<int>(Kind::Count)));
@@ -114,54 +141,50 @@ TEST(Soak, TenMinutesClosedLoopWithFaultsStaysWithinLimitsAndCountsEveryFaultOnc
     episodes.push_back({k, t, len});
     t += len + rng.uniform(4.0, 7.0);
   }
-  const double dt = 1.0 / sc.device_rate, ee_timeout = c.runtime.control.ee_timeout, ramp = shaping.fault_ramp_time;
+  const double dt = ses.devicePeriod(), ee_timeout = c.runtime.control.ee_timeout, ramp = shaping.fault_ramp_time;
   std::size_t e = 0;
   long allocations = 0, counted_steps = 0, steps = 0;
   int last_count = -1, trials = 0, reached = 0;
-  double max_force = 0, max_slew = 0, max_slew_at = 0, offset = 0, last_t = 0;
+  double max_force = 0, max_slew = 0, max_slew_at = 0, offset = 0;
   std::vector<double> count_changes;
   Eigen::Vector3d last = Eigen::Vector3d::Zero();
-  bool clutch = true, failed = false;
-  bridge.setClutch(true);
-  std::vector<Eigen::Vector3d> centres;
-  centres.reserve(kMaxObjects);
-  const auto& ctl = bridge.control();
+  bool failed = false;
+  const Episode* active = nullptr;
   const std::vector<std::string> scenes{"training", "random", "objects3", "objects7", "dynamic"};
+  robot::Ur5Kinematics kin;
   while (offset < 600.0 && !failed) {
     Rng trial_rng(splitmix64(static_cast<std::uint64_t>(trials) + 77));
     const sim::SceneSpec scene = sim::makeScene(scenes[static_cast<std::size_t>(trial_rng.index(5))], trial_rng);
     const auto profile = sim::operatorProfile(trial_rng.bernoulli(0.5) ? "expert" : "novice");
     const int goal = trial_rng.index(static_cast<int>(scene.objects.size()));
-    const sim::ForceSource force = [&](const sim::HandleState& hs) -> Eigen::Vector3d {
-      const double t = offset + hs.t;
-      last_t = t;
+    FaultyPlant plant(sim::startJoints(sim::SimConfig{}, trial_rng), &active);
+    FaultyOperator op(sim::SimulatedOperator(profile, splitmix64(static_cast<std::uint64_t>(trials)), goal, Pose{}, 0.02), &active);
+    const session::SceneSource camera = [&](double tt, std::vector<Object>& out) {
+      scene.objectsAt(tt, out);
+      return !(active && active->kind == Kind::Vanish) && steps % 67 == 0;  // a 15 Hz camera
+    };
+    double last_t = 0;
+    bool hit = false;
+    const session::LoopObserver check = [&](const session::LoopEvent& ev) {
+      const long a = testing_support::allocations() - op.allocations_after;
+      const double t = offset + ev.t;
+      last_t = ev.t;
       ++steps;
+      const session::TickOutput& out = ev.out;
       Episode* ep = e < episodes.size() && t >= episodes[e].start ? &episodes[e] : nullptr;
       if (ep && t >= ep->start + ep->length) {  // the episode just ended: counted exactly once
         if (!ep->disturbed) {
           EXPECT_TRUE(ep->seen) << "fault " << toString(faultOf(ep->kind)) << " at t = " << ep->start << " never reported";
-          EXPECT_EQ(ctl.faultCount(faultOf(ep->kind)) - ep->count_before, 1)
+          EXPECT_EQ(ses.faultCount(faultOf(ep->kind)) - ep->count_before, 1)
               << toString(faultOf(ep->kind)) << " at t = " << ep->start;
         }
         ep = ++e < episodes.size() && t >= episodes[e].start ? &episodes[e] : nullptr;
       }
       if (ep && !ep->started) {
         ep->started = true;
-        ep->count_before = ctl.faultCount(faultOf(ep->kind));
+        ep->count_before = ses.faultCount(faultOf(ep->kind));
       }
-      centres.clear();
-      for (const auto& o : *hs.objects) centres.push_back(o.center);
-      const long before = testing_support::allocations();
-      if (!(ep && ep->kind == Kind::StaleEe)) {
-        Pose p = hs.ee;
-        if (ep && ep->kind == Kind::NanPose) p.position.x() = std::nan("");
-        bridge.setEePose(t, p);
-      }
-      if (!(ep && ep->kind == Kind::Vanish) && steps % 67 == 0) bridge.setObjects(t, centres);  // a 15 Hz camera
-      const bool want_clutch = !(ep && ep->kind == Kind::Clutch);
-      if (want_clutch != clutch) bridge.setClutch(clutch = want_clutch);
-      const BridgeOutput& out = bridge.step(t, dt);
-      const long a = testing_support::allocations() - before;
+      active = ep;  // the plant, camera and handle see it from the next period on
       if (out.count != last_count) {
         count_changes.push_back(t);
         for (auto& x : episodes)
@@ -175,7 +198,7 @@ TEST(Soak, TenMinutesClosedLoopWithFaultsStaysWithinLimitsAndCountsEveryFaultOnc
       if (!f.allFinite()) {
         ADD_FAILURE() << "force not finite at t = " << t;
         failed = true;
-        throw std::runtime_error("stop");
+        return false;
       }
       max_force = std::max(max_force, f.norm());
       if ((f - last).norm() / dt > max_slew) {
@@ -185,26 +208,28 @@ TEST(Soak, TenMinutesClosedLoopWithFaultsStaysWithinLimitsAndCountsEveryFaultOnc
       last = f;
       if (ep) {
         const double since = t - ep->start;
-        const double detect = ep->kind == Kind::StaleEe  ? ee_timeout + 2 * dt
+        const double detect = ep->kind == Kind::StaleEe  ? ee_timeout + 1.0 / c.robot_rate + 2 * dt
                               : ep->kind == Kind::Vanish ? c.objects_timeout + 0.067 + 2 * dt
-                                                         : dt;
+                              : ep->kind == Kind::NanPose ? 1.0 / c.robot_rate + 2 * dt
+                                                          : 2 * dt;
         if (since > detect + ramp && f.norm() > 1e-9) {
           ADD_FAILURE() << "force " << f.norm() << " N during " << toString(faultOf(ep->kind)) << " at t = " << t;
           failed = true;
-          throw std::runtime_error("stop");
+          return false;
         }
         if (since > detect && out.control.fault == faultOf(ep->kind)) ep->seen = true;
       }
-      return f;
+      if (ev.out.robot_period && !(active && active->kind == Kind::NanPose) &&
+          distanceToObject(ev.objects[static_cast<std::size_t>(ev.handle.goal)], kin.fk(plant.real.joints()).position) <= 0.02) {
+        hit = true;
+        return false;
+      }
+      return ev.t < 30.0;
     };
-    try {
-      const auto res = sim::runTrial(scene, profile, goal, splitmix64(static_cast<std::uint64_t>(trials)), sc, force);
-      reached += res.outcome == sim::TrialOutcome::Reached;
-    } catch (const std::runtime_error&) {
-      break;
-    }
+    (void)session::runClosedLoop(ses, plant, op, camera, 31.0, check, offset);
+    reached += hit;
     ++trials;
-    offset = last_t + dt;
+    offset += last_t + dt;
   }
   ASSERT_FALSE(failed);
   EXPECT_GT(trials, 100) << "back-to-back trials over 10 minutes";
@@ -220,6 +245,6 @@ TEST(Soak, TenMinutesClosedLoopWithFaultsStaysWithinLimitsAndCountsEveryFaultOnc
     long clean = 0;
     for (const auto& ep : episodes) clean += faultOf(ep.kind) == f && !ep.disturbed && ep.start + ep.length < offset;
     EXPECT_GT(clean, 5) << toString(f) << ": episodes checked exactly";
-    std::printf("  %s: %ld episodes checked exactly, %ld counted in all\n", toString(f), clean, ctl.faultCount(f));
+    std::printf("  %s: %ld episodes checked exactly, %ld counted in all\n", toString(f), clean, ses.faultCount(f));
   }
 }

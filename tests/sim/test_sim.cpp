@@ -143,7 +143,7 @@ TEST(TrialRunner, TrialFileFollowsTheContractAndEndsTouchingTheGoal) {
   const Trial back = parseTrialCsv(formatTrialCsv(r.trial), "sim.csv");
   EXPECT_EQ(back.num_objects, 4);
   EXPECT_TRUE(back.has_orientation);
-  EXPECT_NEAR(back.t[1] - back.t[0], 1.0 / cfg.robot_rate, 1e-9);
+  EXPECT_NEAR(back.t[1] - back.t[0], 1.0 / cfg.session.robot_rate, 1e-9);
   const std::size_t last = back.rows() - 1;
   const Object goal = scene.objectsAt(back.t[last])[static_cast<std::size_t>(back.goal[last])];
   EXPECT_LE(distanceToObject(goal, back.ee_position[last]), cfg.contact_distance + 1e-6);
@@ -201,21 +201,3 @@ TEST(TrialRunner, GoalChangeShowsInTheGoalColumn) {
   EXPECT_LE(changed, 15);
 }
 
-TEST(TrialRunner, ForceTowardTheGoalShortensTheReach) {
-  Rng rng(1);
-  const SceneSpec scene = makeScene("training", rng);
-  SimConfig cfg;
-  double with = 0, without = 0;
-  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    const int goal = static_cast<int>(seed % 4);
-    without += runTrial(scene, operatorProfile("novice"), goal, seed, cfg).duration;
-    // A crude attractive force in the device frame (device = robot rotated 180° about z).
-    const ForceSource pull = [&](const HandleState& s) {
-      const Eigen::Vector3d to_goal = (*s.objects)[static_cast<std::size_t>(goal)].center - s.ee.position;
-      const Eigen::Vector3d world = 4.0 * to_goal.normalized() * std::min(1.0, to_goal.norm() / 0.05);
-      return Eigen::Vector3d(cfg.mapping.device_to_robot.transpose() * world);
-    };
-    with += runTrial(scene, operatorProfile("novice"), goal, seed, cfg, pull).duration;
-  }
-  EXPECT_LT(with, without);
-}

@@ -1,43 +1,45 @@
 #pragma once
-// One simulated teleoperation trial: operator → handle → clutch mapping → velocity control →
-// kinematic UR5, recorded in the trial file contract at the robot rate.
+// One simulated teleoperation trial: the seeded operator model at the handle, the kinematic
+// UR5 as the plant, the shared-control session between them (session::runClosedLoop),
+// recorded in the trial file contract at the robot rate.
 #include <cstdint>
-#include <functional>
+#include <memory>
 #include <string>
 
 #include "intentguide/core/trial.hpp"
-#include "intentguide/robot/velocity_controller.hpp"
+#include "intentguide/intent/predictor.hpp"
+#include "intentguide/session/closed_loop.hpp"
 #include "intentguide/sim/operator_model.hpp"
 #include "intentguide/sim/scenes.hpp"
-#include "intentguide/teleop/clutch_mapping.hpp"
 
 namespace intentguide::sim {
 
+/// The session of a simulated trial: the operator faces the robot (device x/y point the
+/// opposite way to the robot's: device_to_robot = Rz(π)), the UR5 CB3's 125 Hz, a 1 kHz device.
+[[nodiscard]] session::SessionConfig simSessionConfig();
+
 struct SimConfig {
-  double device_rate{1000.0};                        ///< Hz, operator/handle/force loop
-  double robot_rate{125.0};                          ///< Hz, UR5 CB3 control rate (e-series: 500)
-  double timeout{30.0};                              ///< s, trial ends unreached after this
-  double contact_distance{0.02};                     ///< m, EE within this of the goal's surface = touched
-  double start_jitter{0.03};                         ///< m, random offset of the start position (std per axis)
-  Eigen::Vector3d start_position{0.25, 0.11, 0.40};  ///< m, nominal EE start (tool pointing down)
-  teleop::ClutchMappingConfig mapping{[] {
-    teleop::ClutchMappingConfig m;
-    // Operator faces the robot: device x/y point the opposite way to the robot's.
-    m.device_to_robot = Eigen::AngleAxisd(3.14159265358979323846, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    return m;
-  }()};
-  robot::VelocityControllerConfig controller{};
+  session::SessionConfig session{simSessionConfig()};  ///< rates, frames, mapping, controller, guidance
+  double timeout{30.0};                                ///< s, trial ends unreached after this
+  double contact_distance{0.02};                       ///< m, EE within this of the goal's surface = touched
+  double start_jitter{0.03};                           ///< m, random offset of the start position (std per axis)
+  Eigen::Vector3d start_position{0.25, 0.11, 0.40};    ///< m, nominal EE start (tool pointing down)
 };
 
-/// State handed to a force source at each device step.
-struct HandleState {
-  double t{0.0};
-  Pose handle;  ///< device frame
-  Pose ee;      ///< world frame
-  const std::vector<Object>* objects{nullptr};
+/// The operator model at the handle of a session.
+class SimulatedOperator final : public session::Operator {
+ public:
+  SimulatedOperator(const OperatorProfile& profile, std::uint64_t seed, int goal, const Pose& handle_rest, double contact_distance)
+      : model_(profile, seed, goal, handle_rest, contact_distance) {}
+  session::HandleCommand step(const session::OperatorView& v) override {
+    const OperatorCommand c = model_.step(v.t, v.dt, v.objects, v.ee, v.mapping, v.force);
+    return {c.handle, c.clutch, c.goal};
+  }
+  [[nodiscard]] const OperatorModel& model() const noexcept { return model_; }
+
+ private:
+  OperatorModel model_;
 };
-/// Force on the handle (N, device frame); an empty function means no force.
-using ForceSource = std::function<Eigen::Vector3d(const HandleState&)>;
 
 enum class TrialOutcome { Reached, Timeout };
 [[nodiscard]] const char* toString(TrialOutcome o) noexcept;
@@ -54,8 +56,16 @@ struct TrialResult {
   double min_manipulability{0.0};
 };
 
+/// The UR5's joints at the start of a trial: tool down at config.start_position with the
+/// seeded jitter (draws three normals from `rng`). Throws std::runtime_error if unreachable.
+[[nodiscard]] robot::Joints startJoints(const SimConfig& config, Rng& rng);
+
 /// Runs one trial of `profile` reaching first for object `goal` of `scene`, seeded by `seed`.
+/// With a `predictor` the session guides the handle (config.session's guidance settings);
+/// without one the handle feels no force. `observer` sees every device period (return false
+/// to stop: the trial ends as a timeout at that instant).
 [[nodiscard]] TrialResult runTrial(const SceneSpec& scene, const OperatorProfile& profile, int goal, std::uint64_t seed,
-                                   const SimConfig& config = {}, const ForceSource& force = {});
+                                   const SimConfig& config = {}, std::unique_ptr<intent::Predictor> predictor = nullptr,
+                                   const session::LoopObserver& observer = {});
 
 }  // namespace intentguide::sim

@@ -1,0 +1,4 @@
+intentguide_module(session
+  SOURCES src/session.cpp src/closed_loop.cpp
+  PUBLIC_DEPS intentguide::runtime intentguide::robot intentguide::teleop intentguide::core Threads::Threads
+  PRIVATE_DEPS fmt::fmt)
