@@ -306,6 +306,48 @@ void runSim(ros::NodeHandle& pnh, Node& node) {
     const auto profile = ig::sim::operatorProfile(p.sim_operator);
     ig::sim::SimConfig sc;
     sc.session = node.sessionConfig();
+    // One session for the whole run, as on a real setup: its force stream never pauses,
+    // between trials included (the hand lets go for 0.2 s: clutch released, zero force).
+    ig::session::Session session(node.predictor(), sc.session);
+    const auto wall0 = std::chrono::steady_clock::now();
+    double offset = 0.0;
+    long step = 0;
+    std::vector<Eigen::Vector3d> centres;
+    const ig::session::LoopObserver publish = [&](const ig::session::LoopEvent& e) {
+      // Paces the simulated loop to the wall clock and publishes what a real setup's drivers
+      // would (handle, EE, objects) beside the node's own outputs.
+      if (stop || !ros::ok()) return false;
+      std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(offset + e.t));
+      const ros::Time now = ros::Time::now();
+      node.publish(e.out, now);
+      if (e.out.robot_period) {
+        node.publishCommand(e.session.command(), now);
+        geometry_msgs::PoseStamped ee, handle;
+        ee.header.stamp = handle.header.stamp = now;
+        ee.header.frame_id = p.frame;
+        handle.header.frame_id = "handle";
+        ee.pose = toMsg(e.session.ee());
+        handle.pose = toMsg(e.handle.handle);
+        ee_pub.publish(ee);
+        handle_pub.publish(handle);
+      }
+      if (step % 10 == 0) {  // a 100 Hz object stream
+        geometry_msgs::PoseArray arr;
+        arr.header.stamp = now;
+        arr.header.frame_id = p.frame;
+        centres.clear();
+        for (const auto& o : e.objects) {
+          centres.push_back(o.center);
+          ig::Pose op;
+          op.position = o.center;
+          arr.poses.push_back(toMsg(op));
+        }
+        objects_pub.publish(arr);
+      }
+      if (step % 100 == 0) node.publishMarkers(e.out, centres, e.session.ee(), now);
+      ++step;
+      return true;
+    };
     for (int trial = 0; ros::ok() && !stop; ++trial) {
       const ig::sim::SceneSpec scene = ig::sim::makeScene(p.sim_scene, rng);
       const int goal = rng.index(static_cast<int>(scene.objects.size()));
@@ -315,52 +357,24 @@ void runSim(ros::NodeHandle& pnh, Node& node) {
       std_msgs::Bool on;
       on.data = true;
       clutch_pub.publish(on);
-      const auto wall0 = std::chrono::steady_clock::now();
-      std::vector<Eigen::Vector3d> centres;
-      long step = 0;
-      // The observer paces the simulated loop to the wall clock and publishes what a real
-      // setup's drivers would (handle, EE, objects) beside the node's own outputs.
-      const ig::session::LoopObserver publish = [&](const ig::session::LoopEvent& e) {
-        if (stop || !ros::ok()) return false;
-        std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(e.t));
-        const ros::Time now = ros::Time::now();
-        node.publish(e.out, now);
-        if (e.out.robot_period) {
-          node.publishCommand(e.session.command(), now);
-          geometry_msgs::PoseStamped ee, handle;
-          ee.header.stamp = handle.header.stamp = now;
-          ee.header.frame_id = p.frame;
-          handle.header.frame_id = "handle";
-          ee.pose = toMsg(e.session.ee());
-          handle.pose = toMsg(e.handle.handle);
-          ee_pub.publish(ee);
-          handle_pub.publish(handle);
-        }
-        if (step % 10 == 0) {  // a 100 Hz object stream
-          geometry_msgs::PoseArray arr;
-          arr.header.stamp = now;
-          arr.header.frame_id = p.frame;
-          centres.clear();
-          for (const auto& o : e.objects) {
-            centres.push_back(o.center);
-            ig::Pose op;
-            op.position = o.center;
-            arr.poses.push_back(toMsg(op));
-          }
-          objects_pub.publish(arr);
-        }
-        if (step % 100 == 0) node.publishMarkers(e.out, centres, e.session.ee(), now);
-        ++step;
-        return true;
-      };
       const auto res = ig::sim::runTrial(scene, profile, goal, static_cast<std::uint64_t>(p.sim_seed) * 1000 + trial, sc,
-                                         node.predictor(), publish);
+                                         session, publish, offset);
       if (stop || !ros::ok()) break;
       ROS_INFO("intentguide sim: trial %d, goal %d, %s after %.2f s", trial, goal, ig::sim::toString(res.outcome), res.duration);
+      offset += res.duration + session.devicePeriod();
       std_msgs::Bool off;
       off.data = false;
       clutch_pub.publish(off);
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      const std::size_t last = res.trial.rows() - 1, stride = res.trial.extra_names.size();
+      ig::robot::Joints q;
+      for (int j = 0; j < 6; ++j) q[j] = res.trial.extra[last * stride + 7 + static_cast<std::size_t>(j)];  // q0..q5
+      ig::session::KinematicUr5 arm(q);
+      ig::session::HandleAtRest hand;
+      const auto still = [&](double t, std::vector<ig::Object>& out) {
+        scene.objectsAt(res.duration + t, out);
+        return true;
+      };
+      offset += ig::session::runClosedLoop(session, arm, hand, still, 0.2, publish, offset) + session.devicePeriod();
     }
   });
   ROS_INFO("intentguide: simulation (%s scene, %s operator)", p.sim_scene.c_str(), p.sim_operator.c_str());

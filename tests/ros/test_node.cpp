@@ -212,11 +212,16 @@ TEST(RosNode, SimulatedRunRecordedToABagBecomesTrialsThatEvaluateReads) {
   const pid_t node = spawn({INTENTGUIDE_NODE, "__name:=ig_sim", "_sim:=true", "_sim_seed:=3"}, (dir / "node.log").string());
   ros::NodeHandle nh;
   std::size_t forces = 0;
-  double max_force = 0;
+  double max_force = 0, first_stamp = -1, last_stamp = -1, max_gap = 0;
+  // Judged by the messages' header stamps, so the subscriber's own delays do not count.
   auto fsub = nh.subscribe<geometry_msgs::WrenchStamped>(
-      "/ig_sim/handle/force", 2000, [&](const geometry_msgs::WrenchStamped::ConstPtr& w) {
+      "/ig_sim/handle/force", 5000, [&](const geometry_msgs::WrenchStamped::ConstPtr& w) {
         ++forces;
         max_force = std::max(max_force, std::hypot(w->wrench.force.x, w->wrench.force.y, w->wrench.force.z));
+        const double s = w->header.stamp.toSec();
+        if (first_stamp < 0) first_stamp = s;
+        if (last_stamp >= 0) max_gap = std::max(max_gap, s - last_stamp);
+        last_stamp = s;
       });
   ros::AsyncSpinner spinner(1);
   spinner.start();
@@ -224,11 +229,19 @@ TEST(RosNode, SimulatedRunRecordedToABagBecomesTrialsThatEvaluateReads) {
   const pid_t rec = spawn({"rosbag", "record", "-O", bag, "/ig_sim/ee/pose", "/ig_sim/objects", "/ig_sim/handle/clutch",
                            "/ig_sim/sim/goal", "/ig_sim/handle/force"},
                           (dir / "record.log").string());
-  std::this_thread::sleep_for(std::chrono::seconds(9));
+  const char* seconds = std::getenv("INTENTGUIDE_SIM_SECONDS");  // 60 for the closing note's figure
+  std::this_thread::sleep_for(std::chrono::seconds(seconds ? std::atoi(seconds) : 9));
   stop(rec, SIGINT);  // rosbag closes the bag on SIGINT
   spinner.stop();
   stop(node);
   EXPECT_GT(forces, 1000u);
+  const double rate = static_cast<double>(forces - 1) / (last_stamp - first_stamp);
+  std::printf("sim force stream: %zu messages, %.0f per s, largest gap %.2f ms (header stamps)\n", forces, rate,
+              1e3 * max_gap);
+  // The prediction runs on its own thread: the 1 kHz force never waits for it (it used to
+  // stop for 216 ms while the LSTM ran inside the force timer).
+  EXPECT_LT(max_gap, 0.1) << "a gap a haptic device would drop out on";
+  EXPECT_GT(rate, 800.0);
   EXPECT_LE(max_force, 12.0 + 1e-9);
   ASSERT_TRUE(fs::exists(bag)) << "rosbag record left no bag; see " << (dir / "record.log");
 

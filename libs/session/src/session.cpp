@@ -143,11 +143,12 @@ void Session::solveFields(const std::vector<Object>& scene) {
   guidance_.setFields(std::move(fields));
 }
 
-void Session::restartPrediction(int count) {
+void Session::restartPrediction(int count) noexcept {
   prediction_ = {};
   next_prediction_ = 0.0;
+  ++generation_;
   if (prediction_stage_ && config_.prediction_mode == PredictionMode::Inline) prediction_stage_->reset(count);
-  // Thread mode: the prediction thread resets its stage when it sees the new count.
+  // Thread mode: the prediction thread resets its stage when it sees the new generation.
 }
 
 const RobotCommand& Session::commandNow(double t) noexcept {
@@ -203,9 +204,10 @@ const TickOutput& Session::tick(double t) noexcept {
     } else {
       PredictionInput& slot = to_prediction_.writeSlot();
       slot.t = t;
+      slot.generation = generation_;
       slot.in = input_;
       to_prediction_.publish();
-      if (predictions_.update()) prediction_ = predictions_.latest();
+      if (predictions_.update() && predictions_.latest().generation == generation_) prediction_ = predictions_.latest();
     }
     out_.control = guidance_.guide(t, devicePeriod(), input_, prediction_);
   } else {
@@ -222,7 +224,7 @@ const TickOutput& Session::tick(double t) noexcept {
 void Session::predictionLoop() {
   intent::enableFlushToZero();
   const double period = config_.runtime.control.prediction_period;
-  int n = 0;
+  int n = 0, generation = -1;
   double next = -1e18;
   auto wake = Clock::now();
   while (running_.load(std::memory_order_relaxed)) {
@@ -234,8 +236,9 @@ void Session::predictionLoop() {
     const PredictionInput& pi = to_prediction_.latest();
     const runtime::InputSnapshot& in = pi.in;
     if (in.count < 1) continue;
-    if (in.count != n) {  // a new scene
+    if (in.count != n || pi.generation != generation) {  // a new scene or task
       n = in.count;
+      generation = pi.generation;
       prediction_stage_->reset(n);
       next = -1e18;
     }
@@ -246,7 +249,10 @@ void Session::predictionLoop() {
     next = pi.t + period;
     const auto p0 = Clock::now();
     runtime::PredictionResult& slot = predictions_.writeSlot();
-    if (prediction_stage_->predict(pi.t, in, slot)) predictions_.publish();
+    if (prediction_stage_->predict(pi.t, in, slot)) {
+      slot.generation = generation;
+      predictions_.publish();
+    }
     stats_.prediction.record(microsSince(p0), 0.0);
   }
 }

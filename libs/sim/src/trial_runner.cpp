@@ -35,10 +35,16 @@ robot::Joints startJoints(const SimConfig& config, Rng& rng) {
 
 TrialResult runTrial(const SceneSpec& scene, const OperatorProfile& profile, int goal, std::uint64_t seed,
                      const SimConfig& config, std::unique_ptr<intent::Predictor> predictor, const session::LoopObserver& observer) {
+  session::Session ses(std::move(predictor), config.session);
+  return runTrial(scene, profile, goal, seed, config, ses, observer, 0.0);
+}
+
+TrialResult runTrial(const SceneSpec& scene, const OperatorProfile& profile, int goal, std::uint64_t seed,
+                     const SimConfig& config, session::Session& ses, const session::LoopObserver& observer, double t0) {
   Rng rng(seed);
   robot::Ur5Kinematics kin;
   const robot::Joints q0 = startJoints(config, rng);
-  session::Session ses(std::move(predictor), config.session);
+  ses.restartPrediction();
   session::KinematicUr5 plant(q0, kin.params());
   const Pose handle_rest{};  // handle at the centre of the device workspace
   SimulatedOperator op(profile, splitmix64(seed ^ 0x6f70657261746f72ULL), goal, handle_rest, config.contact_distance);
@@ -97,7 +103,7 @@ TrialResult runTrial(const SceneSpec& scene, const OperatorProfile& profile, int
       ses, plant, op, [&](double t, std::vector<Object>& out) {
         scene.objectsAt(t, out);
         return true;
-      }, config.timeout + 1.0, record);
+      }, config.timeout + 1.0, record, t0);
   const OperatorModel& opm = op.model();
   res.final_goal = opm.goal();
   res.goal_changes = opm.goalChanges();
@@ -109,8 +115,8 @@ TrialResult runTrial(const SceneSpec& scene, const OperatorProfile& profile, int
   tr.setMeta("seed", fmt::format("{}", seed));
   tr.setMeta("robot", "UR5 CB3 (simulated, kinematic)");
   tr.setMeta("ee_frame", "tool0 in base_link (z = approach axis)");
-  tr.setMeta("robot_rate_hz", fmt::format("{:g}", config.session.robot_rate));
-  tr.setMeta("device_rate_hz", fmt::format("{:g}", config.session.runtime.guidance_rate));
+  tr.setMeta("robot_rate_hz", fmt::format("{:g}", ses.config().robot_rate));
+  tr.setMeta("device_rate_hz", fmt::format("{:g}", ses.config().runtime.guidance_rate));
   for (const auto& so : scene.objects)
     tr.setMeta(
         fmt::format("object{}", so.object.id),

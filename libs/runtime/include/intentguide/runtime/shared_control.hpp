@@ -60,6 +60,7 @@ struct InputSnapshot {
 /// What the prediction loop hands to the guidance loop.
 struct PredictionResult {
   double stamp{-1e9};  ///< s, when it was computed
+  int generation{0};   ///< which restart of the prediction it belongs to (session::Session)
   int goal{-1};
   int count{0};
   double probabilities[kMaxObjects]{};

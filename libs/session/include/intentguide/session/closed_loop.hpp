@@ -72,6 +72,17 @@ class Operator {
   virtual HandleCommand step(const OperatorView& view) = 0;
 };
 
+/// A hand that has let go: the handle stays where it is, the clutch released (between
+/// trials; the robot holds, the force is zero).
+class HandleAtRest final : public Operator {
+ public:
+  explicit HandleAtRest(const Pose& handle = {}) : handle_(handle) {}
+  HandleCommand step(const OperatorView&) override { return {handle_, false, -1}; }
+
+ private:
+  Pose handle_;
+};
+
 /// The objects at time t (world), written into `out`. Returns false when the perception
 /// delivered no new list this period (a 15 Hz camera, a dropped frame): `out` is then the
 /// operator's view only, and the session keeps its last list until objects_timeout.

@@ -123,6 +123,10 @@ class Session {
   /// guidance force, and the robot command when a robot period is due. Real-time safe after
   /// the first objects: no allocation, no exceptions, no locks (given a real-time-safe predictor).
   const TickOutput& tick(double t) noexcept;
+  /// A new task in the same session (the next trial): the prediction restarts from nothing at
+  /// the next tick, the force ramps from where it is. Real-time safe.
+  void restartPrediction() noexcept { active_count_ = -1; }
+
   /// The robot command of the latest robot period.
   [[nodiscard]] const RobotCommand& command() const noexcept { return cmd_; }
   /// Runs a robot period now, whatever the schedule (a driver with its own robot timer).
@@ -141,7 +145,7 @@ class Session {
 
  private:
   void predictionLoop();
-  void restartPrediction(int count);
+  void restartPrediction(int count) noexcept;
   void solveFields(const std::vector<Object>& objects);
 
   SessionConfig config_;
@@ -165,8 +169,10 @@ class Session {
   // PredictionMode::Thread: inputs out (stamped with the tick's time), predictions back.
   struct PredictionInput {
     double t{-1e9};
+    int generation{0};  ///< bumped at each restart: the thread resets its predictor
     runtime::InputSnapshot in{};
   };
+  int generation_{0};
   runtime::TripleBuffer<PredictionInput> to_prediction_;
   runtime::TripleBuffer<runtime::PredictionResult> predictions_;
   std::atomic<bool> running_{false};

@@ -67,5 +67,11 @@ struct TrialResult {
 [[nodiscard]] TrialResult runTrial(const SceneSpec& scene, const OperatorProfile& profile, int goal, std::uint64_t seed,
                                    const SimConfig& config = {}, std::unique_ptr<intent::Predictor> predictor = nullptr,
                                    const session::LoopObserver& observer = {});
+/// The same trial in a session that outlives it (the ROS node's sim mode, soak runs): the
+/// session's clock reads t0 + the trial's time; its prediction restarts at the trial's start.
+/// `config.session` is not used (the session has its own).
+[[nodiscard]] TrialResult runTrial(const SceneSpec& scene, const OperatorProfile& profile, int goal, std::uint64_t seed,
+                                   const SimConfig& config, session::Session& session, const session::LoopObserver& observer,
+                                   double t0);
 
 }  // namespace intentguide::sim
