@@ -11,7 +11,9 @@
 #include "intentguide/intent/engine.hpp"
 #include "intentguide/intent/fma_peak.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
-#include "intentguide/runtime/threaded_runtime.hpp"
+#include "intentguide/runtime/settings.hpp"
+#include "intentguide/session/realtime.hpp"
+#include "intentguide/session/session.hpp"
 #ifdef INTENTGUIDE_HAVE_TORCH
 #include "intentguide/training/trainer.hpp"
 #endif
@@ -133,36 +135,49 @@ void addBench(CLI::App& app, Registry& registry) {
         (void)g.guide(t, 1e-3, in, p);
       });
     }
-    // The threaded loop for `loop_seconds`: guidance at 1 kHz, LSTM prediction of 7 objects every 10 ms.
-    {
-      intent::IntentModel m;
-      m.network = net;
-      runtime::ThreadedRuntime rt(std::make_unique<intent::LstmPredictor>(m, 7), runtime::RuntimeConfig{});
-      runtime::InputSnapshot in;
-      in.count = 7;
-      for (int k = 0; k < 7; ++k) in.objects[k] = Eigen::Vector3d(0.5 + 0.02 * k, -0.3 + 0.1 * k, 0.05);
-      in.clutch = true;
-      rt.start(7);
-      const auto t0 = std::chrono::steady_clock::now();
-      while (std::chrono::steady_clock::now() - t0 < std::chrono::duration<double>(opt->loop_seconds)) {
-        const double s = rt.now();
-        in.ee_position = Eigen::Vector3d(0.25 + 0.05 * s, 0.1, 0.3);
-        in.ee_stamp = s;
-        rt.setInputs(in);
-        std::this_thread::sleep_for(std::chrono::milliseconds(8));  // a 125 Hz robot
-      }
-      rt.stop();
-      const auto gc = rt.guidanceStats().compute(), gj = rt.guidanceStats().jitter(), pc = rt.predictionStats().compute();
-      j["loop_seconds"] = opt->loop_seconds;
-      j["loop_guidance_iterations"] = gc.samples;
-      j["loop_guidance_p50_us"] = gc.p50_us;
-      j["loop_guidance_p99_us"] = gc.p99_us;
-      j["loop_guidance_max_us"] = gc.max_us;
-      j["loop_period_jitter_p50_us"] = gj.p50_us;
-      j["loop_period_jitter_p99_us"] = gj.p99_us;
-      j["loop_prediction_p50_us"] = pc.p50_us;
-      j["loop_prediction_p99_us"] = pc.p99_us;
-    }
+    // The session's device loop for `loop_seconds` each way: 1 kHz ticks on a thread of their
+    // own, LSTM prediction of 7 objects every 10 ms on the session's prediction thread, EE at
+    // 125 Hz. Reference in the same run: plain sleep_until on the normal scheduler; then
+    // SCHED_FIFO + mlockall (where permitted) and a spin before each deadline.
+    intent::IntentModel m;
+    m.network = net;
+    auto runLoop = [&](bool realtime) {
+      session::SessionConfig sc;
+      sc.prediction_mode = session::PredictionMode::Thread;
+      session::Session ses(std::make_unique<intent::LstmPredictor>(m, 7), sc);
+      std::vector<Eigen::Vector3d> objects;
+      for (int k = 0; k < 7; ++k) objects.emplace_back(0.5 + 0.02 * k, -0.3 + 0.1 * k, 0.05);
+      ses.setClutch(true);
+      session::PeriodicWait wait(1e-3, realtime ? session::RealtimeConfig{}.spin_us : 0.0);
+      std::string rt_message;
+      std::thread loop([&] {
+        if (realtime) rt_message = session::enableRealtime({}).message;
+        const long n = std::lround(opt->loop_seconds * 1000.0);
+        for (long i = 0; i < n; ++i) {
+          (void)wait.wait();
+          const double t = static_cast<double>(i) * 1e-3;
+          if (i % 8 == 0) {
+            Pose ee;
+            ee.position = Eigen::Vector3d(0.25 + 0.05 * t, 0.1, 0.3);
+            ses.setEePose(t, ee);
+          }
+          if (i % 100 == 0) ses.setObjects(t, objects);
+          (void)ses.tick(t);
+        }
+      });
+      loop.join();
+      return std::make_pair(wait.stats().jitter(), rt_message);
+    };
+    const auto [plain, plain_msg] = runLoop(false);
+    const auto [rt, rt_msg] = runLoop(true);
+    j["loop_seconds"] = opt->loop_seconds;
+    j["loop_period_jitter_p50_us"] = rt.p50_us;
+    j["loop_period_jitter_p99_us"] = rt.p99_us;
+    j["loop_period_jitter_max_us"] = rt.max_us;
+    j["loop_sleep_until_jitter_p99_us"] = plain.p99_us;
+    j["loop_sleep_until_jitter_max_us"] = plain.max_us;
+    j["loop_jitter_p99_ratio"] = plain.p99_us > 0 ? rt.p99_us / plain.p99_us : 0.0;
+    if (!opt->json) fmt::print("{}\n", rt_msg);
     if (opt->json) {
       fmt::print("{}\n", j.dump());
       return 0;

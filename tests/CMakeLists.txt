@@ -46,13 +46,13 @@ endif()
 intentguide_test(test_guidance guidance/test_guidance.cpp)
 target_link_libraries(test_guidance PRIVATE intentguide::guidance intentguide::core)
 
-intentguide_test(test_shared_control guidance/test_shared_control.cpp)
+intentguide_test(test_shared_control runtime/test_shared_control.cpp)
 target_link_libraries(test_shared_control PRIVATE intentguide::runtime intentguide::sim)
 
-intentguide_test(test_threaded_runtime guidance/test_threaded_runtime.cpp)
-target_link_libraries(test_threaded_runtime PRIVATE intentguide::runtime)
+intentguide_test(test_triple_buffer runtime/test_triple_buffer.cpp)
+target_link_libraries(test_triple_buffer PRIVATE intentguide::runtime)
 
-intentguide_test(test_config guidance/test_config.cpp)
+intentguide_test(test_config runtime/test_config.cpp)
 target_link_libraries(test_config PRIVATE intentguide::runtime)
 target_compile_definitions(test_config PRIVATE INTENTGUIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
@@ -91,6 +91,6 @@ endif()
 intentguide_test(test_session session/test_session.cpp)
 target_link_libraries(test_session PRIVATE intentguide::session intentguide::sim)
 
-intentguide_test(test_soak guidance/test_soak.cpp)
+intentguide_test(test_soak session/test_soak.cpp)
 target_link_libraries(test_soak PRIVATE intentguide::session intentguide::sim)
 target_compile_definitions(test_soak PRIVATE INTENTGUIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

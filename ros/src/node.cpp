@@ -24,6 +24,7 @@
 
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/runtime/config.hpp"
+#include "intentguide/session/realtime.hpp"
 #include "intentguide/session/session.hpp"
 #include "intentguide/sim/operator_model.hpp"
 #include "intentguide/sim/scenes.hpp"
@@ -309,6 +310,8 @@ void runSim(ros::NodeHandle& pnh, Node& node) {
     // One session for the whole run, as on a real setup: its force stream never pauses,
     // between trials included (the hand lets go for 0.2 s: clutch released, zero force).
     ig::session::Session session(node.predictor(), sc.session);
+    const ig::session::RealtimeConfig rt;
+    ROS_INFO("intentguide sim: %s", ig::session::enableRealtime(rt).message.c_str());
     const auto wall0 = std::chrono::steady_clock::now();
     double offset = 0.0;
     long step = 0;
@@ -317,7 +320,9 @@ void runSim(ros::NodeHandle& pnh, Node& node) {
       // Paces the simulated loop to the wall clock and publishes what a real setup's drivers
       // would (handle, EE, objects) beside the node's own outputs.
       if (stop || !ros::ok()) return false;
-      std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(offset + e.t));
+      ig::session::waitUntil(wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                         std::chrono::duration<double>(offset + e.t)),
+                             rt.spin_us);
       const ros::Time now = ros::Time::now();
       node.publish(e.out, now);
       if (e.out.robot_period) {

@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "intentguide/intent/lstm_predictor.hpp"
-#include "intentguide/runtime/threaded_runtime.hpp"
+#include "intentguide/runtime/settings.hpp"
 
 namespace intentguide::runtime {
 

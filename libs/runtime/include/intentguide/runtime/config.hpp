@@ -4,7 +4,7 @@
 // name the file, line and key.
 #include <string>
 
-#include "intentguide/runtime/threaded_runtime.hpp"
+#include "intentguide/runtime/settings.hpp"
 
 namespace intentguide::runtime {
 

@@ -22,7 +22,7 @@
 
 #include "intentguide/robot/velocity_controller.hpp"
 #include "intentguide/runtime/loop_stats.hpp"
-#include "intentguide/runtime/threaded_runtime.hpp"
+#include "intentguide/runtime/settings.hpp"
 #include "intentguide/runtime/triple_buffer.hpp"
 #include "intentguide/teleop/clutch_mapping.hpp"
 
