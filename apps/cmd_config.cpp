@@ -4,7 +4,7 @@
 
 #include "commands.hpp"
 #include "intentguide/perception/config.hpp"
-#include "intentguide/runtime/config.hpp"
+#include "intentguide/session/parameters.hpp"
 
 namespace intentguide::apps {
 
@@ -12,7 +12,7 @@ void addConfig(CLI::App& app, Registry& registry) {
   auto file = std::make_shared<std::string>();
   auto perception = std::make_shared<bool>(false);
   auto* cmd =
-      app.add_subcommand("config", "Print the default runtime configuration, or check FILE and print its effective values");
+      app.add_subcommand("config", "Print the default session configuration, or check FILE and print its effective values");
   cmd->add_option("file", *file, "YAML configuration to check");
   cmd->add_flag("--perception", *perception, "the perception configuration (config/perception.yaml) instead");
   registry["config"] = [file, perception] {
@@ -21,8 +21,8 @@ void addConfig(CLI::App& app, Registry& registry) {
       fmt::print("{}", perception::formatPerceptionConfig(c));
       return 0;
     }
-    const runtime::RuntimeConfig c = file->empty() ? runtime::RuntimeConfig{} : runtime::loadRuntimeConfig(*file);
-    fmt::print("{}", runtime::formatRuntimeConfig(c));
+    const session::SessionConfig c = file->empty() ? session::SessionConfig{} : session::loadSessionConfig(*file);
+    fmt::print("{}", session::formatSessionConfig(c));
     return 0;
   };
 }

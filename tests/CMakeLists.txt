@@ -52,9 +52,9 @@ target_link_libraries(test_shared_control PRIVATE intentguide::runtime intentgui
 intentguide_test(test_triple_buffer runtime/test_triple_buffer.cpp)
 target_link_libraries(test_triple_buffer PRIVATE intentguide::runtime)
 
-intentguide_test(test_config runtime/test_config.cpp)
-target_link_libraries(test_config PRIVATE intentguide::runtime)
-target_compile_definitions(test_config PRIVATE INTENTGUIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+intentguide_test(test_parameters session/test_parameters.cpp)
+target_link_libraries(test_parameters PRIVATE intentguide::session)
+target_compile_definitions(test_parameters PRIVATE INTENTGUIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 intentguide_test(test_shipped_models intent/test_shipped_models.cpp)
 target_link_libraries(test_shipped_models PRIVATE intentguide::intent intentguide::sim)

@@ -17,13 +17,14 @@
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <memory>
 #include <thread>
 
 #include "intentguide/intent/lstm_predictor.hpp"
-#include "intentguide/runtime/config.hpp"
+#include "intentguide/session/parameters.hpp"
 #include "intentguide/session/realtime.hpp"
 #include "intentguide/session/session.hpp"
 #include "intentguide/sim/operator_model.hpp"
@@ -46,7 +47,7 @@ struct Params {
   std::string ee_frame{"tool0"};
   std::vector<std::string> joint_names{"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
                                        "wrist_1_joint",      "wrist_2_joint",       "wrist_3_joint"};
-  double robot_rate{125.0}, marker_rate{10.0}, objects_timeout{1.0}, joints_timeout{0.1}, position_scale{5.0};
+  double marker_rate{10.0};
   std::string sim_scene{"training"}, sim_operator{"expert"};
   int sim_seed{1};
 };
@@ -388,6 +389,50 @@ void runSim(ros::NodeHandle& pnh, Node& node) {
   worker.join();
 }
 
+// A ROS parameter's value as YAML text, for the session's parameter table to check.
+std::string yamlText(const XmlRpc::XmlRpcValue& v) {
+  switch (v.getType()) {
+    case XmlRpc::XmlRpcValue::TypeBoolean: return static_cast<bool>(v) ? "true" : "false";
+    case XmlRpc::XmlRpcValue::TypeInt: return std::to_string(static_cast<int>(v));
+    case XmlRpc::XmlRpcValue::TypeDouble: {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.17g", static_cast<double>(v));
+      return buf;
+    }
+    case XmlRpc::XmlRpcValue::TypeString: return "\"" + static_cast<std::string>(v) + "\"";
+    case XmlRpc::XmlRpcValue::TypeArray: {
+      std::string s = "[";
+      for (int i = 0; i < v.size(); ++i) s += (i ? ", " : "") + yamlText(v[i]);
+      return s + "]";
+    }
+    default: return "{unsupported ROS parameter type}";
+  }
+}
+
+// Every session parameter is also a private ROS parameter, '/' for '.' (~shaping/max_force_n,
+// ~robot/rate_hz), applied over the config file with the same checks.
+void applyRosParameters(ros::NodeHandle& pnh, ig::session::SessionConfig& config) {
+  const std::pair<const char*, const char*> renamed[] = {{"robot_rate_hz", "robot.rate_hz"},
+                                                          {"objects_timeout_s", "robot.objects_timeout_s"},
+                                                          {"joints_timeout_s", "robot.joints_timeout_s"},
+                                                          {"position_scale", "mapping.position_scale"}};
+  for (const auto& [old_name, key] : renamed) {
+    XmlRpc::XmlRpcValue v;
+    if (!pnh.getParam(old_name, v)) continue;
+    std::string now = key;
+    std::replace(now.begin(), now.end(), '.', '/');
+    ROS_WARN("intentguide: ~%s is now ~%s (applied)", old_name, now.c_str());
+    ig::session::setParameter(config, key, yamlText(v), std::string("ROS parameter ~") + old_name);
+  }
+  for (const auto& param : ig::session::sessionParameters()) {
+    std::string name = param.key;
+    std::replace(name.begin(), name.end(), '.', '/');
+    XmlRpc::XmlRpcValue v;
+    if (pnh.getParam(name, v)) ig::session::setParameter(config, param.key, yamlText(v), "ROS parameter ~" + name);
+  }
+  ig::session::checkSessionConfig(config);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -403,11 +448,7 @@ int main(int argc, char** argv) {
   pnh.param("ee_frame", p.ee_frame, p.ee_frame);
   pnh.param("joint_names", p.joint_names, p.joint_names);
   pnh.param("robot_output", p.robot_output, p.robot_output);
-  pnh.param("robot_rate_hz", p.robot_rate, p.robot_rate);
   pnh.param("marker_rate_hz", p.marker_rate, p.marker_rate);
-  pnh.param("objects_timeout_s", p.objects_timeout, p.objects_timeout);
-  pnh.param("joints_timeout_s", p.joints_timeout, p.joints_timeout);
-  pnh.param("position_scale", p.position_scale, p.position_scale);
   pnh.param("sim_scene", p.sim_scene, p.sim_scene);
   pnh.param("sim_operator", p.sim_operator, p.sim_operator);
   pnh.param("sim_seed", p.sim_seed, p.sim_seed);
@@ -417,14 +458,9 @@ int main(int argc, char** argv) {
     if (p.robot_output != "joint_velocity" && p.robot_output != "twist" && p.robot_output != "both")
       throw std::runtime_error("~robot_output must be joint_velocity, twist or both, found '" + p.robot_output + "'");
     if (p.joint_names.size() != 6) throw std::runtime_error("~joint_names must list the 6 UR5 joints");
-    ig::session::SessionConfig bc;
-    if (!p.config.empty()) bc.runtime = ig::runtime::loadRuntimeConfig(p.config);
-    bc.objects_timeout = p.objects_timeout;
-    bc.joints_timeout = p.joints_timeout;
-    bc.robot_rate = p.robot_rate;
-    bc.mapping.position_scale = p.position_scale;
-    bc.prediction_mode = ig::session::PredictionMode::Thread;
-    ig::session::checkSessionConfig(bc);
+    ig::session::SessionConfig bc = p.config.empty() ? ig::session::SessionConfig{} : ig::session::loadSessionConfig(p.config);
+    bc.prediction_mode = ig::session::PredictionMode::Thread;  // the force timer never waits for a prediction
+    applyRosParameters(pnh, bc);
     std::unique_ptr<ig::intent::IntentModel> model;
     if (bc.runtime.intent.method == ig::runtime::IntentMethod::Lstm) {
       const std::string path = p.model.empty() ? ig::apps::shippedModel(true) : p.model;

@@ -209,7 +209,9 @@ TEST(RosNode, ForceTowardTheGoalProbabilitiesMarkersAndTimeout) {
 TEST(RosNode, SimulatedRunRecordedToABagBecomesTrialsThatEvaluateReads) {
   const fs::path dir = kTmp / "sim";
   fs::create_directories(dir);
-  const pid_t node = spawn({INTENTGUIDE_NODE, "__name:=ig_sim", "_sim:=true", "_sim_seed:=3"}, (dir / "node.log").string());
+  // A session parameter from the table as a ROS parameter: ~shaping/max_force_n.
+  const pid_t node = spawn({INTENTGUIDE_NODE, "__name:=ig_sim", "_sim:=true", "_sim_seed:=3", "_shaping/max_force_n:=8.0"},
+                           (dir / "node.log").string());
   ros::NodeHandle nh;
   std::size_t forces = 0;
   double max_force = 0, first_stamp = -1, last_stamp = -1, max_gap = 0;
@@ -242,7 +244,8 @@ TEST(RosNode, SimulatedRunRecordedToABagBecomesTrialsThatEvaluateReads) {
   // stop for 216 ms while the LSTM ran inside the force timer).
   EXPECT_LT(max_gap, 0.1) << "a gap a haptic device would drop out on";
   EXPECT_GT(rate, 800.0);
-  EXPECT_LE(max_force, 12.0 + 1e-9);
+  EXPECT_LE(max_force, 8.0 + 1e-9) << "~shaping/max_force_n not applied";
+  EXPECT_GT(max_force, 1.0) << "the simulated operator was guided";
   ASSERT_TRUE(fs::exists(bag)) << "rosbag record left no bag; see " << (dir / "record.log");
 
   std::string out;

@@ -3,16 +3,18 @@
 
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/file_io.hpp"
-#include "intentguide/runtime/config.hpp"
+#include <set>
+#include "intentguide/session/parameters.hpp"
 
 using namespace intentguide;
 using namespace intentguide::runtime;
+using namespace intentguide::session;
 using ::testing::HasSubstr;
 
 namespace {
 std::string err(const std::string& yaml) {
   try {
-    (void)parseRuntimeConfig(yaml, "cfg.yaml");
+    (void)parseSessionConfig(yaml, "cfg.yaml");
   } catch (const InputError& e) {
     return e.what();
   }
@@ -21,11 +23,12 @@ std::string err(const std::string& yaml) {
 }
 }  // namespace
 
-TEST(RuntimeConfig, ShippedFileIsTheDefaultsAndRoundTrips) {
+TEST(SessionConfigFile, ShippedFileIsTheDefaultsAndRoundTrips) {
   const std::string shipped = readWholeFile(std::string(INTENTGUIDE_SOURCE_DIR) + "/config/intentguide.yaml");
-  EXPECT_EQ(shipped, formatRuntimeConfig(RuntimeConfig{}))
+  EXPECT_EQ(shipped, formatSessionConfig(SessionConfig{}))
       << "regenerate with: build/bin/intentguide config > config/intentguide.yaml";
-  RuntimeConfig c;
+  SessionConfig sc;
+  RuntimeConfig& c = sc.runtime;
   c.guidance_rate = 2000;
   c.control.potential.kind = guidance::PotentialKind::Gaussian;
   c.control.shaping.frame = guidance::ForceFrame::EeThenFixed;
@@ -33,7 +36,7 @@ TEST(RuntimeConfig, ShippedFileIsTheDefaultsAndRoundTrips) {
   c.control.repulsion.enabled = true;
   c.control.field = Field::Harmonic;
   c.control.harmonic.resolution = 0.03;
-  const RuntimeConfig back = parseRuntimeConfig(formatRuntimeConfig(c), "x.yaml");
+  const RuntimeConfig back = parseSessionConfig(formatSessionConfig(sc), "x.yaml").runtime;
   EXPECT_EQ(back.guidance_rate, 2000);
   EXPECT_EQ(back.control.potential.kind, guidance::PotentialKind::Gaussian);
   EXPECT_EQ(back.control.shaping.frame, guidance::ForceFrame::EeThenFixed);
@@ -41,10 +44,10 @@ TEST(RuntimeConfig, ShippedFileIsTheDefaultsAndRoundTrips) {
   EXPECT_TRUE(back.control.repulsion.enabled);
   EXPECT_EQ(back.control.field, Field::Harmonic);
   EXPECT_DOUBLE_EQ(back.control.harmonic.resolution, 0.03);
-  EXPECT_EQ(parseRuntimeConfig("", "empty.yaml").guidance_rate, 1000) << "empty file: defaults";
+  EXPECT_EQ(parseSessionConfig("", "empty.yaml").runtime.guidance_rate, 1000) << "empty file: defaults";
 }
 
-TEST(RuntimeConfig, ErrorsNameFileLineAndKey) {
+TEST(SessionConfigFile, ErrorsNameFileLineAndKey) {
   EXPECT_THAT(err("guidance_rate_hz: 1000\nshaping:\n  gian: 2\n"),
               AllOf(HasSubstr("cfg.yaml:3"), HasSubstr("'shaping.gian'"), HasSubstr("unknown key")));
   EXPECT_THAT(err("guidance_rate_hz: fast\n"),
@@ -60,22 +63,24 @@ TEST(RuntimeConfig, ErrorsNameFileLineAndKey) {
   EXPECT_THAT(err("a: [\n"), HasSubstr("YAML syntax"));
   EXPECT_THAT(err("shaping:\n  gain: 5\n"), HasSubstr("max_gain"));
   EXPECT_THAT(err("shaping:\n  slew_rate_n_per_s: 100\n"), HasSubstr("fault ramp"));
-  EXPECT_THROW((void)loadRuntimeConfig("/nonexistent/intentguide.yaml"), InputError);
+  EXPECT_THROW((void)loadSessionConfig("/nonexistent/intentguide.yaml"), InputError);
   // Found by fuzz_config: a non-scalar key made yaml-cpp throw past the checks.
   EXPECT_THAT(err("[a, b]: 1\n"), HasSubstr("plain names"));
   EXPECT_THAT(err("shaping:\n  {x: 1}: 2\n"), AllOf(HasSubstr("'shaping'"), HasSubstr("plain names")));
 }
 
-TEST(RuntimeConfig, IntentSectionSelectsTheMethodAndFusionParameters) {
-  const RuntimeConfig d = parseRuntimeConfig("", "empty.yaml");
+TEST(SessionConfigFile, IntentSectionSelectsTheMethodAndFusionParameters) {
+  const RuntimeConfig d = parseSessionConfig("", "empty.yaml").runtime;
   EXPECT_EQ(d.intent.method, IntentMethod::Fusion);  // the shipped default
-  const RuntimeConfig c = parseRuntimeConfig(
-      "intent:\n  method: lstm\n  fusion:\n    beta_per_m: 12.5\n    hazard_per_m: 0\n    w_axis: 0\n", "cfg.yaml");
+  const RuntimeConfig c = parseSessionConfig(
+      "intent:\n  method: lstm\n  fusion:\n    beta_per_m: 12.5\n    hazard_per_m: 0\n    w_axis: 0\n", "cfg.yaml").runtime;
   EXPECT_EQ(c.intent.method, IntentMethod::Lstm);
   EXPECT_DOUBLE_EQ(c.intent.fusion.beta, 12.5);
   EXPECT_DOUBLE_EQ(c.intent.fusion.hazard_per_m, 0.0);
   EXPECT_DOUBLE_EQ(c.intent.fusion.w_axis, 0.0);
-  const RuntimeConfig back = parseRuntimeConfig(formatRuntimeConfig(c), "back.yaml");
+  SessionConfig with_c;
+  with_c.runtime = c;
+  const RuntimeConfig back = parseSessionConfig(formatSessionConfig(with_c), "back.yaml").runtime;
   EXPECT_EQ(back.intent.method, IntentMethod::Lstm);
   EXPECT_DOUBLE_EQ(back.intent.fusion.beta, 12.5);
   EXPECT_THAT(err("intent:\n  method: oracle\n"),
@@ -85,4 +90,42 @@ TEST(RuntimeConfig, IntentSectionSelectsTheMethodAndFusionParameters) {
   // The factory: fusion needs nothing, lstm needs a model.
   EXPECT_EQ(makeIntentPredictor(d.intent, nullptr, 7)->name(), "fusion");
   EXPECT_THROW((void)makeIntentPredictor(c.intent, nullptr, 7), std::invalid_argument);
+}
+
+// Each parameter is declared once: every one of them is in the printout, round-trips through
+// the file, and is settable by key with its range checked (the ROS nodes set them this way).
+TEST(SessionConfigFile, EveryParameterIsReachableFromTheFileAndByKey) {
+  const auto& table = sessionParameters();
+  ASSERT_GT(table.size(), 60u);
+  const std::string printed = formatSessionConfig(SessionConfig{});
+  std::set<std::string> keys;
+  for (const auto& p : table) {
+    EXPECT_TRUE(keys.insert(p.key).second) << "declared twice: " << p.key;
+    const std::string leaf = p.key.substr(p.key.rfind('.') + 1);
+    EXPECT_THAT(printed, HasSubstr(leaf + ": ")) << p.key;
+    EXPECT_FALSE(p.doc.empty() && p.type != ParamType::Vector3) << p.key << " has no doc";
+  }
+  SessionConfig c;
+  setParameter(c, "robot.twist_gain_per_s", "2.5", "test");
+  setParameter(c, "robot.max_twist_speed_m_per_s", "0.1", "test");
+  setParameter(c, "mapping.position_scale", "3", "test");
+  setParameter(c, "robot.rate_hz", "500", "test");
+  setParameter(c, "intent.method", "\"lstm\"", "test");
+  EXPECT_DOUBLE_EQ(c.twist_gain, 2.5);
+  EXPECT_DOUBLE_EQ(c.max_twist_speed, 0.1);
+  EXPECT_DOUBLE_EQ(c.mapping.position_scale, 3.0);
+  EXPECT_DOUBLE_EQ(c.robot_rate, 500.0);
+  EXPECT_EQ(c.runtime.intent.method, IntentMethod::Lstm);
+  const SessionConfig back = parseSessionConfig(formatSessionConfig(c), "back.yaml");
+  EXPECT_EQ(formatSessionConfig(back), formatSessionConfig(c)) << "every key round-trips";
+  try {
+    setParameter(c, "robot.rate_hz", "-5", "ROS parameter ~robot/rate_hz");
+    ADD_FAILURE() << "negative rate accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("ROS parameter ~robot/rate_hz"), HasSubstr("out of range")));
+  }
+  EXPECT_THROW(setParameter(c, "robot.rate", "5", "test"), InputError);
+  // Cross-checks between parameters: a robot faster than the device loop is refused, by name.
+  EXPECT_THAT(err("robot:\n  rate_hz: 2000\n"), HasSubstr("robot_rate"));
+  EXPECT_THAT(err("mapping:\n  min_reach_m: 0.9\n"), HasSubstr("mapping.max_reach_m"));
 }

@@ -1,0 +1,368 @@
+#include "intentguide/session/parameters.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Geometry>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+#include "intentguide/core/error.hpp"
+#include "intentguide/core/file_io.hpp"
+#include "intentguide/core/yaml_reader.hpp"
+
+namespace intentguide::session {
+namespace {
+
+using C = SessionConfig;
+
+template <class Ref>
+Parameter number(std::string key, std::string unit, double lo, double hi, std::string doc, Ref ref) {
+  Parameter p;
+  p.key = std::move(key);
+  p.type = ParamType::Number;
+  p.unit = std::move(unit);
+  p.min = lo;
+  p.max = hi;
+  p.doc = std::move(doc);
+  p.get = [ref](const C& c) { return ParamValue(ref(const_cast<C&>(c))); };
+  p.set = [ref](C& c, const ParamValue& v) { ref(c) = std::get<double>(v); };
+  return p;
+}
+
+template <class Ref>
+Parameter integer(std::string key, int lo, int hi, std::string doc, Ref ref) {
+  Parameter p = number(std::move(key), "", lo, hi, std::move(doc), [](C&) -> double& {
+    static double unused = 0;
+    return unused;
+  });
+  p.type = ParamType::Integer;
+  p.get = [ref](const C& c) { return ParamValue(ref(const_cast<C&>(c))); };
+  p.set = [ref](C& c, const ParamValue& v) { ref(c) = std::get<int>(v); };
+  return p;
+}
+
+template <class Ref>
+Parameter boolean(std::string key, std::string doc, Ref ref) {
+  Parameter p;
+  p.key = std::move(key);
+  p.type = ParamType::Boolean;
+  p.doc = std::move(doc);
+  p.get = [ref](const C& c) { return ParamValue(ref(const_cast<C&>(c))); };
+  p.set = [ref](C& c, const ParamValue& v) { ref(c) = std::get<bool>(v); };
+  return p;
+}
+
+template <class Get, class Set>
+Parameter choice(std::string key, std::vector<std::string> choices, std::string doc, Get get, Set set) {
+  Parameter p;
+  p.key = std::move(key);
+  p.type = ParamType::Choice;
+  p.choices = std::move(choices);
+  p.doc = std::move(doc);
+  p.get = [get](const C& c) { return ParamValue(std::string(get(c))); };
+  p.set = [set](C& c, const ParamValue& v) { set(c, std::get<std::string>(v)); };
+  return p;
+}
+
+template <class Ref>
+Parameter vector3(std::string key, std::string unit, double lo, double hi, std::string doc, Ref ref) {
+  Parameter p = number(std::move(key), std::move(unit), lo, hi, std::move(doc), [](C&) -> double& {
+    static double unused = 0;
+    return unused;
+  });
+  p.type = ParamType::Vector3;
+  p.get = [ref](const C& c) { return ParamValue(Eigen::Vector3d(ref(const_cast<C&>(c)))); };
+  p.set = [ref](C& c, const ParamValue& v) { ref(c) = std::get<Eigen::Vector3d>(v); };
+  return p;
+}
+
+template <class Ref>
+Parameter rotation(std::string key, std::string doc, Ref ref) {
+  Parameter p;
+  p.key = std::move(key);
+  p.type = ParamType::Rotation;
+  p.doc = std::move(doc);
+  p.get = [ref](const C& c) { return ParamValue(Eigen::Matrix3d(ref(const_cast<C&>(c)))); };
+  p.set = [ref](C& c, const ParamValue& v) { ref(c) = std::get<Eigen::Matrix3d>(v); };
+  return p;
+}
+
+std::vector<Parameter> makeTable() {
+  using runtime::Field;
+  using runtime::IntentMethod;
+  std::vector<Parameter> t;
+  // Rates and timeouts.
+  t.push_back(number("guidance_rate_hz", "Hz", 10, 10000, "device loop: the handle force (thesis: 100)",
+                     [](C& c) -> double& { return c.runtime.guidance_rate; }));
+  t.push_back(number("prediction_period_s", "s", 1e-3, 1.0, "prediction every ... (thesis: 0.06)",
+                     [](C& c) -> double& { return c.runtime.control.prediction_period; }));
+  t.push_back(number("ee_timeout_s", "s", 1e-3, 1.0, "no EE pose for longer: the force ramps to zero",
+                     [](C& c) -> double& { return c.runtime.control.ee_timeout; }));
+  t.push_back(number("prediction_timeout_s", "s", 1e-3, 2.0, "prediction older than this: the force ramps to zero",
+                     [](C& c) -> double& { return c.runtime.control.prediction_timeout; }));
+  t.push_back(choice(
+      "prediction_mode", {"inline", "thread"}, "inline: in the device loop (deterministic) | thread: on its own thread (live)",
+      [](const C& c) { return c.prediction_mode == PredictionMode::Thread ? "thread" : "inline"; },
+      [](C& c, const std::string& v) { c.prediction_mode = v == "thread" ? PredictionMode::Thread : PredictionMode::Inline; }));
+  // Intent.
+  t.push_back(choice(
+      "intent.method", {"fusion", "lstm"}, "fusion (shipped: leads on held-out operator families) | lstm (needs a model)",
+      [](const C& c) { return runtime::toString(c.runtime.intent.method); },
+      [](C& c, const std::string& v) { c.runtime.intent.method = v == "lstm" ? IntentMethod::Lstm : IntentMethod::Fusion; }));
+  const auto fusion = [](double intent::FusionConfig::*m) { return [m](C& c) -> double& { return c.runtime.intent.fusion.*m; }; };
+  t.push_back(number("intent.fusion.position_tau_s", "s", 0.0, 2.0, "causal low-pass of the EE position",
+                     fusion(&intent::FusionConfig::position_tau)));
+  t.push_back(number("intent.fusion.step_m", "m", 1e-4, 0.1, "evidence every this much path", fusion(&intent::FusionConfig::step)));
+  t.push_back(number("intent.fusion.beta_per_m", "1/m", 0.0, 1e4, "rationality on the progress toward each object",
+                     fusion(&intent::FusionConfig::beta)));
+  t.push_back(number("intent.fusion.hazard_per_m", "1/m", 0.0, 1e3, "change-of-mind rate per metre of path",
+                     fusion(&intent::FusionConfig::hazard_per_m)));
+  t.push_back(number("intent.fusion.hazard_per_s", "1/s", 0.0, 1e3, "and per second", fusion(&intent::FusionConfig::hazard_per_s)));
+  t.push_back(number("intent.fusion.w_heading", "", 0.0, 100.0, "heading of the last step", fusion(&intent::FusionConfig::w_heading)));
+  t.push_back(number("intent.fusion.heading_fade_s", "s", 1e-3, 60.0, "the heading cue fades after the hand stops",
+                     fusion(&intent::FusionConfig::heading_fade)));
+  t.push_back(number("intent.fusion.kappa_axis_per_m", "1/m", 0.0, 1e4, "EE axis concentration of an informative wrist",
+                     fusion(&intent::FusionConfig::kappa_axis)));
+  t.push_back(number("intent.fusion.axis_prior", "", 0.0, 1.0, "prior that the wrist points at the goal",
+                     fusion(&intent::FusionConfig::axis_prior)));
+  t.push_back(number("intent.fusion.w_axis", "", 0.0, 100.0, "EE axis in the score, times P(informative)^3",
+                     fusion(&intent::FusionConfig::w_axis)));
+  t.push_back(number("intent.fusion.w_near", "", 0.0, 100.0, "proximity, -w ln(d + near_m)", fusion(&intent::FusionConfig::w_near)));
+  t.push_back(number("intent.fusion.near_m", "m", 1e-4, 1.0, "proximity softening", fusion(&intent::FusionConfig::near_m)));
+  t.push_back(number("estimate.cap", "", 0.5, 1.0, "top goal probability cap",
+                     [](C& c) -> double& { return c.runtime.control.estimate.cap; }));
+  t.push_back(number("estimate.hysteresis", "", 0.0, 1.0, "margin to switch goal",
+                     [](C& c) -> double& { return c.runtime.control.estimate.hysteresis; }));
+  // Guidance.
+  std::vector<std::string> kinds;
+  for (auto k : {guidance::PotentialKind::Paraboloidal, guidance::PotentialKind::Conical, guidance::PotentialKind::Exponential,
+                 guidance::PotentialKind::Gaussian, guidance::PotentialKind::DualPhase})
+    kinds.emplace_back(guidance::toString(k));
+  t.push_back(choice(
+      "potential.kind", kinds, "attractive potential toward the predicted goal",
+      [](const C& c) { return guidance::toString(c.runtime.control.potential.kind); },
+      [](C& c, const std::string& v) { c.runtime.control.potential.kind = guidance::potentialFromString(v); }));
+  t.push_back(number("potential.k", "N/m or N", 0.0, 1000.0, "paraboloidal (N/m) or conical (N) gain",
+                     [](C& c) -> double& { return c.runtime.control.potential.k; }));
+  t.push_back(number("potential.amplitude_j", "J", 0.0, 100.0, "A of exponential, gaussian, dual_phase",
+                     [](C& c) -> double& { return c.runtime.control.potential.amplitude; }));
+  t.push_back(number("potential.sigma_m", "m", 1e-3, 10.0, "width of exponential, gaussian, dual_phase",
+                     [](C& c) -> double& { return c.runtime.control.potential.sigma; }));
+  t.push_back(number("potential.threshold_m", "m", 1e-3, 10.0, "dual_phase switch distance",
+                     [](C& c) -> double& { return c.runtime.control.potential.threshold; }));
+  t.push_back(number("potential.goal_radius_m", "m", 0.0, 0.5, "the force tapers to zero inside",
+                     [](C& c) -> double& { return c.runtime.control.potential.goal_radius; }));
+  t.push_back(boolean("agreement.enabled", "pull scaled by how far the operator's own motion heads to the predicted goal",
+                      [](C& c) -> bool& { return c.runtime.control.agreement_gating; }));
+  t.push_back(number("agreement.min_cos", "", -1.0, 0.99, "cos of the angle at which the pull is zero",
+                     [](C& c) -> double& { return c.runtime.control.agreement_cos; }));
+  t.push_back(number("agreement.tau_s", "s", 1e-3, 2.0, "velocity low-pass", [](C& c) -> double& { return c.runtime.control.agreement_tau; }));
+  t.push_back(number("agreement.speed_m_per_s", "m/s", 0.0, 2.0, "slower: no gating",
+                     [](C& c) -> double& { return c.runtime.control.agreement_speed; }));
+  t.push_back(choice(
+      "field", {"potential", "harmonic"}, "potential (straight to the goal) | harmonic (around the other objects, no local minima)",
+      [](const C& c) { return runtime::toString(c.runtime.control.field); },
+      [](C& c, const std::string& v) { c.runtime.control.field = v == "harmonic" ? Field::Harmonic : Field::Potential; }));
+  t.push_back(vector3("harmonic.workspace_min_m", "m", -10, 10, "grid box, world frame (field: harmonic)",
+                      [](C& c) -> Eigen::Vector3d& { return c.runtime.control.harmonic.min; }));
+  t.push_back(vector3("harmonic.workspace_max_m", "m", -10, 10, "", [](C& c) -> Eigen::Vector3d& { return c.runtime.control.harmonic.max; }));
+  t.push_back(number("harmonic.resolution_m", "m", 0.005, 0.2, "per cell", [](C& c) -> double& { return c.runtime.control.harmonic.resolution; }));
+  t.push_back(number("harmonic.obstacle_padding_m", "m", 0.0, 0.3, "added around non-goal objects",
+                     [](C& c) -> double& { return c.runtime.control.harmonic.obstacle_padding; }));
+  t.push_back(integer("harmonic.max_iterations", 1, 1000000, "relaxation sweeps", [](C& c) -> int& { return c.runtime.control.harmonic.max_iterations; }));
+  t.push_back(boolean("repulsion.enabled", "Khatib, from non-goal objects (off in thesis mode)",
+                      [](C& c) -> bool& { return c.runtime.control.repulsion.enabled; }));
+  t.push_back(number("repulsion.eta", "N m^2", 0.0, 10.0, "gain", [](C& c) -> double& { return c.runtime.control.repulsion.eta; }));
+  t.push_back(number("repulsion.rho0_m", "m", 1e-3, 2.0, "influence distance", [](C& c) -> double& { return c.runtime.control.repulsion.rho0; }));
+  t.push_back(number("repulsion.max_force_n", "N", 0.0, 100.0, "cap", [](C& c) -> double& { return c.runtime.control.repulsion.max_force; }));
+  t.push_back(choice(
+      "shaping.frame", {"mapping", "ee_then_fixed"}, "mapping (R_dr^T F) | ee_then_fixed (thesis G' = R^-1 G, then ee_to_device)",
+      [](const C& c) { return c.runtime.control.shaping.frame == guidance::ForceFrame::Mapping ? "mapping" : "ee_then_fixed"; },
+      [](C& c, const std::string& v) {
+        c.runtime.control.shaping.frame = v == "mapping" ? guidance::ForceFrame::Mapping : guidance::ForceFrame::EeThenFixed;
+      }));
+  t.push_back(rotation("shaping.device_to_robot", "THE device -> robot rotation (row-major); the clutch mapping uses it too",
+                       [](C& c) -> Eigen::Matrix3d& { return c.runtime.control.shaping.device_to_robot; }));
+  t.push_back(rotation("shaping.ee_to_device", "for frame: ee_then_fixed", [](C& c) -> Eigen::Matrix3d& { return c.runtime.control.shaping.ee_to_device; }));
+  t.push_back(number("shaping.gain", "", 0.0, 10.0, "guidance gain", [](C& c) -> double& { return c.runtime.control.shaping.gain; }));
+  t.push_back(number("shaping.max_gain", "", 0.0, 10.0, "the gain's ceiling", [](C& c) -> double& { return c.runtime.control.shaping.max_gain; }));
+  t.push_back(number("shaping.max_force_n", "N", 0.0, 100.0, "saturation (omega.7: 12 N)",
+                     [](C& c) -> double& { return c.runtime.control.shaping.max_force; }));
+  t.push_back(number("shaping.slew_rate_n_per_s", "N/s", 1.0, 1e6, "force rate limit",
+                     [](C& c) -> double& { return c.runtime.control.shaping.slew_rate; }));
+  t.push_back(number("shaping.fault_ramp_time_s", "s", 1e-4, 1.0, "a fault takes the force to zero in this time",
+                     [](C& c) -> double& { return c.runtime.control.shaping.fault_ramp_time; }));
+  t.push_back(boolean("shaping.confidence_scaling", "force scaled by the goal's probability",
+                      [](C& c) -> bool& { return c.runtime.control.shaping.confidence_scaling; }));
+  // Robot command.
+  t.push_back(number("robot.rate_hz", "Hz", 1.0, 10000.0, "robot command rate (UR CB3: 125, e-series: 500)",
+                     [](C& c) -> double& { return c.robot_rate; }));
+  t.push_back(number("robot.objects_timeout_s", "s", 1e-3, 60.0, "no object list for longer: no objects, the force ramps to zero",
+                     [](C& c) -> double& { return c.objects_timeout; }));
+  t.push_back(number("robot.joints_timeout_s", "s", 1e-3, 10.0, "no joint state for longer: zero joint velocities",
+                     [](C& c) -> double& { return c.joints_timeout; }));
+  t.push_back(number("robot.twist_gain_per_s", "1/s", 1e-3, 100.0, "twist = gain (target - EE), for MoveIt Servo",
+                     [](C& c) -> double& { return c.twist_gain; }));
+  t.push_back(number("robot.max_twist_speed_m_per_s", "m/s", 1e-3, 5.0, "cap on the linear twist", [](C& c) -> double& { return c.max_twist_speed; }));
+  t.push_back(number("robot.joint_gain_per_s", "1/s", 0.1, 100.0, "joint-space P gain of the velocity controller",
+                     [](C& c) -> double& { return c.controller.gain; }));
+  t.push_back(number("robot.max_joint_jump_rad", "rad", 0.01, 6.3, "IK solutions farther than this from q are rejected",
+                     [](C& c) -> double& { return c.controller.max_joint_jump; }));
+  t.push_back(number("robot.singularity_slowdown_m3", "m^3", 0.0, 1.0, "manipulability below which the speed is scaled down",
+                     [](C& c) -> double& { return c.controller.singularity_slowdown; }));
+  t.push_back(number("robot.singularity_min_scale", "", 0.0, 1.0, "speed scale reached at manipulability 0",
+                     [](C& c) -> double& { return c.controller.singularity_min_scale; }));
+  // Clutch mapping.
+  t.push_back(number("mapping.position_scale", "", 0.01, 100.0, "robot metres per handle metre",
+                     [](C& c) -> double& { return c.mapping.position_scale; }));
+  t.push_back(boolean("mapping.map_orientation", "false: the orientation stays at the clutch press's", [](C& c) -> bool& { return c.mapping.map_orientation; }));
+  t.push_back(number("mapping.table_z_m", "m", -5.0, 5.0, "table top height, world frame", [](C& c) -> double& { return c.mapping.workspace.table_z; }));
+  t.push_back(number("mapping.min_height_m", "m", 0.0, 2.0, "lowest target above the table", [](C& c) -> double& { return c.mapping.workspace.min_height; }));
+  t.push_back(number("mapping.max_height_m", "m", 0.0, 5.0, "highest target above the table", [](C& c) -> double& { return c.mapping.workspace.max_height; }));
+  t.push_back(vector3("mapping.shoulder_m", "m", -5, 5, "reach is measured from here (UR5 d1)", [](C& c) -> Eigen::Vector3d& { return c.mapping.workspace.shoulder; }));
+  t.push_back(number("mapping.max_reach_m", "m", 0.05, 5.0, "farthest target from the shoulder (UR5 reach 0.85)",
+                     [](C& c) -> double& { return c.mapping.workspace.max_reach; }));
+  t.push_back(number("mapping.min_reach_m", "m", 0.0, 5.0, "nearest target to the shoulder axis", [](C& c) -> double& { return c.mapping.workspace.min_reach; }));
+  return t;
+}
+
+std::string joinChoices(const std::vector<std::string>& v) {
+  if (v.size() == 2) return v[0] + " or " + v[1];
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? " | " : "") + v[i];
+  return s;
+}
+
+ParamValue readValue(const YamlReader& r, const Parameter& p, const YAML::Node& n, const std::string& key) {
+  switch (p.type) {
+    case ParamType::Number: return r.number(n, key, p.min, p.max);
+    case ParamType::Integer: return r.integer(n, key, static_cast<int>(p.min), static_cast<int>(p.max));
+    case ParamType::Boolean: return r.boolean(n, key);
+    case ParamType::Choice: {
+      std::string v = r.text(n, key);
+      for (const auto& c : p.choices)
+        if (c == v) return v;
+      r.fail(n, key, fmt::format("expected {}, found '{}'", joinChoices(p.choices), v));
+    }
+    case ParamType::Vector3: return Eigen::Vector3d(r.vector(n, key, 3, p.min, p.max));
+    case ParamType::Rotation: return r.rotation(n, key);
+  }
+  r.fail(n, key, "unknown parameter type");
+}
+
+// Visits the mapping at `path` ("" = the root): its keys are the table's next segments.
+void visit(const YamlReader& r, const YAML::Node& node, const std::string& path, SessionConfig& c) {
+  const std::string prefix = path.empty() ? "" : path + ".";
+  std::map<std::string, YamlReader::KeyHandler> handlers;
+  for (const auto& p : sessionParameters()) {
+    if (p.key.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string rest = p.key.substr(prefix.size());
+    const auto dot = rest.find('.');
+    const std::string name = rest.substr(0, dot);
+    if (handlers.count(name)) continue;
+    if (dot == std::string::npos)
+      handlers[name] = [&r, &p, &c](const YAML::Node& n, const std::string& k) { p.set(c, readValue(r, p, n, k)); };
+    else
+      handlers[name] = [&r, &c](const YAML::Node& n, const std::string& k) { visit(r, n, k, c); };
+  }
+  r.section(node, path, handlers);
+}
+
+std::string valueText(const Parameter& p, const SessionConfig& c) {
+  const ParamValue v = p.get(c);
+  switch (p.type) {
+    case ParamType::Number: return fmt::format("{:g}", std::get<double>(v));
+    case ParamType::Integer: return fmt::format("{}", std::get<int>(v));
+    case ParamType::Boolean: return std::get<bool>(v) ? "true" : "false";
+    case ParamType::Choice: return std::get<std::string>(v);
+    case ParamType::Vector3: {
+      const auto& x = std::get<Eigen::Vector3d>(v);
+      return fmt::format("[{:g}, {:g}, {:g}]", x.x(), x.y(), x.z());
+    }
+    case ParamType::Rotation: {
+      const auto& m = std::get<Eigen::Matrix3d>(v);
+      return fmt::format("[{:g}, {:g}, {:g}, {:g}, {:g}, {:g}, {:g}, {:g}, {:g}]", m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1),
+                         m(1, 2), m(2, 0), m(2, 1), m(2, 2));
+    }
+  }
+  return {};
+}
+
+void crossCheck(const YamlReader& r, const YAML::Node& root, const SessionConfig& c) {
+  const auto& s = c.runtime.control;
+  if ((s.harmonic.min.array() >= s.harmonic.max.array()).any())
+    r.fail(root, "harmonic.workspace_max_m", "must exceed harmonic.workspace_min_m on every axis");
+  if (s.shaping.gain > s.shaping.max_gain) r.fail(root, "shaping.gain", "must not exceed shaping.max_gain");
+  if (s.shaping.max_force / s.shaping.fault_ramp_time > s.shaping.slew_rate)
+    r.fail(root, "shaping.slew_rate_n_per_s", "too low for the fault ramp: max_force_n / fault_ramp_time_s must not exceed it");
+  if (c.mapping.workspace.min_height >= c.mapping.workspace.max_height)
+    r.fail(root, "mapping.max_height_m", "must exceed mapping.min_height_m");
+  if (c.mapping.workspace.min_reach >= c.mapping.workspace.max_reach)
+    r.fail(root, "mapping.max_reach_m", "must exceed mapping.min_reach_m");
+  try {
+    checkSessionConfig(c);
+  } catch (const std::invalid_argument& e) {
+    r.fail(root, "", e.what());
+  }
+}
+
+}  // namespace
+
+const std::vector<Parameter>& sessionParameters() {
+  static const std::vector<Parameter> table = makeTable();
+  return table;
+}
+
+SessionConfig parseSessionConfig(const std::string& yaml, const std::string& source, const SessionConfig& base) {
+  SessionConfig c = base;
+  const YamlReader r{source};
+  const YAML::Node root = r.load(yaml);
+  if (root.IsNull()) return c;
+  r.guard([&] { visit(r, root, "", c); });
+  crossCheck(r, root, c);
+  return c;
+}
+
+SessionConfig loadSessionConfig(const std::string& path) { return parseSessionConfig(readWholeFile(path), path); }
+
+void setParameter(SessionConfig& config, const std::string& key, const std::string& yaml_value, const std::string& source) {
+  const YamlReader r{source};
+  for (const auto& p : sessionParameters()) {
+    if (p.key != key) continue;
+    const YAML::Node n = r.load(yaml_value);
+    r.guard([&] { p.set(config, readValue(r, p, n, key)); });
+    return;
+  }
+  throw InputError(source, 0, key, "unknown parameter", "key");
+}
+
+std::string formatSessionConfig(const SessionConfig& c) {
+  std::string y = "# intentguide session configuration (intentguide config). Units in the key names; every key optional.\n";
+  std::vector<std::string> open;  // the sections written so far, outermost first
+  for (const auto& p : sessionParameters()) {
+    std::vector<std::string> parts;
+    for (std::size_t a = 0, b; a <= p.key.size(); a = b + 1) {
+      b = p.key.find('.', a);
+      if (b == std::string::npos) b = p.key.size();
+      parts.push_back(p.key.substr(a, b - a));
+    }
+    std::size_t common = 0;
+    while (common < open.size() && common + 1 < parts.size() && open[common] == parts[common]) ++common;
+    open.resize(common);
+    for (std::size_t d = common; d + 1 < parts.size(); ++d) {
+      y += fmt::format("{:{}}{}:\n", "", 2 * d, parts[d]);
+      open.push_back(parts[d]);
+    }
+    const std::string line = fmt::format("{:{}}{}: {}", "", 2 * (parts.size() - 1), parts.back(), valueText(p, c));
+    std::string comment = p.doc;
+    if (p.type == ParamType::Choice && p.doc.find('|') == std::string::npos) comment += " (" + joinChoices(p.choices) + ")";
+    if (comment.empty())
+      y += line + "\n";
+    else
+      y += fmt::format("{:<40} # {}\n", line, comment);
+  }
+  return y;
+}
+
+}  // namespace intentguide::session
