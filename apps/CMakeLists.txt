@@ -4,7 +4,6 @@ add_executable(intentguide main.cpp cmd_simulate.cpp cmd_check.cpp cmd_demo.cpp 
 target_link_libraries(intentguide PRIVATE intentguide::sim intentguide::report intentguide::intent intentguide::keras
                       intentguide::training_data intentguide::runtime intentguide::session intentguide::perception_core intentguide::core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                       intentguide::warnings)
-target_compile_definitions(intentguide PRIVATE INTENTGUIDE_MODEL_DIR="${CMAKE_SOURCE_DIR}/models")
 if(INTENTGUIDE_WITH_TORCH)
   target_link_libraries(intentguide PRIVATE intentguide::training)
   target_compile_definitions(intentguide PRIVATE INTENTGUIDE_HAVE_TORCH=1)

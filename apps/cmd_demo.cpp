@@ -14,7 +14,7 @@
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/report/trial_figure.hpp"
 #include "intentguide/sim/batch.hpp"
-#include "shipped_models.hpp"
+#include "intentguide/intent/methods.hpp"
 
 namespace intentguide::apps {
 namespace fs = std::filesystem;
@@ -44,7 +44,7 @@ void addDemo(CLI::App& app, Registry& registry) {
         opt->seed);
     std::unique_ptr<intent::IntentModel> model;
     try {
-      model = std::make_unique<intent::IntentModel>(intent::loadModel(shippedModel(true)));
+      model = std::make_unique<intent::IntentModel>(intent::loadModel(intent::shippedModel(true)));
     } catch (const std::exception& e) {
       fmt::print("(no LSTM: {})\n", e.what());
     }

@@ -9,7 +9,7 @@
 #include "intentguide/core/progress.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
-#include "shipped_models.hpp"
+#include "intentguide/intent/methods.hpp"
 #include "trial_inputs.hpp"
 
 namespace intentguide::apps {
@@ -27,7 +27,7 @@ void addEvaluate(CLI::App& app, Registry& registry) {
   auto* cmd = app.add_subcommand("evaluate", "Score intent methods causally on trial files (TPR, earliness, switches)");
   cmd->add_option("--trials", opt->trials, "Trial files or directories")->required();
   cmd->add_option("--method", opt->method, "Method")
-      ->check(CLI::IsMember({"all", "fusion", "lstm", "lstm+filter", "bayes", "hmm", "closing", "nearest", "heading", "angle"}))
+      ->check(CLI::IsMember(withAll(intent::methodNames())))
       ->capture_default_str();
   cmd->add_option("--model", opt->model, "Intent model file (lstm)");
   cmd->add_option("--window", opt->config.window, "Window (samples): rows are scored from the first full window")
@@ -43,27 +43,22 @@ void addEvaluate(CLI::App& app, Registry& registry) {
     const bool all = opt->method == "all";
     int max_objects = 1;
     for (const auto& t : trials) max_objects = std::max(max_objects, t.num_objects);
-    if (all || opt->method == "fusion") methods.push_back(intent::makeFusion());
-    if (all || opt->method == "lstm" || opt->method == "lstm+filter") {
+    intent::IntentModel model_file;
+    intent::MethodOptions mo;
+    mo.max_objects = max_objects;
+    if (all || intent::methodNeedsModel(opt->method)) {
       bool orientation = true;
       for (const auto& t : trials) orientation = orientation && t.has_orientation;
-      const std::string model = opt->model.empty() ? shippedModel(orientation) : opt->model;
-      intent::IntentModel m = intent::loadModel(model);
-      if (m.feature_mode == features::FeatureMode::EeAxis && !orientation)
+      const std::string model = opt->model.empty() ? intent::shippedModel(orientation) : opt->model;
+      model_file = intent::loadModel(model);
+      if (model_file.feature_mode == features::FeatureMode::EeAxis && !orientation)
         throw InputError(model, 0, "--model",
                          "model uses the EE-axis feature but some trials have no orientation (use a heading model)", "option");
-      opt->config.window = m.window;
-      if (all || opt->method == "lstm") methods.push_back(std::make_unique<intent::LstmPredictor>(m, max_objects));
-      if (all || opt->method == "lstm+filter")
-        methods.push_back(
-            intent::makeGoalFilter(std::make_unique<intent::LstmPredictor>(std::move(m), max_objects), {}, max_objects));
+      opt->config.window = model_file.window;
+      mo.model = &model_file;
     }
-    if (all || opt->method == "bayes") methods.push_back(intent::makeBayes());
-    if (all || opt->method == "hmm") methods.push_back(intent::makeHmm());
-    if (all || opt->method == "closing") methods.push_back(intent::makeClosing());
-    if (all || opt->method == "nearest") methods.push_back(intent::makeNearest());
-    if (all || opt->method == "heading") methods.push_back(intent::makeHeading());
-    if (all || opt->method == "angle") methods.push_back(intent::makeAngle());
+    for (const auto& name : intent::methodNames())
+      if (all || opt->method == name) methods.push_back(intent::makeMethod(name, mo));
     nlohmann::ordered_json out;
     out["results"] = nlohmann::ordered_json::array();
     if (!opt->json)

@@ -20,7 +20,7 @@
 #include "intentguide/runtime/shared_control.hpp"
 #include "intentguide/session/session.hpp"
 #include "intentguide/sim/batch.hpp"
-#include "shipped_models.hpp"
+#include "intentguide/intent/methods.hpp"
 
 namespace intentguide::apps {
 namespace fs = std::filesystem;
@@ -33,21 +33,17 @@ std::unique_ptr<intent::Predictor> makePredictor(const ExperimentOptions& o, int
   std::string method = o.method;
   if (method == "auto") method = o.model.empty() ? "fusion" : "lstm";
   used = method;
-  if (method == "fusion") return intent::makeFusion();
-  if (method == "heading") return intent::makeHeading();
-  if (method == "angle") return intent::makeAngle();
-  if (method == "lstm") {
+  intent::MethodOptions mo;
+  mo.max_objects = max_objects;
+  if (intent::methodNeedsModel(method)) {
     // Read and verified once per run, not once per trial.
     static std::map<std::string, intent::IntentModel> loaded;
-    const std::string path = o.model.empty() ? shippedModel(true) : o.model;
+    const std::string path = o.model.empty() ? intent::shippedModel(true) : o.model;
     auto it = loaded.find(path);
     if (it == loaded.end()) it = loaded.emplace(path, intent::loadModel(path)).first;
-    return std::make_unique<intent::LstmPredictor>(it->second, max_objects);
+    mo.model = &it->second;
   }
-  if (method == "bayes") return intent::makeBayes();
-  if (method == "hmm") return intent::makeHmm();
-  if (method == "closing") return intent::makeClosing();
-  return intent::makeNearest();
+  return intent::makeMethod(method, mo);
 }
 
 double mean(const std::vector<double>& v) {
@@ -271,7 +267,11 @@ void addExperiment(CLI::App& app, Registry& registry) {
   cmd->add_option("--trials", opt->trials, "Trials per operator (and scene)")->check(CLI::Range(2, 10000))->capture_default_str();
   cmd->add_option("--scene", opt->scene, "Scene")->check(CLI::IsMember(sim::sceneNames()))->capture_default_str();
   cmd->add_option("--method", opt->method, "Predictor driving the guidance")
-      ->check(CLI::IsMember({"auto", "fusion", "lstm", "bayes", "hmm", "closing", "nearest", "heading", "angle"}))
+      ->check(CLI::IsMember([] {
+        std::vector<std::string> v{"auto"};
+        for (const auto& m : intent::methodNames()) v.push_back(m);
+        return v;
+      }()))
       ->capture_default_str();
   cmd->add_option("--model", opt->model, "Intent model file (method lstm)");
   cmd->add_option("--gain", opt->gain, "Guidance gain")->check(CLI::Range(0.0, 3.0))->capture_default_str();

@@ -19,7 +19,7 @@
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/report/svg_plot.hpp"
 #include "intentguide/sim/families.hpp"
-#include "shipped_models.hpp"
+#include "intentguide/intent/methods.hpp"
 
 namespace intentguide::apps {
 namespace fs = std::filesystem;
@@ -174,11 +174,11 @@ int runGeneralization(const ExperimentOptions& o) {
     for (auto* suite : {&f.train, &f.mixed, &f.static4})
       for (auto& t : *suite) t = resampleTrial(t, 100.0);
 
-  const bool have_models = fs::exists(fs::path(shippedModel(true))) && fs::exists(fs::path(shippedModel(false)));
+  const bool have_models = fs::exists(fs::path(intent::shippedModel(true))) && fs::exists(fs::path(intent::shippedModel(false)));
   std::unique_ptr<intent::IntentModel> ee_model, heading_model;
   if (have_models) {
-    ee_model = std::make_unique<intent::IntentModel>(intent::loadModel(shippedModel(true)));
-    heading_model = std::make_unique<intent::IntentModel>(intent::loadModel(shippedModel(false)));
+    ee_model = std::make_unique<intent::IntentModel>(intent::loadModel(intent::shippedModel(true)));
+    heading_model = std::make_unique<intent::IntentModel>(intent::loadModel(intent::shippedModel(false)));
   }
   constexpr int kMax = 16;
   auto lstm = [&](bool orientation) -> std::unique_ptr<intent::Predictor> {

@@ -13,7 +13,7 @@
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/report/trial_figure.hpp"
 #include "intentguide/sim/batch.hpp"
-#include "shipped_models.hpp"
+#include "intentguide/intent/methods.hpp"
 
 namespace intentguide::apps {
 namespace fs = std::filesystem;
@@ -83,7 +83,7 @@ int runIntentSuites(const ExperimentOptions& o) {
       moving ? std::vector<std::string>{"dynamic"} : std::vector<std::string>{"objects3", "training", "objects7"};
   std::unique_ptr<intent::IntentModel> model;
   if (o.method == "auto" || o.method == "lstm")
-    model = std::make_unique<intent::IntentModel>(intent::loadModel(o.model.empty() ? shippedModel(true) : o.model));
+    model = std::make_unique<intent::IntentModel>(intent::loadModel(o.model.empty() ? intent::shippedModel(true) : o.model));
   nlohmann::ordered_json summary{{"experiment", o.name}, {"seed", o.seed}, {"trials", o.trials}};
   summary["suites"] = nlohmann::ordered_json::array();
   std::string md = fmt::format(

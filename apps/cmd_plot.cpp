@@ -10,7 +10,7 @@
 #include "intentguide/core/trial.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/report/trial_figure.hpp"
-#include "shipped_models.hpp"
+#include "intentguide/intent/methods.hpp"
 
 namespace intentguide::apps {
 
@@ -29,7 +29,7 @@ void addPlot(CLI::App& app, Registry& registry) {
                   "Add a panel of p(object) over time per method: fusion, lstm, lstm+filter, bayes, hmm, closing, nearest, "
                   "heading, angle, or all")
       ->delimiter(',')
-      ->check(CLI::IsMember({"all", "fusion", "lstm", "lstm+filter", "bayes", "hmm", "closing", "nearest", "heading", "angle"}));
+      ->check(CLI::IsMember(withAll(intent::methodNames())));
   cmd->add_option("--model", opt->model, "Intent model for lstm (default: the shipped one for the trial's input)");
   registry["plot"] = [opt] {
     const Trial t = readTrialCsv(opt->file);
@@ -43,22 +43,17 @@ void addPlot(CLI::App& app, Registry& registry) {
     auto wants = [&](const std::string& m) {
       return all || std::find(opt->methods.begin(), opt->methods.end(), m) != opt->methods.end();
     };
-    if (wants("fusion")) predictors.push_back(intent::makeFusion());
+    intent::IntentModel m;
+    intent::MethodOptions mo;
+    mo.max_objects = t.num_objects;
     if (wants("lstm") || wants("lstm+filter")) {
-      intent::IntentModel m = intent::loadModel(opt->model.empty() ? shippedModel(t.has_orientation) : opt->model);
+      m = intent::loadModel(opt->model.empty() ? intent::shippedModel(t.has_orientation) : opt->model);
       if (m.feature_mode == features::FeatureMode::EeAxis && !t.has_orientation)
         throw InputError(opt->model, 0, "--model", "model uses the EE-axis feature but the trial has no orientation", "option");
-      if (wants("lstm")) predictors.push_back(std::make_unique<intent::LstmPredictor>(m, t.num_objects));
-      if (wants("lstm+filter"))
-        predictors.push_back(
-            intent::makeGoalFilter(std::make_unique<intent::LstmPredictor>(m, t.num_objects), {}, t.num_objects));
+      mo.model = &m;
     }
-    if (wants("bayes")) predictors.push_back(intent::makeBayes());
-    if (wants("hmm")) predictors.push_back(intent::makeHmm());
-    if (wants("closing")) predictors.push_back(intent::makeClosing());
-    if (wants("nearest")) predictors.push_back(intent::makeNearest());
-    if (wants("heading")) predictors.push_back(intent::makeHeading());
-    if (wants("angle")) predictors.push_back(intent::makeAngle());
+    for (const auto& name : intent::methodNames())
+      if (wants(name)) predictors.push_back(intent::makeMethod(name, mo));
     for (auto& p : predictors) fig.add(probabilityPanel(*p, t, fmt::format("p(object) over time: {}", p->name())));
     fig.save(out);
     fmt::print("wrote {}\n", out);

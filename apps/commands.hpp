@@ -3,8 +3,16 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace intentguide::apps {
+
+/// `names` with "all" in front (the --method choices of evaluate and plot).
+inline std::vector<std::string> withAll(const std::vector<std::string>& names) {
+  std::vector<std::string> v{"all"};
+  v.insert(v.end(), names.begin(), names.end());
+  return v;
+}
 
 /// Subcommand name -> action run after parsing (returns the exit code).
 using Registry = std::map<std::string, std::function<int()>>;

@@ -6,8 +6,6 @@ pkg_check_modules(ROS REQUIRED IMPORTED_TARGET GLOBAL roscpp std_msgs geometry_m
 add_executable(intentguide_node src/node.cpp)
 target_link_libraries(intentguide_node PRIVATE intentguide::session intentguide::runtime intentguide::sim intentguide::intent PkgConfig::ROS
                       intentguide::warnings)
-target_include_directories(intentguide_node PRIVATE ${CMAKE_SOURCE_DIR}/apps)
-target_compile_definitions(intentguide_node PRIVATE INTENTGUIDE_MODEL_DIR="${CMAKE_SOURCE_DIR}/models")
 if(INTENTGUIDE_WITH_PCL)
   target_link_libraries(intentguide_node PRIVATE intentguide::perception)
   target_compile_definitions(intentguide_node PRIVATE INTENTGUIDE_HAVE_PCL=1)

@@ -1,7 +1,8 @@
 intentguide_module(intent
-  SOURCES src/network.cpp src/engine.cpp src/baselines.cpp src/fusion.cpp src/evaluation.cpp src/model_file.cpp src/lstm_predictor.cpp src/fma_peak.cpp
+  SOURCES src/network.cpp src/engine.cpp src/baselines.cpp src/fusion.cpp src/evaluation.cpp src/model_file.cpp src/lstm_predictor.cpp src/fma_peak.cpp src/methods.cpp
   PUBLIC_DEPS intentguide::core intentguide::features
   PRIVATE_DEPS fmt::fmt nlohmann_json::nlohmann_json)
+set_source_files_properties(src/methods.cpp PROPERTIES COMPILE_DEFINITIONS INTENTGUIDE_MODEL_DIR="${CMAKE_SOURCE_DIR}/models")
 # The engine TU holds no Eigen types (ABI-safe to build for the host CPU alone).
 if(INTENTGUIDE_NATIVE)
   set_source_files_properties(src/engine.cpp src/fma_peak.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-mprefer-vector-width=512;-O3")

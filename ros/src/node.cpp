@@ -30,7 +30,7 @@
 #include "intentguide/sim/operator_model.hpp"
 #include "intentguide/sim/scenes.hpp"
 #include "intentguide/sim/trial_runner.hpp"
-#include "shipped_models.hpp"
+#include "intentguide/intent/methods.hpp"
 #ifdef INTENTGUIDE_HAVE_PCL
 #include "intentguide/perception/config.hpp"
 #include "intentguide/perception/tabletop.hpp"
@@ -463,7 +463,7 @@ int main(int argc, char** argv) {
     applyRosParameters(pnh, bc);
     std::unique_ptr<ig::intent::IntentModel> model;
     if (bc.runtime.intent.method == ig::runtime::IntentMethod::Lstm) {
-      const std::string path = p.model.empty() ? ig::apps::shippedModel(true) : p.model;
+      const std::string path = p.model.empty() ? ig::intent::shippedModel(true, "~model") : p.model;
       model = std::make_unique<ig::intent::IntentModel>(ig::intent::loadModel(path));
       ROS_INFO("intentguide: intent method lstm, model %s", path.c_str());
     } else {

@@ -1,0 +1,32 @@
+#pragma once
+// Every intent method by name: the one registry behind `evaluate --method`, `plot --method`,
+// the experiments, the demo and the nodes. And where the shipped models are.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "intentguide/intent/model_file.hpp"
+#include "intentguide/intent/predictor.hpp"
+
+namespace intentguide::intent {
+
+/// fusion (the shipped method), lstm, lstm+filter, bayes, hmm, closing, nearest, heading, angle.
+[[nodiscard]] const std::vector<std::string>& methodNames();
+/// True for the methods that run an LSTM model (lstm, lstm+filter).
+[[nodiscard]] bool methodNeedsModel(const std::string& name);
+
+struct MethodOptions {
+  const IntentModel* model{nullptr};  ///< required by lstm and lstm+filter (copied)
+  int max_objects{16};                ///< buffers of the LSTM methods
+  FusionConfig fusion{};              ///< fusion's parameters
+};
+
+/// The predictor of method `name`; std::invalid_argument for an unknown name or a missing model.
+[[nodiscard]] std::unique_ptr<Predictor> makeMethod(const std::string& name, const MethodOptions& options = {});
+
+/// The shipped model for input with (EE-axis model) or without (heading model) orientation:
+/// in $INTENTGUIDE_MODELS, else the models folder this build was made with. InputError
+/// naming the path and `option` when it is not there.
+[[nodiscard]] std::string shippedModel(bool has_orientation, const std::string& option = "--model");
+
+}  // namespace intentguide::intent
