@@ -1,7 +1,7 @@
 add_executable(intentguide main.cpp cmd_simulate.cpp cmd_check.cpp cmd_demo.cpp cmd_plot.cpp cmd_evaluate.cpp cmd_import_keras.cpp
-                           cmd_train.cpp cmd_bench.cpp cmd_experiment.cpp cmd_experiment_suites.cpp cmd_experiment_generalization.cpp cmd_config.cpp cmd_perceive.cpp cmd_bag2trials.cpp
-                           cmd_sweep.cpp sweep.cpp)
-target_link_libraries(intentguide PRIVATE intentguide::sim intentguide::report intentguide::intent intentguide::keras
+                           cmd_train.cpp cmd_bench.cpp cmd_experiment.cpp cmd_config.cpp cmd_perceive.cpp cmd_bag2trials.cpp
+                           cmd_sweep.cpp)
+target_link_libraries(intentguide PRIVATE intentguide::experiments intentguide::sim intentguide::report intentguide::intent intentguide::keras
                       intentguide::training_data intentguide::runtime intentguide::session intentguide::perception_core intentguide::core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                       intentguide::warnings)
 if(INTENTGUIDE_WITH_TORCH)

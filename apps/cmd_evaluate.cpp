@@ -10,7 +10,8 @@
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/intent/methods.hpp"
-#include "trial_inputs.hpp"
+#include "intentguide/experiments/score_json.hpp"
+#include "intentguide/experiments/trial_inputs.hpp"
 
 namespace intentguide::apps {
 namespace fs = std::filesystem;
@@ -38,7 +39,7 @@ void addEvaluate(CLI::App& app, Registry& registry) {
       ->capture_default_str();
   cmd->add_flag("--json", opt->json, "Print one JSON object");
   registry["evaluate"] = [opt] {
-    const std::vector<Trial> trials = loadTrialInputs(opt->trials, "--trials");
+    const std::vector<Trial> trials = experiments::loadTrialInputs(opt->trials, "--trials");
     std::vector<std::unique_ptr<intent::Predictor>> methods;
     const bool all = opt->method == "all";
     int max_objects = 1;
@@ -69,21 +70,9 @@ void addEvaluate(CLI::App& app, Registry& registry) {
           "method", "trials", "TPR pooled", "TPR mean", "earliness [s]", "switches", "steady", "followed", "latency [s]");
     for (auto& m : methods) {
       const intent::MethodScore s = intent::evaluateMethod(*m, trials, opt->config);
-      int steady = 0, steady_switches = 0;
-      for (const auto& t : s.per_trial)
-        if (t.goal_changes == 0) ++steady, steady_switches += t.switches;
-      const double steady_rate = steady ? static_cast<double>(steady_switches) / steady : 0.0;
+      const double steady_rate = experiments::steadySwitches(s);
       if (opt->json) {
-        out["results"].push_back({{"method", s.method},
-                                  {"trials", s.trials},
-                                  {"tpr_pooled", s.tpr_pooled},
-                                  {"tpr_mean", s.tpr_mean},
-                                  {"earliness_s", s.earliness_s},
-                                  {"switches_per_trial", s.switches_per_trial},
-                                  {"switches_per_steady_trial", steady_rate},
-                                  {"goal_changes", s.goal_changes},
-                                  {"goal_changes_followed", s.goal_changes_followed},
-                                  {"follow_latency_median_s", s.switch_latency_median_s}});
+        out["results"].push_back(experiments::scoreJson(s));
       } else {
         fmt::print("{:<12} {:>6} {:>9.2f}% {:>8.2f}% {:>13.2f} {:>9.2f} {:>8.2f} {:>9} {:>11}\n", s.method, s.trials,
                    100 * s.tpr_pooled, 100 * s.tpr_mean, s.earliness_s, s.switches_per_trial, steady_rate,

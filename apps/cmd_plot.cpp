@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "experiments.hpp"
+#include "intentguide/experiments/experiments.hpp"
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/trial.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
@@ -54,7 +54,7 @@ void addPlot(CLI::App& app, Registry& registry) {
     }
     for (const auto& name : intent::methodNames())
       if (wants(name)) predictors.push_back(intent::makeMethod(name, mo));
-    for (auto& p : predictors) fig.add(probabilityPanel(*p, t, fmt::format("p(object) over time: {}", p->name())));
+    for (auto& p : predictors) fig.add(experiments::probabilityPanel(*p, t, fmt::format("p(object) over time: {}", p->name())));
     fig.save(out);
     fmt::print("wrote {}\n", out);
     return 0;

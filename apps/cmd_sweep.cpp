@@ -5,8 +5,8 @@
 
 #include "commands.hpp"
 #include "intentguide/core/error.hpp"
-#include "sweep.hpp"
-#include "trial_inputs.hpp"
+#include "intentguide/experiments/sweep.hpp"
+#include "intentguide/experiments/trial_inputs.hpp"
 
 namespace intentguide::apps {
 
@@ -14,7 +14,7 @@ void addSweep(CLI::App& app, Registry& registry) {
   struct Options {
     std::vector<std::string> data, tests;
     std::string mode{"ee_axis"};
-    SweepOptions sweep;
+    experiments::SweepOptions sweep;
   };
   auto opt = std::make_shared<Options>();
   opt->sweep.dataset.stride = 4;
@@ -37,18 +37,18 @@ void addSweep(CLI::App& app, Registry& registry) {
   cmd->add_flag("--reuse", opt->sweep.reuse, "Load OUT/model_wW.igm when present instead of training (re-score)");
   cmd->add_flag("--force", opt->sweep.force, "Replace an existing report");
   registry["sweep"] = [opt] {
-    SweepOptions s = opt->sweep;
+    experiments::SweepOptions s = opt->sweep;
     s.dataset.mode = features::featureModeFromString(opt->mode);
-    s.train = loadTrialInputs(opt->data, "--data");
+    s.train = experiments::loadTrialInputs(opt->data, "--data");
     for (const auto& d : opt->data) s.data_note += (s.data_note.empty() ? "" : " ") + d;
     for (const auto& t : opt->tests) {
       const auto eq = t.find('=');
       const std::string dir = eq == std::string::npos ? t : t.substr(eq + 1);
       std::string name = eq == std::string::npos ? std::filesystem::path(dir).filename().string() : t.substr(0, eq);
       if (name.empty()) name = dir;
-      s.suites.emplace_back(name, loadTrialInputs({dir}, "--test"));
+      s.suites.emplace_back(name, experiments::loadTrialInputs({dir}, "--test"));
     }
-    return runSweep(s);
+    return experiments::runSweep(s);
   };
 }
 

@@ -5,7 +5,7 @@
 #include "commands.hpp"
 #include "intentguide/core/error.hpp"
 #include "intentguide/training/dataset.hpp"
-#include "trial_inputs.hpp"
+#include "intentguide/experiments/trial_inputs.hpp"
 #ifdef INTENTGUIDE_HAVE_TORCH
 #include "intentguide/training/trainer.hpp"
 #endif
@@ -60,7 +60,7 @@ void addTrain(CLI::App& app, Registry& registry) {
     opt->dataset.mode = features::featureModeFromString(opt->mode);
     if (!opt->force && std::filesystem::exists(opt->out))
       throw InputError(opt->out, 0, "--out", "exists; refusing to overwrite (use --force)", "option");
-    const std::vector<Trial> trials = loadTrialInputs(opt->data, "--data");
+    const std::vector<Trial> trials = experiments::loadTrialInputs(opt->data, "--data");
     opt->train.seed = opt->dataset.seed;
     opt->train.epochs = opt->epochs;
     training::TrainReport rep;

@@ -171,7 +171,7 @@ TEST_F(Cli, IntentExperimentsWriteTheirSummaries) {
   ASSERT_EQ(moving.code, 0) << moving.output;
   const std::string mj = slurp(dir_ / "moving" / "summary.json");
   EXPECT_THAT(mj, HasSubstr("\"scene\": \"dynamic\""));
-  EXPECT_THAT(mj, HasSubstr("\"switch_latency_median_s\""));
+  EXPECT_THAT(mj, HasSubstr("\"follow_latency_median_s\""));
   EXPECT_THAT(mj, HasSubstr("\"goal_changes_followed\""));
 }
 

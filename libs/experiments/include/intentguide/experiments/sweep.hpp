@@ -8,7 +8,7 @@
 #include "intentguide/core/trial.hpp"
 #include "intentguide/training/dataset.hpp"
 
-namespace intentguide::apps {
+namespace intentguide::experiments {
 
 struct SweepOptions {
   std::vector<int> windows{20, 40, 60, 80, 100, 120};              ///< samples at dataset.rate
@@ -26,9 +26,9 @@ struct SweepOptions {
 
 /// Trains and evaluates one model per window. OUT/summary.json holds {"windows": [{"window",
 /// "window_s", "best_epoch", "epochs_run", "val_loss", "val_accuracy", "train_s", "suites":
-/// [{"suite", "trials", "results": [{"method", "tpr_pooled", "tpr_pooled_common_start",
-/// "earliness_s", "switches_per_trial"}]}]}]}; tpr_pooled_common_start scores every window
+/// [{"suite", "trials", "results": [score_json.hpp's keys + "tpr_pooled_common_start"]}]}]};
+/// tpr_pooled_common_start scores every window
 /// from the longest window's first full window. Throws InputError when this build has no LibTorch.
 int runSweep(const SweepOptions& options);
 
-}  // namespace intentguide::apps
+}  // namespace intentguide::experiments

@@ -1,6 +1,6 @@
 // Window-length sweep: one LibTorch training per window, every method scored on the same
 // held-out suites from the same first scored row (the first full window).
-#include "sweep.hpp"
+#include "intentguide/experiments/sweep.hpp"
 
 #include <fmt/format.h>
 
@@ -11,7 +11,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "experiments.hpp"
+#include "intentguide/experiments/experiments.hpp"
+#include "intentguide/experiments/score_json.hpp"
 #include "intentguide/core/error.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/report/svg_plot.hpp"
@@ -19,7 +20,7 @@
 #include "intentguide/training/trainer.hpp"
 #endif
 
-namespace intentguide::apps {
+namespace intentguide::experiments {
 namespace fs = std::filesystem;
 
 #ifdef INTENTGUIDE_HAVE_TORCH
@@ -124,11 +125,9 @@ int runSweep(const SweepOptions& o) {
       for (auto& m : intentMethods(&model, max_objects)) {
         const intent::MethodScore sc = intent::evaluateMethod(*m, trials, ec);
         const intent::MethodScore cs = intent::evaluateMethod(*m, trials, common);
-        suite["results"].push_back({{"method", sc.method},
-                                    {"tpr_pooled", sc.tpr_pooled},
-                                    {"tpr_pooled_common_start", cs.tpr_pooled},
-                                    {"earliness_s", sc.earliness_s},
-                                    {"switches_per_trial", sc.switches_per_trial}});
+        auto result = scoreJson(sc);
+        result["tpr_pooled_common_start"] = cs.tpr_pooled;
+        suite["results"].push_back(std::move(result));
         if (sc.method == "lstm") {
           lstm = sc.tpr_pooled;
           lstm_common_sum += cs.tpr_pooled;
@@ -214,9 +213,9 @@ int runSweep(const SweepOptions& o) {
 #endif
 }
 
-}  // namespace intentguide::apps
+}  // namespace intentguide::experiments
 
-namespace intentguide::apps {
+namespace intentguide::experiments {
 
 int runWindowExperiment(const ExperimentOptions& o) {
 #ifndef INTENTGUIDE_HAVE_TORCH
@@ -250,4 +249,4 @@ int runWindowExperiment(const ExperimentOptions& o) {
   return runSweep(s);
 }
 
-}  // namespace intentguide::apps
+}  // namespace intentguide::experiments

@@ -6,7 +6,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "experiments.hpp"
+#include "intentguide/experiments/experiments.hpp"
+#include "intentguide/experiments/score_json.hpp"
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/progress.hpp"
 #include "intentguide/intent/evaluation.hpp"
@@ -15,7 +16,7 @@
 #include "intentguide/sim/batch.hpp"
 #include "intentguide/intent/methods.hpp"
 
-namespace intentguide::apps {
+namespace intentguide::experiments {
 namespace fs = std::filesystem;
 
 report::Panel probabilityPanel(intent::Predictor& p, const Trial& raw, const std::string& title) {
@@ -62,14 +63,12 @@ std::vector<Trial> simulateSuite(const std::string& scene, const std::string& pr
 
 std::vector<std::unique_ptr<intent::Predictor>> intentMethods(const intent::IntentModel* model, int max_objects) {
   std::vector<std::unique_ptr<intent::Predictor>> methods;
-  if (model) methods.push_back(std::make_unique<intent::LstmPredictor>(*model, max_objects));
-  methods.push_back(intent::makeFusion());
-  methods.push_back(intent::makeBayes());
-  methods.push_back(intent::makeHmm());
-  methods.push_back(intent::makeClosing());
-  methods.push_back(intent::makeNearest());
-  methods.push_back(intent::makeHeading());
-  methods.push_back(intent::makeAngle());
+  intent::MethodOptions mo;
+  mo.model = model;
+  mo.max_objects = max_objects;
+  if (model) methods.push_back(intent::makeMethod("lstm", mo));
+  for (const auto& name : intent::methodNames())
+    if (!intent::methodNeedsModel(name)) methods.push_back(intent::makeMethod(name, mo));
   return methods;
 }
 
@@ -112,13 +111,7 @@ int runIntentSuites(const ExperimentOptions& o) {
       suite["results"] = nlohmann::ordered_json::array();
       for (auto& m : methods) {
         const intent::MethodScore sc = intent::evaluateMethod(*m, trials);
-        suite["results"].push_back({{"method", sc.method},
-                                    {"tpr_pooled", sc.tpr_pooled},
-                                    {"earliness_s", sc.earliness_s},
-                                    {"switches_per_trial", sc.switches_per_trial},
-                                    {"goal_changes", sc.goal_changes},
-                                    {"goal_changes_followed", sc.goal_changes_followed},
-                                    {"switch_latency_median_s", sc.switch_latency_median_s}});
+        suite["results"].push_back(scoreJson(sc));
         md += fmt::format("| {} | {} | {} | {:.1f}% | {:.2f} | {:.2f} | {} / {} | {} |\n", scene, profile, sc.method,
                           100 * sc.tpr_pooled, sc.earliness_s, sc.switches_per_trial, sc.goal_changes_followed, sc.goal_changes,
                           sc.goal_changes_followed ? fmt::format("{:.2f}", sc.switch_latency_median_s) : "-");
@@ -163,4 +156,4 @@ int runIntentSuites(const ExperimentOptions& o) {
   return 0;
 }
 
-}  // namespace intentguide::apps
+}  // namespace intentguide::experiments

@@ -1,4 +1,5 @@
 #pragma once
+// The experiments and the demo as a library: the CLI (apps/) only parses options and calls these.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -8,7 +9,16 @@
 #include "intentguide/intent/predictor.hpp"
 #include "intentguide/report/svg_plot.hpp"
 
-namespace intentguide::apps {
+namespace intentguide::experiments {
+
+struct DemoOptions {
+  std::string out{"intentguide-demo"};
+  std::uint64_t seed{9000};  ///< evaluation seeds: never used for the shipped models' training data
+  int trials{8};             ///< per scene and operator
+};
+
+/// The demo: simulated suites, every method scored, figures and OUT/report.md.
+int runDemo(const DemoOptions& options);
 
 struct ExperimentOptions {
   std::string name, out, method{"auto"}, model, scene{"training"};
@@ -35,9 +45,8 @@ int runCompletionTime(const ExperimentOptions& options);
 /// §5.4): `objects` = 3, 4 (training) and 7 objects (thesis: 94.7 % with 7); `moving` = the
 /// dynamic scene with moving objects and the operators' changes of mind (Fig. 5.3): TPR plus
 /// how often and how fast the prediction follows a change of goal. Writes OUT/summary.json
-/// ({"experiment", "suites": [{"scene", "operator", "trials", "results": [{"method",
-/// "tpr_pooled", "earliness_s", "switches_per_trial", "goal_changes", "goal_changes_followed",
-/// "switch_latency_median_s"}]}]}), summary.md and SVG figures.
+/// ({"experiment", "suites": [{"scene", "operator", "trials", "results": [score_json.hpp's keys]}]}),
+/// summary.md and SVG figures.
 int runIntentSuites(const ExperimentOptions& options);
 
 /// Thesis experiment 1 (Tables 5.2-5.5): prediction without guidance for window lengths
@@ -68,4 +77,4 @@ int runGeneralization(const ExperimentOptions& options);
 /// Probability of every object over time for one method, as the thesis's figures show it.
 [[nodiscard]] report::Panel probabilityPanel(intent::Predictor& predictor, const Trial& trial, const std::string& title);
 
-}  // namespace intentguide::apps
+}  // namespace intentguide::experiments

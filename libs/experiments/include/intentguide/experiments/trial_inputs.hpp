@@ -7,7 +7,7 @@
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/trial.hpp"
 
-namespace intentguide::apps {
+namespace intentguide::experiments {
 
 /// Reads trial files given as files or directories (every *.csv below, recursively, sorted).
 inline std::vector<Trial> loadTrialInputs(const std::vector<std::string>& inputs, const std::string& option) {
@@ -31,4 +31,4 @@ inline std::vector<Trial> loadTrialInputs(const std::vector<std::string>& inputs
   return trials;
 }
 
-}  // namespace intentguide::apps
+}  // namespace intentguide::experiments

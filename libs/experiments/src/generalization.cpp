@@ -12,7 +12,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "experiments.hpp"
+#include "intentguide/experiments/experiments.hpp"
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/progress.hpp"
 #include "intentguide/intent/evaluation.hpp"
@@ -21,7 +21,7 @@
 #include "intentguide/sim/families.hpp"
 #include "intentguide/intent/methods.hpp"
 
-namespace intentguide::apps {
+namespace intentguide::experiments {
 namespace fs = std::filesystem;
 
 namespace {
@@ -313,4 +313,4 @@ int runGeneralization(const ExperimentOptions& o) {
   return 0;
 }
 
-}  // namespace intentguide::apps
+}  // namespace intentguide::experiments
