@@ -146,6 +146,7 @@ void addBench(CLI::App& app, Registry& registry) {
       sc.prediction_mode = session::PredictionMode::Thread;
       session::Session ses(std::make_unique<intent::LstmPredictor>(m, 7), sc);
       std::vector<Eigen::Vector3d> objects;
+      objects.reserve(7);
       for (int k = 0; k < 7; ++k) objects.emplace_back(0.5 + 0.02 * k, -0.3 + 0.1 * k, 0.05);
       ses.setClutch(true);
       session::PeriodicWait wait(1e-3, realtime ? session::RealtimeConfig{}.spin_us : 0.0);

@@ -7,11 +7,11 @@
 #include "commands.hpp"
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/progress.hpp"
+#include "intentguide/experiments/score_json.hpp"
+#include "intentguide/experiments/trial_inputs.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/intent/methods.hpp"
-#include "intentguide/experiments/score_json.hpp"
-#include "intentguide/experiments/trial_inputs.hpp"
 
 namespace intentguide::apps {
 namespace fs = std::filesystem;
@@ -27,9 +27,7 @@ void addEvaluate(CLI::App& app, Registry& registry) {
   auto opt = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("evaluate", "Score intent methods causally on trial files (TPR, earliness, switches)");
   cmd->add_option("--trials", opt->trials, "Trial files or directories")->required();
-  cmd->add_option("--method", opt->method, "Method")
-      ->check(CLI::IsMember(withAll(intent::methodNames())))
-      ->capture_default_str();
+  cmd->add_option("--method", opt->method, "Method")->check(CLI::IsMember(withAll(intent::methodNames())))->capture_default_str();
   cmd->add_option("--model", opt->model, "Intent model file (lstm)");
   cmd->add_option("--window", opt->config.window, "Window (samples): rows are scored from the first full window")
       ->check(CLI::Range(1, 1000))

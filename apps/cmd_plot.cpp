@@ -5,12 +5,12 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "intentguide/experiments/experiments.hpp"
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/trial.hpp"
+#include "intentguide/experiments/experiments.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
-#include "intentguide/report/trial_figure.hpp"
 #include "intentguide/intent/methods.hpp"
+#include "intentguide/report/trial_figure.hpp"
 
 namespace intentguide::apps {
 

@@ -4,8 +4,8 @@
 
 #include "commands.hpp"
 #include "intentguide/core/error.hpp"
-#include "intentguide/training/dataset.hpp"
 #include "intentguide/experiments/trial_inputs.hpp"
+#include "intentguide/training/dataset.hpp"
 #ifdef INTENTGUIDE_HAVE_TORCH
 #include "intentguide/training/trainer.hpp"
 #endif

@@ -24,13 +24,13 @@
 #include <thread>
 
 #include "intentguide/intent/lstm_predictor.hpp"
+#include "intentguide/intent/methods.hpp"
 #include "intentguide/session/parameters.hpp"
 #include "intentguide/session/realtime.hpp"
 #include "intentguide/session/session.hpp"
 #include "intentguide/sim/operator_model.hpp"
 #include "intentguide/sim/scenes.hpp"
 #include "intentguide/sim/trial_runner.hpp"
-#include "intentguide/intent/methods.hpp"
 #ifdef INTENTGUIDE_HAVE_PCL
 #include "intentguide/perception/config.hpp"
 #include "intentguide/perception/tabletop.hpp"
@@ -75,7 +75,8 @@ geometry_msgs::Pose toMsg(const ig::Pose& p) {
 class Node {
  public:
   /// `model`: only for the lstm method (null otherwise).
-  Node(ros::NodeHandle& pnh, const Params& p, const ig::session::SessionConfig& sc, std::unique_ptr<ig::intent::IntentModel> model)
+  Node(ros::NodeHandle& pnh, const Params& p, const ig::session::SessionConfig& sc,
+       std::unique_ptr<ig::intent::IntentModel> model)
       : p_(p), session_config_(sc), model_(std::move(model)) {
     force_pub_ = pnh.advertise<geometry_msgs::WrenchStamped>("handle/force", 10);
     prob_pub_ = pnh.advertise<std_msgs::Float32MultiArray>("intent/probabilities", 10);
@@ -321,9 +322,9 @@ void runSim(ros::NodeHandle& pnh, Node& node) {
       // Paces the simulated loop to the wall clock and publishes what a real setup's drivers
       // would (handle, EE, objects) beside the node's own outputs.
       if (stop || !ros::ok()) return false;
-      ig::session::waitUntil(wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                         std::chrono::duration<double>(offset + e.t)),
-                             rt.spin_us);
+      ig::session::waitUntil(
+          wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(offset + e.t)),
+          rt.spin_us);
       const ros::Time now = ros::Time::now();
       node.publish(e.out, now);
       if (e.out.robot_period) {
@@ -363,8 +364,8 @@ void runSim(ros::NodeHandle& pnh, Node& node) {
       std_msgs::Bool on;
       on.data = true;
       clutch_pub.publish(on);
-      const auto res = ig::sim::runTrial(scene, profile, goal, static_cast<std::uint64_t>(p.sim_seed) * 1000 + trial, sc,
-                                         session, publish, offset);
+      const auto res = ig::sim::runTrial(scene, profile, goal, static_cast<std::uint64_t>(p.sim_seed) * 1000 + trial, sc, session,
+                                         publish, offset);
       if (stop || !ros::ok()) break;
       ROS_INFO("intentguide sim: trial %d, goal %d, %s after %.2f s", trial, goal, ig::sim::toString(res.outcome), res.duration);
       offset += res.duration + session.devicePeriod();
@@ -413,9 +414,9 @@ std::string yamlText(const XmlRpc::XmlRpcValue& v) {
 // ~robot/rate_hz), applied over the config file with the same checks.
 void applyRosParameters(ros::NodeHandle& pnh, ig::session::SessionConfig& config) {
   const std::pair<const char*, const char*> renamed[] = {{"robot_rate_hz", "robot.rate_hz"},
-                                                          {"objects_timeout_s", "robot.objects_timeout_s"},
-                                                          {"joints_timeout_s", "robot.joints_timeout_s"},
-                                                          {"position_scale", "mapping.position_scale"}};
+                                                         {"objects_timeout_s", "robot.objects_timeout_s"},
+                                                         {"joints_timeout_s", "robot.joints_timeout_s"},
+                                                         {"position_scale", "mapping.position_scale"}};
   for (const auto& [old_name, key] : renamed) {
     XmlRpc::XmlRpcValue v;
     if (!pnh.getParam(old_name, v)) continue;

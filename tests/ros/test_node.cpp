@@ -238,8 +238,7 @@ TEST(RosNode, SimulatedRunRecordedToABagBecomesTrialsThatEvaluateReads) {
   stop(node);
   EXPECT_GT(forces, 1000u);
   const double rate = static_cast<double>(forces - 1) / (last_stamp - first_stamp);
-  std::printf("sim force stream: %zu messages, %.0f per s, largest gap %.2f ms (header stamps)\n", forces, rate,
-              1e3 * max_gap);
+  std::printf("sim force stream: %zu messages, %.0f per s, largest gap %.2f ms (header stamps)\n", forces, rate, 1e3 * max_gap);
   // The prediction runs on its own thread: the 1 kHz force never waits for it (it used to
   // stop for 216 ms while the LSTM ran inside the force timer).
   EXPECT_LT(max_gap, 0.1) << "a gap a haptic device would drop out on";

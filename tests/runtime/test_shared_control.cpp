@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "../support/oracle.hpp"
+
 #include <cmath>
 
 #include "intentguide/runtime/shared_control.hpp"
@@ -94,22 +96,6 @@ TEST(SharedControl, GuidanceShortensNoviceReachesInClosedLoop) {
   EXPECT_LT(with, 0.95 * without) << "with " << with << " s, without " << without << " s";
 }
 
-namespace {
-// Always certain of object 0: isolates the field from the prediction.
-class FirstObject final : public intent::Predictor {
- public:
-  [[nodiscard]] std::string name() const override { return "first"; }
-  void reset(int n) override { n_ = n; }
-  bool update(const intent::Sample&, double* probs) noexcept override {
-    for (int k = 0; k < n_; ++k) probs[k] = k == 0 ? 1.0 : 0.0;
-    return true;
-  }
-
- private:
-  int n_{1};
-};
-}  // namespace
-
 // Field::Harmonic: the force bends around an object in the way; Field::Potential goes straight.
 TEST(SharedControl, HarmonicFieldSteersAroundTheObjectInTheWay) {
   std::vector<Object> scene(2);
@@ -123,7 +109,7 @@ TEST(SharedControl, HarmonicFieldSteersAroundTheObjectInTheWay) {
     c.shaping.confidence_scaling = false;
     c.field = field;
     c.harmonic.resolution = 0.025;
-    SharedControl ctl(std::make_unique<FirstObject>(), c, 2);
+    SharedControl ctl(std::make_unique<testing_support::Oracle>(0), c, 2);
     ctl.reset(2);
     ctl.setScene(scene);
     Eigen::Vector3d f = Eigen::Vector3d::Zero();

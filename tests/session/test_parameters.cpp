@@ -1,9 +1,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <set>
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/file_io.hpp"
-#include <set>
 #include "intentguide/session/parameters.hpp"
 
 using namespace intentguide;
@@ -72,8 +72,10 @@ TEST(SessionConfigFile, ErrorsNameFileLineAndKey) {
 TEST(SessionConfigFile, IntentSectionSelectsTheMethodAndFusionParameters) {
   const RuntimeConfig d = parseSessionConfig("", "empty.yaml").runtime;
   EXPECT_EQ(d.intent.method, IntentMethod::Fusion);  // the shipped default
-  const RuntimeConfig c = parseSessionConfig(
-      "intent:\n  method: lstm\n  fusion:\n    beta_per_m: 12.5\n    hazard_per_m: 0\n    w_axis: 0\n", "cfg.yaml").runtime;
+  const RuntimeConfig c =
+      parseSessionConfig("intent:\n  method: lstm\n  fusion:\n    beta_per_m: 12.5\n    hazard_per_m: 0\n    w_axis: 0\n",
+                         "cfg.yaml")
+          .runtime;
   EXPECT_EQ(c.intent.method, IntentMethod::Lstm);
   EXPECT_DOUBLE_EQ(c.intent.fusion.beta, 12.5);
   EXPECT_DOUBLE_EQ(c.intent.fusion.hazard_per_m, 0.0);

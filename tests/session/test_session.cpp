@@ -2,6 +2,8 @@
 // and its config checks; the prediction thread; the closed loop with a plant and an operator.
 #include <gtest/gtest.h>
 
+#include "../support/oracle.hpp"
+
 #include <chrono>
 #include <thread>
 
@@ -116,8 +118,8 @@ TEST(Session, ConfigChecksNameTheFieldThatDisagrees) {
 }
 
 TEST(Session, AModelsRateIsComparedWithItsInputsNeverSilently) {
-  EXPECT_EQ(checkPredictionRate(0.0, 30.0, 0.01), "");     // rate-free method (fusion)
-  EXPECT_EQ(checkPredictionRate(100.0, 100.0, 0.01), "");  // as trained
+  EXPECT_EQ(checkPredictionRate(0.0, 30.0, 0.01), "");                                   // rate-free method (fusion)
+  EXPECT_EQ(checkPredictionRate(100.0, 100.0, 0.01), "");                                // as trained
   EXPECT_NE(checkPredictionRate(100.0, 500.0, 0.01).find("500 Hz"), std::string::npos);  // newest pose each period: said
   try {
     (void)checkPredictionRate(100.0, 30.0, 0.01);
@@ -194,23 +196,6 @@ TEST(Session, APredictionThreadNeverDelaysTheForceAndAStallIsAFault) {
   EXPECT_GE(s.faultCount(runtime::Fault::StalePrediction), 1);
 }
 
-namespace {
-// Always certain of one object: isolates the closed loop from the prediction.
-class Oracle final : public intent::Predictor {
- public:
-  explicit Oracle(int goal) : goal_(goal) {}
-  [[nodiscard]] std::string name() const override { return "oracle"; }
-  void reset(int n) override { n_ = n; }
-  bool update(const intent::Sample&, double* probs) noexcept override {
-    for (int k = 0; k < n_; ++k) probs[k] = k == goal_ ? 1.0 : 0.0;
-    return true;
-  }
-
- private:
-  int goal_, n_{1};
-};
-}  // namespace
-
 // The simulator's trial runner drives the session: without a predictor the handle feels
 // nothing; with one certain of the goal the reach is shorter, and the force recorded in the
 // trial is the force the session produced.
@@ -228,18 +213,20 @@ TEST(ClosedLoop, TheTrialRunnerDrivesTheSessionAndGuidanceShortensTheReach) {
     for (std::size_t r = 0; r < plain.trial.rows(); ++r)
       for (std::size_t j = 0; j < 3; ++j) ASSERT_EQ(plain.trial.extra[r * stride + fx + j], 0.0);
     int ticks = 0;
-    const auto guided = sim::runTrial(scene, sim::operatorProfile("novice"), goal, seed, cfg, std::make_unique<Oracle>(goal),
-                                      [&](const LoopEvent& e) {
-                                        ++ticks;
-                                        EXPECT_LE(e.out.control.force.norm(), cfg.session.runtime.control.shaping.max_force + 1e-9);
-                                        return true;
-                                      });
+    const auto guided =
+        sim::runTrial(scene, sim::operatorProfile("novice"), goal, seed, cfg, std::make_unique<testing_support::Oracle>(goal),
+                      [&](const LoopEvent& e) {
+                        ++ticks;
+                        EXPECT_LE(e.out.control.force.norm(), cfg.session.runtime.control.shaping.max_force + 1e-9);
+                        return true;
+                      });
     with += guided.duration;
     EXPECT_NEAR(ticks, guided.duration * 1000.0, 1.5);  // every device period observed
     for (std::size_t r = 0; r < guided.trial.rows(); ++r)
-      max_recorded = std::max(max_recorded, Eigen::Vector3d(guided.trial.extra[r * stride + fx], guided.trial.extra[r * stride + fx + 1],
-                                                            guided.trial.extra[r * stride + fx + 2])
-                                                .norm());
+      max_recorded =
+          std::max(max_recorded, Eigen::Vector3d(guided.trial.extra[r * stride + fx], guided.trial.extra[r * stride + fx + 1],
+                                                 guided.trial.extra[r * stride + fx + 2])
+                                     .norm());
   }
   EXPECT_LT(with, 0.9 * without) << "with " << with << " s, without " << without << " s";
   EXPECT_GT(max_recorded, 1.0) << "the guided trials recorded the force";

@@ -158,7 +158,8 @@ TEST(Soak, TenMinutesClosedLoopWithFaultsStaysWithinLimitsAndCountsEveryFaultOnc
     const auto profile = sim::operatorProfile(trial_rng.bernoulli(0.5) ? "expert" : "novice");
     const int goal = trial_rng.index(static_cast<int>(scene.objects.size()));
     FaultyPlant plant(sim::startJoints(sim::SimConfig{}, trial_rng), &active);
-    FaultyOperator op(sim::SimulatedOperator(profile, splitmix64(static_cast<std::uint64_t>(trials)), goal, Pose{}, 0.02), &active);
+    FaultyOperator op(sim::SimulatedOperator(profile, splitmix64(static_cast<std::uint64_t>(trials)), goal, Pose{}, 0.02),
+                      &active);
     const session::SceneSource camera = [&](double tt, std::vector<Object>& out) {
       scene.objectsAt(tt, out);
       return !(active && active->kind == Kind::Vanish) && steps % 67 == 0;  // a 15 Hz camera
@@ -208,8 +209,8 @@ TEST(Soak, TenMinutesClosedLoopWithFaultsStaysWithinLimitsAndCountsEveryFaultOnc
       last = f;
       if (ep) {
         const double since = t - ep->start;
-        const double detect = ep->kind == Kind::StaleEe  ? ee_timeout + 1.0 / c.robot_rate + 2 * dt
-                              : ep->kind == Kind::Vanish ? c.objects_timeout + 0.067 + 2 * dt
+        const double detect = ep->kind == Kind::StaleEe   ? ee_timeout + 1.0 / c.robot_rate + 2 * dt
+                              : ep->kind == Kind::Vanish  ? c.objects_timeout + 0.067 + 2 * dt
                               : ep->kind == Kind::NanPose ? 1.0 / c.robot_rate + 2 * dt
                                                           : 2 * dt;
         if (since > detect + ramp && f.norm() > 1e-9) {

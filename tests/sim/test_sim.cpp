@@ -200,4 +200,3 @@ TEST(TrialRunner, GoalChangeShowsInTheGoalColumn) {
   EXPECT_GE(changed, 2) << "novices change their mind now and then";
   EXPECT_LE(changed, 15);
 }
-

@@ -10,16 +10,16 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "intentguide/experiments/experiments.hpp"
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/progress.hpp"
+#include "intentguide/experiments/experiments.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
+#include "intentguide/intent/methods.hpp"
 #include "intentguide/report/svg_plot.hpp"
 #include "intentguide/runtime/shared_control.hpp"
 #include "intentguide/session/session.hpp"
 #include "intentguide/sim/batch.hpp"
-#include "intentguide/intent/methods.hpp"
 
 namespace intentguide::experiments {
 namespace fs = std::filesystem;

@@ -12,14 +12,14 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "intentguide/experiments/experiments.hpp"
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/progress.hpp"
+#include "intentguide/experiments/experiments.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
+#include "intentguide/intent/methods.hpp"
 #include "intentguide/report/svg_plot.hpp"
 #include "intentguide/sim/families.hpp"
-#include "intentguide/intent/methods.hpp"
 
 namespace intentguide::experiments {
 namespace fs = std::filesystem;

@@ -6,15 +6,15 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "intentguide/experiments/experiments.hpp"
-#include "intentguide/experiments/score_json.hpp"
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/progress.hpp"
+#include "intentguide/experiments/experiments.hpp"
+#include "intentguide/experiments/score_json.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
+#include "intentguide/intent/methods.hpp"
 #include "intentguide/report/trial_figure.hpp"
 #include "intentguide/sim/batch.hpp"
-#include "intentguide/intent/methods.hpp"
 
 namespace intentguide::experiments {
 namespace fs = std::filesystem;

@@ -11,9 +11,9 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "intentguide/core/error.hpp"
 #include "intentguide/experiments/experiments.hpp"
 #include "intentguide/experiments/score_json.hpp"
-#include "intentguide/core/error.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/report/svg_plot.hpp"
 #ifdef INTENTGUIDE_HAVE_TORCH

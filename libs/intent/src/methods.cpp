@@ -10,7 +10,7 @@
 namespace intentguide::intent {
 
 const std::vector<std::string>& methodNames() {
-  static const std::vector<std::string> names{"fusion", "lstm",    "lstm+filter", "bayes", "hmm",
+  static const std::vector<std::string> names{"fusion",  "lstm",    "lstm+filter", "bayes", "hmm",
                                               "closing", "nearest", "heading",     "angle"};
   return names;
 }

@@ -16,41 +16,40 @@ namespace {
 
 using C = SessionConfig;
 
-template <class Ref>
-Parameter number(std::string key, std::string unit, double lo, double hi, std::string doc, Ref ref) {
+// A parameter held in one SessionConfig member of type T, reached by `ref`.
+template <class T, class Ref>
+Parameter typed(std::string key, ParamType type, std::string unit, double lo, double hi, std::string doc, Ref ref) {
   Parameter p;
   p.key = std::move(key);
-  p.type = ParamType::Number;
+  p.type = type;
   p.unit = std::move(unit);
   p.min = lo;
   p.max = hi;
   p.doc = std::move(doc);
-  p.get = [ref](const C& c) { return ParamValue(ref(const_cast<C&>(c))); };
-  p.set = [ref](C& c, const ParamValue& v) { ref(c) = std::get<double>(v); };
+  p.get = [ref](const C& c) { return ParamValue(T(ref(const_cast<C&>(c)))); };
+  p.set = [ref](C& c, const ParamValue& v) { ref(c) = std::get<T>(v); };
   return p;
 }
 
+template <class Ref>
+Parameter number(std::string key, std::string unit, double lo, double hi, std::string doc, Ref ref) {
+  return typed<double>(std::move(key), ParamType::Number, std::move(unit), lo, hi, std::move(doc), ref);
+}
 template <class Ref>
 Parameter integer(std::string key, int lo, int hi, std::string doc, Ref ref) {
-  Parameter p = number(std::move(key), "", lo, hi, std::move(doc), [](C&) -> double& {
-    static double unused = 0;
-    return unused;
-  });
-  p.type = ParamType::Integer;
-  p.get = [ref](const C& c) { return ParamValue(ref(const_cast<C&>(c))); };
-  p.set = [ref](C& c, const ParamValue& v) { ref(c) = std::get<int>(v); };
-  return p;
+  return typed<int>(std::move(key), ParamType::Integer, "", lo, hi, std::move(doc), ref);
 }
-
 template <class Ref>
 Parameter boolean(std::string key, std::string doc, Ref ref) {
-  Parameter p;
-  p.key = std::move(key);
-  p.type = ParamType::Boolean;
-  p.doc = std::move(doc);
-  p.get = [ref](const C& c) { return ParamValue(ref(const_cast<C&>(c))); };
-  p.set = [ref](C& c, const ParamValue& v) { ref(c) = std::get<bool>(v); };
-  return p;
+  return typed<bool>(std::move(key), ParamType::Boolean, "", 0, 0, std::move(doc), ref);
+}
+template <class Ref>
+Parameter vector3(std::string key, std::string unit, double lo, double hi, std::string doc, Ref ref) {
+  return typed<Eigen::Vector3d>(std::move(key), ParamType::Vector3, std::move(unit), lo, hi, std::move(doc), ref);
+}
+template <class Ref>
+Parameter rotation(std::string key, std::string doc, Ref ref) {
+  return typed<Eigen::Matrix3d>(std::move(key), ParamType::Rotation, "", 0, 0, std::move(doc), ref);
 }
 
 template <class Get, class Set>
@@ -62,29 +61,6 @@ Parameter choice(std::string key, std::vector<std::string> choices, std::string 
   p.doc = std::move(doc);
   p.get = [get](const C& c) { return ParamValue(std::string(get(c))); };
   p.set = [set](C& c, const ParamValue& v) { set(c, std::get<std::string>(v)); };
-  return p;
-}
-
-template <class Ref>
-Parameter vector3(std::string key, std::string unit, double lo, double hi, std::string doc, Ref ref) {
-  Parameter p = number(std::move(key), std::move(unit), lo, hi, std::move(doc), [](C&) -> double& {
-    static double unused = 0;
-    return unused;
-  });
-  p.type = ParamType::Vector3;
-  p.get = [ref](const C& c) { return ParamValue(Eigen::Vector3d(ref(const_cast<C&>(c)))); };
-  p.set = [ref](C& c, const ParamValue& v) { ref(c) = std::get<Eigen::Vector3d>(v); };
-  return p;
-}
-
-template <class Ref>
-Parameter rotation(std::string key, std::string doc, Ref ref) {
-  Parameter p;
-  p.key = std::move(key);
-  p.type = ParamType::Rotation;
-  p.doc = std::move(doc);
-  p.get = [ref](const C& c) { return ParamValue(Eigen::Matrix3d(ref(const_cast<C&>(c)))); };
-  p.set = [ref](C& c, const ParamValue& v) { ref(c) = std::get<Eigen::Matrix3d>(v); };
   return p;
 }
 
@@ -113,13 +89,16 @@ std::vector<Parameter> makeTable() {
   const auto fusion = [](double intent::FusionConfig::*m) { return [m](C& c) -> double& { return c.runtime.intent.fusion.*m; }; };
   t.push_back(number("intent.fusion.position_tau_s", "s", 0.0, 2.0, "causal low-pass of the EE position",
                      fusion(&intent::FusionConfig::position_tau)));
-  t.push_back(number("intent.fusion.step_m", "m", 1e-4, 0.1, "evidence every this much path", fusion(&intent::FusionConfig::step)));
+  t.push_back(
+      number("intent.fusion.step_m", "m", 1e-4, 0.1, "evidence every this much path", fusion(&intent::FusionConfig::step)));
   t.push_back(number("intent.fusion.beta_per_m", "1/m", 0.0, 1e4, "rationality on the progress toward each object",
                      fusion(&intent::FusionConfig::beta)));
   t.push_back(number("intent.fusion.hazard_per_m", "1/m", 0.0, 1e3, "change-of-mind rate per metre of path",
                      fusion(&intent::FusionConfig::hazard_per_m)));
-  t.push_back(number("intent.fusion.hazard_per_s", "1/s", 0.0, 1e3, "and per second", fusion(&intent::FusionConfig::hazard_per_s)));
-  t.push_back(number("intent.fusion.w_heading", "", 0.0, 100.0, "heading of the last step", fusion(&intent::FusionConfig::w_heading)));
+  t.push_back(
+      number("intent.fusion.hazard_per_s", "1/s", 0.0, 1e3, "and per second", fusion(&intent::FusionConfig::hazard_per_s)));
+  t.push_back(
+      number("intent.fusion.w_heading", "", 0.0, 100.0, "heading of the last step", fusion(&intent::FusionConfig::w_heading)));
   t.push_back(number("intent.fusion.heading_fade_s", "s", 1e-3, 60.0, "the heading cue fades after the hand stops",
                      fusion(&intent::FusionConfig::heading_fade)));
   t.push_back(number("intent.fusion.kappa_axis_per_m", "1/m", 0.0, 1e4, "EE axis concentration of an informative wrist",
@@ -128,7 +107,8 @@ std::vector<Parameter> makeTable() {
                      fusion(&intent::FusionConfig::axis_prior)));
   t.push_back(number("intent.fusion.w_axis", "", 0.0, 100.0, "EE axis in the score, times P(informative)^3",
                      fusion(&intent::FusionConfig::w_axis)));
-  t.push_back(number("intent.fusion.w_near", "", 0.0, 100.0, "proximity, -w ln(d + near_m)", fusion(&intent::FusionConfig::w_near)));
+  t.push_back(
+      number("intent.fusion.w_near", "", 0.0, 100.0, "proximity, -w ln(d + near_m)", fusion(&intent::FusionConfig::w_near)));
   t.push_back(number("intent.fusion.near_m", "m", 1e-4, 1.0, "proximity softening", fusion(&intent::FusionConfig::near_m)));
   t.push_back(number("estimate.cap", "", 0.5, 1.0, "top goal probability cap",
                      [](C& c) -> double& { return c.runtime.control.estimate.cap; }));
@@ -157,25 +137,33 @@ std::vector<Parameter> makeTable() {
                       [](C& c) -> bool& { return c.runtime.control.agreement_gating; }));
   t.push_back(number("agreement.min_cos", "", -1.0, 0.99, "cos of the angle at which the pull is zero",
                      [](C& c) -> double& { return c.runtime.control.agreement_cos; }));
-  t.push_back(number("agreement.tau_s", "s", 1e-3, 2.0, "velocity low-pass", [](C& c) -> double& { return c.runtime.control.agreement_tau; }));
+  t.push_back(number("agreement.tau_s", "s", 1e-3, 2.0, "velocity low-pass",
+                     [](C& c) -> double& { return c.runtime.control.agreement_tau; }));
   t.push_back(number("agreement.speed_m_per_s", "m/s", 0.0, 2.0, "slower: no gating",
                      [](C& c) -> double& { return c.runtime.control.agreement_speed; }));
   t.push_back(choice(
-      "field", {"potential", "harmonic"}, "potential (straight to the goal) | harmonic (around the other objects, no local minima)",
+      "field", {"potential", "harmonic"},
+      "potential (straight to the goal) | harmonic (around the other objects, no local minima)",
       [](const C& c) { return runtime::toString(c.runtime.control.field); },
       [](C& c, const std::string& v) { c.runtime.control.field = v == "harmonic" ? Field::Harmonic : Field::Potential; }));
   t.push_back(vector3("harmonic.workspace_min_m", "m", -10, 10, "grid box, world frame (field: harmonic)",
                       [](C& c) -> Eigen::Vector3d& { return c.runtime.control.harmonic.min; }));
-  t.push_back(vector3("harmonic.workspace_max_m", "m", -10, 10, "", [](C& c) -> Eigen::Vector3d& { return c.runtime.control.harmonic.max; }));
-  t.push_back(number("harmonic.resolution_m", "m", 0.005, 0.2, "per cell", [](C& c) -> double& { return c.runtime.control.harmonic.resolution; }));
+  t.push_back(vector3("harmonic.workspace_max_m", "m", -10, 10, "",
+                      [](C& c) -> Eigen::Vector3d& { return c.runtime.control.harmonic.max; }));
+  t.push_back(number("harmonic.resolution_m", "m", 0.005, 0.2, "per cell",
+                     [](C& c) -> double& { return c.runtime.control.harmonic.resolution; }));
   t.push_back(number("harmonic.obstacle_padding_m", "m", 0.0, 0.3, "added around non-goal objects",
                      [](C& c) -> double& { return c.runtime.control.harmonic.obstacle_padding; }));
-  t.push_back(integer("harmonic.max_iterations", 1, 1000000, "relaxation sweeps", [](C& c) -> int& { return c.runtime.control.harmonic.max_iterations; }));
+  t.push_back(integer("harmonic.max_iterations", 1, 1000000, "relaxation sweeps",
+                      [](C& c) -> int& { return c.runtime.control.harmonic.max_iterations; }));
   t.push_back(boolean("repulsion.enabled", "Khatib, from non-goal objects (off in thesis mode)",
                       [](C& c) -> bool& { return c.runtime.control.repulsion.enabled; }));
-  t.push_back(number("repulsion.eta", "N m^2", 0.0, 10.0, "gain", [](C& c) -> double& { return c.runtime.control.repulsion.eta; }));
-  t.push_back(number("repulsion.rho0_m", "m", 1e-3, 2.0, "influence distance", [](C& c) -> double& { return c.runtime.control.repulsion.rho0; }));
-  t.push_back(number("repulsion.max_force_n", "N", 0.0, 100.0, "cap", [](C& c) -> double& { return c.runtime.control.repulsion.max_force; }));
+  t.push_back(
+      number("repulsion.eta", "N m^2", 0.0, 10.0, "gain", [](C& c) -> double& { return c.runtime.control.repulsion.eta; }));
+  t.push_back(number("repulsion.rho0_m", "m", 1e-3, 2.0, "influence distance",
+                     [](C& c) -> double& { return c.runtime.control.repulsion.rho0; }));
+  t.push_back(number("repulsion.max_force_n", "N", 0.0, 100.0, "cap",
+                     [](C& c) -> double& { return c.runtime.control.repulsion.max_force; }));
   t.push_back(choice(
       "shaping.frame", {"mapping", "ee_then_fixed"}, "mapping (R_dr^T F) | ee_then_fixed (thesis G' = R^-1 G, then ee_to_device)",
       [](const C& c) { return c.runtime.control.shaping.frame == guidance::ForceFrame::Mapping ? "mapping" : "ee_then_fixed"; },
@@ -184,9 +172,12 @@ std::vector<Parameter> makeTable() {
       }));
   t.push_back(rotation("shaping.device_to_robot", "THE device -> robot rotation (row-major); the clutch mapping uses it too",
                        [](C& c) -> Eigen::Matrix3d& { return c.runtime.control.shaping.device_to_robot; }));
-  t.push_back(rotation("shaping.ee_to_device", "for frame: ee_then_fixed", [](C& c) -> Eigen::Matrix3d& { return c.runtime.control.shaping.ee_to_device; }));
-  t.push_back(number("shaping.gain", "", 0.0, 10.0, "guidance gain", [](C& c) -> double& { return c.runtime.control.shaping.gain; }));
-  t.push_back(number("shaping.max_gain", "", 0.0, 10.0, "the gain's ceiling", [](C& c) -> double& { return c.runtime.control.shaping.max_gain; }));
+  t.push_back(rotation("shaping.ee_to_device", "for frame: ee_then_fixed",
+                       [](C& c) -> Eigen::Matrix3d& { return c.runtime.control.shaping.ee_to_device; }));
+  t.push_back(
+      number("shaping.gain", "", 0.0, 10.0, "guidance gain", [](C& c) -> double& { return c.runtime.control.shaping.gain; }));
+  t.push_back(number("shaping.max_gain", "", 0.0, 10.0, "the gain's ceiling",
+                     [](C& c) -> double& { return c.runtime.control.shaping.max_gain; }));
   t.push_back(number("shaping.max_force_n", "N", 0.0, 100.0, "saturation (omega.7: 12 N)",
                      [](C& c) -> double& { return c.runtime.control.shaping.max_force; }));
   t.push_back(number("shaping.slew_rate_n_per_s", "N/s", 1.0, 1e6, "force rate limit",
@@ -204,7 +195,8 @@ std::vector<Parameter> makeTable() {
                      [](C& c) -> double& { return c.joints_timeout; }));
   t.push_back(number("robot.twist_gain_per_s", "1/s", 1e-3, 100.0, "twist = gain (target - EE), for MoveIt Servo",
                      [](C& c) -> double& { return c.twist_gain; }));
-  t.push_back(number("robot.max_twist_speed_m_per_s", "m/s", 1e-3, 5.0, "cap on the linear twist", [](C& c) -> double& { return c.max_twist_speed; }));
+  t.push_back(number("robot.max_twist_speed_m_per_s", "m/s", 1e-3, 5.0, "cap on the linear twist",
+                     [](C& c) -> double& { return c.max_twist_speed; }));
   t.push_back(number("robot.joint_gain_per_s", "1/s", 0.1, 100.0, "joint-space P gain of the velocity controller",
                      [](C& c) -> double& { return c.controller.gain; }));
   t.push_back(number("robot.max_joint_jump_rad", "rad", 0.01, 6.3, "IK solutions farther than this from q are rejected",
@@ -216,14 +208,20 @@ std::vector<Parameter> makeTable() {
   // Clutch mapping.
   t.push_back(number("mapping.position_scale", "", 0.01, 100.0, "robot metres per handle metre",
                      [](C& c) -> double& { return c.mapping.position_scale; }));
-  t.push_back(boolean("mapping.map_orientation", "false: the orientation stays at the clutch press's", [](C& c) -> bool& { return c.mapping.map_orientation; }));
-  t.push_back(number("mapping.table_z_m", "m", -5.0, 5.0, "table top height, world frame", [](C& c) -> double& { return c.mapping.workspace.table_z; }));
-  t.push_back(number("mapping.min_height_m", "m", 0.0, 2.0, "lowest target above the table", [](C& c) -> double& { return c.mapping.workspace.min_height; }));
-  t.push_back(number("mapping.max_height_m", "m", 0.0, 5.0, "highest target above the table", [](C& c) -> double& { return c.mapping.workspace.max_height; }));
-  t.push_back(vector3("mapping.shoulder_m", "m", -5, 5, "reach is measured from here (UR5 d1)", [](C& c) -> Eigen::Vector3d& { return c.mapping.workspace.shoulder; }));
+  t.push_back(boolean("mapping.map_orientation", "false: the orientation stays at the clutch press's",
+                      [](C& c) -> bool& { return c.mapping.map_orientation; }));
+  t.push_back(number("mapping.table_z_m", "m", -5.0, 5.0, "table top height, world frame",
+                     [](C& c) -> double& { return c.mapping.workspace.table_z; }));
+  t.push_back(number("mapping.min_height_m", "m", 0.0, 2.0, "lowest target above the table",
+                     [](C& c) -> double& { return c.mapping.workspace.min_height; }));
+  t.push_back(number("mapping.max_height_m", "m", 0.0, 5.0, "highest target above the table",
+                     [](C& c) -> double& { return c.mapping.workspace.max_height; }));
+  t.push_back(vector3("mapping.shoulder_m", "m", -5, 5, "reach is measured from here (UR5 d1)",
+                      [](C& c) -> Eigen::Vector3d& { return c.mapping.workspace.shoulder; }));
   t.push_back(number("mapping.max_reach_m", "m", 0.05, 5.0, "farthest target from the shoulder (UR5 reach 0.85)",
                      [](C& c) -> double& { return c.mapping.workspace.max_reach; }));
-  t.push_back(number("mapping.min_reach_m", "m", 0.0, 5.0, "nearest target to the shoulder axis", [](C& c) -> double& { return c.mapping.workspace.min_reach; }));
+  t.push_back(number("mapping.min_reach_m", "m", 0.0, 5.0, "nearest target to the shoulder axis",
+                     [](C& c) -> double& { return c.mapping.workspace.min_reach; }));
   return t;
 }
 

@@ -28,14 +28,16 @@ RealtimeStatus enableRealtime(const RealtimeConfig& config) {
   s.message = fmt::format("real-time: {}{}", s.fifo ? fmt::format("SCHED_FIFO priority {}", config.priority) : "normal scheduler",
                           s.memory_locked ? ", memory locked" : "");
   if (!fallback.empty())
-    s.message += fmt::format(" (not permitted here: {}run as root, with CAP_SYS_NICE / CAP_IPC_LOCK, or raise rtprio and "
-                             "memlock in /etc/security/limits.conf)",
-                             fallback);
+    s.message += fmt::format(
+        " (not permitted here: {}run as root, with CAP_SYS_NICE / CAP_IPC_LOCK, or raise rtprio and "
+        "memlock in /etc/security/limits.conf)",
+        fallback);
   return s;
 }
 
 void waitUntil(std::chrono::steady_clock::time_point deadline, double spin_us) noexcept {
-  const auto spin = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double, std::micro>(spin_us));
+  const auto spin =
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double, std::micro>(spin_us));
   if (deadline - std::chrono::steady_clock::now() > spin) std::this_thread::sleep_until(deadline - spin);
   while (std::chrono::steady_clock::now() < deadline) {
   }

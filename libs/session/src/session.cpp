@@ -32,7 +32,8 @@ SessionConfig derived(const SessionConfig& c) {
 void checkSessionConfig(const SessionConfig& c) {
   const double device = c.runtime.guidance_rate;
   const auto& rc = c.runtime.control;
-  require(std::isfinite(device) && device >= 10.0 && device <= 20000.0, "guidance_rate", fmt::format("{} Hz outside [10, 20000]", device));
+  require(std::isfinite(device) && device >= 10.0 && device <= 20000.0, "guidance_rate",
+          fmt::format("{} Hz outside [10, 20000]", device));
   require(std::isfinite(c.robot_rate) && c.robot_rate > 0.0 && c.robot_rate <= device, "robot_rate",
           fmt::format("{} Hz must be in (0, guidance_rate = {} Hz]", c.robot_rate, device));
   require(rc.prediction_period >= 1.0 / device - 1e-12, "prediction_period",
@@ -75,7 +76,8 @@ Session::Session(std::unique_ptr<intent::Predictor> predictor, const SessionConf
       controller_(kinematics_, config_.controller),
       mapping_(config_.mapping),
       guidance_(config_.runtime.control) {
-  if (predictor) prediction_stage_ = std::make_unique<runtime::PredictionStage>(std::move(predictor), config_.runtime.control.estimate);
+  if (predictor)
+    prediction_stage_ = std::make_unique<runtime::PredictionStage>(std::move(predictor), config_.runtime.control.estimate);
   if (prediction_stage_ && config_.prediction_mode == PredictionMode::Thread) {
     running_ = true;
     prediction_thread_ = std::thread([this] { predictionLoop(); });

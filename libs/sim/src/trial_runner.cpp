@@ -11,8 +11,7 @@ const char* toString(TrialOutcome o) noexcept { return o == TrialOutcome::Reache
 
 session::SessionConfig simSessionConfig() {
   session::SessionConfig c;
-  c.runtime.control.shaping.device_to_robot =
-      Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  c.runtime.control.shaping.device_to_robot = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return c;
 }
 
@@ -34,7 +33,8 @@ robot::Joints startJoints(const SimConfig& config, Rng& rng) {
 }
 
 TrialResult runTrial(const SceneSpec& scene, const OperatorProfile& profile, int goal, std::uint64_t seed,
-                     const SimConfig& config, std::unique_ptr<intent::Predictor> predictor, const session::LoopObserver& observer) {
+                     const SimConfig& config, std::unique_ptr<intent::Predictor> predictor,
+                     const session::LoopObserver& observer) {
   session::Session ses(std::move(predictor), config.session);
   return runTrial(scene, profile, goal, seed, config, ses, observer, 0.0);
 }
@@ -100,10 +100,12 @@ TrialResult runTrial(const SceneSpec& scene, const OperatorProfile& profile, int
     return e.t < config.timeout;
   };
   (void)session::runClosedLoop(
-      ses, plant, op, [&](double t, std::vector<Object>& out) {
+      ses, plant, op,
+      [&](double t, std::vector<Object>& out) {
         scene.objectsAt(t, out);
         return true;
-      }, config.timeout + 1.0, record, t0);
+      },
+      config.timeout + 1.0, record, t0);
   const OperatorModel& opm = op.model();
   res.final_goal = opm.goal();
   res.goal_changes = opm.goalChanges();

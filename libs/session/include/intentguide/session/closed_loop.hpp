@@ -51,18 +51,18 @@ class KinematicUr5 final : public Plant {
 
 /// What the operator sees and feels at one device period.
 struct OperatorView {
-  double t{0.0}, dt{0.0};                       ///< s
-  const std::vector<Object>& objects;           ///< the scene now (world)
-  const Pose& ee;                               ///< the robot's EE pose (world)
-  const teleop::ClutchMapping& mapping;         ///< the session's mapping (to plan in the robot frame)
-  const Eigen::Vector3d& force;                 ///< N, device frame: the force on the handle now
+  double t{0.0}, dt{0.0};                ///< s
+  const std::vector<Object>& objects;    ///< the scene now (world)
+  const Pose& ee;                        ///< the robot's EE pose (world)
+  const teleop::ClutchMapping& mapping;  ///< the session's mapping (to plan in the robot frame)
+  const Eigen::Vector3d& force;          ///< N, device frame: the force on the handle now
 };
 
 /// What the operator does with the handle.
 struct HandleCommand {
-  Pose handle{};       ///< device frame
+  Pose handle{};  ///< device frame
   bool clutch{true};
-  int goal{-1};        ///< object the operator intends (the trial's `goal` column), −1 unknown
+  int goal{-1};  ///< object the operator intends (the trial's `goal` column), −1 unknown
 };
 
 /// The hand on the handle: a simulated operator, a recorded trial, a browser, a device.

@@ -18,7 +18,7 @@ enum class ParamType { Number, Integer, Boolean, Choice, Vector3, Rotation };
 using ParamValue = std::variant<double, int, bool, std::string, Eigen::Vector3d, Eigen::Matrix3d>;
 
 struct Parameter {
-  std::string key;                   ///< dotted path in the file: "shaping.max_force_n"
+  std::string key;  ///< dotted path in the file: "shaping.max_force_n"
   ParamType type{ParamType::Number};
   std::string unit;                  ///< also in the key's name; empty when unitless
   double min{0.0}, max{0.0};         ///< Number, Integer, each Vector3 entry

@@ -45,11 +45,11 @@ struct SessionConfig {
   /// `runtime.guidance_rate` is the device rate (Hz); `runtime.control.shaping.device_to_robot`
   /// is THE device → robot rotation: the clutch mapping's copy is overwritten from it.
   runtime::RuntimeConfig runtime{};
-  double robot_rate{125.0};       ///< Hz, robot command period (UR5 CB3 125, e-series 500); ≤ device rate
-  double objects_timeout{1.0};    ///< s without a new object list: no objects, the force ramps to zero
-  double joints_timeout{0.1};     ///< s without a joint state: the joint command is zero
-  double twist_gain{4.0};         ///< 1/s: twist = gain · (target − EE), for MoveIt Servo
-  double max_twist_speed{0.25};   ///< m/s cap on the linear twist
+  double robot_rate{125.0};                      ///< Hz, robot command period (UR5 CB3 125, e-series 500); ≤ device rate
+  double objects_timeout{1.0};                   ///< s without a new object list: no objects, the force ramps to zero
+  double joints_timeout{0.1};                    ///< s without a joint state: the joint command is zero
+  double twist_gain{4.0};                        ///< 1/s: twist = gain · (target − EE), for MoveIt Servo
+  double max_twist_speed{0.25};                  ///< m/s cap on the linear twist
   teleop::ClutchMappingConfig mapping{};         ///< handle → robot target (rotation from `runtime`)
   robot::VelocityControllerConfig controller{};  ///< target → joint velocities
   PredictionMode prediction_mode{PredictionMode::Inline};
@@ -84,7 +84,7 @@ struct RobotCommand {
   Pose target{};                                        ///< the clutch mapping's target (world)
   teleop::MappingStatus mapping{teleop::MappingStatus::Frozen};
   robot::ControlStatus status{robot::ControlStatus::Ok};  ///< of the joint command
-  double manipulability{0.0};                            ///< Yoshikawa, at the current joints (m³)
+  double manipulability{0.0};                             ///< Yoshikawa, at the current joints (m³)
 };
 
 /// Timing of the session's loops (µs), for `intentguide bench` and the node's diagnostics.
@@ -104,9 +104,9 @@ class Session {
 
   // Inputs, any rate, from the driver's thread. Real-time safe except setObjects with a new
   // object count under Field::Harmonic (solves the fields) and setJoints' forward kinematics.
-  void setHandle(const Pose& handle) noexcept;             ///< device frame
+  void setHandle(const Pose& handle) noexcept;  ///< device frame
   void setClutch(bool pressed) noexcept;
-  void setEePose(double stamp, const Pose& ee) noexcept;   ///< world frame, stamp in s
+  void setEePose(double stamp, const Pose& ee) noexcept;  ///< world frame, stamp in s
   /// Joint state; with `ee_from_joints` the EE pose is its forward kinematics.
   void setJoints(double stamp, const robot::Joints& q, bool ee_from_joints) noexcept;
   /// Object centres (world); a change of their number restarts the prediction (the force

@@ -29,7 +29,8 @@ struct SimConfig {
 /// The operator model at the handle of a session.
 class SimulatedOperator final : public session::Operator {
  public:
-  SimulatedOperator(const OperatorProfile& profile, std::uint64_t seed, int goal, const Pose& handle_rest, double contact_distance)
+  SimulatedOperator(const OperatorProfile& profile, std::uint64_t seed, int goal, const Pose& handle_rest,
+                    double contact_distance)
       : model_(profile, seed, goal, handle_rest, contact_distance) {}
   session::HandleCommand step(const session::OperatorView& v) override {
     const OperatorCommand c = model_.step(v.t, v.dt, v.objects, v.ee, v.mapping, v.force);
