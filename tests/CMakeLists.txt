@@ -28,8 +28,14 @@ add_dependencies(test_cli intentguide)
 intentguide_test(test_intent intent/test_engine.cpp)
 target_link_libraries(test_intent PRIVATE intentguide::intent)
 
-intentguide_test(test_intent_methods intent/test_features_baselines.cpp intent/test_fusion.cpp)
+intentguide_test(test_intent_methods intent/test_baselines.cpp intent/test_fusion.cpp)
 target_link_libraries(test_intent_methods PRIVATE intentguide::intent intentguide::sim)
+
+intentguide_test(test_features features/test_features.cpp)
+target_link_libraries(test_features PRIVATE intentguide::features)
+
+intentguide_test(test_report report/test_svg_plot.cpp)
+target_link_libraries(test_report PRIVATE intentguide::report)
 
 intentguide_test(test_allocation intent/test_allocation.cpp)
 target_link_libraries(test_allocation PRIVATE intentguide::intent)

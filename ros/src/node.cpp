@@ -467,6 +467,11 @@ int main(int argc, char** argv) {
       const std::string path = p.model.empty() ? ig::intent::shippedModel(true, "~model") : p.model;
       model = std::make_unique<ig::intent::IntentModel>(ig::intent::loadModel(path));
       ROS_INFO("intentguide: intent method lstm, model %s", path.c_str());
+      // The model's rate against the prediction period and the EE stream (at the robot rate):
+      // refused when it cannot be fed as trained, said when it is sampled down.
+      const std::string note =
+          ig::session::checkPredictionRate(model->rate, bc.robot_rate, bc.runtime.control.prediction_period);
+      if (!note.empty()) ROS_INFO("intentguide: %s", note.c_str());
     } else {
       ROS_INFO("intentguide: intent method %s", ig::runtime::toString(bc.runtime.intent.method));
     }

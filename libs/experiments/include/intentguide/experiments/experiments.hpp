@@ -20,6 +20,15 @@ struct DemoOptions {
 /// The demo: simulated suites, every method scored, figures and OUT/report.md.
 int runDemo(const DemoOptions& options);
 
+struct BenchOptions {
+  bool json{false};          ///< print one JSON object
+  int reps{200};             ///< timed repetitions per figure (medians)
+  double loop_seconds{5.0};  ///< length of each device-loop run
+};
+
+/// `intentguide bench`: prints the figures (text or JSON); returns the exit code.
+int runBench(const BenchOptions& options);
+
 struct ExperimentOptions {
   std::string name, out, method{"auto"}, model, scene{"training"};
   std::uint64_t seed{1};
