@@ -25,6 +25,7 @@
 
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/intent/methods.hpp"
+#include "intentguide/runtime/spsc_ring.hpp"
 #include "intentguide/session/parameters.hpp"
 #include "intentguide/session/realtime.hpp"
 #include "intentguide/session/session.hpp"
@@ -296,6 +297,22 @@ void runLive(ros::NodeHandle& pnh, Node& node) {
 
 // Simulation: trials of the project's simulator, paced to the wall clock; the node publishes
 // what a real setup's drivers would (handle, clutch, EE, joints... as inputs) plus its outputs.
+// What the simulated loop hands to the publisher thread each device period: the loop itself
+// does no I/O (DESIGN.md's real-time rules); the stamp is taken in the loop, when the force
+// was computed.
+struct Outgoing {
+  ros::Time stamp;
+  TickOutput out;
+  ig::session::RobotCommand command;
+  ig::Pose ee, handle;
+  int count{0};
+  Eigen::Vector3d objects[ig::runtime::kMaxObjects];
+  long step{0};
+  int announce_goal{-1};         ///< >= 0: a trial starts with this goal (~sim/goal, clutch pressed)
+  bool announce_release{false};  ///< a trial ended (clutch released)
+};
+using OutgoingRing = ig::runtime::SpscRing<Outgoing, 8192>;
+
 void runSim(ros::NodeHandle& pnh, Node& node) {
   const Params& p = node.params();
   auto handle_pub = pnh.advertise<geometry_msgs::PoseStamped>("handle/pose", 10);
@@ -304,6 +321,55 @@ void runSim(ros::NodeHandle& pnh, Node& node) {
   auto objects_pub = pnh.advertise<geometry_msgs::PoseArray>("objects", 2);
   auto goal_pub = pnh.advertise<std_msgs::Int32>("sim/goal", 10, true);
   std::atomic<bool> stop{false};
+  auto ring = std::make_unique<OutgoingRing>();
+  // The publisher: drains the ring at about 1 kHz and does every publish.
+  std::thread publisher([&] {
+    Outgoing o;
+    std::vector<Eigen::Vector3d> centres;
+    for (;;) {
+      if (!ring->pop(o)) {
+        if (stop) break;
+        std::this_thread::sleep_for(std::chrono::microseconds(500));
+        continue;
+      }
+      if (o.announce_goal >= 0 || o.announce_release) {
+        std_msgs::Bool clutch;
+        clutch.data = o.announce_goal >= 0;
+        if (o.announce_goal >= 0) {
+          std_msgs::Int32 g;
+          g.data = o.announce_goal;
+          goal_pub.publish(g);
+        }
+        clutch_pub.publish(clutch);
+        continue;
+      }
+      node.publish(o.out, o.stamp);
+      if (o.out.robot_period) {
+        node.publishCommand(o.command, o.stamp);
+        geometry_msgs::PoseStamped ee, handle;
+        ee.header.stamp = handle.header.stamp = o.stamp;
+        ee.header.frame_id = p.frame;
+        handle.header.frame_id = "handle";
+        ee.pose = toMsg(o.ee);
+        handle.pose = toMsg(o.handle);
+        ee_pub.publish(ee);
+        handle_pub.publish(handle);
+      }
+      centres.assign(o.objects, o.objects + o.count);
+      if (o.step % 10 == 0) {  // a 100 Hz object stream
+        geometry_msgs::PoseArray arr;
+        arr.header.stamp = o.stamp;
+        arr.header.frame_id = p.frame;
+        for (const auto& c : centres) {
+          ig::Pose op;
+          op.position = c;
+          arr.poses.push_back(toMsg(op));
+        }
+        objects_pub.publish(arr);
+      }
+      if (o.step % 100 == 0) node.publishMarkers(o.out, centres, o.ee, o.stamp);
+    }
+  });
   std::thread worker([&] {
     ig::Rng rng(static_cast<std::uint64_t>(p.sim_seed));
     const auto profile = ig::sim::operatorProfile(p.sim_operator);
@@ -317,61 +383,39 @@ void runSim(ros::NodeHandle& pnh, Node& node) {
     const auto wall0 = std::chrono::steady_clock::now();
     double offset = 0.0;
     long step = 0;
-    std::vector<Eigen::Vector3d> centres;
+    Outgoing rec;
     const ig::session::LoopObserver publish = [&](const ig::session::LoopEvent& e) {
-      // Paces the simulated loop to the wall clock and publishes what a real setup's drivers
-      // would (handle, EE, objects) beside the node's own outputs.
+      // Paces the simulated loop to the wall clock; hands the period to the publisher.
       if (stop || !ros::ok()) return false;
       ig::session::waitUntil(
           wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(offset + e.t)),
           rt.spin_us);
-      const ros::Time now = ros::Time::now();
-      node.publish(e.out, now);
-      if (e.out.robot_period) {
-        node.publishCommand(e.session.command(), now);
-        geometry_msgs::PoseStamped ee, handle;
-        ee.header.stamp = handle.header.stamp = now;
-        ee.header.frame_id = p.frame;
-        handle.header.frame_id = "handle";
-        ee.pose = toMsg(e.session.ee());
-        handle.pose = toMsg(e.handle.handle);
-        ee_pub.publish(ee);
-        handle_pub.publish(handle);
-      }
-      if (step % 10 == 0) {  // a 100 Hz object stream
-        geometry_msgs::PoseArray arr;
-        arr.header.stamp = now;
-        arr.header.frame_id = p.frame;
-        centres.clear();
-        for (const auto& o : e.objects) {
-          centres.push_back(o.center);
-          ig::Pose op;
-          op.position = o.center;
-          arr.poses.push_back(toMsg(op));
-        }
-        objects_pub.publish(arr);
-      }
-      if (step % 100 == 0) node.publishMarkers(e.out, centres, e.session.ee(), now);
-      ++step;
+      rec.stamp = ros::Time::now();
+      rec.out = e.out;
+      rec.command = e.session.command();
+      rec.ee = e.session.ee();
+      rec.handle = e.handle.handle;
+      rec.count = std::min(static_cast<int>(e.objects.size()), ig::runtime::kMaxObjects);
+      for (int k = 0; k < rec.count; ++k) rec.objects[k] = e.objects[static_cast<std::size_t>(k)].center;
+      rec.step = step++;
+      rec.announce_goal = -1;
+      rec.announce_release = false;
+      (void)ring->push(rec);  // a full ring drops (counted, logged at the end), never waits
       return true;
     };
     for (int trial = 0; ros::ok() && !stop; ++trial) {
       const ig::sim::SceneSpec scene = ig::sim::makeScene(p.sim_scene, rng);
       const int goal = rng.index(static_cast<int>(scene.objects.size()));
-      std_msgs::Int32 g;
-      g.data = goal;
-      goal_pub.publish(g);
-      std_msgs::Bool on;
-      on.data = true;
-      clutch_pub.publish(on);
+      rec.announce_goal = goal;
+      (void)ring->push(rec);
       const auto res = ig::sim::runTrial(scene, profile, goal, static_cast<std::uint64_t>(p.sim_seed) * 1000 + trial, sc, session,
                                          publish, offset);
       if (stop || !ros::ok()) break;
       ROS_INFO("intentguide sim: trial %d, goal %d, %s after %.2f s", trial, goal, ig::sim::toString(res.outcome), res.duration);
       offset += res.duration + session.devicePeriod();
-      std_msgs::Bool off;
-      off.data = false;
-      clutch_pub.publish(off);
+      rec.announce_goal = -1;
+      rec.announce_release = true;
+      (void)ring->push(rec);
       const std::size_t last = res.trial.rows() - 1, stride = res.trial.extra_names.size();
       ig::robot::Joints q;
       for (int j = 0; j < 6; ++j) q[j] = res.trial.extra[last * stride + 7 + static_cast<std::size_t>(j)];  // q0..q5
@@ -388,6 +432,8 @@ void runSim(ros::NodeHandle& pnh, Node& node) {
   ros::spin();
   stop = true;
   worker.join();
+  publisher.join();
+  if (ring->dropped() > 0) ROS_WARN("intentguide sim: %ld periods not published (publisher behind)", ring->dropped());
 }
 
 // A ROS parameter's value as YAML text, for the session's parameter table to check.
@@ -469,8 +515,7 @@ int main(int argc, char** argv) {
       ROS_INFO("intentguide: intent method lstm, model %s", path.c_str());
       // The model's rate against the prediction period and the EE stream (at the robot rate):
       // refused when it cannot be fed as trained, said when it is sampled down.
-      const std::string note =
-          ig::session::checkPredictionRate(model->rate, bc.robot_rate, bc.runtime.control.prediction_period);
+      const std::string note = ig::session::checkPredictionRate(model->rate, bc.robot_rate, bc.runtime.control.prediction_period);
       if (!note.empty()) ROS_INFO("intentguide: %s", note.c_str());
     } else {
       ROS_INFO("intentguide: intent method %s", ig::runtime::toString(bc.runtime.intent.method));

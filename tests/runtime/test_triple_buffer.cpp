@@ -2,6 +2,7 @@
 
 #include <thread>
 
+#include "intentguide/runtime/spsc_ring.hpp"
 #include "intentguide/runtime/triple_buffer.hpp"
 
 using namespace intentguide;
@@ -30,4 +31,30 @@ TEST(TripleBuffer, ReaderSeesOnlyNewerCompleteValues) {
   EXPECT_FALSE(buf.update()) << "nothing fresh after the last value";
   EXPECT_EQ(buf.latest().a, 200000);
   EXPECT_GE(reads, 1);
+}
+
+TEST(SpscRing, EveryValueArrivesOnceInOrderAndAFullRingCountsWhatItDrops) {
+  SpscRing<long, 1024> ring;
+  constexpr long kCount = 200000;
+  long pushed_ok = 0;
+  std::thread producer([&] {
+    for (long i = 1; i <= kCount; ++i)
+      while (!ring.push(i)) std::this_thread::yield();  // retried: nothing may be lost here
+    pushed_ok = kCount;
+  });
+  long expect = 1, v = 0;
+  while (expect <= kCount)
+    if (ring.pop(v)) {
+      ASSERT_EQ(v, expect) << "out of order or duplicated";
+      ++expect;
+    }
+  producer.join();
+  EXPECT_EQ(pushed_ok, kCount);
+  EXPECT_FALSE(ring.pop(v));
+  SpscRing<int, 4> small;
+  for (int i = 0; i < 6; ++i) (void)small.push(i);
+  EXPECT_EQ(small.dropped(), 2);
+  int x = -1;
+  ASSERT_TRUE(small.pop(x));
+  EXPECT_EQ(x, 0) << "the oldest stays; the newest are refused";
 }
