@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <regex>
+#include <cstdio>
 
 #include "intentguide/report/svg_plot.hpp"
 
@@ -48,10 +48,11 @@ TEST(SvgPlot, DataIsPlacedByTheAxesAndNanBreaksTheLine) {
   s.y = {0, 10, 5, 10, 0};
   p.add(s);
   const std::string out = p.render(0, 0, 500, 400);
-  const std::regex path(R"re(<path d="([^"]*)")re");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(out, m, path)) << out;
-  const std::string d = m[1];
+  const std::string tag = "<path d=\"";
+  const std::size_t at = out.find(tag);
+  ASSERT_NE(at, std::string::npos) << out;
+  const std::size_t begin = at + tag.size();
+  const std::string d = out.substr(begin, out.find('"', begin) - begin);
   EXPECT_EQ(count(d, "M"), 2) << "the NaN starts a new sub-path: " << d;
   EXPECT_EQ(count(d, "L"), 2) << d;
   // First point (0, 0) at the bottom left, second (10, 10) at the top right: y grows upward.
