@@ -79,7 +79,8 @@ class Node {
   Node(ros::NodeHandle& pnh, const Params& p, const ig::session::SessionConfig& sc,
        std::unique_ptr<ig::intent::IntentModel> model)
       : p_(p), session_config_(sc), model_(std::move(model)) {
-    force_pub_ = pnh.advertise<geometry_msgs::WrenchStamped>("handle/force", 10);
+    // 1000 deep: a burst from the publisher thread (after it was descheduled) is queued, not dropped.
+    force_pub_ = pnh.advertise<geometry_msgs::WrenchStamped>("handle/force", 1000);
     prob_pub_ = pnh.advertise<std_msgs::Float32MultiArray>("intent/probabilities", 10);
     goal_pub_ = pnh.advertise<std_msgs::Int32>("intent/goal", 10);
     marker_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 2);
@@ -309,7 +310,10 @@ struct Outgoing {
   Eigen::Vector3d objects[ig::runtime::kMaxObjects];
   long step{0};
   int announce_goal{-1};         ///< >= 0: a trial starts with this goal (~sim/goal, clutch pressed)
-  bool announce_release{false};  ///< a trial ended (clutch released)
+  bool announce_release{false};  ///< a trial ended (clutch released); logged from the publisher
+  int trial{0}, trial_goal{-1};
+  bool reached{false};
+  double duration{0.0};
 };
 using OutgoingRing = ig::runtime::SpscRing<Outgoing, 8192>;
 
@@ -339,6 +343,9 @@ void runSim(ros::NodeHandle& pnh, Node& node) {
           std_msgs::Int32 g;
           g.data = o.announce_goal;
           goal_pub.publish(g);
+        } else {
+          ROS_INFO("intentguide sim: trial %d, goal %d, %s after %.2f s", o.trial, o.trial_goal,
+                   o.reached ? "reached" : "timeout", o.duration);
         }
         clutch_pub.publish(clutch);
         continue;
@@ -379,7 +386,7 @@ void runSim(ros::NodeHandle& pnh, Node& node) {
     // between trials included (the hand lets go for 0.2 s: clutch released, zero force).
     ig::session::Session session(node.predictor(), sc.session);
     const ig::session::RealtimeConfig rt;
-    ROS_INFO("intentguide sim: %s", ig::session::enableRealtime(rt).message.c_str());
+    ROS_INFO("intentguide sim: %s", ig::session::enableRealtime(rt).message.c_str());  // before the loop starts
     const auto wall0 = std::chrono::steady_clock::now();
     double offset = 0.0;
     long step = 0;
@@ -411,10 +418,13 @@ void runSim(ros::NodeHandle& pnh, Node& node) {
       const auto res = ig::sim::runTrial(scene, profile, goal, static_cast<std::uint64_t>(p.sim_seed) * 1000 + trial, sc, session,
                                          publish, offset);
       if (stop || !ros::ok()) break;
-      ROS_INFO("intentguide sim: trial %d, goal %d, %s after %.2f s", trial, goal, ig::sim::toString(res.outcome), res.duration);
       offset += res.duration + session.devicePeriod();
       rec.announce_goal = -1;
       rec.announce_release = true;
+      rec.trial = trial;
+      rec.trial_goal = goal;
+      rec.reached = res.outcome == ig::sim::TrialOutcome::Reached;
+      rec.duration = res.duration;
       (void)ring->push(rec);
       const std::size_t last = res.trial.rows() - 1, stride = res.trial.extra_names.size();
       ig::robot::Joints q;

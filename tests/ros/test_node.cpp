@@ -215,6 +215,7 @@ TEST(RosNode, SimulatedRunRecordedToABagBecomesTrialsThatEvaluateReads) {
   ros::NodeHandle nh;
   std::size_t forces = 0;
   double max_force = 0, first_stamp = -1, last_stamp = -1, max_gap = 0;
+  long gaps_over_2ms = 0;
   // Judged by the messages' header stamps, so the subscriber's own delays do not count.
   auto fsub = nh.subscribe<geometry_msgs::WrenchStamped>(
       "/ig_sim/handle/force", 5000, [&](const geometry_msgs::WrenchStamped::ConstPtr& w) {
@@ -222,7 +223,10 @@ TEST(RosNode, SimulatedRunRecordedToABagBecomesTrialsThatEvaluateReads) {
         max_force = std::max(max_force, std::hypot(w->wrench.force.x, w->wrench.force.y, w->wrench.force.z));
         const double s = w->header.stamp.toSec();
         if (first_stamp < 0) first_stamp = s;
-        if (last_stamp >= 0) max_gap = std::max(max_gap, s - last_stamp);
+        if (last_stamp >= 0) {
+          max_gap = std::max(max_gap, s - last_stamp);
+          gaps_over_2ms += s - last_stamp > 2e-3 ? 1 : 0;
+        }
         last_stamp = s;
       });
   ros::AsyncSpinner spinner(1);
@@ -238,7 +242,8 @@ TEST(RosNode, SimulatedRunRecordedToABagBecomesTrialsThatEvaluateReads) {
   stop(node);
   EXPECT_GT(forces, 1000u);
   const double rate = static_cast<double>(forces - 1) / (last_stamp - first_stamp);
-  std::printf("sim force stream: %zu messages, %.0f per s, largest gap %.2f ms (header stamps)\n", forces, rate, 1e3 * max_gap);
+  std::printf("sim force stream: %zu messages, %.0f per s, largest gap %.2f ms, %ld gaps over 2 ms (header stamps)\n", forces,
+              rate, 1e3 * max_gap, gaps_over_2ms);
   // The prediction runs on its own thread: the 1 kHz force never waits for it (it used to
   // stop for 216 ms while the LSTM ran inside the force timer).
   EXPECT_LT(max_gap, 0.1) << "a gap a haptic device would drop out on";

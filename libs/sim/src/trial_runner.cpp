@@ -55,6 +55,14 @@ TrialResult runTrial(const SceneSpec& scene, const OperatorProfile& profile, int
   tr.has_orientation = true;
   tr.extra_names = {"handle_x", "handle_y", "handle_z", "clutch", "force_x", "force_y", "force_z",
                     "q0",       "q1",       "q2",       "q3",     "q4",      "q5",      "manipulability"};
+  // Sized for the longest trial up front: no reallocation inside the loop.
+  const auto rows = static_cast<std::size_t>((config.timeout + 1.0) * ses.config().robot_rate) + 2;
+  tr.t.reserve(rows);
+  tr.ee_position.reserve(rows);
+  tr.ee_orientation.reserve(rows);
+  tr.goal.reserve(rows);
+  tr.object_position.reserve(rows * scene.objects.size());
+  tr.extra.reserve(rows * tr.extra_names.size());
   res.min_manipulability = kin.manipulability(q0);
   Eigen::Vector3d last_ee = kin.fk(q0).position;
   res.outcome = TrialOutcome::Timeout;
