@@ -12,6 +12,7 @@
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/intent/methods.hpp"
+#include "intentguide/session/parameters.hpp"
 
 namespace intentguide::apps {
 namespace fs = std::filesystem;
@@ -21,6 +22,7 @@ void addEvaluate(CLI::App& app, Registry& registry) {
     std::vector<std::string> trials;
     std::string method{"all"};
     std::string model;
+    std::string session_config;
     bool json{false};
     intent::EvaluationConfig config;
   };
@@ -35,8 +37,18 @@ void addEvaluate(CLI::App& app, Registry& registry) {
   cmd->add_option("--hysteresis", opt->config.estimate.hysteresis, "Goal switch margin (default: the runtime's)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  auto* hysteresis = cmd->get_option("--hysteresis");
+  cmd->add_option("--config", opt->session_config,
+                  "Session YAML (config/intentguide.yaml): fusion's parameters and the goal estimator as the runtime runs them")
+      ->excludes(hysteresis);
   cmd->add_flag("--json", opt->json, "Print one JSON object");
   registry["evaluate"] = [opt] {
+    intent::FusionConfig fusion;
+    if (!opt->session_config.empty()) {
+      const session::SessionConfig sc = session::loadSessionConfig(opt->session_config);
+      fusion = sc.runtime.intent.fusion;
+      opt->config.estimate = sc.runtime.control.estimate;
+    }
     const std::vector<Trial> trials = experiments::loadTrialInputs(opt->trials, "--trials");
     std::vector<std::unique_ptr<intent::Predictor>> methods;
     const bool all = opt->method == "all";
@@ -45,6 +57,7 @@ void addEvaluate(CLI::App& app, Registry& registry) {
     intent::IntentModel model_file;
     intent::MethodOptions mo;
     mo.max_objects = max_objects;
+    mo.fusion = fusion;
     if (all || intent::methodNeedsModel(opt->method)) {
       bool orientation = true;
       for (const auto& t : trials) orientation = orientation && t.has_orientation;

@@ -287,6 +287,24 @@ TEST_F(Cli, EvaluateScoresFusionFirstWithTheRuntimeEstimatorAndReadsAByteOrderMa
     EXPECT_TRUE(methods.count(m)) << m;
   EXPECT_TRUE(j["results"][0].contains("switches_per_steady_trial"));
   EXPECT_TRUE(j["results"][0].contains("follow_latency_median_s"));
+
+  // --config: fusion and the estimator as a session file sets them. The shipped file scores as
+  // the defaults; a file that changes fusion's parameters changes the score; a typo is refused.
+  const std::string shipped = (fs::path(INTENTGUIDE_SOURCE_DIR) / "config/intentguide.yaml").string();
+  const CliRun same = run("evaluate --json --method fusion --config " + shipped + " --trials " + trials);
+  ASSERT_EQ(same.code, 0) << same.output;
+  const CliRun defaults = run("evaluate --json --method fusion --trials " + trials);
+  EXPECT_EQ(nlohmann::json::parse(same.output), nlohmann::json::parse(defaults.output));
+  std::ofstream(dir_ / "tuned.yaml")
+      << "intent:\n  fusion:\n    beta_per_m: 10\n    hazard_per_m: 20\nestimate:\n  hysteresis: 0\n";
+  const CliRun tuned = run("evaluate --json --method fusion --config " + (dir_ / "tuned.yaml").string() + " --trials " + trials);
+  ASSERT_EQ(tuned.code, 0) << tuned.output;
+  EXPECT_NE(nlohmann::json::parse(tuned.output)["results"][0]["switches_per_trial"],
+            nlohmann::json::parse(defaults.output)["results"][0]["switches_per_trial"]);
+  std::ofstream(dir_ / "typo.yaml") << "intent:\n  fusion:\n    beta: 10\n";
+  const CliRun typo = run("evaluate --method fusion --config " + (dir_ / "typo.yaml").string() + " --trials " + trials);
+  EXPECT_NE(typo.code, 0);
+  EXPECT_THAT(typo.output, HasSubstr("typo.yaml:3"));
 }
 
 TEST_F(Cli, PlotDrawsProbabilitiesOfTheChosenMethods) {
