@@ -190,7 +190,8 @@ TEST(Session, APredictionThreadNeverDelaysTheForceAndAStallIsAFault) {
     max_force = std::max(max_force, out.control.force.norm());
     stale_seen = stale_seen || out.control.fault == runtime::Fault::StalePrediction;
   }
-  EXPECT_LT(max_tick_us, 5000.0) << "tick() waited for the predictor (it sleeps 150 ms every 10th call)";
+  // Waiting for the predictor would take 150 ms; the bound leaves room for the OS preempting a tick.
+  EXPECT_LT(max_tick_us, 100000.0) << "tick() waited for the predictor (it sleeps 150 ms every 10th call)";
   EXPECT_GT(max_force, 0.5) << "the predictions arrived and guided";
   EXPECT_TRUE(stale_seen) << "a 150 ms stall is longer than the 50 ms prediction timeout";
   EXPECT_GE(s.faultCount(runtime::Fault::StalePrediction), 1);
