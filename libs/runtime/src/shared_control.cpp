@@ -126,17 +126,21 @@ void SharedControl::reset(int num_objects) {
   next_prediction_ = 0.0;
 }
 
-void SharedControl::setScene(const std::vector<Object>& objects) {
-  if (config_.field != Field::Harmonic) return;
+std::shared_ptr<const HarmonicFields> solveHarmonicFields(const guidance::HarmonicConfig& grid,
+                                                          const std::vector<Object>& objects) {
   auto fields = std::make_shared<HarmonicFields>();
   fields->reserve(objects.size());
   for (std::size_t g = 0; g < objects.size(); ++g) {
     std::vector<Object> others;
     for (std::size_t k = 0; k < objects.size(); ++k)
       if (k != g) others.push_back(objects[k]);
-    fields->emplace_back(config_.harmonic, objects[g], others);
+    fields->emplace_back(grid, objects[g], others);
   }
-  guidance_.setFields(std::move(fields));
+  return fields;
+}
+
+void SharedControl::setScene(const std::vector<Object>& objects) {
+  if (config_.field == Field::Harmonic) guidance_.setFields(solveHarmonicFields(config_.harmonic, objects));
 }
 
 void SharedControl::restartPrediction(int num_objects) {

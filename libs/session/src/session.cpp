@@ -110,39 +110,28 @@ void Session::setJoints(double stamp, const robot::Joints& q, bool ee_from_joint
   if (ee_from_joints) setEePose(stamp, kinematics_.fk(q));
 }
 
-void Session::setObjects(double stamp, const Eigen::Vector3d* centres, int count) {
-  const int n = std::clamp(count, 0, kMaxObjects);
-  const bool new_scene = n != object_count_;
-  std::copy_n(centres, n, objects_);
+bool Session::storeObjects(double stamp, int n) noexcept {
+  const bool solve = n != object_count_ && n > 0 && config_.runtime.control.field == runtime::Field::Harmonic;
   object_count_ = n;
   objects_stamp_ = stamp;
-  if (new_scene && n > 0 && config_.runtime.control.field == runtime::Field::Harmonic) {  // solved here, off tick()
-    std::vector<Object> scene(static_cast<std::size_t>(n));
-    for (int k = 0; k < n; ++k) scene[static_cast<std::size_t>(k)].center = objects_[k];
-    solveFields(scene);
-  }
+  return solve;
+}
+
+void Session::setObjects(double stamp, const Eigen::Vector3d* centres, int count) {
+  const int n = std::clamp(count, 0, kMaxObjects);
+  std::copy_n(centres, n, objects_);
+  if (!storeObjects(stamp, n)) return;
+  std::vector<Object> scene(static_cast<std::size_t>(n));  // default-size boxes: only centres are known
+  for (int k = 0; k < n; ++k) scene[static_cast<std::size_t>(k)].center = objects_[k];
+  guidance_.setFields(runtime::solveHarmonicFields(config_.runtime.control.harmonic, scene));
 }
 
 void Session::setObjects(double stamp, const std::vector<Object>& objects) {
   const int n = std::min(static_cast<int>(objects.size()), kMaxObjects);
-  const bool new_scene = n != object_count_;
   for (int k = 0; k < n; ++k) objects_[k] = objects[static_cast<std::size_t>(k)].center;
-  object_count_ = n;
-  objects_stamp_ = stamp;
-  if (new_scene && n > 0 && config_.runtime.control.field == runtime::Field::Harmonic)
-    solveFields(std::vector<Object>(objects.begin(), objects.begin() + n));
-}
-
-void Session::solveFields(const std::vector<Object>& scene) {
-  auto fields = std::make_shared<runtime::HarmonicFields>();
-  fields->reserve(scene.size());
-  for (std::size_t g = 0; g < scene.size(); ++g) {
-    std::vector<Object> others;
-    for (std::size_t k = 0; k < scene.size(); ++k)
-      if (k != g) others.push_back(scene[k]);
-    fields->emplace_back(config_.runtime.control.harmonic, scene[g], others);
-  }
-  guidance_.setFields(std::move(fields));
+  if (storeObjects(stamp, n))
+    guidance_.setFields(runtime::solveHarmonicFields(config_.runtime.control.harmonic,
+                                                     std::vector<Object>(objects.begin(), objects.begin() + n)));
 }
 
 void Session::restartPrediction(int count) noexcept {

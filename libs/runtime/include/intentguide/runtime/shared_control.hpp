@@ -44,6 +44,9 @@ struct SharedControlConfig {
 
 /// One harmonic field per object of a scene (object k as the goal, the others as obstacles).
 using HarmonicFields = std::vector<guidance::HarmonicField>;
+/// Solves them (allocates; about 0.1-1 s per object: at scene set-up, not on the loop).
+[[nodiscard]] std::shared_ptr<const HarmonicFields> solveHarmonicFields(const guidance::HarmonicConfig& grid,
+                                                                        const std::vector<Object>& objects);
 
 inline constexpr int kMaxObjects = 16;  ///< objects per scene the runtime is sized for
 

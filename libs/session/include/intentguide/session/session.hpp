@@ -146,7 +146,8 @@ class Session {
  private:
   void predictionLoop();
   void restartPrediction(int count) noexcept;
-  void solveFields(const std::vector<Object>& objects);
+  /// Records the new object count and stamp; true when harmonic fields must be solved.
+  bool storeObjects(double stamp, int n) noexcept;
 
   SessionConfig config_;
   robot::Ur5Kinematics kinematics_;
