@@ -1,6 +1,10 @@
 cmake_minimum_required(VERSION 3.25)
 # C is enabled on purpose: PCL's VTK dependency needs MPI::MPI_C (see DEPENDENCIES.md).
-project(intentguide VERSION 0.1.0 LANGUAGES C CXX)
+# The one version of the project: --version, version.hpp, the package config, the .deb,
+# package.xml and CHANGELOG.md's top entry (checked by a test) all come from here.
+project(intentguide VERSION 0.3.0 LANGUAGES C CXX
+        DESCRIPTION "Shared-control teleoperation with intent recognition and haptic guidance"
+        HOMEPAGE_URL "https://github.com/intentguide/intentguide")
 
 option(INTENTGUIDE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(INTENTGUIDE_BUILD_BENCH "Build the Google Benchmark programs" ON)
@@ -10,6 +14,7 @@ option(INTENTGUIDE_WITH_ROS "Build the ROS 1 node (intentguide_node) and intentg
 option(INTENTGUIDE_NATIVE "Build the inference kernel for the host CPU (-march=native)" ON)
 option(INTENTGUIDE_BUILD_FUZZ "Build the libFuzzer targets (clang)" OFF)
 option(INTENTGUIDE_WERROR "Treat warnings as errors on the project's own targets" ON)
+option(INTENTGUIDE_BUILD_EXAMPLES "Build examples/ in the tree (CI also builds them against the installed package)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -23,8 +28,13 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(IntentguideDependencies)
 include(IntentguideWarnings)
+
+# intentguide/version.hpp, generated into the build tree and installed with the headers.
+set(INTENTGUIDE_GENERATED_INCLUDE_DIR ${CMAKE_BINARY_DIR}/generated/include)
+configure_file(cmake/templates/version.hpp.in ${INTENTGUIDE_GENERATED_INCLUDE_DIR}/intentguide/version.hpp @ONLY)
 
 add_subdirectory(libs/core)
 add_subdirectory(libs/robot)
@@ -54,3 +64,10 @@ endif()
 if(INTENTGUIDE_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
+if(INTENTGUIDE_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+include(IntentguideInstall)
+include(IntentguidePackaging)
+include(IntentguideDocs)

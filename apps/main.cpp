@@ -6,11 +6,12 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "intentguide/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"intentguide: shared-control teleoperation with intent recognition and haptic guidance"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "intentguide 0.1.0");
+  app.set_version_flag("--version", "intentguide " INTENTGUIDE_VERSION_STRING);
   intentguide::apps::Registry registry;
   intentguide::apps::addSimulate(app, registry);
   intentguide::apps::addCheck(app, registry);

@@ -7,15 +7,10 @@ find_package(Threads REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)  # Keras import only
 
-# Orocos KDL 1.5 exports variables only: wrap them in an imported target.
+include(IntentguideWrappers)
+# Orocos KDL 1.5 exports variables only: wrapped in intentguide::kdl.
 find_package(orocos_kdl REQUIRED)
-if(NOT TARGET intentguide::kdl)
-  find_library(INTENTGUIDE_KDL_LIBRARY NAMES ${orocos_kdl_LIBRARIES} orocos-kdl REQUIRED)
-  add_library(intentguide_kdl INTERFACE)
-  add_library(intentguide::kdl ALIAS intentguide_kdl)
-  target_link_libraries(intentguide_kdl INTERFACE ${INTENTGUIDE_KDL_LIBRARY} Eigen3::Eigen)
-  target_include_directories(intentguide_kdl SYSTEM INTERFACE ${orocos_kdl_INCLUDE_DIRS})
-endif()
+intentguide_wrap_kdl()
 
 if(INTENTGUIDE_BUILD_TESTS)
   find_package(GTest REQUIRED)
@@ -31,12 +26,6 @@ endif()
 
 if(INTENTGUIDE_WITH_PCL)
   # PCL 1.13: only the perception module links this (its headers cost 0.5 GB per TU).
-  find_package(PCL 1.13 REQUIRED COMPONENTS common io filters segmentation search kdtree features surface sample_consensus)
-  if(NOT TARGET intentguide::pcl)
-    add_library(intentguide_pcl INTERFACE)
-    add_library(intentguide::pcl ALIAS intentguide_pcl)
-    target_include_directories(intentguide_pcl SYSTEM INTERFACE ${PCL_INCLUDE_DIRS})
-    target_link_libraries(intentguide_pcl INTERFACE ${PCL_LIBRARIES})
-    target_compile_definitions(intentguide_pcl INTERFACE ${PCL_DEFINITIONS})
-  endif()
+  find_package(PCL 1.13 REQUIRED COMPONENTS ${INTENTGUIDE_PCL_COMPONENTS})
+  intentguide_wrap_pcl()
 endif()

@@ -32,7 +32,7 @@ set_target_properties(intentguide_rosbag PROPERTIES CXX_STANDARD 17 POSITION_IND
 #   ROS_PACKAGE_PATH=build/ros:$ROS_PACKAGE_PATH roslaunch intentguide intentguide.launch sim:=true
 set(pkg ${CMAKE_BINARY_DIR}/ros/intentguide)
 file(MAKE_DIRECTORY ${pkg}/launch ${pkg}/config)
-configure_file(package.xml ${pkg}/package.xml COPYONLY)
+configure_file(package.xml ${pkg}/package.xml @ONLY)  # the version from project()
 configure_file(launch/intentguide.launch ${pkg}/launch/intentguide.launch COPYONLY)
 configure_file(config/intentguide_node.yaml ${pkg}/config/intentguide_node.yaml COPYONLY)
 configure_file(${CMAKE_SOURCE_DIR}/config/intentguide.yaml ${pkg}/config/intentguide.yaml COPYONLY)

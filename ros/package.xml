@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <package format="2">
   <name>intentguide</name>
-  <version>0.1.0</version>
+  <version>@PROJECT_VERSION@</version>
   <description>Shared-control teleoperation with intent recognition and haptic guidance (ROS 1 bridge).</description>
   <maintainer email="dev@intentguide.invalid">intentguide developers</maintainer>
   <license>BSD-3-Clause</license>

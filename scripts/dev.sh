@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 action=${1:-test}
 
 packages=(
-  cmake g++ make pkg-config
+  cmake g++ make pkg-config ccache
   libeigen3-dev liborocos-kdl-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev
   libhdf5-dev libtorch-dev libopenblas0-pthread libpcl-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
@@ -34,6 +34,7 @@ install_deps() {
 build() {
   local jobs
   jobs=$(nproc)
+  source scripts/ccache-env.sh
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${INTENTGUIDE_CMAKE_ARGS:-}
   cmake --build build -j "$jobs"
 }

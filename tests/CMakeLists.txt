@@ -100,3 +100,16 @@ target_link_libraries(test_session PRIVATE intentguide::session intentguide::sim
 intentguide_test(test_soak session/test_soak.cpp)
 target_link_libraries(test_soak PRIVATE intentguide::session intentguide::sim)
 target_compile_definitions(test_soak PRIVATE INTENTGUIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+if(INTENTGUIDE_BUILD_EXAMPLES)
+  # The examples/ programs run and print what they promise (CI also builds them against the
+  # installed package: scripts/package.sh).
+  add_test(NAME examples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_examples.sh
+                                 $<TARGET_FILE_DIR:goal_over_time> $<TARGET_FILE:intentguide>)
+  set_tests_properties(examples PROPERTIES TIMEOUT 300)
+endif()
+
+# One version: CHANGELOG.md's top entry is project(VERSION) and the CLI prints it.
+add_test(NAME version_consistent COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/test_version.sh
+                                        ${PROJECT_VERSION} ${CMAKE_SOURCE_DIR}/CHANGELOG.md $<TARGET_FILE:intentguide>
+                                        ${CMAKE_BINARY_DIR}/ros/intentguide/package.xml)

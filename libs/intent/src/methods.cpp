@@ -3,6 +3,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "intentguide/core/error.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
@@ -35,12 +37,28 @@ std::unique_ptr<Predictor> makeMethod(const std::string& name, const MethodOptio
 }
 
 std::string shippedModel(bool has_orientation, const std::string& option) {
-  const char* env = std::getenv("INTENTGUIDE_MODELS");  // NOLINT(concurrency-mt-unsafe): read once at start-up
-  const std::filesystem::path dir = env ? env : INTENTGUIDE_MODEL_DIR;
-  const auto path = dir / (has_orientation ? "intent_ee_axis.igm" : "intent_heading.igm");
-  if (!std::filesystem::exists(path))
-    throw InputError(path.string(), 0, option, "shipped model not found (set INTENTGUIDE_MODELS or pass --model)", "option");
-  return path.string();
+  namespace fs = std::filesystem;
+  const char* file = has_orientation ? "intent_ee_axis.igm" : "intent_heading.igm";
+  std::vector<fs::path> dirs;
+  if (const char* env = std::getenv("INTENTGUIDE_MODELS"))  // NOLINT(concurrency-mt-unsafe): read once at start-up
+    dirs.emplace_back(env);
+  else {
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) dirs.push_back(exe.parent_path().parent_path() / "share" / "intentguide" / "models");
+    dirs.emplace_back(INTENTGUIDE_MODEL_DIR);
+    dirs.emplace_back(INTENTGUIDE_INSTALLED_MODEL_DIR);
+  }
+  std::string searched;
+  for (const auto& dir : dirs) {
+    std::error_code ec;
+    if (fs::is_regular_file(dir / file, ec)) return (dir / file).string();
+    if (!searched.empty()) searched += ", ";
+    searched += dir.string();
+  }
+  throw InputError(file, 0, option,
+                   "shipped model not found in " + searched + " (set INTENTGUIDE_MODELS to its folder or pass " + option + ")",
+                   "option");
 }
 
 }  // namespace intentguide::intent

@@ -24,9 +24,11 @@ struct MethodOptions {
 /// The predictor of method `name`; std::invalid_argument for an unknown name or a missing model.
 [[nodiscard]] std::unique_ptr<Predictor> makeMethod(const std::string& name, const MethodOptions& options = {});
 
-/// The shipped model for input with (EE-axis model) or without (heading model) orientation:
-/// in $INTENTGUIDE_MODELS, else the models folder this build was made with. InputError
-/// naming the path and `option` when it is not there.
+/// The shipped model for input with (EE-axis model) or without (heading model) orientation,
+/// from the first of these folders that holds it: $INTENTGUIDE_MODELS;
+/// ../share/intentguide/models from the running executable's folder (an installed tree); the models/
+/// folder of the source tree this library was built from; the configured install prefix's
+/// share/intentguide/models. InputError naming the folders searched and `option` otherwise.
 [[nodiscard]] std::string shippedModel(bool has_orientation, const std::string& option = "--model");
 
 }  // namespace intentguide::intent
