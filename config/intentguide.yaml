@@ -10,10 +10,13 @@ intent:
     position_tau_s: 0.05                 # causal low-pass of the EE position
     step_m: 0.005                        # evidence every this much path
     beta_per_m: 160                      # rationality on the progress toward each object
-    hazard_per_m: 2                      # change-of-mind rate per metre of path
+    hazard_per_m: 8                      # change-of-mind rate per metre of path
     hazard_per_s: 0.02                   # and per second
     w_heading: 1                         # heading of the last step
     heading_fade_s: 0.5                  # the heading cue fades after the hand stops
+    object_tau_s: 0.2                    # causal low-pass of the object positions
+    axis_tau_s: 0.1                      # causal low-pass of the EE axis
+    score_tau_s: 0                       # causal low-pass of the reported scores
     kappa_axis_per_m: 50                 # EE axis concentration of an informative wrist
     axis_prior: 0.5                      # prior that the wrist points at the goal
     w_axis: 5                            # EE axis in the score, times P(informative)^3

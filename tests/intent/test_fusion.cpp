@@ -1,6 +1,7 @@
 // The shipped intent method (fusion), the angle and heading rules, and the goal filter.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -62,6 +63,7 @@ const std::vector<Eigen::Vector3d> kObjects{{0.6, -0.2, 0.05}, {0.6, 0.0, 0.05},
 TEST(Fusion, ReducesToMaxEntInferenceWithTheCuesOff) {
   FusionConfig c;
   c.position_tau = 0.0;
+  c.object_tau = 0.0;
   c.step = 1e-12;
   c.hazard_per_m = c.hazard_per_s = 0.0;
   c.w_heading = c.w_axis = c.w_near = 0.0;
@@ -103,6 +105,32 @@ TEST(Fusion, StandingStillWithSensorNoiseAddsNoEvidence) {
   // The HMM baseline, whose evidence comes per second, drifts in the same wait.
   auto hmm = makeHmm();
   EXPECT_GT(std::abs(finalProbabilities(*hmm, still)[0] - finalProbabilities(*hmm, t)[0]), 0.0);
+}
+
+// Slow clutch teleoperation toward moving objects, seen through noisy sensors (3° orientation
+// noise, 2.5 mm perception noise with 1–3 cm flicker): with the objects and the EE axis
+// low-passed (the defaults object_tau, axis_tau) the goal flips far less than reading each
+// raw sample.
+TEST(Fusion, NoisySensorsFlipTheGoalLessWithTheLowPasses) {
+  sim::FamilyTrialOptions o;
+  o.family = sim::Family::Teleop;
+  o.change_of_mind_probability = 0.0;
+  o.moving_probability = 1.0;
+  o.random_sensors = false;
+  o.sensors.position_noise_m = 0.001;
+  o.sensors.orientation_noise_rad = 0.05;
+  o.sensors.object_noise_m = 0.0025;
+  o.sensors.flicker_probability = 0.02;
+  const auto suite = sim::generateFamilySuite(o, 12, 37);
+  const auto switches = [&](const FusionConfig& c) {
+    auto fusion = makeFusion(c);
+    return evaluateMethod(*fusion, suite, EvaluationConfig{}).switches_per_trial;  // the runtime's goal estimator
+  };
+  FusionConfig raw;
+  raw.object_tau = raw.axis_tau = 0.0;
+  const double filtered = switches(FusionConfig{});
+  const double unfiltered = switches(raw);
+  EXPECT_LT(filtered, 0.6 * unfiltered) << "filtered " << filtered << ", raw " << unfiltered << " switches per trial";
 }
 
 TEST(Fusion, FollowsAChangeOfMind) {

@@ -72,6 +72,29 @@ TEST(Families, TeleopIsSlowWithPausesAndOthersAreReaches) {
   }
 }
 
+// Moving objects stay on the table however long the trial (they bounce off its edges), and
+// a slow teleoperation trial that chases one still ends within about a minute.
+TEST(Families, MovingObjectsStayOnTheTableAndTeleopTrialsEnd) {
+  FamilyTrialOptions o = clean(Family::Teleop);
+  o.moving_probability = 1.0;
+  double longest = 0.0;
+  bool moved = false;
+  for (const auto& t : generateFamilySuite(o, 12, 8)) {
+    longest = std::max(longest, t.t.back() - t.t.front());
+    for (std::size_t r = 0; r < t.rows(); ++r)
+      for (int k = 0; k < t.num_objects; ++k) {
+        const Eigen::Vector3d& p = t.object(r, k);
+        ASSERT_GE(p.x(), 0.25 - 1e-9) << t.source;
+        ASSERT_LE(p.x(), 0.85 + 1e-9) << t.source;
+        ASSERT_LE(std::abs(p.y()), 0.45 + 1e-9) << t.source;
+        moved = moved || (p - t.object(0, k)).norm() > 0.3;
+      }
+    EXPECT_LT(finalDistanceToGoal(t), 0.15) << t.source;
+  }
+  EXPECT_TRUE(moved);        // long enough for objects to travel (and bounce)
+  EXPECT_LE(longest, 80.0);  // ≤ 8 s still, strokes until 60 s, then one last stroke of ≤ 4 s
+}
+
 TEST(Families, ViaPointDetoursAndHesitantHovers) {
   // Via-point paths are longer than the straight line by more than a minimum-jerk reach's bow.
   double ratio_via = 0, ratio_mj = 0;

@@ -95,12 +95,23 @@ class Fusion final : public Predictor {
     }
     last_t_ = -1e18;
     started_ = false;
+    scored_ = false;
     since_step_ = 1e9;
     heading_.setZero();
+    objects_.assign(static_cast<std::size_t>(std::max(n, 0)), Eigen::Vector3d::Zero());
+    axis_.setZero();
+    scores_.assign(static_cast<std::size_t>(std::max(n, 0)), 0.0);
   }
-  bool update(const Sample& s, double* p) noexcept override {
-    if (!acceptSample(s, n_, p)) return false;
-    const double dt = stepTime(last_t_, s.t);
+  bool update(const Sample& in, double* p) noexcept override {
+    if (!acceptSample(in, n_, p)) return false;
+    const double dt = stepTime(last_t_, in.t);
+    const double a_obj = c_.object_tau > 0 && started_ ? dt / (c_.object_tau + dt) : 1.0;
+    for (int k = 0; k < n_; ++k) {
+      auto& o = objects_[static_cast<std::size_t>(k)];
+      o += a_obj * (in.objects[k] - o);
+    }
+    Sample s = in;
+    s.objects = objects_.data();
     if (!started_) {
       filtered_ = anchor_ = s.ee;
       started_ = true;
@@ -111,7 +122,12 @@ class Fusion final : public Predictor {
     leak(c_.hazard_per_s * dt);
     const Eigen::Vector3d moved = filtered_ - anchor_;
     const double len = moved.norm();
-    const Eigen::Vector3d axis = s.rotation * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d raw_axis = s.rotation * Eigen::Vector3d::UnitZ();
+    if (axis_.squaredNorm() == 0 || c_.axis_tau <= 0)
+      axis_ = raw_axis;
+    else
+      axis_ = (axis_ + dt / (c_.axis_tau + dt) * (raw_axis - axis_)).normalized();
+    const Eigen::Vector3d& axis = axis_;
     if (len >= c_.step) {
       leak(c_.hazard_per_m * len);
       const bool use_axis = s.has_rotation && c_.kappa_axis > 0;
@@ -155,6 +171,16 @@ class Fusion final : public Predictor {
       if (informative > 0) score += informative * cosTo(axis, rel);
       p[k] = score;
     }
+    // Log-scores relative to their maximum, low-passed (the first sample sets them).
+    double mx = p[0];
+    for (int k = 1; k < n_; ++k) mx = std::max(mx, p[k]);
+    const double a_score = c_.score_tau > 0 && scored_ ? dt / (c_.score_tau + dt) : 1.0;
+    for (int k = 0; k < n_; ++k) {
+      auto& sc = scores_[static_cast<std::size_t>(k)];
+      sc += a_score * (std::max(p[k] - mx, -50.0) - sc);
+      p[k] = sc;
+    }
+    scored_ = true;
     softmaxInPlace(p, n_);
     return true;
   }
@@ -196,6 +222,10 @@ class Fusion final : public Predictor {
   bool started_{false};
   double since_step_{1e9};
   Eigen::Vector3d filtered_{Eigen::Vector3d::Zero()}, anchor_{Eigen::Vector3d::Zero()}, heading_{Eigen::Vector3d::Zero()};
+  std::vector<Eigen::Vector3d> objects_;           ///< low-passed object centres
+  Eigen::Vector3d axis_{Eigen::Vector3d::Zero()};  ///< low-passed EE axis (unit)
+  std::vector<double> scores_;                     ///< low-passed log-scores (max 0)
+  bool scored_{false};
 };
 
 class GoalFilter final : public Predictor {

@@ -101,6 +101,12 @@ std::vector<Parameter> makeTable() {
       number("intent.fusion.w_heading", "", 0.0, 100.0, "heading of the last step", fusion(&intent::FusionConfig::w_heading)));
   t.push_back(number("intent.fusion.heading_fade_s", "s", 1e-3, 60.0, "the heading cue fades after the hand stops",
                      fusion(&intent::FusionConfig::heading_fade)));
+  t.push_back(number("intent.fusion.object_tau_s", "s", 0.0, 5.0, "causal low-pass of the object positions",
+                     fusion(&intent::FusionConfig::object_tau)));
+  t.push_back(number("intent.fusion.axis_tau_s", "s", 0.0, 5.0, "causal low-pass of the EE axis",
+                     fusion(&intent::FusionConfig::axis_tau)));
+  t.push_back(number("intent.fusion.score_tau_s", "s", 0.0, 5.0, "causal low-pass of the reported scores",
+                     fusion(&intent::FusionConfig::score_tau)));
   t.push_back(number("intent.fusion.kappa_axis_per_m", "1/m", 0.0, 1e4, "EE axis concentration of an informative wrist",
                      fusion(&intent::FusionConfig::kappa_axis)));
   t.push_back(number("intent.fusion.axis_prior", "", 0.0, 1.0, "prior that the wrist points at the goal",

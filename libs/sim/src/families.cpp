@@ -37,8 +37,18 @@ struct SceneLayout {
   std::vector<Vector3d> velocity;  // m/s each
   Vector3d start;
   std::vector<double> approach_height;  // m above the object centre the hand ends
+  // Moving objects travel straight and bounce off the edges of the table area
+  // (x 0.25–0.85 m, y ±0.45 m), so a long trial never chases an object off the table.
   [[nodiscard]] Vector3d object(int k, double t) const {
-    return objects0[static_cast<std::size_t>(k)] + velocity[static_cast<std::size_t>(k)] * t;
+    Vector3d p = objects0[static_cast<std::size_t>(k)] + velocity[static_cast<std::size_t>(k)] * t;
+    p.x() = bounce(p.x(), 0.25, 0.85);
+    p.y() = bounce(p.y(), -0.45, 0.45);
+    return p;
+  }
+  static double bounce(double x, double lo, double hi) {
+    const double span = hi - lo;
+    const double u = std::fmod(std::fmod(x - lo, 2.0 * span) + 2.0 * span, 2.0 * span);
+    return lo + (u <= span ? u : 2.0 * span - u);
   }
   [[nodiscard]] Vector3d approach(int k, double t) const {
     return object(k, t) + Vector3d(0, 0, approach_height[static_cast<std::size_t>(k)]);
@@ -307,11 +317,11 @@ void teleop(const SceneLayout& scene, int goal, double change_frac, Rng& rng, Tr
     for (std::size_t i = 1; i < s.size(); ++i) out.push(here + s[i], g);
     hold(rng.uniform(0.3, pause_max));
   }
-  // Out of patience (60 s): one last stroke onto the goal.
+  // Out of patience (60 s): one last stroke onto the goal, of at most 4 s.
   const Vector3d rem = scene.approach(g, out.time() + 1.0) - out.p.back();
   if (rem.norm() >= 0.015) {
     const Vector3d here = out.p.back();
-    const auto s = minJerkStroke(rem, std::max(0.4, 1.875 * rem.norm() / v), Vector3d::Zero());
+    const auto s = minJerkStroke(rem, std::clamp(1.875 * rem.norm() / v, 0.4, 4.0), Vector3d::Zero());
     for (std::size_t i = 1; i < s.size(); ++i) out.push(here + s[i], g);
   }
 }

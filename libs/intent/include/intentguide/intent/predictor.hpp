@@ -91,16 +91,26 @@ struct HeadingConfig {
 ///    angle rule reads it, weighted by the posterior that the wrist is informative
 ///    (w_axis·P(informative)³·cos θ_k: a wrist that merely follows the motion is not trusted), and proximity (−w_near·ln(d_k +
 ///    near_m)).
-/// With hazards, κ and weights 0 it is MaxEnt inference on the low-pass path. Defaults are the
-/// values `intentguide experiment generalization` selects on held-out operator families.
+/// Inputs are low-passed causally first: the EE position (`position_tau`), each object's
+/// position (`object_tau`: perception noise and 1–3 cm flicker otherwise move the cues every
+/// sample) and the EE axis (`axis_tau`: orientation noise); `score_tau` optionally smooths the
+/// reported scores (steadier goal, later decisions; off by default).
+/// With hazards, κ, weights and the low-passes 0 it is MaxEnt inference on the path. β, the
+/// hazards and the weights are the values `intentguide experiment generalization` selects on
+/// held-out operator families; `step`, `object_tau` and `axis_tau` were chosen on suites apart
+/// from the report's (they cut goal switches on trials without a change of mind by a third at
+/// the same TPR).
 struct FusionConfig {
   double position_tau{0.05};  ///< s, causal low-pass of the EE position
   double step{0.005};         ///< m, spatial evidence step
   double beta{160.0};         ///< 1/m, rationality on the progress toward each object
-  double hazard_per_m{2.0};   ///< 1/m of path, change-of-mind rate
+  double hazard_per_m{8.0};   ///< 1/m of path, change-of-mind rate
   double hazard_per_s{0.02};  ///< 1/s
   double w_heading{1.0};      ///< weight of cos(last step's heading → k)
   double heading_fade{0.5};   ///< s, the heading cue fades linearly to 0 this long after the last step
+  double object_tau{0.2};     ///< s, causal low-pass of each object's position (perception noise, flicker)
+  double axis_tau{0.1};       ///< s, causal low-pass of the EE axis (orientation noise)
+  double score_tau{0.0};      ///< s, causal low-pass of the reported log-scores (steadier, later)
   double kappa_axis{50.0};    ///< 1/m of path: concentration of an informative wrist's axis on the goal
   double axis_prior{0.5};     ///< prior probability that the wrist points at the goal
   double w_axis{5.0};         ///< weight of cos(EE axis → k) in the reported score, times P(informative wrist)³

@@ -68,7 +68,7 @@ struct FamilyTrialOptions {
   Family family{Family::MinJerk};
   int min_objects{3}, max_objects{7};  ///< object count, uniform in [min, max]
   double change_of_mind_probability{0.2};
-  double moving_probability{0.2};  ///< objects translate at 1–4 cm/s
+  double moving_probability{0.2};  ///< objects translate at 1–4 cm/s, bouncing off the table edges
   bool random_sensors{true};       ///< randomSensorConditions(); else `sensors`
   SensorConditions sensors{};
 };
