@@ -24,7 +24,7 @@ intent:
     near_m: 0.02                         # proximity softening
 estimate:
   cap: 0.99                              # top goal probability cap
-  hysteresis: 0.05                       # margin to switch goal
+  hysteresis: 0.1                        # margin to switch goal
 potential:
   kind: dual_phase                       # attractive potential toward the predicted goal (paraboloidal | conical | exponential | gaussian | dual_phase)
   k: 20                                  # paraboloidal (N/m) or conical (N) gain

@@ -14,7 +14,7 @@ int main(int argc, char** argv) try {
   const int n = trial.num_objects;
   const auto predictor = ig::intent::makeFusion();
   predictor->reset(n);
-  ig::intent::GoalEstimator estimate(ig::intent::kRuntimeGoalEstimate);  // cap 0.99, hysteresis 0.05
+  ig::intent::GoalEstimator estimate(ig::intent::kRuntimeGoalEstimate);  // cap 0.99, hysteresis 0.1
   std::vector<double> p(static_cast<std::size_t>(n));
   std::vector<Eigen::Vector3d> objects(static_cast<std::size_t>(n));
   for (std::size_t row = 0; row < trial.rows(); ++row) {

@@ -277,7 +277,7 @@ TEST_F(Cli, EvaluateScoresFusionFirstWithTheRuntimeEstimatorAndReadsAByteOrderMa
 
   const CliRun all = run("evaluate --trials " + trials);
   ASSERT_EQ(all.code, 0) << all.output;
-  EXPECT_THAT(all.output, HasSubstr("hysteresis 0.05"));
+  EXPECT_THAT(all.output, HasSubstr("hysteresis 0.1"));
   const CliRun js = run("evaluate --json --trials " + trials);
   const auto j = nlohmann::json::parse(js.output);
   EXPECT_EQ(j["results"][0]["method"], "fusion");

@@ -196,10 +196,10 @@ int runGeneralization(const ExperimentOptions& o) {
       "trials with orientation, heading model without). Sensor conditions are randomised per trial "
       "(`randomSensorConditions`: 20–200 Hz, 0.5–3 mm noise with drift, 1–5° orientation noise, jitter, drops, "
       "perception noise and flicker, 30 % position only). `mixed`: 3–7 objects, 20 % changes of mind, 20 % moving "
-      "objects; `static4`: 4 static objects, no change of mind. Scored with the runtime's goal estimator (cap 0.99, "
-      "hysteresis 0.05), from the first full 40-sample window on. `angle` is scored on trials with orientation only. "
+      "objects; `static4`: 4 static objects, no change of mind. Scored with the runtime's goal estimator (cap {:g}, "
+      "hysteresis {:g}), from the first full 40-sample window on. `angle` is scored on trials with orientation only. "
       "steady switches = switches per trial on trials without a change of mind.\n\n",
-      o.seed, fusionGrid().size());
+      o.seed, fusionGrid().size(), intent::kRuntimeGoalEstimate.cap, intent::kRuntimeGoalEstimate.hysteresis);
   std::map<std::string, std::map<std::string, double>> tpr_table;  // suite -> method -> TPR
   std::vector<std::string> suite_order;
   std::vector<std::string> method_order;

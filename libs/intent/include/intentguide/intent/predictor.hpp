@@ -144,7 +144,7 @@ struct GoalEstimateConfig {
   double hysteresis{0.0};
 };
 /// What the runtime runs (SharedControlConfig::estimate) and so what `evaluate` scores by default.
-inline constexpr GoalEstimateConfig kRuntimeGoalEstimate{0.99, 0.05};
+inline constexpr GoalEstimateConfig kRuntimeGoalEstimate{0.99, 0.1};
 class GoalEstimator {
  public:
   explicit GoalEstimator(const GoalEstimateConfig& c = {}) : config_(c) {}
