@@ -171,16 +171,17 @@ class Fusion final : public Predictor {
       if (informative > 0) score += informative * cosTo(axis, rel);
       p[k] = score;
     }
-    // Log-scores relative to their maximum, low-passed (the first sample sets them).
-    double mx = p[0];
-    for (int k = 1; k < n_; ++k) mx = std::max(mx, p[k]);
-    const double a_score = c_.score_tau > 0 && scored_ ? dt / (c_.score_tau + dt) : 1.0;
-    for (int k = 0; k < n_; ++k) {
-      auto& sc = scores_[static_cast<std::size_t>(k)];
-      sc += a_score * (std::max(p[k] - mx, -50.0) - sc);
-      p[k] = sc;
+    if (c_.score_tau > 0) {  // log-scores relative to their maximum, low-passed (the first sample sets them)
+      double mx = p[0];
+      for (int k = 1; k < n_; ++k) mx = std::max(mx, p[k]);
+      const double a_score = scored_ ? dt / (c_.score_tau + dt) : 1.0;
+      for (int k = 0; k < n_; ++k) {
+        auto& sc = scores_[static_cast<std::size_t>(k)];
+        sc += a_score * (std::max(p[k] - mx, -50.0) - sc);
+        p[k] = sc;
+      }
+      scored_ = true;
     }
-    scored_ = true;
     softmaxInPlace(p, n_);
     return true;
   }
