@@ -113,3 +113,13 @@ endif()
 add_test(NAME version_consistent COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/test_version.sh
                                         ${PROJECT_VERSION} ${CMAKE_SOURCE_DIR}/CHANGELOG.md $<TARGET_FILE:intentguide>
                                         ${CMAKE_BINARY_DIR}/ros/intentguide/package.xml)
+
+intentguide_test(test_ros2_wire ros2/test_cdr.cpp ros2/test_bag2trials.cpp)
+target_link_libraries(test_ros2_wire PRIVATE intentguide::ros2 PkgConfig::SQLITE3)
+
+if(INTENTGUIDE_WITH_DDS)
+  intentguide_test(test_ros2_dds ros2/test_dds_node.cpp)
+  target_link_libraries(test_ros2_dds PRIVATE intentguide_ros2_node_core intentguide::ros2 Eigen3::Eigen)
+  target_compile_definitions(test_ros2_dds PRIVATE INTENTGUIDE_ROS2_NODE="$<TARGET_FILE:intentguide_ros2_node>")
+  add_dependencies(test_ros2_dds intentguide_ros2_node)
+endif()

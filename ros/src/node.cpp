@@ -25,13 +25,9 @@
 
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/intent/methods.hpp"
-#include "intentguide/runtime/spsc_ring.hpp"
 #include "intentguide/session/parameters.hpp"
-#include "intentguide/session/realtime.hpp"
 #include "intentguide/session/session.hpp"
-#include "intentguide/sim/operator_model.hpp"
-#include "intentguide/sim/scenes.hpp"
-#include "intentguide/sim/trial_runner.hpp"
+#include "intentguide/sim/paced.hpp"
 #ifdef INTENTGUIDE_HAVE_PCL
 #include "intentguide/perception/config.hpp"
 #include "intentguide/perception/tabletop.hpp"
@@ -296,27 +292,9 @@ void runLive(ros::NodeHandle& pnh, Node& node) {
   ros::spin();
 }
 
-// Simulation: trials of the project's simulator, paced to the wall clock; the node publishes
-// what a real setup's drivers would (handle, clutch, EE, joints... as inputs) plus its outputs.
-// What the simulated loop hands to the publisher thread each device period: the loop itself
-// does no I/O (DESIGN.md's real-time rules); the stamp is taken in the loop, when the force
-// was computed.
-struct Outgoing {
-  ros::Time stamp;
-  TickOutput out;
-  ig::session::RobotCommand command;
-  ig::Pose ee, handle;
-  int count{0};
-  Eigen::Vector3d objects[ig::runtime::kMaxObjects];
-  long step{0};
-  int announce_goal{-1};         ///< >= 0: a trial starts with this goal (~sim/goal, clutch pressed)
-  bool announce_release{false};  ///< a trial ended (clutch released); logged from the publisher
-  int trial{0}, trial_goal{-1};
-  bool reached{false};
-  double duration{0.0};
-};
-using OutgoingRing = ig::runtime::SpscRing<Outgoing, 8192>;
-
+// Simulation: trials of the project's simulator, paced to the wall clock (sim::runPacedSimulation
+// on its own thread); the node publishes what a real setup's drivers would (handle, clutch, EE,
+// joints... as inputs) plus its outputs, from a publisher thread draining the loop's ring.
 void runSim(ros::NodeHandle& pnh, Node& node) {
   const Params& p = node.params();
   auto handle_pub = pnh.advertise<geometry_msgs::PoseStamped>("handle/pose", 10);
@@ -325,10 +303,11 @@ void runSim(ros::NodeHandle& pnh, Node& node) {
   auto objects_pub = pnh.advertise<geometry_msgs::PoseArray>("objects", 2);
   auto goal_pub = pnh.advertise<std_msgs::Int32>("sim/goal", 10, true);
   std::atomic<bool> stop{false};
-  auto ring = std::make_unique<OutgoingRing>();
+  auto ring = std::make_unique<ig::sim::SimRing>();
   // The publisher: drains the ring at about 1 kHz and does every publish.
   std::thread publisher([&] {
-    Outgoing o;
+    auto frame = std::make_unique<ig::sim::SimFrame>();
+    ig::sim::SimFrame& o = *frame;
     std::vector<Eigen::Vector3d> centres;
     for (;;) {
       if (!ring->pop(o)) {
@@ -350,11 +329,13 @@ void runSim(ros::NodeHandle& pnh, Node& node) {
         clutch_pub.publish(clutch);
         continue;
       }
-      node.publish(o.out, o.stamp);
+      ros::Time stamp;
+      stamp.fromNSec(static_cast<std::uint64_t>(o.wall_ns));
+      node.publish(o.out, stamp);
       if (o.out.robot_period) {
-        node.publishCommand(o.command, o.stamp);
+        node.publishCommand(o.command, stamp);
         geometry_msgs::PoseStamped ee, handle;
-        ee.header.stamp = handle.header.stamp = o.stamp;
+        ee.header.stamp = handle.header.stamp = stamp;
         ee.header.frame_id = p.frame;
         handle.header.frame_id = "handle";
         ee.pose = toMsg(o.ee);
@@ -365,7 +346,7 @@ void runSim(ros::NodeHandle& pnh, Node& node) {
       centres.assign(o.objects, o.objects + o.count);
       if (o.step % 10 == 0) {  // a 100 Hz object stream
         geometry_msgs::PoseArray arr;
-        arr.header.stamp = o.stamp;
+        arr.header.stamp = stamp;
         arr.header.frame_id = p.frame;
         for (const auto& c : centres) {
           ig::Pose op;
@@ -374,69 +355,17 @@ void runSim(ros::NodeHandle& pnh, Node& node) {
         }
         objects_pub.publish(arr);
       }
-      if (o.step % 100 == 0) node.publishMarkers(o.out, centres, o.ee, o.stamp);
+      if (o.step % 100 == 0) node.publishMarkers(o.out, centres, o.ee, stamp);
     }
   });
   std::thread worker([&] {
-    ig::Rng rng(static_cast<std::uint64_t>(p.sim_seed));
-    const auto profile = ig::sim::operatorProfile(p.sim_operator);
-    ig::sim::SimConfig sc;
-    sc.session = node.sessionConfig();
-    // One session for the whole run, as on a real setup: its force stream never pauses,
-    // between trials included (the hand lets go for 0.2 s: clutch released, zero force).
-    ig::session::Session session(node.predictor(), sc.session);
-    const ig::session::RealtimeConfig rt;
-    ROS_INFO("intentguide sim: %s", ig::session::enableRealtime(rt).message.c_str());  // before the loop starts
-    const auto wall0 = std::chrono::steady_clock::now();
-    double offset = 0.0;
-    long step = 0;
-    Outgoing rec;
-    const ig::session::LoopObserver publish = [&](const ig::session::LoopEvent& e) {
-      // Paces the simulated loop to the wall clock; hands the period to the publisher.
-      if (stop || !ros::ok()) return false;
-      ig::session::waitUntil(
-          wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(offset + e.t)),
-          rt.spin_us);
-      rec.stamp = ros::Time::now();
-      rec.out = e.out;
-      rec.command = e.session.command();
-      rec.ee = e.session.ee();
-      rec.handle = e.handle.handle;
-      rec.count = std::min(static_cast<int>(e.objects.size()), ig::runtime::kMaxObjects);
-      for (int k = 0; k < rec.count; ++k) rec.objects[k] = e.objects[static_cast<std::size_t>(k)].center;
-      rec.step = step++;
-      rec.announce_goal = -1;
-      rec.announce_release = false;
-      (void)ring->push(rec);  // a full ring drops (counted, logged at the end), never waits
-      return true;
-    };
-    for (int trial = 0; ros::ok() && !stop; ++trial) {
-      const ig::sim::SceneSpec scene = ig::sim::makeScene(p.sim_scene, rng);
-      const int goal = rng.index(static_cast<int>(scene.objects.size()));
-      rec.announce_goal = goal;
-      (void)ring->push(rec);
-      const auto res = ig::sim::runTrial(scene, profile, goal, static_cast<std::uint64_t>(p.sim_seed) * 1000 + trial, sc, session,
-                                         publish, offset);
-      if (stop || !ros::ok()) break;
-      offset += res.duration + session.devicePeriod();
-      rec.announce_goal = -1;
-      rec.announce_release = true;
-      rec.trial = trial;
-      rec.trial_goal = goal;
-      rec.reached = res.outcome == ig::sim::TrialOutcome::Reached;
-      rec.duration = res.duration;
-      (void)ring->push(rec);
-      const std::size_t last = res.trial.rows() - 1, stride = res.trial.extra_names.size();
-      ig::robot::Joints q;
-      for (int j = 0; j < 6; ++j) q[j] = res.trial.extra[last * stride + 7 + static_cast<std::size_t>(j)];  // q0..q5
-      ig::session::KinematicUr5 arm(q);
-      ig::session::HandleAtRest hand;
-      const auto still = [&](double t, std::vector<ig::Object>& out) {
-        scene.objectsAt(res.duration + t, out);
-        return true;
-      };
-      offset += ig::session::runClosedLoop(session, arm, hand, still, 0.2, publish, offset) + session.devicePeriod();
-    }
+    ig::sim::PacedSimOptions so;
+    so.scene = p.sim_scene;
+    so.operator_profile = p.sim_operator;
+    so.seed = p.sim_seed;
+    so.session = node.sessionConfig();
+    ig::sim::runPacedSimulation(so, node.predictor(), *ring, stop,
+                                [](const std::string& line) { ROS_INFO("intentguide sim: %s", line.c_str()); });
   });
   ROS_INFO("intentguide: simulation (%s scene, %s operator)", p.sim_scene.c_str(), p.sim_operator.c_str());
   ros::spin();

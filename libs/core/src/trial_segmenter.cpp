@@ -1,0 +1,84 @@
+#include "intentguide/core/trial_segmenter.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+namespace intentguide {
+
+TrialSegmenter::TrialSegmenter(SegmenterOptions options) : o_(std::move(options)), pressed_(!o_.has_clutch) {}
+
+void TrialSegmenter::clutch(bool pressed) {
+  if (pressed && !pressed_) seg_ = Trial{};
+  if (!pressed && pressed_) close();
+  pressed_ = pressed;
+}
+
+void TrialSegmenter::goal(int index) { goal_ = index; }
+
+void TrialSegmenter::objects(const std::vector<Eigen::Vector3d>& centres) {
+  for (const auto& c : centres)
+    if (!c.allFinite()) throw std::invalid_argument("an object position is not finite");
+  objects_ = centres;
+}
+
+void TrialSegmenter::ee(double stamp, const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation) {
+  if (!pressed_ || objects_.empty()) return;
+  Trial& t = seg_;
+  if (t.rows() == 0) {
+    t.num_objects = static_cast<int>(objects_.size());
+    t.has_orientation = true;
+  } else if (static_cast<int>(objects_.size()) != t.num_objects) {
+    throw std::invalid_argument(
+        fmt::format("the object list changed from {} to {} within one clutch press", t.num_objects, objects_.size()));
+  }
+  if (!std::isfinite(stamp)) throw std::invalid_argument("the stamp is not finite");
+  if (t.rows() && stamp <= t.t.back()) {
+    if (stamp == t.t.back()) return;
+    throw std::invalid_argument(fmt::format("stamp {:.6f} goes back in time (previous {:.6f})", stamp, t.t.back()));
+  }
+  if (!position.allFinite() || !orientation.coeffs().allFinite() || orientation.norm() < 1e-6)
+    throw std::invalid_argument("the EE pose is not finite or its quaternion is zero");
+  t.t.push_back(stamp);
+  t.ee_position.push_back(position);
+  t.ee_orientation.push_back(orientation.normalized());
+  t.goal.push_back(-1);
+  for (const auto& c : objects_) t.object_position.push_back(c);
+}
+
+void TrialSegmenter::close() {
+  Trial& t = seg_;
+  if (t.rows() >= 2 && t.t.back() - t.t.front() >= o_.min_duration) {
+    int label = goal_;
+    std::string source = "goal topic " + o_.goal_stream;
+    if (label < 0 || label >= t.num_objects) {
+      const std::size_t last = t.rows() - 1;
+      double best = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < t.num_objects; ++k) {
+        const double d = (t.object(last, k) - t.ee_position[last]).norm();
+        if (d < best) best = d, label = k;
+      }
+      source = "nearest object at the end";
+    }
+    std::fill(t.goal.begin(), t.goal.end(), label);
+    t.setMeta("source", o_.source);
+    t.setMeta("goal_source", source);
+    t.setMeta("trial_in_bag", std::to_string(out_.size()));
+    const double t0 = t.t.front();
+    for (auto& s : t.t) s -= t0;
+    out_.push_back(std::move(t));
+  }
+  seg_ = Trial{};
+}
+
+std::vector<Trial> TrialSegmenter::finish() {
+  if (pressed_) close();
+  pressed_ = !o_.has_clutch;
+  return std::move(out_);
+}
+
+}  // namespace intentguide

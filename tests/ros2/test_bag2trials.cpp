@@ -1,0 +1,152 @@
+// ROS 2 bags (.db3) -> trials: a bag written here with rosbag2's schema and the project's CDR
+// (whose bytes test_cdr.cpp checks against real ROS 2), read back by ros2::bagToTrials.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <filesystem>
+
+#include "intentguide/core/error.hpp"
+#include "intentguide/ros2/bag.hpp"
+#include "intentguide/ros2/cdr.hpp"
+#include "intentguide/ros2/messages.hpp"
+
+namespace r2 = intentguide::ros2;
+namespace fs = std::filesystem;
+namespace {
+
+class BagWriter {
+ public:
+  explicit BagWriter(const fs::path& file) {
+    fs::remove(file);
+    EXPECT_EQ(sqlite3_open(file.c_str(), &db_), SQLITE_OK);
+    exec(
+        "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT NOT NULL, type TEXT NOT NULL, "
+        "serialization_format TEXT NOT NULL, offered_qos_profiles TEXT NOT NULL)");
+    exec(
+        "CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL, timestamp INTEGER NOT NULL, data BLOB NOT "
+        "NULL)");
+  }
+  ~BagWriter() { sqlite3_close(db_); }
+  BagWriter(const BagWriter&) = delete;
+  BagWriter& operator=(const BagWriter&) = delete;
+
+  void topic(int id, const std::string& name, const std::string& type) {
+    exec("INSERT INTO topics VALUES(" + std::to_string(id) + ", '" + name + "', '" + type + "', 'cdr', '')");
+  }
+  template <class M>
+  void message(int topic, double t, const M& m) {
+    const auto bytes = r2::encode(m);
+    sqlite3_stmt* s = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(db_, "INSERT INTO messages(topic_id, timestamp, data) VALUES(?, ?, ?)", -1, &s, nullptr),
+              SQLITE_OK);
+    sqlite3_bind_int(s, 1, topic);
+    sqlite3_bind_int64(s, 2, static_cast<sqlite3_int64>(t * 1e9));
+    sqlite3_bind_blob(s, 3, bytes.data(), static_cast<int>(bytes.size()), SQLITE_TRANSIENT);
+    EXPECT_EQ(sqlite3_step(s), SQLITE_DONE);
+    sqlite3_finalize(s);
+  }
+
+ private:
+  void exec(const std::string& sql) { ASSERT_EQ(sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sql; }
+  sqlite3* db_{nullptr};
+};
+
+r2::PoseStamped ee(double t, double x, double y, double z) {
+  r2::PoseStamped p;
+  p.header.stamp = r2::toTime(t);
+  p.header.frame_id = "world";
+  p.pose.position = {x, y, z};
+  return p;
+}
+
+// Two clutch presses: the first toward object 2 with the goal topic saying 2, the second
+// toward object 0 with no goal message after it (goal topic says 2 still: the label is the
+// topic's latest value, as for ROS 1 bags).
+fs::path writeRun(const std::string& name, bool goal_topic) {
+  const fs::path file = fs::temp_directory_path() / name;
+  BagWriter w(file);
+  w.topic(1, "/intentguide/handle/clutch", "std_msgs/msg/Bool");
+  w.topic(2, "/intentguide/sim/goal", "std_msgs/msg/Int32");
+  w.topic(3, "/intentguide/objects", "geometry_msgs/msg/PoseArray");
+  w.topic(4, "/intentguide/ee/pose", "geometry_msgs/msg/PoseStamped");
+  w.topic(5, "/rosout", "rcl_interfaces/msg/Log");
+  r2::PoseArray objects;
+  for (double y : {-0.2, 0.0, 0.2}) {
+    r2::Pose p;
+    p.position = {0.6, y, 0.05};
+    objects.poses.push_back(p);
+  }
+  double t = 100.0;
+  for (int press = 0; press < 2; ++press) {
+    w.message(3, t, objects);
+    if (goal_topic && press == 0) w.message(2, t, r2::Int32{2});
+    w.message(1, t, r2::Bool{true});
+    const double target_y = press == 0 ? 0.2 : -0.2;
+    for (int i = 0; i <= 100; ++i, t += 0.01) w.message(4, t, ee(t, 0.3 + 0.003 * i, 0.01 * i * target_y, 0.2 - 0.0015 * i));
+    w.message(1, t, r2::Bool{false});
+    t += 0.5;
+  }
+  return file;
+}
+
+}  // namespace
+
+TEST(Ros2Bag2Trials, OneTrialPerClutchPressLabelledByTheGoalTopic) {
+  const auto file = writeRun("intentguide_run_goal.db3", true);
+  const auto trials = r2::bagToTrials(file.string());
+  ASSERT_EQ(trials.size(), 2u);
+  for (const auto& t : trials) {
+    EXPECT_EQ(t.rows(), 101u);
+    EXPECT_EQ(t.num_objects, 3);
+    EXPECT_DOUBLE_EQ(t.t.front(), 0.0);
+    EXPECT_NEAR(t.t.back(), 1.0, 1e-6);
+    EXPECT_NEAR(t.object(0, 2).y(), 0.2, 1e-12);
+    EXPECT_EQ(t.meta("goal_source").value(), "goal topic /intentguide/sim/goal");
+    t.checkConsistent();
+  }
+  EXPECT_EQ(trials[0].goal.front(), 2);
+  EXPECT_NEAR(trials[0].ee_position.back().x(), 0.6, 1e-9);
+  EXPECT_EQ(trials[1].goal.back(), 2);  // the topic's latest value
+  fs::remove(file);
+}
+
+TEST(Ros2Bag2Trials, WithoutAGoalTopicTheNearestObjectAtTheEnd) {
+  const auto file = writeRun("intentguide_run_nogoal.db3", false);
+  const auto trials = r2::bagToTrials(file.string());
+  ASSERT_EQ(trials.size(), 2u);
+  EXPECT_EQ(trials[0].goal.front(), 2);
+  EXPECT_EQ(trials[1].goal.front(), 0);
+  EXPECT_EQ(trials[1].meta("goal_source").value(), "nearest object at the end");
+  fs::remove(file);
+}
+
+TEST(Ros2Bag2Trials, AWrongTypeNamesFileMessageAndTopic) {
+  const fs::path file = fs::temp_directory_path() / "intentguide_run_wrong.db3";
+  {
+    BagWriter w(file);
+    w.topic(1, "/intentguide/ee/pose", "geometry_msgs/msg/PoseArray");
+    w.message(1, 1.0, r2::PoseArray{});
+  }
+  try {
+    (void)r2::bagToTrials(file.string());
+    FAIL();
+  } catch (const intentguide::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+    EXPECT_EQ(e.line(), 1u);
+    EXPECT_EQ(e.column(), "/intentguide/ee/pose");
+    EXPECT_NE(what.find("expected geometry_msgs/msg/PoseStamped, found geometry_msgs/msg/PoseArray"), std::string::npos) << what;
+  }
+  fs::remove(file);
+}
+
+TEST(Ros2Bag2Trials, ATruncatedMessageIsAnInputError) {
+  const fs::path file = fs::temp_directory_path() / "intentguide_run_trunc.db3";
+  {
+    BagWriter w(file);
+    w.topic(1, "/intentguide/handle/clutch", "std_msgs/msg/Bool");
+    w.message(1, 1.0, r2::String{"not a bool at all, far too long"});
+  }
+  EXPECT_THROW((void)r2::bagToTrials(file.string()), intentguide::InputError);
+  fs::remove(file);
+}

@@ -1,0 +1,338 @@
+// intentguide_ros2_node over real DDS (Cyclone, loopback): a peer written against Cyclone's C
+// API with the same idlc-generated types drives the live node (objects, clutch, handle and EE
+// poses in) and checks what comes out: the force at the guidance rate toward the goal, the
+// probabilities, the force's bytes as ROS 2's CDR (decoded by the project's golden-tested
+// codec), the force at zero within the timeout once the peer's EE stream stops; and that QoS
+// mismatches and wrong types are logged. Each test uses its own domain id.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include <dds/ddsi/ddsi_serdata.h>
+
+#include "dds.hpp"
+#include "geometry_msgs.h"
+#include "intentguide/ros2/cdr.hpp"
+#include "intentguide/ros2/messages.hpp"
+#include "sensor_msgs.h"
+#include "std_msgs.h"
+
+namespace fs = std::filesystem;
+namespace r2 = intentguide::ros2;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+const fs::path kTmp = fs::temp_directory_path() / "intentguide_ros2_node_test";
+
+pid_t spawn(const std::vector<std::string>& args, const std::string& log, int domain) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::setenv("ROS_DOMAIN_ID", std::to_string(domain).c_str(), 1);
+    std::FILE* f = std::freopen(log.c_str(), "w", stdout);
+    (void)f;
+    ::dup2(::fileno(stdout), 2);
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    std::_Exit(127);
+  }
+  return pid;
+}
+
+void stop(pid_t pid) {
+  if (pid <= 0) return;
+  ::kill(pid, SIGINT);
+  for (int i = 0; i < 100; ++i) {
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+}
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::int64_t wallNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+int domainFor(int offset) { return 100 + (static_cast<int>(::getpid()) * 3 + offset) % 120; }
+
+geometry_msgs_msg_dds__PoseStamped_ pose(const Eigen::Vector3d& p, const Eigen::Quaterniond& q, char* frame) {
+  const std::int64_t ns = wallNs();
+  geometry_msgs_msg_dds__PoseStamped_ m{};
+  m.header.stamp = {static_cast<std::int32_t>(ns / 1000000000), static_cast<std::uint32_t>(ns % 1000000000)};
+  m.header.frame_id = frame;
+  m.pose = {{p.x(), p.y(), p.z()}, {q.x(), q.y(), q.z(), q.w()}};
+  return m;
+}
+
+// Polls `done` every millisecond for at most `timeout_s`.
+template <class F>
+bool waitFor(F&& done, double timeout_s) {
+  const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+  while (Clock::now() < end) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return done();
+}
+
+struct Force {
+  double t;  ///< receive time, s (steady)
+  Eigen::Vector3d f;
+};
+
+}  // namespace
+
+TEST(Ros2Node, ForceTowardTheGoalOverDdsAndZeroWhenThePeerStops) {
+  fs::create_directories(kTmp);
+  const int domain = domainFor(0);
+  const fs::path log = kTmp / "live.log";
+  const pid_t node = spawn({INTENTGUIDE_ROS2_NODE, "--ros-args", "-p", "intent.method:=fusion"}, log.string(), domain);
+  struct Stopper {
+    pid_t pid;
+    ~Stopper() { stop(pid); }  // idempotent: a reaped pid is not signalled again
+  } stopper{node};
+
+  namespace d = intentguide::dds;
+  d::Participant peer(static_cast<dds_domainid_t>(domain));
+  d::Writer<geometry_msgs_msg_dds__PoseStamped_> handle(peer, geometry_msgs_msg_dds__PoseStamped__desc,
+                                                        "/intentguide/handle/pose", d::Qos::ros2Default());
+  d::Writer<std_msgs_msg_dds__Bool_> clutch(peer, std_msgs_msg_dds__Bool__desc, "/intentguide/handle/clutch", d::Qos::latched());
+  d::Writer<geometry_msgs_msg_dds__PoseStamped_> ee_pub(peer, geometry_msgs_msg_dds__PoseStamped__desc, "/intentguide/ee/pose",
+                                                        d::Qos::ros2Default());
+  d::Writer<geometry_msgs_msg_dds__PoseArray_> objects_pub(peer, geometry_msgs_msg_dds__PoseArray__desc, "/intentguide/objects",
+                                                           d::Qos::ros2Default());
+  // The force read as raw CDR (dds_takecdr): the bytes a ROS 2 subscriber gets.
+  const dds_entity_t force_topic = d::makeTopic(peer, geometry_msgs_msg_dds__WrenchStamped__desc, "/intentguide/handle/force");
+  dds_qos_t* deep = d::makeQos({true, 5000, false});
+  const dds_entity_t force_rd = dds_create_reader(peer.id(), force_topic, deep, nullptr);
+  dds_delete_qos(deep);
+  ASSERT_GT(force_rd, 0);
+  d::Reader<std_msgs_msg_dds__Float32MultiArray_> probs_rd(peer, std_msgs_msg_dds__Float32MultiArray__desc,
+                                                           "/intentguide/intent/probabilities", d::Qos::ros2Default());
+  d::Reader<std_msgs_msg_dds__Int32_> goal_rd(peer, std_msgs_msg_dds__Int32__desc, "/intentguide/intent/goal",
+                                              d::Qos::ros2Default());
+
+  std::vector<Force> forces;
+  std::vector<double> transit_ms;
+  std::size_t encapsulation_ok = 0, frames_ok = 0;
+  std::vector<float> probs;
+  int goal_seen = -2;
+  // Forces are taken by a thread blocked on a waitset, so each is timed when it arrives.
+  std::mutex mutex;
+  std::atomic<bool> done{false};
+  const dds_entity_t ws = dds_create_waitset(peer.id());
+  const dds_entity_t rc = dds_create_readcondition(force_rd, DDS_ANY_STATE);
+  ASSERT_EQ(dds_waitset_attach(ws, rc, 0), DDS_RETCODE_OK);
+  std::thread receiver([&] {
+    ddsi_serdata* sd[64];
+    dds_sample_info_t info[64];
+    while (!done) {
+      (void)dds_waitset_wait(ws, nullptr, 0, DDS_MSECS(50));
+      for (;;) {
+        const dds_return_t n = dds_takecdr(force_rd, sd, 64, info, 0);
+        if (n <= 0) break;
+        const std::int64_t arrived = wallNs();
+        const double now = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+        const std::lock_guard<std::mutex> lock(mutex);
+        for (int i = 0; i < n; ++i) {
+          if (info[i].valid_data) {
+            std::vector<std::uint8_t> bytes(ddsi_serdata_size(sd[i]));
+            ddsi_serdata_to_ser(sd[i], 0, bytes.size(), bytes.data());
+            encapsulation_ok += bytes.size() >= 4 && bytes[0] == 0 && bytes[1] == 1;  // CDR little endian, as ROS 2
+            r2::WrenchStamped w;
+            r2::decode(bytes, w);
+            frames_ok += w.header.frame_id == "handle";
+            transit_ms.push_back(
+                1e-6 * static_cast<double>(arrived - (std::int64_t{w.header.stamp.sec} * 1000000000 + w.header.stamp.nanosec)));
+            forces.push_back({now, {w.wrench.force.x, w.wrench.force.y, w.wrench.force.z}});
+          }
+          ddsi_serdata_unref(sd[i]);
+        }
+      }
+    }
+  });
+  struct Joiner {  // also on a failed ASSERT
+    std::atomic<bool>& done;
+    std::thread& thread;
+    ~Joiner() {
+      done = true;
+      if (thread.joinable()) thread.join();
+    }
+  } joiner{done, receiver};
+  const auto drain = [&] {
+    probs_rd.takeAll(
+        [&](const std_msgs_msg_dds__Float32MultiArray_& m) { probs.assign(m.data._buffer, m.data._buffer + m.data._length); });
+    goal_rd.takeAll([&](const std_msgs_msg_dds__Int32_& m) { goal_seen = m.data; });
+  };
+  const auto matched = [](dds_entity_t w) {
+    dds_publication_matched_status_t s{};
+    return dds_get_publication_matched_status(w, &s) == DDS_RETCODE_OK && s.current_count > 0;
+  };
+  ASSERT_TRUE(waitFor([&] { return matched(ee_pub.id()) && matched(objects_pub.id()) && matched(clutch.id()); }, 20.0))
+      << "the node did not subscribe; log:\n"
+      << readFile(log);
+
+  const std::vector<Eigen::Vector3d> objects{{0.6, 0.35, 0.05}, {0.55, -0.25, 0.05}, {0.15, -0.45, 0.05}};
+  const int goal = 1;
+  std::string world = "world";
+  geometry_msgs_msg_dds__Pose_ obj_poses[3];
+  for (int k = 0; k < 3; ++k) obj_poses[k] = {{objects[k].x(), objects[k].y(), objects[k].z()}, {0, 0, 0, 1}};
+  geometry_msgs_msg_dds__PoseArray_ arr{};
+  arr.header.frame_id = world.data();
+  arr.poses = {3, 3, obj_poses, false};
+  clutch.write(std_msgs_msg_dds__Bool_{true});
+  const Eigen::Vector3d start(0.25, 0.1, 0.4);
+  const Eigen::Vector3d dir = (objects[goal] - start).normalized();
+  const Eigen::Quaterniond toward = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), dir);
+  Eigen::Vector3d ee = start;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    forces.clear();
+    transit_ms.clear();
+  }
+  auto next = Clock::now();
+  const auto t_start = Clock::now();
+  for (int i = 0; i < 600; ++i) {  // 3 s reaching toward object 1 at 8 cm/s, poses at 200 Hz
+    ee = start + 0.08 * (i / 200.0) * dir;
+    if (i % 10 == 0) objects_pub.write(arr);
+    ee_pub.write(pose(ee, toward, world.data()));
+    handle.write(pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), world.data()));
+    next += std::chrono::milliseconds(5);
+    std::this_thread::sleep_until(next);
+    drain();
+  }
+  const double reach_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+  drain();
+  std::unique_lock<std::mutex> lock(mutex);
+  ASSERT_GT(forces.size(), static_cast<std::size_t>(0.8 * 1000 * reach_s)) << "force at the 1 kHz guidance rate; log:\n"
+                                                                           << readFile(log);
+  EXPECT_EQ(encapsulation_ok, forces.size());
+  EXPECT_EQ(frames_ok, forces.size());
+  double largest_gap = 0;
+  for (std::size_t i = 1; i < forces.size(); ++i) largest_gap = std::max(largest_gap, forces[i].t - forces[i - 1].t);
+  const Eigen::Vector3d f = forces.back().f;  // device frame = world (identity R_dr by default)
+  EXPECT_GT(f.norm(), 0.5);
+  EXPECT_GT(f.normalized().dot((objects[goal] - ee).normalized()), 0.9) << f.transpose();
+  for (const auto& fi : forces) EXPECT_LE(fi.f.norm(), 12.0 + 1e-9);
+  ASSERT_EQ(probs.size(), objects.size());
+  double sum = 0;
+  for (float p : probs) sum += p;
+  EXPECT_NEAR(sum, 1.0, 1e-4);
+  EXPECT_EQ(std::max_element(probs.begin(), probs.end()) - probs.begin(), goal);
+  EXPECT_EQ(goal_seen, goal);
+  std::printf("force over DDS loopback: %zu messages in %.2f s (%.0f Hz), largest receive gap %.2f ms\n", forces.size(), reach_s,
+              static_cast<double>(forces.size()) / reach_s, 1e3 * largest_gap);
+  RecordProperty("force_rate_hz", std::to_string(static_cast<double>(forces.size()) / reach_s));
+  RecordProperty("largest_gap_ms", std::to_string(1e3 * largest_gap));
+
+  // Latency of the force over DDS loopback: from the node stamping it (when it was computed,
+  // system clock) to the peer having it (same machine, same clock).
+  std::vector<double> lat(transit_ms);
+  std::sort(lat.begin(), lat.end());
+  ASSERT_FALSE(lat.empty());
+  const double median = lat[lat.size() / 2], p99 = lat[lat.size() * 99 / 100];
+  std::printf("force compute-to-peer latency over DDS loopback: median %.3f ms, p99 %.3f ms (%zu messages)\n", median, p99,
+              lat.size());
+  RecordProperty("force_latency_median_ms", std::to_string(median));
+  RecordProperty("force_latency_p99_ms", std::to_string(p99));
+  EXPECT_LT(median, 5.0);
+
+  // The peer stops its EE stream (as a crashed driver would): zero force within ee_timeout
+  // (50 ms) + the ramp, objects still coming.
+  forces.clear();
+  lock.unlock();
+  const double stopped = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+  for (int i = 0; i < 60; ++i) {
+    if (i % 10 == 0) objects_pub.write(arr);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    drain();
+  }
+  lock.lock();
+  done = true;
+  ASSERT_FALSE(forces.empty()) << "the force stream must go on (at zero)";
+  double zero_at = -1;
+  for (const auto& fi : forces)
+    if (zero_at < 0 && fi.f.norm() < 1e-9) zero_at = fi.t;
+  ASSERT_GT(zero_at, 0.0) << "the force never reached zero";
+  EXPECT_LT(zero_at - stopped, 0.2);
+  EXPECT_LT(forces.back().f.norm(), 1e-9);
+  std::printf("EE stream stopped: force at zero after %.1f ms\n", 1e3 * (zero_at - stopped));
+  lock.unlock();
+  stop(node);
+  stopper.pid = -1;
+  const std::string text = readFile(log);
+  EXPECT_NE(text.find("stale EE pose: the handle force ramps to zero"), std::string::npos)
+      << text;                                                 // the fault, logged once at its onset
+  EXPECT_NE(text.find("force: "), std::string::npos) << text;  // the node's own summary at exit
+}
+
+TEST(Ros2Node, QosMismatchWrongTypeAndNoPeerAreLoggedNotFatal) {
+  fs::create_directories(kTmp);
+  const int domain = domainFor(1);
+  const fs::path log = kTmp / "mismatch.log";
+  const pid_t node =
+      spawn({INTENTGUIDE_ROS2_NODE, "--ros-args", "-p", "intent.method:=fusion", "-p", "duration:=6"}, log.string(), domain);
+  namespace d = intentguide::dds;
+  d::Participant peer(static_cast<dds_domainid_t>(domain));
+  // A best-effort EE publisher: the node's reliable reader refuses it (reliability).
+  d::Writer<geometry_msgs_msg_dds__PoseStamped_> ee_be(peer, geometry_msgs_msg_dds__PoseStamped__desc, "/intentguide/ee/pose",
+                                                       d::Qos::sensorData());
+  // The objects topic with another type (a PoseStamped where a PoseArray is expected).
+  d::Writer<geometry_msgs_msg_dds__PoseStamped_> wrong(peer, geometry_msgs_msg_dds__PoseStamped__desc, "/intentguide/objects",
+                                                       d::Qos::ros2Default());
+  int status = 0;
+  const auto t0 = Clock::now();
+  while (::waitpid(node, &status, WNOHANG) != node) {
+    ASSERT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 30.0) << "the node did not end after duration:=6";
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << readFile(log);
+  const std::string text = readFile(log);
+  EXPECT_NE(text.find("QoS mismatch: a publisher of rt/intentguide/ee/pose is not matched: its reliability"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("wrong type: rt/intentguide/objects is published by a peer as 'geometry_msgs::msg::dds_::PoseStamped_'"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("no publisher of rt/intentguide/handle/pose after 3 s"), std::string::npos) << text;
+}
+
+TEST(Ros2Node, BadParametersAreRefusedByName) {
+  fs::create_directories(kTmp);
+  const fs::path log = kTmp / "badparam.log";
+  const fs::path params = kTmp / "params.yaml";
+  std::ofstream(params) << "intentguide:\n  ros__parameters:\n    sim: true\n    shaping:\n      max_force_nn: 3.0\n";
+  int status = 0;
+  const pid_t a = spawn({INTENTGUIDE_ROS2_NODE, "--ros-args", "--params-file", params.string()}, log.string(), domainFor(2));
+  ::waitpid(a, &status, 0);
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  std::string text = readFile(log);
+  EXPECT_NE(text.find(params.string() + ":5: parameter 'shaping.max_force_nn': unknown parameter"), std::string::npos) << text;
+  const pid_t b = spawn({INTENTGUIDE_ROS2_NODE, "-p", "ee_source:=tf"}, log.string(), domainFor(2));
+  ::waitpid(b, &status, 0);
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  text = readFile(log);
+  EXPECT_NE(text.find("ee_source"), std::string::npos) << text;
+}
