@@ -2,7 +2,7 @@ add_executable(intentguide main.cpp cmd_simulate.cpp cmd_check.cpp cmd_demo.cpp 
                            cmd_train.cpp cmd_bench.cpp cmd_experiment.cpp cmd_config.cpp cmd_perceive.cpp cmd_bag2trials.cpp
                            cmd_sweep.cpp)
 target_link_libraries(intentguide PRIVATE intentguide::experiments intentguide::sim intentguide::report intentguide::intent intentguide::keras
-                      intentguide::training_data intentguide::runtime intentguide::session intentguide::perception_core intentguide::core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+                      intentguide::training_data intentguide::runtime intentguide::session intentguide::perception_core intentguide::ros2 intentguide::core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                       intentguide::warnings)
 if(INTENTGUIDE_WITH_TORCH)
   target_link_libraries(intentguide PRIVATE intentguide::training)

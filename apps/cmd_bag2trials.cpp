@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/trial.hpp"
+#include "intentguide/ros2/bag.hpp"
 #ifdef INTENTGUIDE_HAVE_ROS
 #include "intentguide/ros/bag2trials.hpp"
 #endif
@@ -20,8 +21,10 @@ void addBag2Trials(CLI::App& app, Registry& registry) {
     std::string ee, objects, clutch, goal;
   };
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("bag2trials", "Turn a recorded ROS bag (rosbag record of a teleoperation run) into trial CSVs");
-  cmd->add_option("bag", o->bag, "ROS 1 bag file")->required()->check(CLI::ExistingFile);
+  auto* cmd = app.add_subcommand("bag2trials",
+                                 "Turn a recorded ROS 1 bag (.bag) or ROS 2 bag (.db3, or the folder `ros2 bag record` writes) "
+                                 "of a teleoperation run into trial CSVs");
+  cmd->add_option("bag", o->bag, "ROS 1 .bag file, ROS 2 .db3 file or ROS 2 bag folder")->required()->check(CLI::ExistingPath);
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->add_flag("--force", o->force, "write into a folder that already holds trials");
   cmd->add_option("--ee-topic", o->ee, "geometry_msgs/PoseStamped EE pose (default /intentguide/ee/pose)");
@@ -30,23 +33,31 @@ void addBag2Trials(CLI::App& app, Registry& registry) {
   cmd->add_option("--goal-topic", o->goal,
                   "std_msgs/Int32 intended object (default /intentguide/sim/goal; else nearest at the end)");
   registry["bag2trials"] = [o]() -> int {
-#ifndef INTENTGUIDE_HAVE_ROS
-    (void)o;
-    throw std::runtime_error("this build has no ROS support (configure with -DINTENTGUIDE_WITH_ROS=ON)");
-#else
-    rosbridge::BagOptions opt;
-    if (!o->ee.empty()) opt.topics.ee = o->ee;
-    if (!o->objects.empty()) opt.topics.objects = o->objects;
-    if (!o->clutch.empty()) opt.topics.clutch = o->clutch;
-    if (!o->goal.empty()) opt.topics.goal = o->goal;
-    const auto trials = rosbridge::bagToTrials(o->bag, opt);
-    if (trials.empty())
-      throw InputError(
-          o->bag, 0, "",
-          fmt::format("no trial found: no {} poses while the clutch was pressed and objects were known", opt.topics.ee));
     namespace fs = std::filesystem;
+    const fs::path bag(o->bag);
+    const bool ros2 = fs::is_directory(bag) || bag.extension() == ".db3" || bag.extension() == ".mcap";
+    ros2::Bag2TrialsTopics topics;  // the same defaults as the ROS 1 reader's
+    if (!o->ee.empty()) topics.ee = o->ee;
+    if (!o->objects.empty()) topics.objects = o->objects;
+    if (!o->clutch.empty()) topics.clutch = o->clutch;
+    if (!o->goal.empty()) topics.goal = o->goal;
+    std::vector<Trial> trials;
+    if (ros2) {
+      trials = ros2::bagToTrials(o->bag, topics);
+    } else {
+#ifndef INTENTGUIDE_HAVE_ROS
+      throw std::runtime_error("this build reads ROS 2 bags only (.db3); ROS 1 bags need -DINTENTGUIDE_WITH_ROS=ON");
+#else
+      rosbridge::BagOptions opt;
+      opt.topics = {topics.ee, topics.objects, topics.clutch, topics.goal};
+      trials = rosbridge::bagToTrials(o->bag, opt);
+#endif
+    }
+    if (trials.empty())
+      throw InputError(o->bag, 0, "",
+                       fmt::format("no trial found: no {} poses while the clutch was pressed and objects were known", topics.ee));
     fs::create_directories(o->out);
-    const std::string stem = fs::path(o->bag).stem().string();
+    const std::string stem = (fs::is_directory(bag) ? bag.filename() : bag.stem()).string();
     for (std::size_t i = 0; i < trials.size(); ++i) {
       const fs::path file = fs::path(o->out) / fmt::format("{}_trial{:03d}.csv", stem, i);
       writeTrialCsv(file.string(), trials[i], o->force);
@@ -54,7 +65,6 @@ void addBag2Trials(CLI::App& app, Registry& registry) {
                  trials[i].num_objects, trials[i].goal.front(), trials[i].meta("goal_source").value_or(""));
     }
     return 0;
-#endif
   };
 }
 

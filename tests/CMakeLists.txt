@@ -120,6 +120,18 @@ target_link_libraries(test_ros2_wire PRIVATE intentguide::ros2 PkgConfig::SQLITE
 if(INTENTGUIDE_WITH_DDS)
   intentguide_test(test_ros2_dds ros2/test_dds_node.cpp)
   target_link_libraries(test_ros2_dds PRIVATE intentguide_ros2_node_core intentguide::ros2 Eigen3::Eigen)
-  target_compile_definitions(test_ros2_dds PRIVATE INTENTGUIDE_ROS2_NODE="$<TARGET_FILE:intentguide_ros2_node>")
+  target_compile_definitions(test_ros2_dds PRIVATE INTENTGUIDE_ROS2_NODE="$<TARGET_FILE:intentguide_ros2_node>"
+                                                  INTENTGUIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(test_ros2_dds intentguide_ros2_node)
+endif()
+
+if(INTENTGUIDE_WITH_DDS)
+  # A plain-C peer with its own IDL: it knows ROS 2's topic and type names, not the project.
+  find_package(CycloneDDS 0.10 REQUIRED)
+  idlc_generate(TARGET ros2_peer_types FILES ros2/peer/wrench_stamped.idl DEFAULT_EXTENSIBILITY final)
+  add_executable(ros2_force_listener ros2/peer/ros2_force_listener.c)
+  target_link_libraries(ros2_force_listener PRIVATE ros2_peer_types CycloneDDS::ddsc m)
+  add_test(NAME ros2_sim_peer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros2/peer/test_sim_peer.sh $<TARGET_FILE:intentguide_ros2_node>
+                                      $<TARGET_FILE:ros2_force_listener>)
+  set_tests_properties(ros2_sim_peer PROPERTIES TIMEOUT 60)
 endif()

@@ -87,8 +87,8 @@ Participant::Participant(dds_domainid_t domain) : domain_(domain) {
 
 Participant::~Participant() { dds_delete(id_); }
 
-void Participant::watch(const std::string& topic, const std::string& type, bool is_reader, dds_entity_t entity) {
-  watched_.push_back({topic, type, is_reader, entity});
+void Participant::watch(const std::string& topic, const std::string& type, bool is_reader, dds_entity_t entity, bool expect_peer) {
+  watched_.push_back({topic, type, is_reader, entity, expect_peer});
 }
 
 void Participant::check(double since_start, double no_peer_after) {
@@ -128,7 +128,7 @@ void Participant::check(double since_start, double no_peer_after) {
       log("WARN", fmt::format("the last publisher of {} left", w.topic));
     else if (w.is_reader && count > w.matched)
       log("INFO", fmt::format("{}: {} publisher(s) matched", w.topic, count));
-    if (w.is_reader && count == 0 && since_start > no_peer_after && !w.warned_alone && w.matched == 0) {
+    if (w.is_reader && w.expect_peer && count == 0 && since_start > no_peer_after && !w.warned_alone && w.matched == 0) {
       w.warned_alone = true;
       log("WARN", fmt::format("no publisher of {} after {:.0f} s (same ROS_DOMAIN_ID={}? RMW on DDS with the rt/ prefix?)",
                               w.topic, no_peer_after, domain_));

@@ -45,7 +45,8 @@ class Participant {
   [[nodiscard]] dds_domainid_t domain() const noexcept { return domain_; }
 
   /// Registers an endpoint for the discovery check (check()).
-  void watch(const std::string& topic, const std::string& type, bool is_reader, dds_entity_t entity);
+  /// `expect_peer`: a reader without a publisher after a while is worth a warning.
+  void watch(const std::string& topic, const std::string& type, bool is_reader, dds_entity_t entity, bool expect_peer);
   /// Run every ~100 ms off the loop: logs remote endpoints on our topics with another type,
   /// readers that still have no publisher `no_peer_after` s after start, and peers leaving.
   void check(double since_start, double no_peer_after = 3.0);
@@ -55,6 +56,7 @@ class Participant {
     std::string topic, type;
     bool is_reader;
     dds_entity_t entity;
+    bool expect_peer;
     bool warned_alone{false};
     std::uint32_t matched{0};
   };
@@ -81,7 +83,7 @@ class Writer {
     dds_delete_qos(q);
     dds_delete_listener(l);
     if (id_ < 0) throw std::runtime_error("cannot create the writer of " + ros_name + ": " + dds_strretcode(id_));
-    p.watch(ddsTopicName(ros_name), desc.m_typename, false, id_);
+    p.watch(ddsTopicName(ros_name), desc.m_typename, false, id_, false);
   }
   /// False (counted) when DDS refuses the sample; never blocks for a best-effort reader.
   bool write(const T& sample) noexcept {
@@ -101,7 +103,9 @@ class Writer {
 template <class T>
 class Reader {
  public:
-  Reader(Participant& p, const dds_topic_descriptor_t& desc, const std::string& ros_name, const Qos& qos) : name_(ros_name) {
+  /// `optional`: no warning when nobody publishes it (an input the setup may not have).
+  Reader(Participant& p, const dds_topic_descriptor_t& desc, const std::string& ros_name, const Qos& qos, bool optional = false)
+      : name_(ros_name) {
     const dds_entity_t topic = makeTopic(p, desc, ros_name);
     dds_qos_t* q = makeQos(qos);
     dds_listener_t* l = makeListener(ros_name, qos);
@@ -109,7 +113,7 @@ class Reader {
     dds_delete_qos(q);
     dds_delete_listener(l);
     if (id_ < 0) throw std::runtime_error("cannot create the reader of " + ros_name + ": " + dds_strretcode(id_));
-    p.watch(ddsTopicName(ros_name), desc.m_typename, true, id_);
+    p.watch(ddsTopicName(ros_name), desc.m_typename, true, id_, !optional);
   }
   /// Calls `f(sample)` for each new sample (oldest first); returns how many. Loaned buffers:
   /// no allocation by the caller.

@@ -183,10 +183,12 @@ void runLive(ig::dds::Participant& part, const ig::ros2node::NodeParams& p, std:
   Outputs outputs(part, p);
   Reader<PoseStamped> handle(part, geometry_msgs_msg_dds__PoseStamped__desc, kNs + "handle/pose", Qos::ros2Default());
   Reader<Bool> clutch(part, std_msgs_msg_dds__Bool__desc, kNs + "handle/clutch", Qos::ros2Default());
-  Reader<PoseStamped> ee(part, geometry_msgs_msg_dds__PoseStamped__desc, kNs + "ee/pose", Qos::ros2Default());
-  Reader<JointState> joints(part, sensor_msgs_msg_dds__JointState__desc, kNs + "joint_states", Qos::ros2Default());
-  Reader<PoseArray> objects(part, geometry_msgs_msg_dds__PoseArray__desc, kNs + "objects", Qos::ros2Default());
-  Reader<PointCloud2> points(part, sensor_msgs_msg_dds__PointCloud2__desc, kNs + "points", Qos::sensorData());
+  Reader<PoseStamped> ee(part, geometry_msgs_msg_dds__PoseStamped__desc, kNs + "ee/pose", Qos::ros2Default(), p.ee_source != "topic");
+  Reader<JointState> joints(part, sensor_msgs_msg_dds__JointState__desc, kNs + "joint_states", Qos::ros2Default(),
+                            p.ee_source != "joints");
+  // Objects come as poses or as a cloud: neither alone is required.
+  Reader<PoseArray> objects(part, geometry_msgs_msg_dds__PoseArray__desc, kNs + "objects", Qos::ros2Default(), true);
+  Reader<PointCloud2> points(part, sensor_msgs_msg_dds__PointCloud2__desc, kNs + "points", Qos::sensorData(), true);
 #ifdef INTENTGUIDE_HAVE_PCL
   const auto pc = p.perception_config.empty() ? ig::perception::PerceptionConfig{}
                                               : ig::perception::loadPerceptionConfig(p.perception_config);

@@ -336,3 +336,17 @@ TEST(Ros2Node, BadParametersAreRefusedByName) {
   text = readFile(log);
   EXPECT_NE(text.find("ee_source"), std::string::npos) << text;
 }
+
+TEST(Ros2Node, TheShippedParameterFileRuns) {
+  fs::create_directories(kTmp);
+  const fs::path log = kTmp / "shipped.log";
+  const pid_t a = spawn({INTENTGUIDE_ROS2_NODE, "--ros-args", "--params-file", INTENTGUIDE_SOURCE_DIR "/ros2/config/intentguide_ros2.yaml",
+                         "-p", "duration:=1.0", "-p", "sim:=true"},
+                        log.string(), domainFor(2));
+  int status = 0;
+  ::waitpid(a, &status, 0);
+  const std::string text = readFile(log);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text;
+  EXPECT_NE(text.find("intent method fusion"), std::string::npos) << text;
+  EXPECT_NE(text.find("force: "), std::string::npos) << text;
+}
