@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 [[ -f build/compile_commands.json ]] || { echo "run bash scripts/dev.sh build first" >&2; exit 2; }
 # trainer.cpp is left out: clang 14 cannot parse LibTorch 1.13's headers in C++20 mode
 # (c10::IValue incomplete in ivalue_inl.h); GCC builds it with every warning as an error.
-mapfile -t files < <(git ls-files 'libs/*/src/*.cpp' 'apps/*.cpp' 'ros/src/*.cpp' 'examples/*.cpp' | grep -v '^libs/training/src/trainer.cpp$')
+mapfile -t files < <(git ls-files 'libs/*/src/*.cpp' 'apps/*.cpp' 'ros/src/*.cpp' 'ros2/src/*.cpp' 'examples/*.cpp' | grep -v '^libs/training/src/trainer.cpp$')
 echo "clang-tidy: ${#files[@]} files, $(nproc) at a time"
 log=build/clang-tidy.log
 : > "$log"

@@ -69,7 +69,7 @@ std::string ddsTopicName(const std::string& ros_name) {
 }
 
 dds_domainid_t rosDomainId() {
-  const char* env = std::getenv("ROS_DOMAIN_ID");
+  const char* env = std::getenv("ROS_DOMAIN_ID");  // NOLINT(concurrency-mt-unsafe): read once at start-up
   if (!env || !*env) return 0;
   char* end = nullptr;
   const long v = std::strtol(env, &end, 10);
@@ -87,7 +87,8 @@ Participant::Participant(dds_domainid_t domain) : domain_(domain) {
 
 Participant::~Participant() { dds_delete(id_); }
 
-void Participant::watch(const std::string& topic, const std::string& type, bool is_reader, dds_entity_t entity, bool expect_peer) {
+void Participant::watch(const std::string& topic, const std::string& type, bool is_reader, dds_entity_t entity,
+                        bool expect_peer) {
   watched_.push_back({topic, type, is_reader, entity, expect_peer});
 }
 

@@ -50,7 +50,8 @@ using Bool = std_msgs_msg_dds__Bool_;
 using JointState = sensor_msgs_msg_dds__JointState_;
 using PointCloud2 = sensor_msgs_msg_dds__PointCloud2_;
 
-const std::string kNs = "/intentguide/";
+// The node's private names (~/handle/force) under its name, as rclcpp resolves them.
+std::string privateName(const char* name) { return std::string("/intentguide/") + name; }
 
 builtin_interfaces_msg_dds__Time_ stampOf(std::int64_t ns) {
   return {static_cast<std::int32_t>(ns / 1000000000), static_cast<std::uint32_t>(ns % 1000000000)};
@@ -80,11 +81,11 @@ class Outputs {
  public:
   Outputs(ig::dds::Participant& p, const ig::ros2node::NodeParams& params)
       : params_(params),
-        force_(p, geometry_msgs_msg_dds__WrenchStamped__desc, kNs + "handle/force", Qos::ros2Default()),
-        probabilities_(p, std_msgs_msg_dds__Float32MultiArray__desc, kNs + "intent/probabilities", Qos::ros2Default()),
-        goal_(p, std_msgs_msg_dds__Int32__desc, kNs + "intent/goal", Qos::ros2Default()),
-        joint_velocity_(p, std_msgs_msg_dds__Float64MultiArray__desc, kNs + "robot/joint_velocity", Qos::ros2Default()),
-        twist_(p, geometry_msgs_msg_dds__TwistStamped__desc, kNs + "robot/twist", Qos::ros2Default()) {}
+        force_(p, geometry_msgs_msg_dds__WrenchStamped__desc, privateName("handle/force"), Qos::ros2Default()),
+        probabilities_(p, std_msgs_msg_dds__Float32MultiArray__desc, privateName("intent/probabilities"), Qos::ros2Default()),
+        goal_(p, std_msgs_msg_dds__Int32__desc, privateName("intent/goal"), Qos::ros2Default()),
+        joint_velocity_(p, std_msgs_msg_dds__Float64MultiArray__desc, privateName("robot/joint_velocity"), Qos::ros2Default()),
+        twist_(p, geometry_msgs_msg_dds__TwistStamped__desc, privateName("robot/twist"), Qos::ros2Default()) {}
 
   void publish(const TickOutput& out, std::int64_t stamp_ns) {
     WrenchStamped w{};
@@ -181,14 +182,15 @@ bool timeUp(const ig::ros2node::NodeParams& p, std::chrono::steady_clock::time_p
 // Real setup: read the inputs and tick the session on the device period, on this thread.
 void runLive(ig::dds::Participant& part, const ig::ros2node::NodeParams& p, std::unique_ptr<ig::intent::Predictor> predictor) {
   Outputs outputs(part, p);
-  Reader<PoseStamped> handle(part, geometry_msgs_msg_dds__PoseStamped__desc, kNs + "handle/pose", Qos::ros2Default());
-  Reader<Bool> clutch(part, std_msgs_msg_dds__Bool__desc, kNs + "handle/clutch", Qos::ros2Default());
-  Reader<PoseStamped> ee(part, geometry_msgs_msg_dds__PoseStamped__desc, kNs + "ee/pose", Qos::ros2Default(), p.ee_source != "topic");
-  Reader<JointState> joints(part, sensor_msgs_msg_dds__JointState__desc, kNs + "joint_states", Qos::ros2Default(),
+  Reader<PoseStamped> handle(part, geometry_msgs_msg_dds__PoseStamped__desc, privateName("handle/pose"), Qos::ros2Default());
+  Reader<Bool> clutch(part, std_msgs_msg_dds__Bool__desc, privateName("handle/clutch"), Qos::ros2Default());
+  Reader<PoseStamped> ee(part, geometry_msgs_msg_dds__PoseStamped__desc, privateName("ee/pose"), Qos::ros2Default(),
+                         p.ee_source != "topic");
+  Reader<JointState> joints(part, sensor_msgs_msg_dds__JointState__desc, privateName("joint_states"), Qos::ros2Default(),
                             p.ee_source != "joints");
   // Objects come as poses or as a cloud: neither alone is required.
-  Reader<PoseArray> objects(part, geometry_msgs_msg_dds__PoseArray__desc, kNs + "objects", Qos::ros2Default(), true);
-  Reader<PointCloud2> points(part, sensor_msgs_msg_dds__PointCloud2__desc, kNs + "points", Qos::sensorData(), true);
+  Reader<PoseArray> objects(part, geometry_msgs_msg_dds__PoseArray__desc, privateName("objects"), Qos::ros2Default(), true);
+  Reader<PointCloud2> points(part, sensor_msgs_msg_dds__PointCloud2__desc, privateName("points"), Qos::sensorData(), true);
 #ifdef INTENTGUIDE_HAVE_PCL
   const auto pc = p.perception_config.empty() ? ig::perception::PerceptionConfig{}
                                               : ig::perception::loadPerceptionConfig(p.perception_config);
@@ -281,11 +283,11 @@ void runLive(ig::dds::Participant& part, const ig::ros2node::NodeParams& p, std:
 // Simulation: the paced simulated setup on a worker thread; this thread publishes its frames.
 void runSim(ig::dds::Participant& part, const ig::ros2node::NodeParams& p, std::unique_ptr<ig::intent::Predictor> predictor) {
   Outputs outputs(part, p);
-  Writer<PoseStamped> handle(part, geometry_msgs_msg_dds__PoseStamped__desc, kNs + "handle/pose", Qos::ros2Default());
-  Writer<Bool> clutch(part, std_msgs_msg_dds__Bool__desc, kNs + "handle/clutch", Qos::latched());
-  Writer<PoseStamped> ee(part, geometry_msgs_msg_dds__PoseStamped__desc, kNs + "ee/pose", Qos::ros2Default());
-  Writer<PoseArray> objects(part, geometry_msgs_msg_dds__PoseArray__desc, kNs + "objects", Qos::ros2Default());
-  Writer<Int32> goal(part, std_msgs_msg_dds__Int32__desc, kNs + "sim/goal", Qos::latched());
+  Writer<PoseStamped> handle(part, geometry_msgs_msg_dds__PoseStamped__desc, privateName("handle/pose"), Qos::ros2Default());
+  Writer<Bool> clutch(part, std_msgs_msg_dds__Bool__desc, privateName("handle/clutch"), Qos::latched());
+  Writer<PoseStamped> ee(part, geometry_msgs_msg_dds__PoseStamped__desc, privateName("ee/pose"), Qos::ros2Default());
+  Writer<PoseArray> objects(part, geometry_msgs_msg_dds__PoseArray__desc, privateName("objects"), Qos::ros2Default());
+  Writer<Int32> goal(part, std_msgs_msg_dds__Int32__desc, privateName("sim/goal"), Qos::latched());
   Monitor monitor(part);
   std::atomic<bool> stop{false};
   auto ring = std::make_unique<ig::sim::SimRing>();

@@ -340,8 +340,8 @@ TEST(Ros2Node, BadParametersAreRefusedByName) {
 TEST(Ros2Node, TheShippedParameterFileRuns) {
   fs::create_directories(kTmp);
   const fs::path log = kTmp / "shipped.log";
-  const pid_t a = spawn({INTENTGUIDE_ROS2_NODE, "--ros-args", "--params-file", INTENTGUIDE_SOURCE_DIR "/ros2/config/intentguide_ros2.yaml",
-                         "-p", "duration:=1.0", "-p", "sim:=true"},
+  const pid_t a = spawn({INTENTGUIDE_ROS2_NODE, "--ros-args", "--params-file",
+                         INTENTGUIDE_SOURCE_DIR "/ros2/config/intentguide_ros2.yaml", "-p", "duration:=1.0", "-p", "sim:=true"},
                         log.string(), domainFor(2));
   int status = 0;
   ::waitpid(a, &status, 0);

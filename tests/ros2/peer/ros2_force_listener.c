@@ -64,8 +64,10 @@ int main(int argc, char** argv) {
   }
   const double span = last > first ? last - first : 0;
   const double rate = span > 0 ? (double)(count - 1) / span : 0;
-  printf("{\"messages\": %ld, \"rate_hz\": %.1f, \"largest_gap_ms\": %.2f, \"nonzero\": %ld, \"max_force_n\": %.3f, \"no_frame\": %ld}\n",
-         count, rate, 1e3 * gap, nonzero, max_force, bad_frame);
+  printf(
+      "{\"messages\": %ld, \"rate_hz\": %.1f, \"largest_gap_ms\": %.2f, \"nonzero\": %ld, \"max_force_n\": %.3f, \"no_frame\": "
+      "%ld}\n",
+      count, rate, 1e3 * gap, nonzero, max_force, bad_frame);
   dds_delete(participant);
   return (rate >= min_rate && nonzero > 0 && bad_frame == 0) ? 0 : 1;
 }
