@@ -71,7 +71,7 @@ class CdrReader {
       throw CdrError(pos_ - 4, "a sequence of " + std::to_string(n) + " elements in " + std::to_string(remaining()) + " bytes");
     v.resize(n);
     if constexpr (std::is_same_v<T, std::uint8_t>) {
-      std::memcpy(v.data(), bytes_.data() + pos_, n);
+      if (n > 0) std::memcpy(v.data(), bytes_.data() + pos_, n);  // (data() may be null when empty)
       pos_ += n;
     } else {
       for (auto& e : v) (*this)(e);
