@@ -19,6 +19,8 @@ done
 if ((${#missing[@]})); then
   apt-get -o DPkg::Lock::Timeout=600 update -qq
   DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=600 install -y -qq "${missing[@]}"
+  # Doxygen was not there when build/ was configured: configure again so the docs target exists.
+  cmake -S . -B build > build/reconfigure.log
 fi
 
 echo "=== install into build/stage, examples against it ==="
