@@ -30,5 +30,9 @@ void addConfig(CLI::App& app, Registry& registry);
 void addPerceive(CLI::App& app, Registry& registry);
 void addBag2Trials(CLI::App& app, Registry& registry);
 void addSweep(CLI::App& app, Registry& registry);
+void addConsole(CLI::App& app, Registry& registry);
+/// `intentguide console ...`: runs the intentguide-console program beside this one (see
+/// apps/CMakeLists.txt for why it is a program of its own). Returns only on failure.
+int execConsole(int argc, char** argv);
 
 }  // namespace intentguide::apps

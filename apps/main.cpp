@@ -4,11 +4,13 @@
 
 #include <cstdio>
 #include <exception>
+#include <string_view>
 
 #include "commands.hpp"
 #include "intentguide/version.hpp"
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string_view(argv[1]) == "console") return intentguide::apps::execConsole(argc, argv);
   CLI::App app{"intentguide: shared-control teleoperation with intent recognition and haptic guidance"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "intentguide " INTENTGUIDE_VERSION_STRING);
@@ -25,6 +27,9 @@ int main(int argc, char** argv) {
   intentguide::apps::addConfig(app, registry);
   intentguide::apps::addPerceive(app, registry);
   intentguide::apps::addBag2Trials(app, registry);
+  app.add_subcommand("console",
+                     "Drive the simulated UR5 from a browser: intent, guidance, recording (intentguide console --help)")
+      ->allow_extras();
   intentguide::apps::addSweep(app, registry);
   try {
     app.parse(argc, argv);

@@ -15,7 +15,7 @@ packages=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   ros-core libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libvisualization-msgs-dev
   libtf2-ros-dev libroslz4-dev libbz2-dev python3-rosbag python3-std-msgs python3-geometry-msgs python3-sensor-msgs
-  cyclonedds-dev cyclonedds-tools libsqlite3-dev sqlite3
+  cyclonedds-dev cyclonedds-tools libsqlite3-dev sqlite3 libcivetweb-dev chromium
 )
 
 install_deps() {

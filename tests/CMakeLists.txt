@@ -135,3 +135,12 @@ if(INTENTGUIDE_WITH_DDS)
                                       $<TARGET_FILE:ros2_force_listener>)
   set_tests_properties(ros2_sim_peer PROPERTIES TIMEOUT 60)
 endif()
+
+# The browser console: message parsing (gtest) and the whole page in headless Chromium.
+intentguide_test(test_console console/test_protocol.cpp console/test_engine.cpp)
+target_link_libraries(test_console PRIVATE intentguide::console intentguide::intent intentguide::sim)
+if(TARGET console_web)
+  add_test(NAME console_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/console/test_console.sh $<TARGET_FILE:intentguide>
+                                        ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(console_browser PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
+endif()
