@@ -14,6 +14,7 @@
 #include "intentguide/console/engine.hpp"
 #include "intentguide/console/server.hpp"
 #include "intentguide/core/error.hpp"
+#include "intentguide/core/trial.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/intent/methods.hpp"
 #include "intentguide/session/parameters.hpp"
@@ -32,8 +33,8 @@ std::string findWebRoot(const std::string& given) {
   namespace fs = std::filesystem;
   std::vector<fs::path> candidates;
   if (!given.empty()) candidates.emplace_back(given);
-  if (const char* env = std::getenv("INTENTGUIDE_WEB"))
-    candidates.emplace_back(env);  // NOLINT(concurrency-mt-unsafe): at start-up
+  // NOLINTNEXTLINE(concurrency-mt-unsafe): read once at start-up
+  if (const char* env = std::getenv("INTENTGUIDE_WEB")) candidates.emplace_back(env);
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
@@ -56,7 +57,7 @@ std::string randomToken() {
 
 void addConsole(CLI::App& app, Registry& registry) {
   struct Options {
-    std::string scene{"training"}, model, bind{"127.0.0.1"}, web, record{"console-trials"}, config;
+    std::string scene{"training"}, model, bind{"127.0.0.1"}, web, record{"console-trials"}, config, replay;
     int objects{4}, port{8080}, seed{1};
     double duration{0.0};
   };
@@ -74,6 +75,9 @@ void addConsole(CLI::App& app, Registry& registry) {
   cmd->add_option("--web", o->web, "the page's folder (default: found beside the program)");
   cmd->add_option("--seed", o->seed, "seed of scenes and prompts")->capture_default_str();
   cmd->add_option("--duration", o->duration, "s; > 0: stop after this long (tests)");
+  cmd->add_option("--replay", o->replay,
+                  "play this trial file (EE and objects) with the predictor's probabilities, over and over")
+      ->check(CLI::ExistingFile);
   registry["console"] = [o]() -> int {
     std::signal(SIGINT, onConsoleSignal);
     std::signal(SIGTERM, onConsoleSignal);
@@ -81,7 +85,8 @@ void addConsole(CLI::App& app, Registry& registry) {
     co.scene = o->scene;
     co.objects = o->objects;
     co.seed = o->seed;
-    co.record_dir = o->record;
+    co.record_dir = o->replay.empty() ? o->record : "";
+    if (!o->replay.empty()) co.replay = std::make_shared<const Trial>(readTrialCsv(o->replay));
     co.session = o->config.empty() ? sim::simSessionConfig() : session::loadSessionConfig(o->config);
     co.session.prediction_mode = session::PredictionMode::Thread;
     std::shared_ptr<intent::IntentModel> model;
@@ -100,7 +105,12 @@ void addConsole(CLI::App& app, Registry& registry) {
     engine.start();
     const std::string host = loopback ? "127.0.0.1" : o->bind;
     fmt::print("intentguide console: http://{}:{}/{}\n", host, server.port(), so.token.empty() ? "" : "?token=" + so.token);
-    fmt::print("  scene {}, intent method {}, trials recorded in {}\n", o->scene, runtime::toString(settings.method), o->record);
+    if (o->replay.empty())
+      fmt::print("  scene {}, intent method {}, trials recorded in {}\n", o->scene, runtime::toString(settings.method),
+                 o->record);
+    else
+      fmt::print("  replaying {} ({:.2f} s), intent method {}\n", o->replay, co.replay->t.back(),
+                 runtime::toString(settings.method));
     std::fflush(stdout);
     const auto start = std::chrono::steady_clock::now();
     while (!g_stop && (o->duration <= 0 || std::chrono::steady_clock::now() - start < std::chrono::duration<double>(o->duration)))

@@ -2,9 +2,9 @@
 
 #include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "commands.hpp"
@@ -20,7 +20,8 @@ int execConsole(int argc, char** argv) {
   args[0] = const_cast<char*>(program.c_str());
   args.push_back(nullptr);
   ::execv(program.c_str(), args.data());
-  std::fprintf(stderr, "intentguide: error: cannot run %s: %s\n", program.c_str(), std::strerror(errno));
+  std::fprintf(stderr, "intentguide: error: cannot run %s: %s\n", program.c_str(),
+               std::error_code(errno, std::generic_category()).message().c_str());
   return 2;
 }
 

@@ -182,4 +182,18 @@ if(TARGET intentguide_ros2_node)
   install(FILES ${CMAKE_SOURCE_DIR}/ros2/launch/intentguide.launch.py DESTINATION ${CMAKE_INSTALL_DATADIR}/intentguide/ros2/launch)
   install(DIRECTORY ${CMAKE_SOURCE_DIR}/ros2/idl/ DESTINATION ${CMAKE_INSTALL_DATADIR}/intentguide/ros2/idl)
 endif()
-install(FILES ${CMAKE_SOURCE_DIR}/README.md ${CMAKE_SOURCE_DIR}/CHANGELOG.md ${CMAKE_SOURCE_DIR}/docs/ros2.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The console: its program and its page with the parts of three.js it loads (and three's licence).
+install(TARGETS intentguide-console RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET console_web)
+  set(web_dest ${CMAKE_INSTALL_DATADIR}/intentguide/console)
+  install(FILES ${INTENTGUIDE_CONSOLE_WEB}/index.html ${INTENTGUIDE_CONSOLE_WEB}/app.js ${INTENTGUIDE_CONSOLE_WEB}/socket-worker.js
+                ${INTENTGUIDE_CONSOLE_WEB}/style.css DESTINATION ${web_dest})
+  install(FILES ${INTENTGUIDE_CONSOLE_WEB}/node_modules/three/build/three.module.js
+                ${INTENTGUIDE_CONSOLE_WEB}/node_modules/three/build/three.core.js DESTINATION ${web_dest}/node_modules/three/build)
+  install(DIRECTORY ${INTENTGUIDE_CONSOLE_WEB}/node_modules/three/examples/jsm/controls/
+          DESTINATION ${web_dest}/node_modules/three/examples/jsm/controls)
+  install(FILES ${INTENTGUIDE_CONSOLE_WEB}/node_modules/three/LICENSE ${INTENTGUIDE_CONSOLE_WEB}/node_modules/three/package.json
+          DESTINATION ${web_dest}/node_modules/three)
+endif()
+install(FILES ${CMAKE_SOURCE_DIR}/README.md ${CMAKE_SOURCE_DIR}/CHANGELOG.md ${CMAKE_SOURCE_DIR}/docs/ros2.md ${CMAKE_SOURCE_DIR}/docs/console.md
+        DESTINATION ${CMAKE_INSTALL_DOCDIR})

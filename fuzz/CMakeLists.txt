@@ -1,6 +1,6 @@
 # libFuzzer targets (clang): cmake --preset fuzz && cmake --build --preset fuzz
 # -> build-fuzz/bin/fuzz_<name>; seed corpora in fuzz/corpus/<name>.
-set(fuzz_targets trial_csv model_file keras config ros2_cdr)
+set(fuzz_targets trial_csv model_file keras config ros2_cdr console_message)
 if(INTENTGUIDE_WITH_PCL)
   list(APPEND fuzz_targets pcd)
 endif()
@@ -14,6 +14,7 @@ target_link_libraries(fuzz_model_file PRIVATE intentguide::intent)
 target_link_libraries(fuzz_keras PRIVATE intentguide::keras)
 target_link_libraries(fuzz_config PRIVATE intentguide::session)
 target_link_libraries(fuzz_ros2_cdr PRIVATE intentguide::ros2)
+target_link_libraries(fuzz_console_message PRIVATE intentguide::console)
 if(INTENTGUIDE_WITH_PCL)
   target_link_libraries(fuzz_pcd PRIVATE intentguide::perception)
 endif()

@@ -23,6 +23,9 @@ install_deps() {
   for p in "${packages[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
+  # npm (three.js for the console page, puppeteer-core for its browser test): the machine's
+  # Node.js when it has one (its npm comes with it), else Debian's.
+  command -v npm > /dev/null || missing+=(nodejs npm)
   if ((${#missing[@]})); then
     echo "installing: ${missing[*]}"
     local sudo=""

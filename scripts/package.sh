@@ -13,7 +13,7 @@ stage=$root/build/stage
 version=$(sed -n 's/^CMAKE_PROJECT_VERSION:STATIC=//p' build/CMakeCache.txt)
 
 missing=()
-for p in doxygen dpkg-dev file; do
+for p in doxygen dpkg-dev file curl; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if ((${#missing[@]})); then
@@ -73,5 +73,13 @@ intentguide --version
 demo=$(mktemp -d)
 (cd "$demo" && intentguide demo --trials 1 --out demo > demo.log) || { cat "$demo/demo.log"; exit 1; }
 test -s "$demo/demo/summary.md"
+# The console finds its installed page and serves it.
+intentguide console --port 0 --duration 3 --record "$demo/rec" > "$demo/console.log" 2>&1 &
+for _ in $(seq 50); do grep -q 'http://' "$demo/console.log" && break; sleep 0.1; done
+url=$(grep -o 'http://[^ ]*' "$demo/console.log" | head -1)
+[[ -n $url ]] || { cat "$demo/console.log"; exit 1; }
+curl -sf "${url}node_modules/three/build/three.module.js" > /dev/null || { echo "the installed console does not serve three.js"; exit 1; }
+curl -sf "${url}app.js" > /dev/null
+wait
 rm -rf "$demo"
 echo "package: $deb installs and runs"

@@ -140,7 +140,13 @@ endif()
 intentguide_test(test_console console/test_protocol.cpp console/test_engine.cpp)
 target_link_libraries(test_console PRIVATE intentguide::console intentguide::intent intentguide::sim)
 if(TARGET console_web)
+  # Under the sanitizers the timing figures are printed, not asserted (they are measured in the
+  # release build); every functional check holds in both.
+  string(FIND "${CMAKE_CXX_FLAGS}" "-fsanitize" sanitized)
   add_test(NAME console_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/console/test_console.sh $<TARGET_FILE:intentguide>
                                         ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+  if(NOT sanitized EQUAL -1)
+    set_tests_properties(console_browser PROPERTIES ENVIRONMENT "INTENTGUIDE_TIMING=report")
+  endif()
   set_tests_properties(console_browser PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
 endif()

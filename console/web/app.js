@@ -200,7 +200,11 @@ function updateRole() {
 $('control').onclick = () => send({ type: 'control', action: ig.controller === ig.id ? 'release' : 'request' });
 $('guidance').onchange = (e) => send({ type: 'settings', guidance: e.target.checked });
 $('gain').oninput = (e) => { $('gainv').textContent = Number(e.target.value).toFixed(1); send({ type: 'settings', gain: Number(e.target.value) }); };
-$('scene').onchange = (e) => send({ type: 'task', scene: e.target.value });
+const sendTask = () => send({ type: 'task', scene: $('moving').checked ? 'dynamic' : $('scene').value,
+                              objects: Math.min(7, Math.max(1, Number($('objects').value) || 4)) });
+$('scene').onchange = sendTask;
+$('objects').onchange = sendTask;
+$('moving').onchange = sendTask;
 $('reset').onclick = () => send({ type: 'reset' });
 
 // ---- drawing the state -------------------------------------------------------------------
@@ -243,6 +247,7 @@ function render() {
     scene.add(m);
   }
   s.links.forEach((l, i) => setCapsule(links[i], l.slice(0, 3), l.slice(3, 6), l[6]));
+  links.forEach((m) => { m.visible = !s.replay; });  // a replayed trial has no joints: the EE only
   ee.position.set(...s.ee);
   pointer.position.set(...input.target);
   pointer.visible = input.clutch;
@@ -265,7 +270,8 @@ function render() {
   $('fault').textContent = s.fault;
   $('loop').textContent = `${s.loop.rate_hz.toFixed(0)} Hz, late ≤ ${s.loop.late_max_us.toFixed(0)} µs, ${s.loop.overruns} overruns`;
   $('recorded').textContent = `${s.recorded} trials`;
-  $('ttc').textContent = s.prompted < 0 ? 'Hold Space to start.' :
+  if (s.replay) $('task').textContent = `Replay: ${s.t.toFixed(1)} / ${s.replay_duration.toFixed(1)} s, the trial's goal is object ${s.prompted}.`;
+  else $('ttc').textContent = s.prompted < 0 ? 'Hold Space to start.' :
       s.contact_time >= 0 ? `Contact after ${s.contact_time.toFixed(2)} s.` : s.clutch ? `${s.trial_time.toFixed(1)} s…` : '';
   const r = ig.rtts.slice(-200).sort((a, b) => a - b);
   if (r.length) $('rtt').textContent = `median ${r[r.length >> 1].toFixed(1)} ms, p99 ${r[Math.floor(r.length * 0.99)].toFixed(1)} ms`;

@@ -3,7 +3,7 @@
 import puppeteer from 'puppeteer-core';
 import { writeFileSync } from 'node:fs';
 
-const [url, shots] = process.argv.slice(2);
+const [url, shots, mode] = process.argv.slice(2);
 let failures = 0;
 const check = (ok, what, detail = '') => {
   console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}${detail ? `: ${detail}` : ''}`);
@@ -16,6 +16,37 @@ const browser = await puppeteer.launch({
   headless: true,
   args: ['--no-sandbox', '--enable-unsafe-swiftshader', '--use-angle=swiftshader', '--window-size=1000,640'],
 });
+if (mode === 'replay') {
+  // A trial file replayed: the probabilities drawn over it, the trial's goal on top at its end.
+  try {
+    const page = await browser.newPage();
+    await page.setViewport({ width: 1000, height: 640 });
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(String(e)));
+    await page.goto(url, { waitUntil: 'load' });
+    await page.waitForFunction(() => window.ig && window.ig.state && window.ig.state.replay, { timeout: 20000 });
+    let best = null;
+    const end = Date.now() + 15000;
+    while (Date.now() < end) {
+      const s = await page.evaluate(() => window.ig.state);
+      if (s.t > 0.9 * s.replay_duration) { best = s; break; }
+      await sleep(50);
+    }
+    check(best !== null, 'the replay plays to its end');
+    if (best) {
+      const sum = best.p.reduce((a, b) => a + b, 0);
+      check(Math.abs(sum - 1) < 1e-3, 'replay: the probabilities sum to 1', sum.toFixed(6));
+      check(best.p[best.prompted] === Math.max(...best.p), "replay: the trial's goal is the most probable near its end",
+            `goal ${best.prompted}, ${best.p.map((p) => p.toFixed(2))}`);
+    }
+    check(errors.length === 0, 'replay: no page error', errors.join(' | '));
+    await page.screenshot({ path: `${shots}/console-replay.png` });
+  } finally {
+    await browser.close();
+  }
+  console.log(failures ? `${failures} check(s) failed` : 'all checks passed');
+  process.exit(failures ? 1 : 0);
+}
 try {
   const page = await browser.newPage();
   await page.setViewport({ width: 1000, height: 640 });
@@ -103,9 +134,11 @@ try {
   console.log(`round trip input -> state: median ${speed.median.toFixed(2)} ms, p99 ${speed.p99.toFixed(2)} ms (${speed.n} inputs); ` +
               `state ${speed.rate.toFixed(1)} Hz; loop ${speed.loop.rate_hz.toFixed(0)} Hz, late <= ${speed.loop.late_max_us.toFixed(0)} us, ` +
               `${speed.loop.overruns} overruns`);
-  check(speed.n > 50 && speed.p99 < 20, 'input-to-state round trip p99 under 20 ms');
-  check(speed.rate >= 55, 'state pushed at about 60 Hz', `${speed.rate.toFixed(1)} Hz`);
-  check(speed.loop.rate_hz > 950, 'the loop keeps 1 kHz with a client connected', `${speed.loop.rate_hz.toFixed(0)} Hz`);
+  // Timing is asserted in the release build; a sanitizer build reports it (INTENTGUIDE_TIMING=report).
+  const timing = process.env.INTENTGUIDE_TIMING === 'report' ? (ok, what, d) => console.log(`info ${what}: ${ok ? 'yes' : 'no'} ${d || ''}`) : check;
+  timing(speed.n > 50 && speed.p99 < 20, 'input-to-state round trip p99 under 20 ms');
+  timing(speed.rate >= 55, 'state pushed at about 60 Hz', `${speed.rate.toFixed(1)} Hz`);
+  timing(speed.loop.rate_hz > 950, 'the loop keeps 1 kHz with a client connected', `${speed.loop.rate_hz.toFixed(0)} Hz`);
 
   // A hostile message: an error reply, and the loop goes on.
   const before = await page.evaluate(() => window.ig.states);

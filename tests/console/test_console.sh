@@ -31,4 +31,14 @@ files=("$records"/*.csv)
 ((${#files[@]} == 1)) || { echo "FAILED: expected one recorded trial, found ${#files[@]}"; exit 1; }
 "$cli" check "${files[0]}"
 grep -q 'goal_source: the prompted object' "${files[0]}"
+kill $pid; wait $pid 2>/dev/null || true
+
+# Replay of a simulated trial, with the predictor's probabilities.
+"$cli" simulate --trials 1 --seed 3 --out "$records/sim" > /dev/null
+"$cli" console --port 0 --replay "$records/sim/trial_000.csv" --duration 60 > "$log" 2>&1 &
+pid=$!
+for _ in $(seq 100); do grep -q 'http://' "$log" && break; sleep 0.1; done
+url=$(grep -o 'http://[^ ]*' "$log" | head -1)
+[[ -n $url ]] || { echo "FAILED: the replay console did not print its URL"; cat "$log"; exit 1; }
+if ! node "$deps/browser_test.mjs" "$url" "$shots" replay; then cat "$log"; exit 1; fi
 echo "screenshots in $shots"

@@ -133,6 +133,7 @@ struct ConsoleEngine::Impl {
   std::atomic<bool> loop_done{false};
 
   void runLoop();
+  void runReplay();
   void runRecorder();
 };
 
@@ -204,7 +205,62 @@ std::string ConsoleEngine::sceneName() const {
   return impl_->scene;
 }
 
+void ConsoleEngine::Impl::runReplay() {
+  const Trial& tr = *o.replay;
+  session::SessionConfig sc = o.session;
+  sc.prediction_mode = session::PredictionMode::Inline;  // the same probabilities on every pass
+  std::vector<Eigen::Vector3d> objs(static_cast<std::size_t>(tr.num_objects));
+  while (!stop) {
+    session::Session session(make(), sc);
+    session.setHandle(Pose{});
+    session.setClutch(true);
+    const auto wall0 = Clock::now();
+    const double dt = session.devicePeriod();
+    std::size_t row = 0;
+    bool fed = false;
+    for (long i = 0; !stop && static_cast<double>(i) * dt <= tr.t.back(); ++i) {
+      const double t = static_cast<double>(i) * dt;
+      session::waitUntil(wall0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t)), 150.0);
+      while (row + 1 < tr.rows() && tr.t[row + 1] <= t) ++row, fed = false;
+      if (!fed) {
+        Pose ee;
+        ee.position = tr.ee_position[row];
+        if (tr.has_orientation) ee.orientation = tr.ee_orientation[row];
+        for (int k = 0; k < tr.num_objects; ++k) objs[static_cast<std::size_t>(k)] = tr.object(row, k);
+        session.setEePose(t, ee);
+        session.setObjects(t, objs);
+        fed = true;
+      }
+      const auto& out = session.tick(t);
+      ConsoleState& s = state.writeSlot();
+      s.replay = true;
+      s.replay_duration = tr.t.back();
+      s.t = t;
+      s.count = std::min(tr.num_objects, runtime::kMaxObjects);
+      for (int k = 0; k < s.count; ++k) {
+        s.objects[k] = objs[static_cast<std::size_t>(k)];
+        s.probabilities[k] = out.probabilities[k];
+      }
+      s.goal = out.control.goal;
+      s.prompted = tr.goal[row];
+      s.force_device = out.control.force;
+      s.force_world = sc.runtime.control.shaping.device_to_robot * out.control.force;
+      s.ee = session.ee();
+      s.clutch = true;
+      s.guidance = guidance;
+      s.fault = out.control.fault;
+      s.trial_time = t;
+      s.contact_time = -1.0;
+      s.loop_rate = 1.0 / dt;
+      state.publish();
+    }
+    for (int i = 0; i < 100 && !stop; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));  // a pause, then again
+  }
+  loop_done = true;
+}
+
 void ConsoleEngine::Impl::runLoop() {
+  if (o.replay) return runReplay();
   Rng rng(static_cast<std::uint64_t>(o.seed));
   session::RealtimeConfig rt;
   (void)session::enableRealtime(rt);

@@ -37,9 +37,11 @@ double number(const json& v, const char* name, double lo, double hi) {
 }
 
 void onlyFields(const json& j, std::initializer_list<const char*> allowed) {
-  for (const auto& [key, value] : j.items())
-    if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }))
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string& key = it.key();
+    if (std::none_of(allowed.begin(), allowed.end(), [&key](const char* a) { return key == a; }))
       throw Refused{"unknown field '" + key.substr(0, 40) + "'"};
+  }
 }
 
 ClientMessage parse(const json& j) {

@@ -144,6 +144,8 @@ struct ConsoleServer::Impl {
                           {"contact_time", s.contact_time},
                           {"loop", {{"rate_hz", s.loop_rate}, {"late_max_us", s.late_max_us}, {"overruns", s.overruns}}},
                           {"recorded", s.recorded},
+                          {"replay", s.replay},
+                          {"replay_duration", s.replay_duration},
                           {"controller", controller}}
         .dump();
   }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "intentguide/console/protocol.hpp"
+#include "intentguide/core/trial.hpp"
 #include "intentguide/intent/predictor.hpp"
 #include "intentguide/robot/ur5.hpp"
 #include "intentguide/robot/velocity_controller.hpp"
@@ -37,9 +38,10 @@ struct ConsoleOptions {
   std::string record_dir;  ///< each clutch press -> one trial CSV here; empty: no recording
   session::SessionConfig session;
   VirtualHandleConfig handle{};
-  double contact_radius{0.04};  ///< m: EE within this of the prompted object's centre line...
-  double contact_height{0.12};  ///< m: ...and at most this above its centre = contact
-  double input_timeout{1.0};    ///< s without input from the controller (a frozen tab): the clutch is released
+  double contact_radius{0.04};          ///< m: EE within this of the prompted object's centre line...
+  double contact_height{0.12};          ///< m: ...and at most this above its centre = contact
+  std::shared_ptr<const Trial> replay;  ///< set: play this trial (EE and objects) through the predictor, over and over
+  double input_timeout{1.0};            ///< s without input from the controller (a frozen tab): the clutch is released
 };
 
 /// One device period, for the page (world frame unless said; m, N, s).
@@ -72,6 +74,8 @@ struct ConsoleState {
   double late_max_us{0.0};                                ///< largest wake-up lateness over the last second
   long overruns{0};                                       ///< periods woken more than one period late, since start
   int recorded{0};                                        ///< trial files written
+  bool replay{false};                                     ///< a replayed trial, not the live arm (q is not known)
+  double replay_duration{0.0};                            ///< s
 };
 
 class ConsoleEngine {
