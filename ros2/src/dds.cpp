@@ -156,6 +156,21 @@ dds_qos_t* makeQos(const Qos& q) {
   return qos;
 }
 
+dds_entity_t makeEndpoint(Participant& p, const dds_topic_descriptor_t& desc, const std::string& ros_name, const Qos& qos,
+                          bool is_reader, bool expect_peer) {
+  const dds_entity_t topic = makeTopic(p, desc, ros_name);
+  dds_qos_t* q = makeQos(qos);
+  dds_listener_t* l = makeListener(ros_name, qos);
+  const dds_entity_t id = is_reader ? dds_create_reader(p.id(), topic, q, l) : dds_create_writer(p.id(), topic, q, l);
+  dds_delete_qos(q);
+  dds_delete_listener(l);
+  if (id < 0)
+    throw std::runtime_error(
+        fmt::format("cannot create the {} of {}: {}", is_reader ? "reader" : "writer", ros_name, dds_strretcode(id)));
+  p.watch(ddsTopicName(ros_name), desc.m_typename, is_reader, id, expect_peer);
+  return id;
+}
+
 dds_listener_t* makeListener(const std::string& ros_name, const Qos& qos) {
   static std::mutex mutex;
   const std::lock_guard<std::mutex> lock(mutex);

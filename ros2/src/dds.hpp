@@ -71,20 +71,16 @@ class Participant {
 dds_entity_t makeTopic(const Participant& p, const dds_topic_descriptor_t& desc, const std::string& ros_name);
 dds_qos_t* makeQos(const Qos& q);
 dds_listener_t* makeListener(const std::string& ros_name, const Qos& qos);
+/// A reader or writer of `ros_name` with `qos` and the mismatch listeners, registered for the
+/// discovery check (`expect_peer`: a reader without a publisher is worth a warning).
+dds_entity_t makeEndpoint(Participant& p, const dds_topic_descriptor_t& desc, const std::string& ros_name, const Qos& qos,
+                          bool is_reader, bool expect_peer);
 
 template <class T>
 class Writer {
  public:
-  Writer(Participant& p, const dds_topic_descriptor_t& desc, const std::string& ros_name, const Qos& qos) : name_(ros_name) {
-    const dds_entity_t topic = makeTopic(p, desc, ros_name);
-    dds_qos_t* q = makeQos(qos);
-    dds_listener_t* l = makeListener(ros_name, qos);
-    id_ = dds_create_writer(p.id(), topic, q, l);
-    dds_delete_qos(q);
-    dds_delete_listener(l);
-    if (id_ < 0) throw std::runtime_error("cannot create the writer of " + ros_name + ": " + dds_strretcode(id_));
-    p.watch(ddsTopicName(ros_name), desc.m_typename, false, id_, false);
-  }
+  Writer(Participant& p, const dds_topic_descriptor_t& desc, const std::string& ros_name, const Qos& qos)
+      : name_(ros_name), id_(makeEndpoint(p, desc, ros_name, qos, false, false)) {}
   /// False (counted) when DDS refuses the sample; never blocks for a best-effort reader.
   bool write(const T& sample) noexcept {
     const dds_return_t rc = dds_write(id_, &sample);
@@ -105,16 +101,7 @@ class Reader {
  public:
   /// `optional`: no warning when nobody publishes it (an input the setup may not have).
   Reader(Participant& p, const dds_topic_descriptor_t& desc, const std::string& ros_name, const Qos& qos, bool optional = false)
-      : name_(ros_name) {
-    const dds_entity_t topic = makeTopic(p, desc, ros_name);
-    dds_qos_t* q = makeQos(qos);
-    dds_listener_t* l = makeListener(ros_name, qos);
-    id_ = dds_create_reader(p.id(), topic, q, l);
-    dds_delete_qos(q);
-    dds_delete_listener(l);
-    if (id_ < 0) throw std::runtime_error("cannot create the reader of " + ros_name + ": " + dds_strretcode(id_));
-    p.watch(ddsTopicName(ros_name), desc.m_typename, true, id_, !optional);
-  }
+      : name_(ros_name), id_(makeEndpoint(p, desc, ros_name, qos, true, !optional)) {}
   /// Calls `f(sample)` for each new sample (oldest first); returns how many. Loaned buffers:
   /// no allocation by the caller.
   template <class F>

@@ -27,6 +27,8 @@
 #include <mutex>
 #include <thread>
 
+#include "../support/child_process.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -44,33 +46,8 @@ bool portOpen(int port) {
   return ok;
 }
 
-pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::setpgid(0, 0);
-    std::FILE* f = std::freopen(log.c_str(), "w", stdout);
-    (void)f;
-    ::dup2(::fileno(stdout), 2);
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execvp(argv[0], argv.data());
-    std::_Exit(127);
-  }
-  return pid;
-}
-
-void stop(pid_t pid, int sig = SIGINT) {
-  if (pid <= 0) return;
-  ::kill(-pid, sig);
-  for (int i = 0; i < 100; ++i) {
-    int status = 0;
-    if (::waitpid(pid, &status, WNOHANG) == pid) return;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  ::kill(-pid, SIGKILL);
-  ::waitpid(pid, nullptr, 0);
-}
+using intentguide::testing::spawn;
+using intentguide::testing::stop;
 
 int runCli(const std::string& args, std::string& output) {
   const std::string cmd = std::string(INTENTGUIDE_CLI) + " " + args + " 2>&1";

@@ -22,6 +22,7 @@
 
 #include <dds/ddsi/ddsi_serdata.h>
 
+#include "../support/child_process.hpp"
 #include "dds.hpp"
 #include "geometry_msgs.h"
 #include "intentguide/ros2/cdr.hpp"
@@ -38,32 +39,9 @@ namespace {
 const fs::path kTmp = fs::temp_directory_path() / "intentguide_ros2_node_test";
 
 pid_t spawn(const std::vector<std::string>& args, const std::string& log, int domain) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::setenv("ROS_DOMAIN_ID", std::to_string(domain).c_str(), 1);
-    std::FILE* f = std::freopen(log.c_str(), "w", stdout);
-    (void)f;
-    ::dup2(::fileno(stdout), 2);
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    std::_Exit(127);
-  }
-  return pid;
+  return intentguide::testing::spawn(args, log, {{"ROS_DOMAIN_ID", std::to_string(domain)}});
 }
-
-void stop(pid_t pid) {
-  if (pid <= 0) return;
-  ::kill(pid, SIGINT);
-  for (int i = 0; i < 100; ++i) {
-    int status = 0;
-    if (::waitpid(pid, &status, WNOHANG) == pid) return;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  ::kill(pid, SIGKILL);
-  ::waitpid(pid, nullptr, 0);
-}
+using intentguide::testing::stop;
 
 std::string readFile(const fs::path& p) {
   std::ifstream in(p);
