@@ -40,10 +40,13 @@ void addExperiment(CLI::App& app, Registry& registry) {
       ->delimiter(',')
       ->check(CLI::Range(20, 120))
       ->capture_default_str();
-  cmd->add_option("--train-trials", opt->train_trials, "windows: simulated training trials per scene and operator")
+  cmd->add_option("--train-trials", opt->train_trials, "windows: simulated training trials per scene and operator; generalization --train-lstm: LSTM training trials per family")
       ->check(CLI::Range(4, 10000))
       ->capture_default_str();
-  cmd->add_option("--epochs", opt->epochs, "windows: maximum epochs per model")
+  cmd->add_flag("--train-lstm", opt->train_lstm,
+                "generalization: also train the LSTM per fold on the other families (independent sigmoids and softmax across "
+                "the candidates; --epochs each; needs LibTorch)");
+  cmd->add_option("--epochs", opt->epochs, "windows, generalization --train-lstm: maximum epochs per model")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   cmd->add_flag("--reuse", opt->reuse, "windows: load OUT/model_wW.igm when present instead of training (with --force)");

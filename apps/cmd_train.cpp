@@ -15,7 +15,7 @@ namespace intentguide::apps {
 void addTrain(CLI::App& app, Registry& registry) {
   struct Options {
     std::vector<std::string> data;
-    std::string out, mode{"ee_axis"};
+    std::string out, mode{"ee_axis"}, objective{"independent"};
     bool force{false}, streaming{false};
     training::DatasetConfig dataset;
 #ifdef INTENTGUIDE_HAVE_TORCH
@@ -35,6 +35,11 @@ void addTrain(CLI::App& app, Registry& registry) {
       ->capture_default_str();
   cmd->add_option("--feature-mode", opt->mode, "Direction feature")
       ->check(CLI::IsMember({"ee_axis", "heading"}))
+      ->capture_default_str();
+  cmd->add_option("--objective", opt->objective,
+                  "independent: a sigmoid per object (the thesis); softmax: one logit per object, cross-entropy across the "
+                  "candidates of the same instant")
+      ->check(CLI::IsMember({"independent", "softmax"}))
       ->capture_default_str();
   cmd->add_option("--seed", opt->dataset.seed, "Seed (split, initialisation, shuffling)")->capture_default_str();
   cmd->add_option("--epochs", opt->epochs, "Maximum epochs")->check(CLI::Range(1, 1000))->capture_default_str();
@@ -60,7 +65,15 @@ void addTrain(CLI::App& app, Registry& registry) {
     opt->dataset.mode = features::featureModeFromString(opt->mode);
     if (!opt->force && std::filesystem::exists(opt->out))
       throw InputError(opt->out, 0, "--out", "exists; refusing to overwrite (use --force)", "option");
-    const std::vector<Trial> trials = experiments::loadTrialInputs(opt->data, "--data");
+    std::vector<Trial> trials = experiments::loadTrialInputs(opt->data, "--data");
+    if (opt->dataset.mode == features::FeatureMode::EeAxis) {  // the EE-axis model needs orientation
+      const auto before = trials.size();
+      std::erase_if(trials, [](const Trial& t) { return !t.has_orientation; });
+      if (trials.size() < before)
+        fmt::print("skipping {} position-only trials (--feature-mode ee_axis needs orientation; heading takes them)\n",
+                   before - trials.size());
+    }
+    opt->train.objective = opt->objective == "softmax" ? training::Objective::Softmax : training::Objective::Independent;
     opt->train.seed = opt->dataset.seed;
     opt->train.epochs = opt->epochs;
     training::TrainReport rep;

@@ -90,6 +90,17 @@ TEST(ModelFile, TruncatedCorruptedAndForeignFilesAreRejectedClearly) {
   std::string bad_arch = bytes;
   bad_arch.replace(bad_arch.find("\"units\":50"), 10, "\"units\":51");
   EXPECT_THAT(expectError(bad_arch), HasSubstr("m.igm:2"));
+  std::string bad_scores = bytes;
+  bad_scores.insert(bad_scores.find("\"window\""), "\"scores\":\"argmax\",");
+  EXPECT_THAT(expectError(bad_scores), AllOf(HasSubstr("'scores'"), HasSubstr("softmax")));
+}
+
+TEST(ModelFile, SoftmaxScoresRoundTripAndDefaultToIndependent) {
+  IntentModel m = sampleModel();
+  EXPECT_EQ(parseModel(serialiseModel(m), "m.igm").scores, IntentModel::Scores::Independent);
+  EXPECT_EQ(serialiseModel(m).find("\"scores\""), std::string::npos) << "files of earlier versions stay the same";
+  m.scores = IntentModel::Scores::Softmax;
+  EXPECT_EQ(parseModel(serialiseModel(m), "m.igm").scores, IntentModel::Scores::Softmax);
 }
 
 TEST(ModelFile, SaveRefusesToOverwrite) {

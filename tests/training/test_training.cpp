@@ -199,3 +199,114 @@ TEST(Trainer, StreamingLearnsIsReproducibleAndStepsInTheEngine) {
   }
   for (int n = 0; n < 3; ++n) EXPECT_NEAR(o[static_cast<std::size_t>(n)], t[static_cast<std::size_t>(n)], 1e-5) << n;
 }
+
+// Windows of one instant form a group: one window per object, exactly one the goal, for any N.
+TEST(Dataset, GroupsHoldOneWindowPerObjectAndOneGoal) {
+  auto trials = intentguide::testing_support::simulatedTrials("training", "expert", 4, 5);  // 4 objects
+  for (auto& t : intentguide::testing_support::simulatedTrials("objects3", "expert", 4, 6)) trials.push_back(std::move(t));
+  training::DatasetConfig c;
+  c.window = 20;
+  c.stride = 5;
+  const training::Dataset d = training::buildDataset(trials, c);
+  ASSERT_FALSE(d.train.groups.empty());
+  std::size_t windows = 0, threes = 0, fours = 0;
+  for (std::size_t g = 0; g < d.train.groups.size(); ++g) {
+    EXPECT_EQ(d.train.groups[g], windows);
+    const std::size_t n = d.train.groupSize(g);
+    threes += n == 3;
+    fours += n == 4;
+    float goals = 0;
+    for (std::size_t j = 0; j < n; ++j) goals += d.train.y[windows + j];
+    EXPECT_EQ(goals, 1.0f) << g;
+    windows += n;
+  }
+  EXPECT_EQ(windows, d.train.count());
+  EXPECT_GT(threes, 0u);
+  EXPECT_GT(fours, 0u);
+  const training::SequenceDataset s = training::buildSequenceDataset(trials, c);
+  ASSERT_EQ(s.train.trials.size(), s.train_trials.size());
+  std::size_t sequences = 0;
+  for (std::size_t g = 0; g < s.train.trials.size(); ++g) sequences += s.train.trialSize(g);
+  EXPECT_EQ(sequences, s.train.count());
+}
+
+// Cross-entropy across the candidates (3- and 4-object trials in one batch): learns below the
+// uniform guess, reproducible, a linear head, the file says "softmax", and the predictor's
+// probabilities are the softmax of the engine's logits.
+TEST(Trainer, SoftmaxAcrossCandidatesLearnsForAnyObjectCount) {
+  auto trials = intentguide::testing_support::simulatedTrials("training", "expert", 8, 9);
+  for (auto& t : intentguide::testing_support::simulatedTrials("objects3", "expert", 6, 10)) trials.push_back(std::move(t));
+  training::DatasetConfig dc;
+  dc.window = 20;
+  dc.stride = 6;
+  const training::Dataset d = training::buildDataset(trials, dc);
+  double uniform = 0;  // the loss of the uniform guess: mean ln N over the validation groups
+  for (std::size_t g = 0; g < d.validation.groups.size(); ++g)
+    uniform += std::log(static_cast<double>(d.validation.groupSize(g)));
+  uniform /= static_cast<double>(d.validation.groups.size());
+  training::TrainConfig tc;
+  tc.epochs = 8;
+  tc.learning_rate = 3e-3;
+  tc.lstm1 = 24;
+  tc.lstm2 = 12;
+  tc.dense = 8;
+  tc.progress = false;
+  tc.objective = training::Objective::Softmax;
+  training::TrainReport r1, r2;
+  const IntentModel a = training::train(d, dc, tc, &r1);
+  const IntentModel b = training::train(d, dc, tc, &r2);
+  EXPECT_EQ(serialiseModel(a), serialiseModel(b)) << "same seed, same model";
+  EXPECT_LT(r1.best_val_loss, 0.85 * uniform) << "uniform guess " << uniform;
+  EXPECT_GT(r1.best_val_accuracy, 0.5);
+  EXPECT_EQ(a.scores, IntentModel::Scores::Softmax);
+  EXPECT_EQ(std::get<DenseLayer>(a.network->layers().back()).activation, Activation::Linear);
+  EXPECT_NE(serialiseModel(a).find("\"scores\":\"softmax\""), std::string::npos);
+  EXPECT_EQ(parseModel(serialiseModel(a), "mem").scores, IntentModel::Scores::Softmax);
+  // Predictor = softmax over the engine's logits of the same window.
+  LstmPredictor p(a, 4);
+  const auto unseen = intentguide::testing_support::simulatedTrials("training", "expert", 6, 77);
+  const MethodScore ms = evaluateMethod(p, unseen, {100.0, 20, {}});
+  EXPECT_GT(ms.tpr_pooled, 0.4) << "4 objects: chance 0.25";
+  p.reset(3);
+  std::vector<Eigen::Vector3d> objects{{0.5, -0.2, 0.05}, {0.5, 0.0, 0.05}, {0.5, 0.2, 0.05}};
+  double probs[3];
+  bool ready = false;
+  for (int i = 0; i < 25; ++i) {
+    Sample smp;
+    smp.t = 0.01 * i;
+    smp.ee = Eigen::Vector3d(0.2 + 0.004 * i, 0.05, 0.3);
+    smp.objects = objects.data();
+    smp.count = 3;
+    ready = p.update(smp, probs);
+  }
+  ASSERT_TRUE(ready);
+  EXPECT_NEAR(probs[0] + probs[1] + probs[2], 1.0, 1e-9);
+  EXPECT_GT(std::abs(probs[0] - probs[2]), 1e-4) << "not the uniform fallback";
+}
+
+TEST(Trainer, StreamingSoftmaxLearnsAcrossEachTrialsObjects) {
+  auto trials = intentguide::testing_support::simulatedTrials("training", "expert", 10, 9);
+  for (auto& t : intentguide::testing_support::simulatedTrials("objects3", "expert", 4, 10)) trials.push_back(std::move(t));
+  training::DatasetConfig dc;
+  dc.window = 20;
+  const training::SequenceDataset d = training::buildSequenceDataset(trials, dc);
+  training::TrainConfig tc;
+  tc.epochs = 6;
+  tc.learning_rate = 3e-3;
+  tc.lstm1 = 24;
+  tc.lstm2 = 12;
+  tc.dense = 8;
+  tc.tbptt = 40;
+  tc.stream_batch = 8;
+  tc.progress = false;
+  tc.objective = training::Objective::Softmax;
+  training::TrainReport r;
+  const IntentModel a = training::trainStreaming(d, dc, tc, &r);
+  EXPECT_TRUE(a.streaming);
+  EXPECT_EQ(a.scores, IntentModel::Scores::Softmax);
+  EXPECT_LT(r.best_val_loss, 0.85 * std::log(4.0));  // at most ln 4 for the uniform guess
+  LstmPredictor p(a, 4);
+  const MethodScore ms =
+      evaluateMethod(p, intentguide::testing_support::simulatedTrials("training", "expert", 6, 77), {100.0, 20, {}});
+  EXPECT_GT(ms.tpr_pooled, 0.4) << "4 objects: chance 0.25";
+}

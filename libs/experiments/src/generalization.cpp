@@ -1,7 +1,8 @@
 // experiment generalization: leave-one-family-out over operator families (sim/families.hpp
 // and our UR5 simulator), every method, under randomised sensor conditions. The fusion
 // method's parameters are selected on the training families of each fold only; the LSTMs are
-// the shipped models (trained on our simulator alone).
+// the shipped models, and with --train-lstm also LSTMs trained per fold on the training
+// families (both objectives), so that a learned model meets the same held-out test.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -20,6 +21,9 @@
 #include "intentguide/intent/methods.hpp"
 #include "intentguide/report/svg_plot.hpp"
 #include "intentguide/sim/families.hpp"
+#ifdef INTENTGUIDE_HAVE_TORCH
+#include "intentguide/training/trainer.hpp"
+#endif
 
 namespace intentguide::experiments {
 namespace fs = std::filesystem;
@@ -124,7 +128,44 @@ intent::FusionConfig selectFusion(const std::vector<const std::vector<Trial>*>& 
 struct Family {
   std::string name;
   std::vector<Trial> train, mixed, static4;
+  std::vector<Trial> lstm_train;  ///< --train-lstm: the LSTMs' training trials
 };
+
+// A fold's LSTM pair: the EE-axis model for trials with orientation, the heading model without.
+struct ModelPair {
+  std::unique_ptr<intent::IntentModel> ee, heading;
+  [[nodiscard]] const intent::IntentModel& pick(bool orientation) const { return orientation ? *ee : *heading; }
+};
+
+#ifdef INTENTGUIDE_HAVE_TORCH
+// Both LSTMs trained on the training families' trials (the shipped recipe: window 40, stride 4,
+// seeded), with `objective`.
+ModelPair trainFoldModels(const std::vector<const std::vector<Trial>*>& train, training::Objective objective,
+                          const ExperimentOptions& o) {
+  std::vector<Trial> all, oriented;
+  for (const auto* suite : train)
+    for (const auto& t : *suite) {
+      all.push_back(t);
+      if (t.has_orientation) oriented.push_back(t);
+    }
+  ModelPair pair;
+  for (const bool ee : {true, false}) {
+    training::DatasetConfig dc;
+    dc.window = 40;
+    dc.stride = 4;
+    dc.seed = o.seed;
+    dc.mode = ee ? features::FeatureMode::EeAxis : features::FeatureMode::Heading;
+    training::TrainConfig tc;
+    tc.epochs = o.epochs;
+    tc.seed = o.seed;
+    tc.objective = objective;
+    tc.progress = o.progress;
+    auto m = std::make_unique<intent::IntentModel>(training::train(training::buildDataset(ee ? oriented : all, dc), dc, tc));
+    (ee ? pair.ee : pair.heading) = std::move(m);
+  }
+  return pair;
+}
+#endif
 
 }  // namespace
 
@@ -140,7 +181,7 @@ int runGeneralization(const ExperimentOptions& o) {
   ProgressBar gen("generate", sim::allFamilies().size() + 1, "families", o.progress);
   std::uint64_t seed = o.seed * 7777 + 1;
   for (sim::Family f : sim::allFamilies()) {
-    Family fam{sim::toString(f), {}, {}, {}};
+    Family fam{sim::toString(f), {}, {}, {}, {}};
     sim::FamilyTrialOptions mixed;
     mixed.family = f;
     fam.train = sim::generateFamilySuite(mixed, n_train, seed++);
@@ -154,7 +195,7 @@ int runGeneralization(const ExperimentOptions& o) {
     gen.tick();
   }
   {
-    Family ours{"ur5sim", {}, {}, {}};
+    Family ours{"ur5sim", {}, {}, {}, {}};
     for (const std::string profile : {"expert", "novice"}) {
       auto add = [&](std::vector<Trial>& to, const std::string& scene, int count) {
         auto t = simulateSuite(scene, profile, count, seed++, "", true);
@@ -169,9 +210,28 @@ int runGeneralization(const ExperimentOptions& o) {
     gen.tick();
   }
   gen.finish();
+  if (o.train_lstm) {
+#ifndef INTENTGUIDE_HAVE_TORCH
+    throw InputError("", 0, "--train-lstm", "this build has no LibTorch (configure with -DINTENTGUIDE_WITH_TORCH=ON)", "option");
+#endif
+    std::uint64_t lstm_seed = o.seed * 7777 + 5000;
+    for (auto& fam : families) {
+      if (fam.name == "ur5sim") {
+        for (const std::string profile : {"expert", "novice"})
+          for (const std::string scene : {"random", "objects3", "objects7", "dynamic"}) {
+            auto t = simulateSuite(scene, profile, std::max(1, o.train_trials / 8), lstm_seed++, "", true);
+            fam.lstm_train.insert(fam.lstm_train.end(), std::make_move_iterator(t.begin()), std::make_move_iterator(t.end()));
+          }
+      } else {
+        sim::FamilyTrialOptions f;
+        f.family = sim::familyFromString(fam.name);
+        fam.lstm_train = sim::generateFamilySuite(f, o.train_trials, lstm_seed++);
+      }
+    }
+  }
   // Resampled once to the model rate (what evaluation would do for every method and grid point).
   for (auto& f : families)
-    for (auto* suite : {&f.train, &f.mixed, &f.static4})
+    for (auto* suite : {&f.train, &f.mixed, &f.static4, &f.lstm_train})
       for (auto& t : *suite) t = resampleTrial(t, 100.0);
 
   const bool have_models = fs::exists(fs::path(intent::shippedModel(true))) && fs::exists(fs::path(intent::shippedModel(false)));
@@ -192,14 +252,22 @@ int runGeneralization(const ExperimentOptions& o) {
       "# Generalization: leave one operator family out\n\n"
       "Seed {}. Each fold holds one family out: `fusion`'s parameters are selected (grid of {} points, objective pooled "
       "TPR − 0.01 · switches/trial) on the other families' training trials only, then every method is scored on the "
-      "held-out family's trials. The LSTMs are the shipped models, trained on our UR5 simulator only (EE-axis model for "
-      "trials with orientation, heading model without). Sensor conditions are randomised per trial "
+      "held-out family's trials. `lstm` and `lstm+filter` are the shipped models (EE-axis model for trials with "
+      "orientation, heading model without).{} Sensor conditions are randomised per trial "
       "(`randomSensorConditions`: 20–200 Hz, 0.5–3 mm noise with drift, 1–5° orientation noise, jitter, drops, "
       "perception noise and flicker, 30 % position only). `mixed`: 3–7 objects, 20 % changes of mind, 20 % moving "
       "objects; `static4`: 4 static objects, no change of mind. Scored with the runtime's goal estimator (cap {:g}, "
       "hysteresis {:g}), from the first full 40-sample window on. `angle` is scored on trials with orientation only. "
       "steady switches = switches per trial on trials without a change of mind.\n\n",
-      o.seed, fusionGrid().size(), intent::kRuntimeGoalEstimate.cap, intent::kRuntimeGoalEstimate.hysteresis);
+      o.seed, fusionGrid().size(),
+      o.train_lstm ? fmt::format(
+                         " `lstm-dr` (independent sigmoids, binary cross-entropy) and `lstm-softmax` (one logit per object, "
+                         "cross-entropy across the candidates; `+filter`: the goal filter on top) are trained in each fold on "
+                         "the other families only ({} trials per family, both feature modes, window 40, stride 4, at most {} "
+                         "epochs, seed {}): domain randomisation over every family and sensor condition but the held-out one.",
+                         o.train_trials, o.epochs, o.seed)
+                   : std::string(),
+      intent::kRuntimeGoalEstimate.cap, intent::kRuntimeGoalEstimate.hysteresis);
   std::map<std::string, std::map<std::string, double>> tpr_table;  // suite -> method -> TPR
   std::vector<std::string> suite_order;
   std::vector<std::string> method_order;
@@ -210,6 +278,16 @@ int runGeneralization(const ExperimentOptions& o) {
     for (std::size_t j = 0; j < families.size(); ++j)
       if (j != held) train.push_back(&families[j].train);
     const intent::FusionConfig chosen = selectFusion(train);
+    ModelPair dr, softmax;  // --train-lstm: trained on this fold's training families
+#ifdef INTENTGUIDE_HAVE_TORCH
+    if (o.train_lstm) {
+      std::vector<const std::vector<Trial>*> lstm_train;
+      for (std::size_t j = 0; j < families.size(); ++j)
+        if (j != held) lstm_train.push_back(&families[j].lstm_train);
+      dr = trainFoldModels(lstm_train, training::Objective::Independent, o);
+      softmax = trainFoldModels(lstm_train, training::Objective::Softmax, o);
+    }
+#endif
     nlohmann::ordered_json fold{{"held_out", families[held].name}, {"fusion_selected", describe(chosen)}};
     fold["suites"] = nlohmann::ordered_json::array();
     md += fmt::format("## held out: {}\n\nfusion selected on the others: {}\n\n", families[held].name, describe(chosen));
@@ -224,6 +302,17 @@ int runGeneralization(const ExperimentOptions& o) {
       if (have_models) {
         rows.emplace_back("lstm", score(lstm, *trials));
         rows.emplace_back("lstm+filter", score([&](bool o2) { return intent::makeGoalFilter(lstm(o2), {}, kMax); }, *trials));
+      }
+      if (dr.ee) {
+        auto make = [&](const ModelPair& pair) {
+          return [&pair, kMax](bool o2) -> std::unique_ptr<intent::Predictor> {
+            return std::make_unique<intent::LstmPredictor>(pair.pick(o2), kMax);
+          };
+        };
+        rows.emplace_back("lstm-dr", score(make(dr), *trials));
+        rows.emplace_back("lstm-softmax", score(make(softmax), *trials));
+        rows.emplace_back("lstm-softmax+filter",
+                          score([&](bool o2) { return intent::makeGoalFilter(make(softmax)(o2), {}, kMax); }, *trials));
       }
       rows.emplace_back("bayes", score([](bool) { return intent::makeBayes(); }, *trials));
       rows.emplace_back("hmm", score([](bool) { return intent::makeHmm(); }, *trials));

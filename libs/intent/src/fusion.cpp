@@ -128,6 +128,7 @@ class Fusion final : public Predictor {
     else
       axis_ = (axis_ + dt / (c_.axis_tau + dt) * (raw_axis - axis_)).normalized();
     const Eigen::Vector3d& axis = axis_;
+    if (s.has_rotation && c_.kappa_axis_per_s > 0 && dt > 0) axisEvidence(axis, s, c_.kappa_axis_per_s * dt);
     if (len >= c_.step) {
       leak(c_.hazard_per_m * len);
       const bool use_axis = s.has_rotation && c_.kappa_axis > 0;
@@ -187,6 +188,23 @@ class Fusion final : public Predictor {
   }
 
  private:
+  // The wrist's evidence alone, concentration `kappa`: the informative hypothesis gains
+  // kappa·cos_k − ln Σ exp(kappa·cos), the uninformative one −ln n (the axis uniform over goals).
+  void axisEvidence(const Eigen::Vector3d& axis, const Sample& s, double kappa) noexcept {
+    double mx = -1e300;
+    for (int k = 0; k < n_; ++k) {
+      axis_cos_[static_cast<std::size_t>(k)] = cosTo(axis, s.objects[k] - filtered_);
+      mx = std::max(mx, kappa * axis_cos_[static_cast<std::size_t>(k)]);
+    }
+    double sum = 0;
+    for (int k = 0; k < n_; ++k) sum += std::exp(kappa * axis_cos_[static_cast<std::size_t>(k)] - mx);
+    const double ln_z = mx + std::log(sum), ln_n = std::log(static_cast<double>(n_));
+    for (int k = 0; k < n_; ++k) {
+      uninformativeAt(k) -= ln_n;
+      informativeAt(k) += kappa * axis_cos_[static_cast<std::size_t>(k)] - ln_z;
+    }
+    normalise();
+  }
   // log P(goal k, wrist uninformative) and log P(goal k, wrist informative).
   double& uninformativeAt(int k) noexcept { return belief_[static_cast<std::size_t>(k)]; }
   double& informativeAt(int k) noexcept { return belief_[static_cast<std::size_t>(n_) + static_cast<std::size_t>(k)]; }

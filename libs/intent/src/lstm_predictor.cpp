@@ -1,5 +1,7 @@
 #include "intentguide/intent/lstm_predictor.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace intentguide::intent {
@@ -55,6 +57,14 @@ bool LstmPredictor::update(const Sample& s, double* probs) noexcept {
   if (status != EngineStatus::Ok || (model_.streaming && ++seen_ < model_.window)) {
     uniform();
     return false;
+  }
+  if (model_.scores == IntentModel::Scores::Softmax) {  // logits → softmax across the candidates
+    float mx = scores_[0];
+    for (int k = 1; k < n_; ++k) mx = std::max(mx, scores_[static_cast<std::size_t>(k)]);
+    double z = 0;
+    for (int k = 0; k < n_; ++k) z += (probs[k] = std::exp(static_cast<double>(scores_[static_cast<std::size_t>(k)] - mx)));
+    for (int k = 0; k < n_; ++k) probs[k] /= z;
+    return true;
   }
   double sum = 0;
   for (int k = 0; k < n_; ++k) sum += std::max(static_cast<double>(scores_[static_cast<std::size_t>(k)]), 1e-9);

@@ -68,6 +68,7 @@ std::string serialiseModel(const IntentModel& m) {
   j["architecture"] = arch;
   j["window"] = m.window;
   if (m.streaming) j["streaming"] = true;
+  if (m.scores == IntentModel::Scores::Softmax) j["scores"] = "softmax";
   j["rate_hz"] = m.rate;
   j["feature_mode"] = features::toString(m.feature_mode);
   j["normalisation"] = {{"mean", {m.mean[0], m.mean[1]}}, {"std", {m.stddev[0], m.stddev[1]}}};
@@ -100,7 +101,8 @@ IntentModel parseModel(const std::string& bytes, const std::string& source) {
   auto fail = [&](const std::string& key, const std::string& msg) { return InputError(source, 2, key, msg, "key"); };
   if (!j.is_object()) throw fail("", "header is not a JSON object");
   static const std::set<std::string> known{"format",       "version",       "architecture", "window",  "rate_hz",
-                                           "feature_mode", "normalisation", "provenance",   "payload", "streaming"};
+                                           "feature_mode", "normalisation", "provenance",   "payload", "streaming",
+                                           "scores"};
   for (const auto& [k, v] : j.items())
     if (!known.count(k)) throw fail(k, "unknown key");
   try {
@@ -163,6 +165,9 @@ IntentModel parseModel(const std::string& bytes, const std::string& source) {
     m.network = std::make_shared<const Network>(arch.at("input").get<int>(), std::move(layers));
     m.window = j.at("window").get<int>();
     m.streaming = j.value("streaming", false);
+    const std::string scores = j.value("scores", std::string("independent"));
+    if (scores != "independent" && scores != "softmax") throw fail("scores", "must be \"independent\" or \"softmax\"");
+    m.scores = scores == "softmax" ? IntentModel::Scores::Softmax : IntentModel::Scores::Independent;
     if (m.window < 1 || m.window > 100000) throw fail("window", "must be in [1, 100000]");
     m.rate = j.at("rate_hz").get<double>();
     if (!(m.rate > 0.0) || !std::isfinite(m.rate)) throw fail("rate_hz", "must be positive");

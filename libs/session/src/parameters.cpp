@@ -109,6 +109,8 @@ std::vector<Parameter> makeTable() {
                      fusion(&intent::FusionConfig::score_tau)));
   t.push_back(number("intent.fusion.kappa_axis_per_m", "1/m", 0.0, 1e4, "EE axis concentration of an informative wrist",
                      fusion(&intent::FusionConfig::kappa_axis)));
+  t.push_back(number("intent.fusion.kappa_axis_per_s", "1/s", 0.0, 1e4, "the same EE axis evidence accrued with time",
+                     fusion(&intent::FusionConfig::kappa_axis_per_s)));
   t.push_back(number("intent.fusion.axis_prior", "", 0.0, 1.0, "prior that the wrist points at the goal",
                      fusion(&intent::FusionConfig::axis_prior)));
   t.push_back(number("intent.fusion.w_axis", "", 0.0, 100.0, "EE axis in the score, times P(informative)^3",

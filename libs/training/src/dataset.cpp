@@ -69,6 +69,7 @@ void appendSequences(const Trial& raw, const DatasetConfig& c, Sequences& out) {
   const Trial t = resampleTrial(raw, c.rate);
   const std::vector<float> feats = trialFeatures(raw, t, c);
   const int n = t.num_objects;
+  out.trials.push_back(out.count());
   for (int k = 0; k < n; ++k) {
     out.offset.push_back(out.y.size());
     out.length.push_back(t.rows());
@@ -103,6 +104,7 @@ void appendWindows(const Trial& raw, const DatasetConfig& c, Windows& out) {
   out.window = w;
   for (std::size_t r = static_cast<std::size_t>(w - 1); r < t.rows(); r += static_cast<std::size_t>(c.stride)) {
     if (t.goal[r] < 0) continue;
+    out.groups.push_back(out.count());
     for (int k = 0; k < n; ++k) {
       for (int s = 0; s < w; ++s) {
         const float* f =

@@ -83,10 +83,63 @@ DenseLayer exportDense(torch::nn::Linear& m, Activation a) {
   return d;
 }
 
-intent::Network exportNetwork(Net& net, bool streaming = false) {
+// The head is a sigmoid (independent objective) or the bare logit (softmax across the objects).
+intent::Network exportNetwork(Net& net, bool streaming, Objective objective) {
   return intent::Network(static_cast<int>(net->l1->named_parameters()["weight_ih_l0"].size(1)),
                          {exportLstm(net->l1, true), exportLstm(net->l2, streaming), exportDense(net->f1, Activation::Tanh),
-                          exportDense(net->f2, Activation::Sigmoid)});
+                          exportDense(net->f2, objective == Objective::Softmax ? Activation::Linear : Activation::Sigmoid)});
+}
+
+// Cross-entropy across the candidates: `logits` [W] (or [W][L]) of flat rows, `index` [G][Nmax]
+// naming each group's rows (pad: row W, a logit of −1e9), `target` [G] (or [G][L]) the goal's
+// position in its group, kIgnore where unlabelled. Returns the summed loss and the number of
+// labelled targets ranked first.
+constexpr std::int64_t kIgnore = -100;
+std::pair<torch::Tensor, double> groupCrossEntropy(const torch::Tensor& logits, const torch::Tensor& index,
+                                                   const torch::Tensor& target) {
+  auto pad_shape = logits.sizes().vec();
+  pad_shape[0] = 1;
+  const torch::Tensor rows = torch::cat({logits, torch::full(pad_shape, -1e9)}, 0);
+  auto shape = logits.sizes().vec();
+  shape[0] = index.size(1);
+  shape.insert(shape.begin(), index.size(0));
+  const torch::Tensor grouped = rows.index_select(0, index.flatten()).view(shape);  // [G][Nmax](...)
+  const torch::Tensor loss = torch::nn::functional::cross_entropy(
+      grouped, target, torch::nn::functional::CrossEntropyFuncOptions().ignore_index(kIgnore).reduction(torch::kSum));
+  const double correct =
+      (grouped.argmax(1).eq(target).logical_and(target.ne(kIgnore))).sum().item<double>();
+  return {loss, correct};
+}
+
+// Groups [from, from + count) of `order` as one batch: their windows normalised, x [W][window][2],
+// the index [G][Nmax] and target [G] of groupCrossEntropy.
+struct GroupBatch {
+  torch::Tensor x, index, target;
+};
+GroupBatch groupBatch(const Windows& w, const std::vector<std::size_t>& order, std::size_t from, std::size_t count,
+                      const torch::Tensor& mean, const torch::Tensor& sd) {
+  std::size_t windows = 0, widest = 0;
+  for (std::size_t g = from; g < from + count; ++g) {
+    windows += w.groupSize(order[g]);
+    widest = std::max(widest, w.groupSize(order[g]));
+  }
+  const auto W = static_cast<std::int64_t>(windows), G = static_cast<std::int64_t>(count);
+  const auto per = static_cast<std::size_t>(w.window) * 2;
+  std::vector<float> x(windows * per);
+  torch::Tensor index = torch::full({G, static_cast<std::int64_t>(widest)}, W, torch::kInt64);
+  torch::Tensor target = torch::full({G}, kIgnore, torch::kInt64);
+  auto ix = index.accessor<std::int64_t, 2>();
+  auto tg = target.accessor<std::int64_t, 1>();
+  std::size_t row = 0;
+  for (std::int64_t g = 0; g < G; ++g) {
+    const std::size_t group = order[from + static_cast<std::size_t>(g)], first = w.groups[group];
+    for (std::size_t j = 0; j < w.groupSize(group); ++j, ++row) {
+      std::copy_n(w.x.data() + (first + j) * per, per, x.data() + row * per);
+      ix[g][static_cast<std::int64_t>(j)] = static_cast<std::int64_t>(row);
+      if (w.y[first + j] > 0.5f) tg[g] = static_cast<std::int64_t>(j);
+    }
+  }
+  return {torch::from_blob(x.data(), {W, w.window, 2}).sub(mean).div(sd), index, target};
 }
 
 void loadLstm(torch::nn::LSTM& m, const LstmLayer& l) {
@@ -147,6 +200,24 @@ std::pair<double, double> evaluate(Net& net, const Windows& w, const torch::Tens
     correct += (logits.gt(0).to(torch::kFloat32) == y).sum().item<double>();
   }
   return {loss / static_cast<double>(n), correct / static_cast<double>(n)};
+}
+
+// Mean cross-entropy across the candidates and the share of groups whose goal ranks first, eval mode.
+std::pair<double, double> evaluateGroups(Net& net, const Windows& w, const torch::Tensor& mean, const torch::Tensor& sd) {
+  torch::NoGradGuard ng;
+  net->eval();
+  std::vector<std::size_t> order(w.groups.size());
+  std::iota(order.begin(), order.end(), 0);
+  double loss = 0, correct = 0;
+  for (std::size_t i = 0; i < order.size(); i += 128) {
+    const std::size_t count = std::min<std::size_t>(128, order.size() - i);
+    const GroupBatch b = groupBatch(w, order, i, count, mean, sd);
+    const auto [l, c] = groupCrossEntropy(net->forward(b.x), b.index, b.target);
+    loss += l.item<double>();
+    correct += c;
+  }
+  const auto n = static_cast<double>(std::max<std::size_t>(order.size(), 1));
+  return {loss / n, correct / n};
 }
 
 // Best-validation checkpoint and early stopping, shared by both trainers.
@@ -223,6 +294,63 @@ SeqBatch seqBatch(const Sequences& s, const std::vector<std::size_t>& ids, std::
   return b;
 }
 
+// The sequences of trials [from, from + count) of `order`, in trial order (for the softmax objective).
+std::vector<std::size_t> trialSequences(const Sequences& s, const std::vector<std::size_t>& order, std::size_t from,
+                                        std::size_t count) {
+  std::vector<std::size_t> ids;
+  for (std::size_t g = from; g < from + count; ++g)
+    for (std::size_t j = 0; j < s.trialSize(order[g]); ++j) ids.push_back(s.trials[order[g]] + j);
+  return ids;
+}
+
+// groupCrossEntropy's index [T][Nmax] over the batch rows of those trials, and the per-step
+// target [T][L]: the goal's position where its row is labelled (mask), else kIgnore.
+std::pair<torch::Tensor, torch::Tensor> trialTargets(const Sequences& s, const std::vector<std::size_t>& order,
+                                                     std::size_t from, std::size_t count, const SeqBatch& b) {
+  std::size_t widest = 0;
+  for (std::size_t g = from; g < from + count; ++g) widest = std::max(widest, s.trialSize(order[g]));
+  const auto T = static_cast<std::int64_t>(count);
+  torch::Tensor index = torch::full({T, static_cast<std::int64_t>(widest)}, b.x.size(0), torch::kInt64);
+  torch::Tensor target = torch::full({T, b.steps}, kIgnore, torch::kInt64);
+  auto ix = index.accessor<std::int64_t, 2>();
+  auto tg = target.accessor<std::int64_t, 2>();
+  auto y = b.y.accessor<float, 2>();
+  auto m = b.mask.accessor<float, 2>();
+  std::int64_t row = 0;
+  for (std::int64_t g = 0; g < T; ++g) {
+    const auto n = static_cast<std::int64_t>(s.trialSize(order[from + static_cast<std::size_t>(g)]));
+    for (std::int64_t j = 0; j < n; ++j, ++row) {
+      ix[g][j] = row;
+      for (std::int64_t t = 0; t < b.steps; ++t)
+        if (m[row][t] > 0 && y[row][t] > 0.5f) tg[g][t] = j;
+    }
+  }
+  return {index, target};
+}
+
+// Streaming, softmax objective: mean cross-entropy across each trial's objects per labelled
+// step, and the share of those steps whose goal ranks first, eval mode.
+std::pair<double, double> evaluateTrialGroups(Net& net, const Sequences& s, const std::array<float, 2>& mean,
+                                              const std::array<float, 2>& sd, std::int64_t first) {
+  torch::NoGradGuard ng;
+  net->eval();
+  std::vector<std::size_t> order(s.trials.size());
+  std::iota(order.begin(), order.end(), 0);
+  double loss = 0, correct = 0, n = 0;
+  for (std::size_t i = 0; i < order.size(); i += 16) {
+    const std::size_t count = std::min<std::size_t>(16, order.size() - i);
+    const std::vector<std::size_t> ids = trialSequences(s, order, i, count);
+    const SeqBatch b = seqBatch(s, ids, 0, ids.size(), mean, sd, first);
+    const auto [index, target] = trialTargets(s, order, i, count, b);
+    torch::optional<NetImpl::State> s1, s2;
+    const auto [l, c] = groupCrossEntropy(net->forwardSteps(b.x, s1, s2), index, target);
+    loss += l.item<double>();
+    correct += c;
+    n += target.ne(kIgnore).sum().item<double>();
+  }
+  return {loss / std::max(n, 1.0), correct / std::max(n, 1.0)};
+}
+
 // Masked mean BCE and accuracy of the streaming network over whole sequences, eval mode.
 std::pair<double, double> evaluateSequences(Net& net, const Sequences& s, const std::array<float, 2>& mean,
                                             const std::array<float, 2>& sd, std::int64_t first) {
@@ -251,7 +379,9 @@ intent::IntentModel trainStreaming(const SequenceDataset& data, const DatasetCon
   const auto t0 = std::chrono::steady_clock::now();
   Net net(2, c.lstm1, c.lstm2, c.dense, c.dropout);
   torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(c.learning_rate));
-  std::vector<std::size_t> order(data.train.count());
+  const bool softmax = c.objective == Objective::Softmax;
+  // Independent: batches of object sequences; softmax: of whole trials (all their objects).
+  std::vector<std::size_t> order(softmax ? data.train.trials.size() : data.train.count());
   std::iota(order.begin(), order.end(), 0);
   Rng rng(c.seed ^ 0x73747265616dULL);
   const std::int64_t warmup = dc.window - 1;
@@ -259,30 +389,52 @@ intent::IntentModel trainStreaming(const SequenceDataset& data, const DatasetCon
   TrainReport& rep = keeper.rep;
   std::optional<intent::Network>& best = keeper.best;
   ProgressBar bar("train (streaming)", static_cast<std::size_t>(c.epochs), "epochs", c.progress);
+  const auto per_batch = static_cast<std::size_t>(c.stream_batch);
   for (int epoch = 1; epoch <= c.epochs; ++epoch) {
     net->train();
     for (std::size_t i = order.size() - 1; i > 0; --i)
       std::swap(order[i], order[static_cast<std::size_t>(rng.index(static_cast<int>(i + 1)))]);
     double total = 0, labelled = 0;
-    for (std::size_t i = 0; i < order.size(); i += static_cast<std::size_t>(c.stream_batch)) {
-      const SeqBatch b =
-          seqBatch(data.train, order, i, std::min<std::size_t>(static_cast<std::size_t>(c.stream_batch), order.size() - i),
-                   data.mean, data.stddev, warmup);
+    for (std::size_t i = 0; i < order.size();) {
+      std::size_t count = 0;
+      SeqBatch b;
+      torch::Tensor index, target;
+      if (softmax) {  // trials until the batch holds stream_batch sequences
+        std::size_t rows = 0;
+        while (i + count < order.size() && (count == 0 || rows + data.train.trialSize(order[i + count]) <= per_batch))
+          rows += data.train.trialSize(order[i + count++]);
+        const std::vector<std::size_t> ids = trialSequences(data.train, order, i, count);
+        b = seqBatch(data.train, ids, 0, ids.size(), data.mean, data.stddev, warmup);
+        std::tie(index, target) = trialTargets(data.train, order, i, count, b);
+      } else {
+        count = std::min(per_batch, order.size() - i);
+        b = seqBatch(data.train, order, i, count, data.mean, data.stddev, warmup);
+      }
+      i += count;
       torch::optional<NetImpl::State> s1, s2;
       for (std::int64_t t = 0; t < b.steps; t += c.tbptt) {
         const std::int64_t len = std::min<std::int64_t>(c.tbptt, b.steps - t);
-        const auto m = b.mask.narrow(1, t, len);
-        const double count = m.sum().item<double>();
         const auto logits = net->forwardSteps(b.x.narrow(1, t, len), s1, s2);
-        if (count > 0) {
-          auto loss =
-              (torch::binary_cross_entropy_with_logits(logits, b.y.narrow(1, t, len), {}, {}, torch::Reduction::None) * m).sum() /
-              count;
+        torch::Tensor loss;
+        double n = 0;
+        if (softmax) {
+          const auto tg = target.narrow(1, t, len);
+          n = tg.ne(kIgnore).sum().item<double>();
+          if (n > 0) loss = groupCrossEntropy(logits, index, tg).first / n;
+        } else {
+          const auto m = b.mask.narrow(1, t, len);
+          n = m.sum().item<double>();
+          if (n > 0)
+            loss =
+                (torch::binary_cross_entropy_with_logits(logits, b.y.narrow(1, t, len), {}, {}, torch::Reduction::None) * m).sum() /
+                n;
+        }
+        if (n > 0) {
           opt.zero_grad();
           loss.backward();
           opt.step();
-          total += loss.item<double>() * count;
-          labelled += count;
+          total += loss.item<double>() * n;
+          labelled += n;
         }
         // The state goes on to the next chunk; its gradient does not (truncated BPTT).
         s1 = NetImpl::State{std::get<0>(*s1).detach(), std::get<1>(*s1).detach()};
@@ -290,9 +442,10 @@ intent::IntentModel trainStreaming(const SequenceDataset& data, const DatasetCon
       }
     }
     const double train_loss = total / std::max(labelled, 1.0);
-    const auto [val_loss, val_acc] = evaluateSequences(net, data.validation, data.mean, data.stddev, warmup);
+    const auto [val_loss, val_acc] = softmax ? evaluateTrialGroups(net, data.validation, data.mean, data.stddev, warmup)
+                                             : evaluateSequences(net, data.validation, data.mean, data.stddev, warmup);
     if (keeper.epoch(
-            epoch, train_loss, val_loss, val_acc, [&] { return exportNetwork(net, true); }, bar, c.patience))
+            epoch, train_loss, val_loss, val_acc, [&] { return exportNetwork(net, true, c.objective); }, bar, c.patience))
       break;
   }
   bar.finish();
@@ -305,6 +458,8 @@ intent::IntentModel trainStreaming(const SequenceDataset& data, const DatasetCon
                                     {"validation_trials", fmt::format("{}", data.validation_trials.size())},
                                     {"train_sequences", fmt::format("{}", data.train.count())}});
   m.streaming = true;
+  if (c.objective == Objective::Softmax) m.scores = intent::IntentModel::Scores::Softmax;
+  m.provenance.emplace_back("objective", c.objective == Objective::Softmax ? "softmax" : "independent");
   if (report) *report = rep;
   return m;
 }
@@ -324,35 +479,59 @@ intent::IntentModel train(const Dataset& data, const DatasetConfig& dc, const Tr
   Rng rng(c.seed ^ 0x7472616eULL);
   std::vector<float> bx(static_cast<std::size_t>(c.batch) * static_cast<std::size_t>(w) * 2),
       by(static_cast<std::size_t>(c.batch));
+  const bool softmax = c.objective == Objective::Softmax;
+  std::vector<std::size_t> groups(data.train.groups.size());  // softmax: batches of whole groups
+  std::iota(groups.begin(), groups.end(), 0);
   Checkpoint keeper;
   TrainReport& rep = keeper.rep;
   std::optional<intent::Network>& best = keeper.best;
   ProgressBar bar("train", static_cast<std::size_t>(c.epochs), "epochs", c.progress);
   for (int epoch = 1; epoch <= c.epochs; ++epoch) {
     net->train();
-    for (std::size_t i = order.size() - 1; i > 0; --i)
-      std::swap(order[i], order[static_cast<std::size_t>(rng.index(static_cast<int>(i + 1)))]);
     double total = 0;
-    for (std::int64_t i = 0; i < n; i += c.batch) {
-      const std::int64_t b = std::min<std::int64_t>(c.batch, n - i);
-      for (std::int64_t j = 0; j < b; ++j) {
-        const auto src = static_cast<std::size_t>(order[static_cast<std::size_t>(i + j)]);
-        std::copy_n(data.train.x.data() + src * static_cast<std::size_t>(w) * 2, static_cast<std::size_t>(w) * 2,
-                    bx.data() + static_cast<std::size_t>(j) * static_cast<std::size_t>(w) * 2);
-        by[static_cast<std::size_t>(j)] = data.train.y[src];
+    if (softmax) {
+      for (std::size_t i = groups.size() - 1; i > 0; --i)
+        std::swap(groups[i], groups[static_cast<std::size_t>(rng.index(static_cast<int>(i + 1)))]);
+      for (std::size_t i = 0; i < groups.size();) {
+        std::size_t count = 0, windows = 0;
+        while (i + count < groups.size() &&
+               (count == 0 || windows + data.train.groupSize(groups[i + count]) <= static_cast<std::size_t>(c.batch)))
+          windows += data.train.groupSize(groups[i + count++]);
+        const GroupBatch b = groupBatch(data.train, groups, i, count, mean, sd);
+        i += count;
+        opt.zero_grad();
+        auto loss = groupCrossEntropy(net->forward(b.x), b.index, b.target).first / static_cast<double>(count);
+        loss.backward();
+        opt.step();
+        total += loss.item<double>() * static_cast<double>(count);
       }
-      auto x = torch::from_blob(bx.data(), {b, w, 2}).sub(mean).div(sd);
-      auto y = torch::from_blob(by.data(), {b});
-      opt.zero_grad();
-      auto loss = torch::binary_cross_entropy_with_logits(net->forward(x), y);
-      loss.backward();
-      opt.step();
-      total += loss.item<double>() * static_cast<double>(b);
+      total /= static_cast<double>(std::max<std::size_t>(groups.size(), 1));  // mean per group
+    } else {
+      for (std::size_t i = order.size() - 1; i > 0; --i)
+        std::swap(order[i], order[static_cast<std::size_t>(rng.index(static_cast<int>(i + 1)))]);
+      for (std::int64_t i = 0; i < n; i += c.batch) {
+        const std::int64_t b = std::min<std::int64_t>(c.batch, n - i);
+        for (std::int64_t j = 0; j < b; ++j) {
+          const auto src = static_cast<std::size_t>(order[static_cast<std::size_t>(i + j)]);
+          std::copy_n(data.train.x.data() + src * static_cast<std::size_t>(w) * 2, static_cast<std::size_t>(w) * 2,
+                      bx.data() + static_cast<std::size_t>(j) * static_cast<std::size_t>(w) * 2);
+          by[static_cast<std::size_t>(j)] = data.train.y[src];
+        }
+        auto x = torch::from_blob(bx.data(), {b, w, 2}).sub(mean).div(sd);
+        auto y = torch::from_blob(by.data(), {b});
+        opt.zero_grad();
+        auto loss = torch::binary_cross_entropy_with_logits(net->forward(x), y);
+        loss.backward();
+        opt.step();
+        total += loss.item<double>() * static_cast<double>(b);
+      }
+      total /= static_cast<double>(n);  // mean per window
     }
-    const double train_loss = total / static_cast<double>(n);
-    const auto [val_loss, val_acc] = evaluate(net, data.validation, mean, sd, 1024);
+    const double train_loss = total;
+    const auto [val_loss, val_acc] =
+        softmax ? evaluateGroups(net, data.validation, mean, sd) : evaluate(net, data.validation, mean, sd, 1024);
     if (keeper.epoch(
-            epoch, train_loss, val_loss, val_acc, [&] { return exportNetwork(net); }, bar, c.patience))
+            epoch, train_loss, val_loss, val_acc, [&] { return exportNetwork(net, false, c.objective); }, bar, c.patience))
       break;
   }
   bar.finish();
@@ -363,6 +542,8 @@ intent::IntentModel train(const Dataset& data, const DatasetConfig& dc, const Tr
                                     {"train_trials", fmt::format("{}", data.train_trials.size())},
                                     {"validation_trials", fmt::format("{}", data.validation_trials.size())},
                                     {"train_windows", fmt::format("{}", data.train.count())}});
+  if (c.objective == Objective::Softmax) m.scores = intent::IntentModel::Scores::Softmax;
+  m.provenance.emplace_back("objective", c.objective == Objective::Softmax ? "softmax" : "independent");
   if (report) *report = rep;
   return m;
 }

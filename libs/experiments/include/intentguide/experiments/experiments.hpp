@@ -43,6 +43,8 @@ struct ExperimentOptions {
   int train_trials{32};                                ///< simulated training trials per scene and operator
   int epochs{12};                                      ///< maximum epochs per model
   bool reuse{false};                                   ///< reuse the models already in OUT
+  // experiment generalization only:
+  bool train_lstm{false};  ///< also train the LSTMs per fold on the training families (both objectives; `epochs`)
 };
 
 /// Completion time with and without guidance for expert and novice operators (thesis

@@ -23,6 +23,11 @@ struct IntentModel {
   std::shared_ptr<const Network> network;
   int window{40};         ///< samples per prediction window; streaming: warm-up samples before the first prediction
   bool streaming{false};  ///< true: per-sample network (state carried from sample to sample, one engine step each)
+  /// How the per-object outputs become P(goal): Independent, the network ends in a sigmoid per
+  /// object (trained with binary cross-entropy), normalised over the objects; Softmax, it ends
+  /// in a linear logit per object (trained with cross-entropy across the candidates), softmaxed
+  /// over the objects. File key "scores": "independent" (default) | "softmax".
+  enum class Scores { Independent, Softmax } scores{Scores::Independent};
   double rate{100.0};     ///< Hz the model was trained at
   features::FeatureMode feature_mode{features::FeatureMode::EeAxis};
   std::array<float, 2> mean{0.0f, 0.0f};  ///< per feature (distance m, angle rad)

@@ -112,6 +112,7 @@ struct FusionConfig {
   double axis_tau{0.1};       ///< s, causal low-pass of the EE axis (orientation noise)
   double score_tau{0.0};      ///< s, causal low-pass of the reported log-scores (steadier, later)
   double kappa_axis{50.0};    ///< 1/m of path: concentration of an informative wrist's axis on the goal
+  double kappa_axis_per_s{0.0};  ///< 1/s: the same evidence accrued with time (a wrist aimed while the hand hovers)
   double axis_prior{0.5};     ///< prior probability that the wrist points at the goal
   double w_axis{5.0};         ///< weight of cos(EE axis → k) in the reported score, times P(informative wrist)³
   double w_near{2.0};         ///< weight of −ln(d_k + near_m)

@@ -27,7 +27,14 @@ struct Windows {
   int window{0};
   std::vector<float> x;
   std::vector<float> y;  ///< labels 0/1
+  /// First window of each group: the windows of one sample instant, one per object in object
+  /// order, exactly one labelled 1 (what the softmax objective normalises over).
+  std::vector<std::size_t> groups;
   [[nodiscard]] std::size_t count() const noexcept { return y.size(); }
+  /// Windows in group g.
+  [[nodiscard]] std::size_t groupSize(std::size_t g) const noexcept {
+    return (g + 1 < groups.size() ? groups[g + 1] : count()) - groups[g];
+  }
 };
 
 struct Dataset {
@@ -43,7 +50,13 @@ struct Dataset {
 struct Sequences {
   std::vector<float> x, y;
   std::vector<std::size_t> offset, length;
+  /// First sequence of each trial (its objects' sequences follow in object order, all of one length).
+  std::vector<std::size_t> trials;
   [[nodiscard]] std::size_t count() const noexcept { return length.size(); }
+  /// Sequences (objects) of trial group g.
+  [[nodiscard]] std::size_t trialSize(std::size_t g) const noexcept {
+    return (g + 1 < trials.size() ? trials[g + 1] : count()) - trials[g];
+  }
   [[nodiscard]] std::size_t samples() const noexcept { return y.size(); }
 };
 

@@ -12,8 +12,15 @@
 
 namespace intentguide::training {
 
+/// What the network is trained to say about each object.
+enum class Objective {
+  Independent,  ///< the thesis: a sigmoid per object, binary cross-entropy, objects scored apart
+  Softmax,      ///< one logit per object, cross-entropy across the candidates of the same instant (any N)
+};
+
 struct TrainConfig {
   int epochs{40};  ///< maximum epochs
+  Objective objective{Objective::Independent};
   int batch{256};
   double learning_rate{1e-3};
   int patience{6};  ///< epochs without validation improvement before stopping
@@ -30,12 +37,14 @@ struct TrainReport {
   int epochs_run{0};
   int best_epoch{0};
   double best_val_loss{0.0};
-  double best_val_accuracy{0.0};  ///< window-level, threshold 0.5
+  double best_val_accuracy{0.0};  ///< independent: window-level, threshold 0.5; softmax: the goal ranked first
   std::vector<double> train_loss, val_loss;
   double seconds{0.0};
 };
 
-/// Trains on `data` and returns the best-validation model, ready to save.
+/// Trains on `data` and returns the best-validation model, ready to save. With
+/// Objective::Softmax the batches are whole groups (Windows::groups) and the model's scores are
+/// IntentModel::Scores::Softmax.
 [[nodiscard]] intent::IntentModel train(const Dataset& data, const DatasetConfig& dataset_config, const TrainConfig& config,
                                         TrainReport* report = nullptr);
 
