@@ -40,10 +40,18 @@ void addSimulate(CLI::App& app, Registry& registry) {
   cmd->add_option("--family-objects", *family_objects, "--family: least and most objects per trial")
       ->expected(2)
       ->check(CLI::Range(2, 16));
-  registry["simulate"] = [opt, family, family_objects] {
+  auto family_opts = std::make_shared<sim::FamilyTrialOptions>();
+  cmd->add_option("--change-of-mind", family_opts->change_of_mind_probability,
+                  "--family: probability that the operator changes goal during a trial")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--moving", family_opts->moving_probability, "--family: probability that the objects move")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  registry["simulate"] = [opt, family, family_objects, family_opts] {
     if (!family->empty()) {
       namespace fs = std::filesystem;
-      sim::FamilyTrialOptions f;
+      sim::FamilyTrialOptions f = *family_opts;
       f.family = sim::familyFromString(*family);
       f.min_objects = std::min((*family_objects)[0], (*family_objects)[1]);
       f.max_objects = std::max((*family_objects)[0], (*family_objects)[1]);

@@ -17,8 +17,9 @@ intent:
     object_tau_s: 0.2                    # causal low-pass of the object positions
     axis_tau_s: 0.1                      # causal low-pass of the EE axis
     score_tau_s: 0                       # causal low-pass of the reported scores
-    kappa_axis_per_m: 50                 # EE axis concentration of an informative wrist
+    kappa_axis_per_m: 25                 # EE axis concentration of an informative wrist
     kappa_axis_per_s: 0                  # the same EE axis evidence accrued with time
+    axis_angle: true                     # the EE axis cue is minus the angle to each object (else its cosine)
     axis_prior: 0.5                      # prior that the wrist points at the goal
     w_axis: 5                            # EE axis in the score, times P(informative)^3
     w_near: 2                            # proximity, -w ln(d + near_m)

@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# Reproduces the shipped models in models/ from the simulator alone (seeded):
+# Reproduces the shipped models in models/ (seeded):
 #   bash scripts/train_default_models.sh [BUILD_DIR]
-# Training data: simulated trials of every scene and both operator profiles, seeds
-# 1000-1999 (evaluation suites use other seeds). Diversity of styles matters more than size.
+# Training data (domain randomisation): simulated trials of every UR5-simulator scene and both
+# operator profiles, seeds 1000-1009, and every operator family of sim/families.hpp under
+# randomised sensor conditions (20-200 Hz, noise, drift, jitter, drops, perception flicker,
+# 30 % position only), seeds 1100-1104; evaluation suites use other seeds. Objective: softmax
+# across the candidates (it beat independent sigmoids on held-out families: docs/results/generalization).
+# Position-only trials go to the heading model only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${1:-build}/bin/intentguide
@@ -17,5 +21,11 @@ for scene in training random objects3 objects7 dynamic; do
     seed=$((seed + 1))
   done
 done
-"$bin" train --data "$data" --window 40 --stride 4 --epochs ${EPOCHS:-25} --seed 1 --feature-mode ee_axis --out models/intent_ee_axis.igm --force
-"$bin" train --data "$data" --window 40 --stride 4 --epochs ${EPOCHS:-25} --seed 1 --feature-mode heading --out models/intent_heading.igm --force
+seed=1100
+for family in minjerk ofc viapoint hesitant teleop; do
+  "$bin" simulate --family "$family" --trials 24 --seed "$seed" --out "$data/family_$family"
+  seed=$((seed + 1))
+done
+common=(--data "$data" --window 40 --stride 6 --epochs "${EPOCHS:-12}" --seed 1 --objective softmax --force)
+"$bin" train "${common[@]}" --feature-mode ee_axis --out models/intent_ee_axis.igm
+"$bin" train "${common[@]}" --feature-mode heading --out models/intent_heading.igm

@@ -261,6 +261,27 @@ TEST_F(Cli, GeneralizationHoldsOutEveryFamilyAndScoresEveryMethod) {
   EXPECT_THAT(again.output, HasSubstr("refusing to overwrite"));
 }
 
+#ifdef INTENTGUIDE_HAVE_TORCH
+// --train-lstm: per fold, LSTMs trained on the other families only, both objectives, scored too.
+TEST_F(Cli, GeneralizationTrainsTheLstmsPerFoldOnTheOtherFamilies) {
+  const std::string out = (dir_ / "gen_lstm").string();
+  const CliRun r = run("experiment generalization --trials 2 --train-trials 2 --epochs 1 --seed 3 --train-lstm --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto js = nlohmann::json::parse(slurp(fs::path(out) / "summary.json"));
+  EXPECT_EQ(js["lstm_training"]["trials_per_family"], 2);
+  ASSERT_EQ(js["folds"].size(), 6u);
+  for (const auto& fold : js["folds"])
+    for (const auto& suite : fold["suites"]) {
+      std::set<std::string> methods;
+      for (const auto& m : suite["results"]) methods.insert(m["method"].get<std::string>());
+      EXPECT_EQ(suite["results"].size(), 13u);
+      EXPECT_TRUE(methods.count("lstm-dr") && methods.count("lstm-softmax") && methods.count("lstm-softmax+filter") &&
+                  methods.count("fusion×lstm-softmax"));
+    }
+  EXPECT_THAT(slurp(fs::path(out) / "summary.md"), HasSubstr("trained in each fold on the other families only"));
+}
+#endif
+
 TEST_F(Cli, EvaluateScoresFusionFirstWithTheRuntimeEstimatorAndReadsAByteOrderMark) {
   const std::string trials = (dir_ / "fam").string();
   const CliRun sim = run("simulate --family ofc --trials 3 --seed 4 --out " + trials);

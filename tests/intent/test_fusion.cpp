@@ -252,3 +252,38 @@ TEST(Fusion, InvalidInputGivesUniformAndRecovers) {
   for (double x : p) sum += x;
   EXPECT_NEAR(sum, 1.0, 1e-12);
 }
+
+// P ∝ P_a · P_b^w, normalised; b not ready → a alone.
+TEST(Product, MultipliesTheExpertsWithBsWeight) {
+  class Fixed final : public Predictor {
+   public:
+    Fixed(std::vector<double> p, bool ready) : p_(std::move(p)), ready_(ready) {}
+    std::string name() const override { return "fixed"; }
+    void reset(int) override {}
+    bool update(const Sample&, double* p) noexcept override {
+      std::copy(p_.begin(), p_.end(), p);
+      return ready_;
+    }
+
+   private:
+    std::vector<double> p_;
+    bool ready_;
+  };
+  auto product = makeProduct(std::make_unique<Fixed>(std::vector<double>{0.5, 0.3, 0.2}, true),
+                             std::make_unique<Fixed>(std::vector<double>{0.1, 0.1, 0.8}, true), 0.5, 3);
+  EXPECT_EQ(product->name(), "fixed×fixed");
+  product->reset(3);
+  Sample s;
+  s.ee = Eigen::Vector3d(0.2, 0, 0.3);
+  s.objects = kObjects.data();
+  s.count = 3;
+  double p[3];
+  EXPECT_TRUE(product->update(s, p));
+  const double u[3] = {0.5 * std::sqrt(0.1), 0.3 * std::sqrt(0.1), 0.2 * std::sqrt(0.8)};
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(p[k], u[k] / (u[0] + u[1] + u[2]), 1e-12) << k;
+  auto waiting = makeProduct(std::make_unique<Fixed>(std::vector<double>{0.5, 0.3, 0.2}, true),
+                             std::make_unique<Fixed>(std::vector<double>{0.1, 0.1, 0.8}, false), 0.5, 3);
+  waiting->reset(3);
+  EXPECT_TRUE(waiting->update(s, p));
+  EXPECT_DOUBLE_EQ(p[0], 0.5);
+}

@@ -138,8 +138,8 @@ struct ModelPair {
 };
 
 #ifdef INTENTGUIDE_HAVE_TORCH
-// Both LSTMs trained on the training families' trials (the shipped recipe: window 40, stride 4,
-// seeded), with `objective`.
+// Both LSTMs trained on the training families' trials (the shipped architecture and window,
+// stride 10, seeded), with `objective`.
 ModelPair trainFoldModels(const std::vector<const std::vector<Trial>*>& train, training::Objective objective,
                           const ExperimentOptions& o) {
   std::vector<Trial> all, oriented;
@@ -148,11 +148,14 @@ ModelPair trainFoldModels(const std::vector<const std::vector<Trial>*>& train, t
       all.push_back(t);
       if (t.has_orientation) oriented.push_back(t);
     }
+  if (oriented.size() < 2)
+    throw InputError("", 0, "--train-trials", "too few training trials with orientation for the EE-axis model; raise it",
+                     "option");
   ModelPair pair;
   for (const bool ee : {true, false}) {
     training::DatasetConfig dc;
     dc.window = 40;
-    dc.stride = 4;
+    dc.stride = 10;  // the shipped recipe's 4 costs 2.5x the time for little: neighbouring windows overlap
     dc.seed = o.seed;
     dc.mode = ee ? features::FeatureMode::EeAxis : features::FeatureMode::Heading;
     training::TrainConfig tc;
@@ -241,12 +244,17 @@ int runGeneralization(const ExperimentOptions& o) {
     heading_model = std::make_unique<intent::IntentModel>(intent::loadModel(intent::shippedModel(false)));
   }
   constexpr int kMax = 16;
+  constexpr double kProductWeight = 0.5;  // fusion × LSTM^0.5: fixed beforehand, not tuned on any fold
   auto lstm = [&](bool orientation) -> std::unique_ptr<intent::Predictor> {
     return std::make_unique<intent::LstmPredictor>(orientation ? *ee_model : *heading_model, kMax);
   };
 
   nlohmann::ordered_json summary{
       {"experiment", "generalization"}, {"seed", o.seed}, {"trials_per_suite", n_test}, {"training_trials_per_family", n_train}};
+  if (o.train_lstm)
+    summary["lstm_training"] = {{"trials_per_family", o.train_trials}, {"epochs", o.epochs}, {"window", 40},
+                                {"stride", 10},
+                                {"objectives", {"independent", "softmax"}}};
   summary["folds"] = nlohmann::ordered_json::array();
   std::string md = fmt::format(
       "# Generalization: leave one operator family out\n\n"
@@ -262,8 +270,9 @@ int runGeneralization(const ExperimentOptions& o) {
       o.seed, fusionGrid().size(),
       o.train_lstm ? fmt::format(
                          " `lstm-dr` (independent sigmoids, binary cross-entropy) and `lstm-softmax` (one logit per object, "
-                         "cross-entropy across the candidates; `+filter`: the goal filter on top) are trained in each fold on "
-                         "the other families only ({} trials per family, both feature modes, window 40, stride 4, at most {} "
+                         "cross-entropy across the candidates; `+filter`: the goal filter on top; `fusion×lstm-softmax`: fusion's "
+                         "probabilities times the softmax LSTM's to the power 0.5) are trained in each fold on "
+                         "the other families only ({} trials per family, both feature modes, window 40, stride 10, at most {} "
                          "epochs, seed {}): domain randomisation over every family and sensor condition but the held-out one.",
                          o.train_trials, o.epochs, o.seed)
                    : std::string(),
@@ -313,6 +322,12 @@ int runGeneralization(const ExperimentOptions& o) {
         rows.emplace_back("lstm-softmax", score(make(softmax), *trials));
         rows.emplace_back("lstm-softmax+filter",
                           score([&](bool o2) { return intent::makeGoalFilter(make(softmax)(o2), {}, kMax); }, *trials));
+        rows.emplace_back("fusion×lstm-softmax", score(
+                                                     [&](bool o2) {
+                                                       return intent::makeProduct(intent::makeFusion(chosen), make(softmax)(o2),
+                                                                                  kProductWeight, kMax);
+                                                     },
+                                                     *trials));
       }
       rows.emplace_back("bayes", score([](bool) { return intent::makeBayes(); }, *trials));
       rows.emplace_back("hmm", score([](bool) { return intent::makeHmm(); }, *trials));

@@ -131,26 +131,15 @@ class Fusion final : public Predictor {
     if (s.has_rotation && c_.kappa_axis_per_s > 0 && dt > 0) axisEvidence(axis, s, c_.kappa_axis_per_s * dt);
     if (len >= c_.step) {
       leak(c_.hazard_per_m * len);
-      const bool use_axis = s.has_rotation && c_.kappa_axis > 0;
-      const double kappa = c_.kappa_axis * len;  // per metre travelled
-      const double ln_n = std::log(static_cast<double>(n_));
-      double ln_z = 0;
-      if (use_axis) {  // normaliser of the axis likelihood over the goals
-        double mx = -1e300;
-        for (int k = 0; k < n_; ++k) {
-          axis_cos_[static_cast<std::size_t>(k)] = cosTo(axis, s.objects[k] - filtered_);
-          mx = std::max(mx, kappa * axis_cos_[static_cast<std::size_t>(k)]);
-        }
-        double sum = 0;
-        for (int k = 0; k < n_; ++k) sum += std::exp(kappa * axis_cos_[static_cast<std::size_t>(k)] - mx);
-        ln_z = mx + std::log(sum);
-      }
       for (int k = 0; k < n_; ++k) {
         const double progress = c_.beta * ((s.objects[k] - anchor_).norm() - (s.objects[k] - filtered_).norm());
-        uninformativeAt(k) += progress - (use_axis ? ln_n : 0.0);  // uninformative: axis uniform
-        informativeAt(k) += progress + (use_axis ? kappa * axis_cos_[static_cast<std::size_t>(k)] - ln_z : 0.0);
+        uninformativeAt(k) += progress;
+        informativeAt(k) += progress;
       }
-      normalise();
+      if (s.has_rotation && c_.kappa_axis > 0)
+        axisEvidence(axis, s, c_.kappa_axis * len);  // per metre travelled
+      else
+        normalise();
       heading_ = moved / len;
       anchor_ = filtered_;
       since_step_ = 0.0;
@@ -169,7 +158,7 @@ class Fusion final : public Predictor {
       const Eigen::Vector3d rel = s.objects[k] - filtered_;
       double score = std::log(std::max(p[k], 1e-300)) - c_.w_near * std::log(rel.norm() + c_.near_m);
       if (heading_w > 0) score += heading_w * cosTo(heading_, rel);
-      if (informative > 0) score += informative * cosTo(axis, rel);
+      if (informative > 0) score += informative * axisCue(axis, rel);
       p[k] = score;
     }
     if (c_.score_tau > 0) {  // log-scores relative to their maximum, low-passed (the first sample sets them)
@@ -188,12 +177,12 @@ class Fusion final : public Predictor {
   }
 
  private:
-  // The wrist's evidence alone, concentration `kappa`: the informative hypothesis gains
-  // kappa·cos_k − ln Σ exp(kappa·cos), the uninformative one −ln n (the axis uniform over goals).
+  // The wrist's evidence, concentration `kappa`: the informative hypothesis gains
+  // kappa·cue_k − ln Σ exp(kappa·cue), the uninformative one −ln n (the axis uniform over goals).
   void axisEvidence(const Eigen::Vector3d& axis, const Sample& s, double kappa) noexcept {
     double mx = -1e300;
     for (int k = 0; k < n_; ++k) {
-      axis_cos_[static_cast<std::size_t>(k)] = cosTo(axis, s.objects[k] - filtered_);
+      axis_cos_[static_cast<std::size_t>(k)] = axisCue(axis, s.objects[k] - filtered_);
       mx = std::max(mx, kappa * axis_cos_[static_cast<std::size_t>(k)]);
     }
     double sum = 0;
@@ -211,6 +200,11 @@ class Fusion final : public Predictor {
   static double cosTo(const Eigen::Vector3d& unit, const Eigen::Vector3d& rel) noexcept {
     const double d = rel.norm();
     return d > 1e-9 ? unit.dot(rel) / d : 0.0;
+  }
+  // How well the EE axis points at an object: cos of the angle, or minus the angle (rad).
+  [[nodiscard]] double axisCue(const Eigen::Vector3d& unit, const Eigen::Vector3d& rel) const noexcept {
+    const double c = cosTo(unit, rel);
+    return c_.axis_angle ? -std::acos(std::clamp(c, -1.0, 1.0)) : c;
   }
   // Within each wrist hypothesis: belief ← stay·belief + (1 − stay)·(its mass)/n, in log space.
   void leak(double hazard) noexcept {
@@ -236,7 +230,7 @@ class Fusion final : public Predictor {
   FusionConfig c_;
   int n_{0};
   std::vector<double> belief_;
-  std::vector<double> axis_cos_;  ///< cos(EE axis → k) of the current step
+  std::vector<double> axis_cos_;  ///< axisCue(EE axis → k) of the current step
   double last_t_{-1e18};
   bool started_{false};
   double since_step_{1e9};
@@ -286,7 +280,40 @@ class GoalFilter final : public Predictor {
   double last_t_{-1e18};
 };
 
+class Product final : public Predictor {
+ public:
+  Product(std::unique_ptr<Predictor> a, std::unique_ptr<Predictor> b, double weight_b, int max_objects)
+      : a_(std::move(a)), b_(std::move(b)), w_(weight_b), scratch_(static_cast<std::size_t>(std::max(max_objects, 1))) {}
+  std::string name() const override { return a_->name() + "×" + b_->name(); }
+  void reset(int n) override {
+    a_->reset(n);
+    b_->reset(n);
+    n_ = n;
+    if (scratch_.size() < static_cast<std::size_t>(n)) scratch_.resize(static_cast<std::size_t>(n));
+  }
+  bool update(const Sample& s, double* p) noexcept override {
+    const bool ok_a = a_->update(s, p);
+    const bool ok_b = b_->update(s, scratch_.data());
+    if (!ok_b || n_ < 1 || static_cast<std::size_t>(n_) > scratch_.size()) return ok_a;
+    double sum = 0;
+    for (int k = 0; k < n_; ++k) sum += (p[k] = std::max(p[k], 1e-12) * std::pow(std::max(scratch_[static_cast<std::size_t>(k)], 1e-12), w_));
+    for (int k = 0; k < n_; ++k) p[k] /= sum;
+    return true;
+  }
+
+ private:
+  std::unique_ptr<Predictor> a_, b_;
+  double w_;
+  int n_{0};
+  std::vector<double> scratch_;
+};
+
 }  // namespace
+
+std::unique_ptr<Predictor> makeProduct(std::unique_ptr<Predictor> a, std::unique_ptr<Predictor> b, double weight_b,
+                                       int max_objects) {
+  return std::make_unique<Product>(std::move(a), std::move(b), weight_b, max_objects);
+}
 
 std::unique_ptr<Predictor> makeAngle(const AngleConfig& c) { return std::make_unique<Angle>(c); }
 std::unique_ptr<Predictor> makeHeading(const HeadingConfig& c) { return std::make_unique<Heading>(c); }

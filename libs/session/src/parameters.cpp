@@ -111,6 +111,8 @@ std::vector<Parameter> makeTable() {
                      fusion(&intent::FusionConfig::kappa_axis)));
   t.push_back(number("intent.fusion.kappa_axis_per_s", "1/s", 0.0, 1e4, "the same EE axis evidence accrued with time",
                      fusion(&intent::FusionConfig::kappa_axis_per_s)));
+  t.push_back(boolean("intent.fusion.axis_angle", "the EE axis cue is minus the angle to each object (else its cosine)",
+                      [](C& c) -> bool& { return c.runtime.intent.fusion.axis_angle; }));
   t.push_back(number("intent.fusion.axis_prior", "", 0.0, 1.0, "prior that the wrist points at the goal",
                      fusion(&intent::FusionConfig::axis_prior)));
   t.push_back(number("intent.fusion.w_axis", "", 0.0, 100.0, "EE axis in the score, times P(informative)^3",

@@ -111,8 +111,9 @@ struct FusionConfig {
   double object_tau{0.2};     ///< s, causal low-pass of each object's position (perception noise, flicker)
   double axis_tau{0.1};       ///< s, causal low-pass of the EE axis (orientation noise)
   double score_tau{0.0};      ///< s, causal low-pass of the reported log-scores (steadier, later)
-  double kappa_axis{50.0};    ///< 1/m of path: concentration of an informative wrist's axis on the goal
+  double kappa_axis{25.0};    ///< 1/m of path: concentration of an informative wrist's axis on the goal
   double kappa_axis_per_s{0.0};  ///< 1/s: the same evidence accrued with time (a wrist aimed while the hand hovers)
+  bool axis_angle{true};   ///< the axis cue is −∠(axis, object k) in rad (sharper near the goal) instead of its cosine
   double axis_prior{0.5};     ///< prior probability that the wrist points at the goal
   double w_axis{5.0};         ///< weight of cos(EE axis → k) in the reported score, times P(informative wrist)³
   double w_near{2.0};         ///< weight of −ln(d_k + near_m)
@@ -136,6 +137,10 @@ struct GoalFilterConfig {
 /// `inner` filtered; named "<inner>+filter". Sized for up to `max_objects`.
 [[nodiscard]] std::unique_ptr<Predictor> makeGoalFilter(std::unique_ptr<Predictor> inner, const GoalFilterConfig& c = {},
                                                         int max_objects = 16);
+/// A product of experts: P(k) ∝ P_a(k) · P_b(k)^weight_b (b's output ignored until it is
+/// ready); named "<a>×<b>". Sized for up to `max_objects`.
+[[nodiscard]] std::unique_ptr<Predictor> makeProduct(std::unique_ptr<Predictor> a, std::unique_ptr<Predictor> b,
+                                                     double weight_b = 1.0, int max_objects = 16);
 
 /// Turns scores into the reported estimate: top probability capped at `cap` (the rest
 /// rescaled), and a predicted goal that only changes when another object beats the current
