@@ -40,7 +40,9 @@ void addExperiment(CLI::App& app, Registry& registry) {
       ->delimiter(',')
       ->check(CLI::Range(20, 120))
       ->capture_default_str();
-  cmd->add_option("--train-trials", opt->train_trials, "windows: simulated training trials per scene and operator; generalization --train-lstm: LSTM training trials per family")
+  cmd->add_option("--train-trials", opt->train_trials,
+                  "windows: simulated training trials per scene and operator; generalization --train-lstm: LSTM training trials "
+                  "per family")
       ->check(CLI::Range(4, 10000))
       ->capture_default_str();
   cmd->add_flag("--train-lstm", opt->train_lstm,

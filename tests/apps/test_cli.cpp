@@ -265,10 +265,10 @@ TEST_F(Cli, GeneralizationHoldsOutEveryFamilyAndScoresEveryMethod) {
 // --train-lstm: per fold, LSTMs trained on the other families only, both objectives, scored too.
 TEST_F(Cli, GeneralizationTrainsTheLstmsPerFoldOnTheOtherFamilies) {
   const std::string out = (dir_ / "gen_lstm").string();
-  const CliRun r = run("experiment generalization --trials 2 --train-trials 2 --epochs 1 --seed 3 --train-lstm --out " + out);
+  const CliRun r = run("experiment generalization --trials 2 --train-trials 4 --epochs 1 --seed 3 --train-lstm --out " + out);
   ASSERT_EQ(r.code, 0) << r.output;
   const auto js = nlohmann::json::parse(slurp(fs::path(out) / "summary.json"));
-  EXPECT_EQ(js["lstm_training"]["trials_per_family"], 2);
+  EXPECT_EQ(js["lstm_training"]["trials_per_family"], 4);
   ASSERT_EQ(js["folds"].size(), 6u);
   for (const auto& fold : js["folds"])
     for (const auto& suite : fold["suites"]) {

@@ -287,3 +287,33 @@ TEST(Product, MultipliesTheExpertsWithBsWeight) {
   EXPECT_TRUE(waiting->update(s, p));
   EXPECT_DOUBLE_EQ(p[0], 0.5);
 }
+
+// A hesitant hover: the hand stops half-way between objects 0 and 1 and stays, the wrist aimed
+// at object 1. Wrist evidence with time (kappa_axis_per_s) makes the aimed object win the
+// hover; without it the motion alone cannot tell the two apart. The angle cue is sharper than
+// the cosine near the aimed object.
+TEST(Fusion, AnAimedWristDecidesAHoverWithWristEvidenceOverTime) {
+  const Eigen::Vector3d mid = 0.5 * (kObjects[0] + kObjects[1]) + Eigen::Vector3d(-0.15, 0, 0.15);
+  Trial t = straightReach({kObjects[0], kObjects[1], kObjects[2], kObjects[3], mid}, 4, 100.0, 1.0, 2.0);
+  t.num_objects = 4;  // the fifth "object" was only the hover point
+  std::vector<Eigen::Vector3d> objects;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    for (int k = 0; k < 4; ++k) objects.push_back(kObjects[static_cast<std::size_t>(k)]);
+    t.goal[r] = 1;
+  }
+  t.object_position = objects;
+  t.has_orientation = true;
+  for (std::size_t r = 0; r < t.rows(); ++r)
+    t.ee_orientation.push_back(Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), kObjects[1] - t.ee_position[r]));
+  FusionConfig timed;
+  timed.kappa_axis_per_s = 5.0;
+  FusionConfig untimed;
+  auto a = makeFusion(timed), b = makeFusion(untimed);
+  const auto pa = finalProbabilities(*a, t), pb = finalProbabilities(*b, t);
+  EXPECT_GT(pa[1], 0.9) << "aimed at for 2 s";
+  EXPECT_GT(pa[1], pb[1]);
+  FusionConfig cosine = untimed;
+  cosine.axis_angle = false;
+  auto c = makeFusion(cosine);
+  EXPECT_GT(pb[1], finalProbabilities(*c, t)[1]) << "the angle cue separates the aimed object more than the cosine";
+}

@@ -252,7 +252,9 @@ int runGeneralization(const ExperimentOptions& o) {
   nlohmann::ordered_json summary{
       {"experiment", "generalization"}, {"seed", o.seed}, {"trials_per_suite", n_test}, {"training_trials_per_family", n_train}};
   if (o.train_lstm)
-    summary["lstm_training"] = {{"trials_per_family", o.train_trials}, {"epochs", o.epochs}, {"window", 40},
+    summary["lstm_training"] = {{"trials_per_family", o.train_trials},
+                                {"epochs", o.epochs},
+                                {"window", 40},
                                 {"stride", 10},
                                 {"objectives", {"independent", "softmax"}}};
   summary["folds"] = nlohmann::ordered_json::array();
@@ -268,14 +270,14 @@ int runGeneralization(const ExperimentOptions& o) {
       "hysteresis {:g}), from the first full 40-sample window on. `angle` is scored on trials with orientation only. "
       "steady switches = switches per trial on trials without a change of mind.\n\n",
       o.seed, fusionGrid().size(),
-      o.train_lstm ? fmt::format(
-                         " `lstm-dr` (independent sigmoids, binary cross-entropy) and `lstm-softmax` (one logit per object, "
-                         "cross-entropy across the candidates; `+filter`: the goal filter on top; `fusion×lstm-softmax`: fusion's "
-                         "probabilities times the softmax LSTM's to the power 0.5) are trained in each fold on "
-                         "the other families only ({} trials per family, both feature modes, window 40, stride 10, at most {} "
-                         "epochs, seed {}): domain randomisation over every family and sensor condition but the held-out one.",
-                         o.train_trials, o.epochs, o.seed)
-                   : std::string(),
+      o.train_lstm
+          ? fmt::format(" `lstm-dr` (independent sigmoids, binary cross-entropy) and `lstm-softmax` (one logit per object, "
+                        "cross-entropy across the candidates; `+filter`: the goal filter on top; `fusion×lstm-softmax`: fusion's "
+                        "probabilities times the softmax LSTM's to the power 0.5) are trained in each fold on "
+                        "the other families only ({} trials per family, both feature modes, window 40, stride 10, at most {} "
+                        "epochs, seed {}): domain randomisation over every family and sensor condition but the held-out one.",
+                        o.train_trials, o.epochs, o.seed)
+          : std::string(),
       intent::kRuntimeGoalEstimate.cap, intent::kRuntimeGoalEstimate.hysteresis);
   std::map<std::string, std::map<std::string, double>> tpr_table;  // suite -> method -> TPR
   std::vector<std::string> suite_order;
@@ -322,12 +324,11 @@ int runGeneralization(const ExperimentOptions& o) {
         rows.emplace_back("lstm-softmax", score(make(softmax), *trials));
         rows.emplace_back("lstm-softmax+filter",
                           score([&](bool o2) { return intent::makeGoalFilter(make(softmax)(o2), {}, kMax); }, *trials));
-        rows.emplace_back("fusion×lstm-softmax", score(
-                                                     [&](bool o2) {
-                                                       return intent::makeProduct(intent::makeFusion(chosen), make(softmax)(o2),
-                                                                                  kProductWeight, kMax);
-                                                     },
-                                                     *trials));
+        rows.emplace_back(
+            "fusion×lstm-softmax",
+            score(
+                [&](bool o2) { return intent::makeProduct(intent::makeFusion(chosen), make(softmax)(o2), kProductWeight, kMax); },
+                *trials));
       }
       rows.emplace_back("bayes", score([](bool) { return intent::makeBayes(); }, *trials));
       rows.emplace_back("hmm", score([](bool) { return intent::makeHmm(); }, *trials));

@@ -296,7 +296,8 @@ class Product final : public Predictor {
     const bool ok_b = b_->update(s, scratch_.data());
     if (!ok_b || n_ < 1 || static_cast<std::size_t>(n_) > scratch_.size()) return ok_a;
     double sum = 0;
-    for (int k = 0; k < n_; ++k) sum += (p[k] = std::max(p[k], 1e-12) * std::pow(std::max(scratch_[static_cast<std::size_t>(k)], 1e-12), w_));
+    for (int k = 0; k < n_; ++k)
+      sum += (p[k] = std::max(p[k], 1e-12) * std::pow(std::max(scratch_[static_cast<std::size_t>(k)], 1e-12), w_));
     for (int k = 0; k < n_; ++k) p[k] /= sum;
     return true;
   }

@@ -100,9 +100,8 @@ IntentModel parseModel(const std::string& bytes, const std::string& source) {
   }
   auto fail = [&](const std::string& key, const std::string& msg) { return InputError(source, 2, key, msg, "key"); };
   if (!j.is_object()) throw fail("", "header is not a JSON object");
-  static const std::set<std::string> known{"format",       "version",       "architecture", "window",  "rate_hz",
-                                           "feature_mode", "normalisation", "provenance",   "payload", "streaming",
-                                           "scores"};
+  static const std::set<std::string> known{"format",        "version",    "architecture", "window",    "rate_hz", "feature_mode",
+                                           "normalisation", "provenance", "payload",      "streaming", "scores"};
   for (const auto& [k, v] : j.items())
     if (!known.count(k)) throw fail(k, "unknown key");
   try {

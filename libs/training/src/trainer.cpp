@@ -106,8 +106,7 @@ std::pair<torch::Tensor, double> groupCrossEntropy(const torch::Tensor& logits, 
   const torch::Tensor grouped = rows.index_select(0, index.flatten()).view(shape);  // [G][Nmax](...)
   const torch::Tensor loss = torch::nn::functional::cross_entropy(
       grouped, target, torch::nn::functional::CrossEntropyFuncOptions().ignore_index(kIgnore).reduction(torch::kSum));
-  const double correct =
-      (grouped.argmax(1).eq(target).logical_and(target.ne(kIgnore))).sum().item<double>();
+  const double correct = (grouped.argmax(1).eq(target).logical_and(target.ne(kIgnore))).sum().item<double>();
   return {loss, correct};
 }
 
@@ -305,8 +304,8 @@ std::vector<std::size_t> trialSequences(const Sequences& s, const std::vector<st
 
 // groupCrossEntropy's index [T][Nmax] over the batch rows of those trials, and the per-step
 // target [T][L]: the goal's position where its row is labelled (mask), else kIgnore.
-std::pair<torch::Tensor, torch::Tensor> trialTargets(const Sequences& s, const std::vector<std::size_t>& order,
-                                                     std::size_t from, std::size_t count, const SeqBatch& b) {
+std::pair<torch::Tensor, torch::Tensor> trialTargets(const Sequences& s, const std::vector<std::size_t>& order, std::size_t from,
+                                                     std::size_t count, const SeqBatch& b) {
   std::size_t widest = 0;
   for (std::size_t g = from; g < from + count; ++g) widest = std::max(widest, s.trialSize(order[g]));
   const auto T = static_cast<std::int64_t>(count);
@@ -425,9 +424,9 @@ intent::IntentModel trainStreaming(const SequenceDataset& data, const DatasetCon
           const auto m = b.mask.narrow(1, t, len);
           n = m.sum().item<double>();
           if (n > 0)
-            loss =
-                (torch::binary_cross_entropy_with_logits(logits, b.y.narrow(1, t, len), {}, {}, torch::Reduction::None) * m).sum() /
-                n;
+            loss = (torch::binary_cross_entropy_with_logits(logits, b.y.narrow(1, t, len), {}, {}, torch::Reduction::None) * m)
+                       .sum() /
+                   n;
         }
         if (n > 0) {
           opt.zero_grad();

@@ -28,7 +28,7 @@ struct IntentModel {
   /// in a linear logit per object (trained with cross-entropy across the candidates), softmaxed
   /// over the objects. File key "scores": "independent" (default) | "softmax".
   enum class Scores { Independent, Softmax } scores{Scores::Independent};
-  double rate{100.0};     ///< Hz the model was trained at
+  double rate{100.0};  ///< Hz the model was trained at
   features::FeatureMode feature_mode{features::FeatureMode::EeAxis};
   std::array<float, 2> mean{0.0f, 0.0f};  ///< per feature (distance m, angle rad)
   std::array<float, 2> stddev{1.0f, 1.0f};

@@ -101,23 +101,23 @@ struct HeadingConfig {
 /// from the report's (they cut goal switches on trials without a change of mind by a third at
 /// the same TPR).
 struct FusionConfig {
-  double position_tau{0.05};  ///< s, causal low-pass of the EE position
-  double step{0.005};         ///< m, spatial evidence step
-  double beta{160.0};         ///< 1/m, rationality on the progress toward each object
-  double hazard_per_m{8.0};   ///< 1/m of path, change-of-mind rate
-  double hazard_per_s{0.02};  ///< 1/s
-  double w_heading{1.0};      ///< weight of cos(last step's heading → k)
-  double heading_fade{0.5};   ///< s, the heading cue fades linearly to 0 this long after the last step
-  double object_tau{0.2};     ///< s, causal low-pass of each object's position (perception noise, flicker)
-  double axis_tau{0.1};       ///< s, causal low-pass of the EE axis (orientation noise)
-  double score_tau{0.0};      ///< s, causal low-pass of the reported log-scores (steadier, later)
-  double kappa_axis{25.0};    ///< 1/m of path: concentration of an informative wrist's axis on the goal
+  double position_tau{0.05};     ///< s, causal low-pass of the EE position
+  double step{0.005};            ///< m, spatial evidence step
+  double beta{160.0};            ///< 1/m, rationality on the progress toward each object
+  double hazard_per_m{8.0};      ///< 1/m of path, change-of-mind rate
+  double hazard_per_s{0.02};     ///< 1/s
+  double w_heading{1.0};         ///< weight of cos(last step's heading → k)
+  double heading_fade{0.5};      ///< s, the heading cue fades linearly to 0 this long after the last step
+  double object_tau{0.2};        ///< s, causal low-pass of each object's position (perception noise, flicker)
+  double axis_tau{0.1};          ///< s, causal low-pass of the EE axis (orientation noise)
+  double score_tau{0.0};         ///< s, causal low-pass of the reported log-scores (steadier, later)
+  double kappa_axis{25.0};       ///< 1/m of path: concentration of an informative wrist's axis on the goal
   double kappa_axis_per_s{0.0};  ///< 1/s: the same evidence accrued with time (a wrist aimed while the hand hovers)
-  bool axis_angle{true};   ///< the axis cue is −∠(axis, object k) in rad (sharper near the goal) instead of its cosine
-  double axis_prior{0.5};     ///< prior probability that the wrist points at the goal
-  double w_axis{5.0};         ///< weight of cos(EE axis → k) in the reported score, times P(informative wrist)³
-  double w_near{2.0};         ///< weight of −ln(d_k + near_m)
-  double near_m{0.02};        ///< m
+  bool axis_angle{true};         ///< the axis cue is −∠(axis, object k) in rad (sharper near the goal) instead of its cosine
+  double axis_prior{0.5};        ///< prior probability that the wrist points at the goal
+  double w_axis{5.0};            ///< weight of cos(EE axis → k) in the reported score, times P(informative wrist)³
+  double w_near{2.0};            ///< weight of −ln(d_k + near_m)
+  double near_m{0.02};           ///< m
 };
 
 /// A temporal filter on top of any scorer (an HMM whose observation likelihood is the
