@@ -25,6 +25,18 @@ std::vector<float> transposed(const std::vector<double>& v, int rows, int cols) 
   return t;
 }
 
+// A small network that trains in seconds (the tests' budget), seeded like any other.
+training::TrainConfig smallNetwork(int epochs) {
+  training::TrainConfig tc;
+  tc.epochs = epochs;
+  tc.learning_rate = 3e-3;
+  tc.lstm1 = 24;
+  tc.lstm2 = 12;
+  tc.dense = 8;
+  tc.progress = false;
+  return tc;
+}
+
 }  // namespace
 
 TEST(TorchGolden, EngineEqualsLibTorchOnTheThesisNetwork) {
@@ -106,13 +118,7 @@ TEST(Trainer, LearnsBetterThanChanceAndIsReproducibleFromItsSeed) {
   dc.window = 20;
   dc.stride = 6;
   const training::Dataset d = training::buildDataset(trials, dc);
-  training::TrainConfig tc;
-  tc.epochs = 10;
-  tc.learning_rate = 3e-3;
-  tc.lstm1 = 24;
-  tc.lstm2 = 12;
-  tc.dense = 8;
-  tc.progress = false;
+  training::TrainConfig tc = smallNetwork(10);
   training::TrainReport r1, r2;
   const IntentModel a = training::train(d, dc, tc, &r1);
   const IntentModel b = training::train(d, dc, tc, &r2);
@@ -163,15 +169,9 @@ TEST(Trainer, StreamingLearnsIsReproducibleAndStepsInTheEngine) {
   training::DatasetConfig dc;
   dc.window = 20;
   const training::SequenceDataset d = training::buildSequenceDataset(trials, dc);
-  training::TrainConfig tc;
-  tc.epochs = 8;
-  tc.learning_rate = 3e-3;
-  tc.lstm1 = 24;
-  tc.lstm2 = 12;
-  tc.dense = 8;
+  training::TrainConfig tc = smallNetwork(8);
   tc.tbptt = 40;
   tc.stream_batch = 8;
-  tc.progress = false;
   training::TrainReport r1, r2;
   const IntentModel a = training::trainStreaming(d, dc, tc, &r1);
   const IntentModel b = training::trainStreaming(d, dc, tc, &r2);
@@ -244,13 +244,7 @@ TEST(Trainer, SoftmaxAcrossCandidatesLearnsForAnyObjectCount) {
   for (std::size_t g = 0; g < d.validation.groups.size(); ++g)
     uniform += std::log(static_cast<double>(d.validation.groupSize(g)));
   uniform /= static_cast<double>(d.validation.groups.size());
-  training::TrainConfig tc;
-  tc.epochs = 8;
-  tc.learning_rate = 3e-3;
-  tc.lstm1 = 24;
-  tc.lstm2 = 12;
-  tc.dense = 8;
-  tc.progress = false;
+  training::TrainConfig tc = smallNetwork(8);
   tc.objective = training::Objective::Softmax;
   training::TrainReport r1, r2;
   const IntentModel a = training::train(d, dc, tc, &r1);
@@ -290,15 +284,9 @@ TEST(Trainer, StreamingSoftmaxLearnsAcrossEachTrialsObjects) {
   training::DatasetConfig dc;
   dc.window = 20;
   const training::SequenceDataset d = training::buildSequenceDataset(trials, dc);
-  training::TrainConfig tc;
-  tc.epochs = 6;
-  tc.learning_rate = 3e-3;
-  tc.lstm1 = 24;
-  tc.lstm2 = 12;
-  tc.dense = 8;
+  training::TrainConfig tc = smallNetwork(6);
   tc.tbptt = 40;
   tc.stream_batch = 8;
-  tc.progress = false;
   tc.objective = training::Objective::Softmax;
   training::TrainReport r;
   const IntentModel a = training::trainStreaming(d, dc, tc, &r);
