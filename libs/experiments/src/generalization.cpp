@@ -138,10 +138,12 @@ struct ModelPair {
 };
 
 #ifdef INTENTGUIDE_HAVE_TORCH
-// Both LSTMs trained on the training families' trials (the shipped architecture and window,
-// stride 10, seeded), with `objective`.
-ModelPair trainFoldModels(const std::vector<const std::vector<Trial>*>& train, training::Objective objective,
-                          const ExperimentOptions& o) {
+// Both LSTMs (EE axis, heading) trained on the training families' trials with each objective
+// (the shipped architecture and window, stride 10, seeded); each dataset is built once.
+struct FoldModels {
+  ModelPair independent, softmax;
+};
+FoldModels trainFoldModels(const std::vector<const std::vector<Trial>*>& train, const ExperimentOptions& o) {
   std::vector<Trial> all, oriented;
   for (const auto* suite : train)
     for (const auto& t : *suite) {
@@ -151,22 +153,25 @@ ModelPair trainFoldModels(const std::vector<const std::vector<Trial>*>& train, t
   if (oriented.size() < 2)
     throw InputError("", 0, "--train-trials", "too few training trials with orientation for the EE-axis model; raise it",
                      "option");
-  ModelPair pair;
+  FoldModels fold;
   for (const bool ee : {true, false}) {
     training::DatasetConfig dc;
     dc.window = 40;
     dc.stride = 10;  // the shipped recipe's 4 costs 2.5x the time for little: neighbouring windows overlap
     dc.seed = o.seed;
     dc.mode = ee ? features::FeatureMode::EeAxis : features::FeatureMode::Heading;
-    training::TrainConfig tc;
-    tc.epochs = o.epochs;
-    tc.seed = o.seed;
-    tc.objective = objective;
-    tc.progress = o.progress;
-    auto m = std::make_unique<intent::IntentModel>(training::train(training::buildDataset(ee ? oriented : all, dc), dc, tc));
-    (ee ? pair.ee : pair.heading) = std::move(m);
+    const training::Dataset data = training::buildDataset(ee ? oriented : all, dc);
+    for (const auto objective : {training::Objective::Independent, training::Objective::Softmax}) {
+      training::TrainConfig tc;
+      tc.epochs = o.epochs;
+      tc.seed = o.seed;
+      tc.objective = objective;
+      tc.progress = o.progress;
+      ModelPair& pair = objective == training::Objective::Softmax ? fold.softmax : fold.independent;
+      (ee ? pair.ee : pair.heading) = std::make_unique<intent::IntentModel>(training::train(data, dc, tc));
+    }
   }
-  return pair;
+  return fold;
 }
 #endif
 
@@ -296,8 +301,9 @@ int runGeneralization(const ExperimentOptions& o) {
       std::vector<const std::vector<Trial>*> lstm_train;
       for (std::size_t j = 0; j < families.size(); ++j)
         if (j != held) lstm_train.push_back(&families[j].lstm_train);
-      dr = trainFoldModels(lstm_train, training::Objective::Independent, o);
-      softmax = trainFoldModels(lstm_train, training::Objective::Softmax, o);
+      FoldModels trained = trainFoldModels(lstm_train, o);
+      dr = std::move(trained.independent);
+      softmax = std::move(trained.softmax);
     }
 #endif
     nlohmann::ordered_json fold{{"held_out", families[held].name}, {"fusion_selected", describe(chosen)}};
