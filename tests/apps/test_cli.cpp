@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -244,13 +245,29 @@ TEST_F(Cli, GeneralizationHoldsOutEveryFamilyAndScoresEveryMethod) {
     ASSERT_EQ(fold["suites"].size(), 2u);  // mixed and static4
     for (const auto& suite : fold["suites"]) {
       const auto& res = suite["results"];
-      ASSERT_EQ(res.size(), 9u);  // fusion, lstm, lstm+filter and six baselines
+      ASSERT_EQ(res.size(), 10u);  // fusion, lstm, lstm+filter, six baselines, fusion on the oriented trials
       EXPECT_EQ(res[0]["method"], "fusion");
+      std::map<std::string, double> tpr;
+      std::map<std::string, int> trials;
       for (const auto& m : res) {
         EXPECT_GE(m["tpr_pooled"].get<double>(), 0.0);
         EXPECT_LE(m["tpr_pooled"].get<double>(), 1.0);
         EXPECT_GE(m["switches_per_trial"].get<double>(), 0.0);
+        tpr[m["method"].get<std::string>()] = m["tpr_pooled"].get<double>();
+        trials[m["method"].get<std::string>()] = m["trials"].get<int>();
       }
+      // `angle` needs orientation: it meets fusion on the same trials; the shipped LSTMs have
+      // seen every family, so they do not count against fusion.
+      EXPECT_EQ(trials["fusion/oriented"], trials["angle"]);
+      bool first = true;
+      for (const auto& [m, v] : tpr) {
+        if (m == "fusion" || m == "fusion/oriented" || m == "lstm" || m == "lstm+filter") continue;
+        const double f = tpr[m == "angle" ? "fusion/oriented" : "fusion"];
+        first = first && f >= v;
+        EXPECT_EQ(suite["beaten_by"].contains(m), v > f) << m;
+      }
+      EXPECT_EQ(suite["fusion_first"].get<bool>(), first);
+      EXPECT_FALSE(suite["beaten_by"].contains("lstm"));
     }
   }
   EXPECT_EQ(held, (std::set<std::string>{"minjerk", "ofc", "viapoint", "hesitant", "teleop", "ur5sim"}));
@@ -274,7 +291,7 @@ TEST_F(Cli, GeneralizationTrainsTheLstmsPerFoldOnTheOtherFamilies) {
     for (const auto& suite : fold["suites"]) {
       std::set<std::string> methods;
       for (const auto& m : suite["results"]) methods.insert(m["method"].get<std::string>());
-      EXPECT_EQ(suite["results"].size(), 13u);
+      EXPECT_EQ(suite["results"].size(), 14u);
       EXPECT_TRUE(methods.count("lstm-dr") && methods.count("lstm-softmax") && methods.count("lstm-softmax+filter") &&
                   methods.count("fusion×lstm-softmax"));
     }

@@ -85,6 +85,21 @@ std::vector<intent::TrialScore> score(const Factory& make, const std::vector<Tri
   return out;
 }
 
+// Fusion scored on the trials with orientation only: what `angle` (which needs it) is compared with.
+constexpr const char* kFusionOriented = "fusion/oriented";
+
+// The methods fusion must beat on a held-out family: everything but fusion itself and the
+// shipped LSTMs, which were trained on every family (other seeds).
+bool rivals(const std::string& m) { return m != "fusion" && m != kFusionOriented && m != "lstm" && m != "lstm+filter"; }
+// Fusion's TPR on the trials method m was scored on.
+double fusionLikeFor(const std::string& m, const std::map<std::string, double>& tpr) {
+  return tpr.at(m == "angle" ? kFusionOriented : "fusion");
+}
+bool fusionFirst(const std::map<std::string, double>& tpr) {
+  return std::all_of(tpr.begin(), tpr.end(),
+                     [&](const auto& mt) { return !rivals(mt.first) || fusionLikeFor(mt.first, tpr) >= mt.second; });
+}
+
 // Selection objective: pooled TPR less a cost for goal switches (guidance follows every one).
 double objective(const Pooled& p) { return p.tpr - 0.01 * p.switches; }
 
@@ -342,18 +357,23 @@ int runGeneralization(const ExperimentOptions& o) {
       rows.emplace_back("closing", score([](bool) { return intent::makeClosing(); }, *trials));
       rows.emplace_back("nearest", score([](bool) { return intent::makeNearest(); }, *trials));
       rows.emplace_back("heading", score([](bool) { return intent::makeHeading(); }, *trials));
+      rows.emplace_back(kFusionOriented, score([&](bool) { return intent::makeFusion(chosen); }, *trials, true));
       rows.emplace_back("angle", score([](bool) { return intent::makeAngle(); }, *trials, true));
       const std::string key = families[held].name + "/" + suite_name;
       suite_order.push_back(key);
       nlohmann::ordered_json suite{{"suite", suite_name}, {"trials", trials->size()}};
       suite["results"] = nlohmann::ordered_json::array();
-      double best_other = 0;
-      for (const auto& [m, s] : rows)
-        if (m != "fusion") best_other = std::max(best_other, pool(m, s).tpr);
+      for (const auto& [m, s] : rows) tpr_table[key][m] = pool(m, s).tpr;
+      const auto& tprs = tpr_table[key];
+      const bool fusion_first = fusionFirst(tprs);
+      nlohmann::ordered_json beaten_by = nlohmann::ordered_json::object();
+      for (const auto& [m, v] : tprs)
+        if (rivals(m) && v > fusionLikeFor(m, tprs)) beaten_by[m] = v - fusionLikeFor(m, tprs);
+      suite["fusion_first"] = fusion_first;
+      suite["beaten_by"] = beaten_by;
       for (const auto& [m, s] : rows) {
         const Pooled p = pool(m, s);
         if (std::find(method_order.begin(), method_order.end(), m) == method_order.end()) method_order.push_back(m);
-        tpr_table[key][m] = p.tpr;
         suite["results"].push_back({{"method", m},
                                     {"trials", p.trials},
                                     {"tpr_pooled", p.tpr},
@@ -363,7 +383,7 @@ int runGeneralization(const ExperimentOptions& o) {
                                     {"goal_changes", p.changes},
                                     {"goal_changes_followed", p.followed},
                                     {"follow_latency_median_s", p.latency_median}});
-        const bool bold = m == "fusion" ? p.tpr >= best_other : p.tpr >= best_other && p.tpr > tpr_table[key]["fusion"];
+        const bool bold = m == "fusion" ? fusion_first : beaten_by.contains(m);
         md += fmt::format("| {} | {} | {}{:.1f}%{} | {:.2f} | {:.2f} | {:.2f} | {} / {} | {} |\n", suite_name, m,
                           bold ? "**" : "", 100 * p.tpr, bold ? "**" : "", p.earliness, p.switches, p.switches_steady, p.followed,
                           p.changes, p.followed ? fmt::format("{:.2f}", p.latency_median) : "-");
@@ -386,13 +406,14 @@ int runGeneralization(const ExperimentOptions& o) {
   table += "\n";
   int fusion_first = 0;
   for (const auto& key : suite_order) {
-    double best = 0;
-    for (const auto& m : method_order) best = std::max(best, tpr_table[key][m]);
-    if (tpr_table[key]["fusion"] >= best) ++fusion_first;
+    const auto& tprs = tpr_table[key];
+    const bool first = fusionFirst(tprs);
+    fusion_first += first ? 1 : 0;
     table += "| " + key + " |";
     for (const auto& m : method_order) {
-      const double v = tpr_table[key].count(m) ? tpr_table[key][m] : 0.0;
-      table += v >= best ? fmt::format(" **{:.1f}** |", 100 * v) : fmt::format(" {:.1f} |", 100 * v);
+      const double v = tprs.count(m) ? tprs.at(m) : 0.0;
+      const bool bold = m == "fusion" ? first : rivals(m) && v > fusionLikeFor(m, tprs);
+      table += bold ? fmt::format(" **{:.1f}** |", 100 * v) : fmt::format(" {:.1f} |", 100 * v);
     }
     table += "\n";
   }
@@ -400,9 +421,11 @@ int runGeneralization(const ExperimentOptions& o) {
   summary["suites"] = suite_order.size();
   const std::string head = fmt::format(
       "## Overview: pooled TPR [%] on each held-out family\n\n{}\n`fusion` is first (or tied) on {} of {} held-out "
-      "suites. Selected on all families (the shipped defaults should match): {}.\n\n![TPR per held-out "
-      "suite](generalization.svg)\n\n",
-      table, fusion_first, suite_order.size(), describe(on_all));
+      "suites, like for like: against every method trained or tuned without the held-out family (not the shipped "
+      "`lstm`, `lstm+filter`, which have seen it), and against `angle` on the same trials (`{}`: fusion on the trials "
+      "with orientation). Bold: a method that beats fusion so; fusion where none does. Selected on all families (the "
+      "shipped defaults should match): {}.\n\n![TPR per held-out suite](generalization.svg)\n\n",
+      table, fusion_first, suite_order.size(), kFusionOriented, describe(on_all));
   md.insert(md.find("## held out"), head);
 
   report::Figure fig(1, 900, 380);
