@@ -197,3 +197,6 @@ if(TARGET console_web)
 endif()
 install(FILES ${CMAKE_SOURCE_DIR}/README.md ${CMAKE_SOURCE_DIR}/CHANGELOG.md ${CMAKE_SOURCE_DIR}/docs/ros2.md ${CMAKE_SOURCE_DIR}/docs/console.md
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The licence (BSD-3-Clause, as package.xml declares), also where Debian looks for it.
+install(FILES ${CMAKE_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES ${CMAKE_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME copyright)

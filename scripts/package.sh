@@ -70,6 +70,7 @@ trap 'dpkg -r intentguide > /dev/null' EXIT
 [[ $(command -v intentguide) == /usr/bin/intentguide ]]
 intentguide --version
 [[ $(intentguide --version) == "intentguide $version" ]]
+grep -q "BSD 3-Clause" /usr/share/doc/intentguide/copyright
 demo=$(mktemp -d)
 (cd "$demo" && intentguide demo --trials 1 --out demo > demo.log) || { cat "$demo/demo.log"; exit 1; }
 test -s "$demo/demo/summary.md"
