@@ -291,9 +291,9 @@ TEST_F(Cli, GeneralizationTrainsTheLstmsPerFoldOnTheOtherFamilies) {
     for (const auto& suite : fold["suites"]) {
       std::set<std::string> methods;
       for (const auto& m : suite["results"]) methods.insert(m["method"].get<std::string>());
-      EXPECT_EQ(suite["results"].size(), 14u);
+      EXPECT_EQ(suite["results"].size(), 15u);
       EXPECT_TRUE(methods.count("lstm-dr") && methods.count("lstm-softmax") && methods.count("lstm-softmax+filter") &&
-                  methods.count("fusion×lstm-softmax"));
+                  methods.count("fusion×lstm-softmax") && methods.count("fusion×lstm-softmax-lp"));
     }
   EXPECT_THAT(slurp(fs::path(out) / "summary.md"), HasSubstr("trained in each fold on the other families only"));
 }

@@ -288,6 +288,56 @@ TEST(Product, MultipliesTheExpertsWithBsWeight) {
   EXPECT_DOUBLE_EQ(p[0], 0.5);
 }
 
+// b flickers between two objects every sample; a is undecided. The runtime's goal estimator
+// follows the plain product's flips; with b's log-probabilities low-passed (tau_b) the two
+// objects stay within its hysteresis and the goal stays.
+TEST(Product, ALowPassOnBStopsItsFlickerFromFlippingTheProduct) {
+  class Flicker final : public Predictor {
+   public:
+    std::string name() const override { return "flicker"; }
+    void reset(int) override { i_ = 0; }
+    bool update(const Sample&, double* p) noexcept override {
+      const bool odd = (i_++ % 2) != 0;
+      p[0] = odd ? 0.6 : 0.3;
+      p[1] = odd ? 0.3 : 0.6;
+      p[2] = 0.1;
+      return true;
+    }
+
+   private:
+    int i_{0};
+  };
+  class Even final : public Predictor {
+   public:
+    std::string name() const override { return "even"; }
+    void reset(int) override {}
+    bool update(const Sample&, double* p) noexcept override {
+      p[0] = p[1] = p[2] = 1.0 / 3.0;
+      return true;
+    }
+  };
+  const auto flips = [](double tau) {
+    auto product = makeProduct(std::make_unique<Even>(), std::make_unique<Flicker>(), 1.0, 3, tau);
+    product->reset(3);
+    Sample s;
+    s.ee = Eigen::Vector3d(0.2, 0, 0.3);
+    s.objects = kObjects.data();
+    s.count = 3;
+    double p[3];
+    GoalEstimator estimate(kRuntimeGoalEstimate);
+    int before = 0;
+    for (int i = 0; i < 200; ++i) {
+      s.t = 0.01 * i;
+      (void)product->update(s, p);
+      (void)estimate.update(p, 3);
+      if (i == 99) before = estimate.switches();
+    }
+    return estimate.switches() - before;  // goal switches in the second second
+  };
+  EXPECT_GE(flips(0.0), 99);
+  EXPECT_EQ(flips(0.3), 0);
+}
+
 // A hesitant hover: the hand stops half-way between objects 0 and 1 and stays, the wrist aimed
 // at object 1. Wrist evidence with time (kappa_axis_per_s) makes the aimed object win the
 // hover; without it the motion alone cannot tell the two apart. The angle cue is sharper than

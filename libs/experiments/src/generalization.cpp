@@ -265,6 +265,7 @@ int runGeneralization(const ExperimentOptions& o) {
   }
   constexpr int kMax = 16;
   constexpr double kProductWeight = 0.5;  // fusion × LSTM^0.5: fixed beforehand, not tuned on any fold
+  constexpr double kProductTau = 0.3;     // s, -lp: the LSTM's log-probabilities low-passed (chosen on suites apart from these)
   auto lstm = [&](bool orientation) -> std::unique_ptr<intent::Predictor> {
     return std::make_unique<intent::LstmPredictor>(orientation ? *ee_model : *heading_model, kMax);
   };
@@ -294,7 +295,9 @@ int runGeneralization(const ExperimentOptions& o) {
       o.train_lstm
           ? fmt::format(" `lstm-dr` (independent sigmoids, binary cross-entropy) and `lstm-softmax` (one logit per object, "
                         "cross-entropy across the candidates; `+filter`: the goal filter on top; `fusion×lstm-softmax`: fusion's "
-                        "probabilities times the softmax LSTM's to the power 0.5) are trained in each fold on "
+                        "probabilities times the softmax LSTM's to the power 0.5; `-lp`: the LSTM's log-probabilities low-passed "
+                        "over 0.3 s "
+                        "first) are trained in each fold on "
                         "the other families only ({} trials per family, both feature modes, window 40, stride 10, at most {} "
                         "epochs, seed {}): domain randomisation over every family and sensor condition but the held-out one.",
                         o.train_trials, o.epochs, o.seed)
@@ -351,6 +354,13 @@ int runGeneralization(const ExperimentOptions& o) {
             score(
                 [&](bool o2) { return intent::makeProduct(intent::makeFusion(chosen), make(softmax)(o2), kProductWeight, kMax); },
                 *trials));
+        rows.emplace_back("fusion×lstm-softmax-lp", score(
+                                                        [&](bool o2) {
+                                                          return intent::makeProduct(intent::makeFusion(chosen),
+                                                                                     make(softmax)(o2), kProductWeight, kMax,
+                                                                                     kProductTau);
+                                                        },
+                                                        *trials));
       }
       rows.emplace_back("bayes", score([](bool) { return intent::makeBayes(); }, *trials));
       rows.emplace_back("hmm", score([](bool) { return intent::makeHmm(); }, *trials));

@@ -282,38 +282,58 @@ class GoalFilter final : public Predictor {
 
 class Product final : public Predictor {
  public:
-  Product(std::unique_ptr<Predictor> a, std::unique_ptr<Predictor> b, double weight_b, int max_objects)
-      : a_(std::move(a)), b_(std::move(b)), w_(weight_b), scratch_(static_cast<std::size_t>(std::max(max_objects, 1))) {}
+  Product(std::unique_ptr<Predictor> a, std::unique_ptr<Predictor> b, double weight_b, int max_objects, double tau_b)
+      : a_(std::move(a)),
+        b_(std::move(b)),
+        w_(weight_b),
+        tau_(tau_b),
+        scratch_(static_cast<std::size_t>(std::max(max_objects, 1))),
+        log_b_(scratch_.size(), 0.0) {}
   std::string name() const override { return a_->name() + "×" + b_->name(); }
   void reset(int n) override {
     a_->reset(n);
     b_->reset(n);
     n_ = n;
     if (scratch_.size() < static_cast<std::size_t>(n)) scratch_.resize(static_cast<std::size_t>(n));
+    log_b_.assign(scratch_.size(), 0.0);
+    last_t_ = -1e18;
+    smoothed_ = false;
   }
   bool update(const Sample& s, double* p) noexcept override {
     const bool ok_a = a_->update(s, p);
     const bool ok_b = b_->update(s, scratch_.data());
+    const double dt = stepTime(last_t_, s.t);
     if (!ok_b || n_ < 1 || static_cast<std::size_t>(n_) > scratch_.size()) return ok_a;
+    // ln P_b relative to its maximum, low-passed from the first ready output on.
+    double mx = -1e300;
+    for (int k = 0; k < n_; ++k) mx = std::max(mx, std::log(std::max(scratch_[static_cast<std::size_t>(k)], 1e-12)));
+    const double alpha = tau_ > 0 && smoothed_ ? dt / (tau_ + dt) : 1.0;
+    smoothed_ = true;
     double sum = 0;
-    for (int k = 0; k < n_; ++k)
-      sum += (p[k] = std::max(p[k], 1e-12) * std::pow(std::max(scratch_[static_cast<std::size_t>(k)], 1e-12), w_));
+    for (int k = 0; k < n_; ++k) {
+      auto& l = log_b_[static_cast<std::size_t>(k)];
+      l += alpha * (std::log(std::max(scratch_[static_cast<std::size_t>(k)], 1e-12)) - mx - l);
+      sum += (p[k] = std::max(p[k], 1e-12) * std::exp(w_ * l));
+    }
     for (int k = 0; k < n_; ++k) p[k] /= sum;
     return true;
   }
 
  private:
   std::unique_ptr<Predictor> a_, b_;
-  double w_;
+  double w_, tau_;
   int n_{0};
   std::vector<double> scratch_;
+  std::vector<double> log_b_;  ///< low-passed ln P_b − max
+  double last_t_{-1e18};
+  bool smoothed_{false};
 };
 
 }  // namespace
 
 std::unique_ptr<Predictor> makeProduct(std::unique_ptr<Predictor> a, std::unique_ptr<Predictor> b, double weight_b,
-                                       int max_objects) {
-  return std::make_unique<Product>(std::move(a), std::move(b), weight_b, max_objects);
+                                       int max_objects, double tau_b) {
+  return std::make_unique<Product>(std::move(a), std::move(b), weight_b, max_objects, tau_b);
 }
 
 std::unique_ptr<Predictor> makeAngle(const AngleConfig& c) { return std::make_unique<Angle>(c); }

@@ -137,10 +137,12 @@ struct GoalFilterConfig {
 /// `inner` filtered; named "<inner>+filter". Sized for up to `max_objects`.
 [[nodiscard]] std::unique_ptr<Predictor> makeGoalFilter(std::unique_ptr<Predictor> inner, const GoalFilterConfig& c = {},
                                                         int max_objects = 16);
-/// A product of experts: P(k) ∝ P_a(k) · P_b(k)^weight_b (b's output ignored until it is
-/// ready); named "<a>×<b>". Sized for up to `max_objects`.
+/// A product of experts: P(k) ∝ P_a(k) · P̃_b(k)^weight_b (b's output ignored until it is
+/// ready); named "<a>×<b>". P̃_b is P_b, or with `tau_b` > 0 (s) P_b's log-probabilities
+/// low-passed causally, so that a flickering expert sways the product less. Sized for up to
+/// `max_objects`.
 [[nodiscard]] std::unique_ptr<Predictor> makeProduct(std::unique_ptr<Predictor> a, std::unique_ptr<Predictor> b,
-                                                     double weight_b = 1.0, int max_objects = 16);
+                                                     double weight_b = 1.0, int max_objects = 16, double tau_b = 0.0);
 
 /// Turns scores into the reported estimate: top probability capped at `cap` (the rest
 /// rescaled), and a predicted goal that only changes when another object beats the current
