@@ -56,6 +56,31 @@ std::vector<double> finalProbabilities(Predictor& p, const Trial& t) {
 
 const std::vector<Eigen::Vector3d> kObjects{{0.6, -0.2, 0.05}, {0.6, 0.0, 0.05}, {0.6, 0.2, 0.05}, {0.45, 0.3, 0.05}};
 
+// An expert with fixed scores, ready or not.
+class Fixed final : public Predictor {
+ public:
+  Fixed(std::vector<double> p, bool ready) : p_(std::move(p)), ready_(ready) {}
+  std::string name() const override { return "fixed"; }
+  void reset(int) override {}
+  bool update(const Sample&, double* p) noexcept override {
+    std::copy(p_.begin(), p_.end(), p);
+    return ready_;
+  }
+
+ private:
+  std::vector<double> p_;
+  bool ready_;
+};
+
+// The hand at rest before the first three objects.
+Sample threeObjects() {
+  Sample s;
+  s.ee = Eigen::Vector3d(0.2, 0, 0.3);
+  s.objects = kObjects.data();
+  s.count = 3;
+  return s;
+}
+
 }  // namespace
 
 // With the extra cues and hazards off, no low-pass and an infinitesimal step, fusion is MaxEnt
@@ -255,28 +280,11 @@ TEST(Fusion, InvalidInputGivesUniformAndRecovers) {
 
 // P ∝ P_a · P_b^w, normalised; b not ready → a alone.
 TEST(Product, MultipliesTheExpertsWithBsWeight) {
-  class Fixed final : public Predictor {
-   public:
-    Fixed(std::vector<double> p, bool ready) : p_(std::move(p)), ready_(ready) {}
-    std::string name() const override { return "fixed"; }
-    void reset(int) override {}
-    bool update(const Sample&, double* p) noexcept override {
-      std::copy(p_.begin(), p_.end(), p);
-      return ready_;
-    }
-
-   private:
-    std::vector<double> p_;
-    bool ready_;
-  };
   auto product = makeProduct(std::make_unique<Fixed>(std::vector<double>{0.5, 0.3, 0.2}, true),
                              std::make_unique<Fixed>(std::vector<double>{0.1, 0.1, 0.8}, true), 0.5, 3);
   EXPECT_EQ(product->name(), "fixed×fixed");
   product->reset(3);
-  Sample s;
-  s.ee = Eigen::Vector3d(0.2, 0, 0.3);
-  s.objects = kObjects.data();
-  s.count = 3;
+  const Sample s = threeObjects();
   double p[3];
   EXPECT_TRUE(product->update(s, p));
   const double u[3] = {0.5 * std::sqrt(0.1), 0.3 * std::sqrt(0.1), 0.2 * std::sqrt(0.8)};
@@ -307,22 +315,11 @@ TEST(Product, ALowPassOnBStopsItsFlickerFromFlippingTheProduct) {
    private:
     int i_{0};
   };
-  class Even final : public Predictor {
-   public:
-    std::string name() const override { return "even"; }
-    void reset(int) override {}
-    bool update(const Sample&, double* p) noexcept override {
-      p[0] = p[1] = p[2] = 1.0 / 3.0;
-      return true;
-    }
-  };
   const auto flips = [](double tau) {
-    auto product = makeProduct(std::make_unique<Even>(), std::make_unique<Flicker>(), 1.0, 3, tau);
+    auto product =
+        makeProduct(std::make_unique<Fixed>(std::vector<double>(3, 1.0 / 3.0), true), std::make_unique<Flicker>(), 1.0, 3, tau);
     product->reset(3);
-    Sample s;
-    s.ee = Eigen::Vector3d(0.2, 0, 0.3);
-    s.objects = kObjects.data();
-    s.count = 3;
+    Sample s = threeObjects();
     double p[3];
     GoalEstimator estimate(kRuntimeGoalEstimate);
     int before = 0;
