@@ -265,7 +265,6 @@ int runGeneralization(const ExperimentOptions& o) {
   }
   constexpr int kMax = 16;
   constexpr double kProductWeight = 0.5;  // fusion × LSTM^0.5: fixed beforehand, not tuned on any fold
-  constexpr double kProductTau = 0.3;     // s, -lp: the LSTM's log-probabilities low-passed (chosen on suites apart from these)
   auto lstm = [&](bool orientation) -> std::unique_ptr<intent::Predictor> {
     return std::make_unique<intent::LstmPredictor>(orientation ? *ee_model : *heading_model, kMax);
   };
@@ -356,9 +355,11 @@ int runGeneralization(const ExperimentOptions& o) {
                 *trials));
         rows.emplace_back("fusion×lstm-softmax-lp", score(
                                                         [&](bool o2) {
-                                                          return intent::makeProduct(intent::makeFusion(chosen),
-                                                                                     make(softmax)(o2), kProductWeight, kMax,
-                                                                                     kProductTau);
+                                                          intent::MethodOptions mo;
+                                                          mo.model = &softmax.pick(o2);
+                                                          mo.max_objects = kMax;
+                                                          mo.fusion = chosen;
+                                                          return intent::makeMethod("fusion-lstm", mo);
                                                         },
                                                         *trials));
       }

@@ -4,20 +4,37 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "intentguide/core/error.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
 
 namespace intentguide::intent {
+namespace {
+
+// `inner` under the registry's name (fusion-lstm is the product "fusion×lstm").
+class Named final : public Predictor {
+ public:
+  Named(std::string name, std::unique_ptr<Predictor> inner) : name_(std::move(name)), inner_(std::move(inner)) {}
+  std::string name() const override { return name_; }
+  void reset(int n) override { inner_->reset(n); }
+  bool update(const Sample& s, double* p) noexcept override { return inner_->update(s, p); }
+
+ private:
+  std::string name_;
+  std::unique_ptr<Predictor> inner_;
+};
+
+}  // namespace
 
 const std::vector<std::string>& methodNames() {
-  static const std::vector<std::string> names{"fusion",  "lstm",    "lstm+filter", "bayes", "hmm",
-                                              "closing", "nearest", "heading",     "angle"};
+  static const std::vector<std::string> names{"fusion", "lstm",    "lstm+filter", "fusion-lstm", "bayes",
+                                              "hmm",    "closing", "nearest",     "heading",     "angle"};
   return names;
 }
 
-bool methodNeedsModel(const std::string& name) { return name == "lstm" || name == "lstm+filter"; }
+bool methodNeedsModel(const std::string& name) { return name == "lstm" || name == "lstm+filter" || name == "fusion-lstm"; }
 
 std::unique_ptr<Predictor> makeMethod(const std::string& name, const MethodOptions& o) {
   if (name == "fusion") return makeFusion(o.fusion);
@@ -25,6 +42,9 @@ std::unique_ptr<Predictor> makeMethod(const std::string& name, const MethodOptio
     if (!o.model) throw std::invalid_argument("intent method " + name + " needs a model file");
     auto lstm = std::make_unique<LstmPredictor>(*o.model, o.max_objects);
     if (name == "lstm") return lstm;
+    if (name == "fusion-lstm")
+      return std::make_unique<Named>(
+          name, makeProduct(makeFusion(o.fusion), std::move(lstm), kFusionLstmWeight, o.max_objects, kFusionLstmTau));
     return makeGoalFilter(std::move(lstm), {}, o.max_objects);
   }
   if (name == "bayes") return makeBayes();

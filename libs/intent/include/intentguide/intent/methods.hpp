@@ -10,13 +10,20 @@
 
 namespace intentguide::intent {
 
-/// fusion (the shipped method), lstm, lstm+filter, bayes, hmm, closing, nearest, heading, angle.
+/// fusion (the shipped method), lstm, lstm+filter, fusion-lstm, bayes, hmm, closing, nearest,
+/// heading, angle.
 [[nodiscard]] const std::vector<std::string>& methodNames();
-/// True for the methods that run an LSTM model (lstm, lstm+filter).
+/// True for the methods that run an LSTM model (lstm, lstm+filter, fusion-lstm).
 [[nodiscard]] bool methodNeedsModel(const std::string& name);
 
+/// fusion-lstm: a product of experts (makeProduct), fusion · P̃_lstm^weight, where P̃_lstm is the
+/// LSTM's output with its log-probabilities low-passed over `tau` s. Both fixed before the
+/// leave-one-family-out harness scored it (on suites apart from its report), not tuned on it.
+inline constexpr double kFusionLstmWeight = 0.5;
+inline constexpr double kFusionLstmTau = 0.3;  ///< s
+
 struct MethodOptions {
-  const IntentModel* model{nullptr};  ///< required by lstm and lstm+filter (copied)
+  const IntentModel* model{nullptr};  ///< required by lstm, lstm+filter and fusion-lstm (copied)
   int max_objects{16};                ///< buffers of the LSTM methods
   FusionConfig fusion{};              ///< fusion's parameters
 };
