@@ -83,12 +83,15 @@ TEST(Allocation, BaselineUpdatesAllocateNothingAfterReset) {
   }
 }
 
-// The shipped method and the goal filter, 7 objects, with orientation: nothing allocated after reset.
-TEST(Allocation, FusionAndGoalFilterAllocateNothing) {
+// The shipped method, the goal filter and the low-passed product of experts (fusion-lstm's
+// combiner), 7 objects, with orientation: nothing allocated after reset.
+TEST(Allocation, FusionGoalFilterAndProductAllocateNothing) {
   auto fusion = makeFusion();
   auto filtered = makeGoalFilter(makeHeading(), {}, 7);
+  auto product = makeProduct(makeFusion(), makeHeading(), 0.5, 7, 0.3);
   fusion->reset(7);
   filtered->reset(7);
+  product->reset(7);
   std::vector<Eigen::Vector3d> objects(7);
   for (int k = 0; k < 7; ++k) objects[static_cast<std::size_t>(k)] = Eigen::Vector3d(0.5, -0.3 + 0.1 * k, 0.05);
   double probs[7];
@@ -103,6 +106,7 @@ TEST(Allocation, FusionAndGoalFilterAllocateNothing) {
     s.count = 7;
     ASSERT_TRUE(fusion->update(s, probs));
     (void)filtered->update(s, probs);
+    ASSERT_TRUE(product->update(s, probs));
   }
   EXPECT_EQ(intentguide::testing_support::allocations() - before, 0);
 }
