@@ -50,27 +50,50 @@ void addEvaluate(CLI::App& app, Registry& registry) {
       opt->config.estimate = sc.runtime.control.estimate;
     }
     const std::vector<Trial> trials = experiments::loadTrialInputs(opt->trials, "--trials");
-    std::vector<std::unique_ptr<intent::Predictor>> methods;
     const bool all = opt->method == "all";
     int max_objects = 1;
     for (const auto& t : trials) max_objects = std::max(max_objects, t.num_objects);
-    intent::IntentModel model_file;
+    // The LSTM methods: --model for every trial, else the shipped model for each trial's input
+    // (the EE-axis model with orientation, the heading model without).
+    std::vector<intent::IntentModel> models;  // [0] with orientation (or --model), [1] without
     intent::MethodOptions mo;
     mo.max_objects = max_objects;
     mo.fusion = fusion;
+    bool any_oriented = false, any_position_only = false;
+    for (const auto& t : trials) (t.has_orientation ? any_oriented : any_position_only) = true;
     if (all || intent::methodNeedsModel(opt->method)) {
-      bool orientation = true;
-      for (const auto& t : trials) orientation = orientation && t.has_orientation;
-      const std::string model = opt->model.empty() ? intent::shippedModel(orientation) : opt->model;
-      model_file = intent::loadModel(model);
-      if (model_file.feature_mode == features::FeatureMode::EeAxis && !orientation)
-        throw InputError(model, 0, "--model",
-                         "model uses the EE-axis feature but some trials have no orientation (use a heading model)", "option");
-      opt->config.window = model_file.window;
-      mo.model = &model_file;
+      if (!opt->model.empty()) {
+        models.push_back(intent::loadModel(opt->model));
+        if (models[0].feature_mode == features::FeatureMode::EeAxis && any_position_only)
+          throw InputError(opt->model, 0, "--model",
+                           "model uses the EE-axis feature but some trials have no orientation (use a heading model)", "option");
+      } else {
+        models.push_back(intent::loadModel(intent::shippedModel(any_oriented)));
+        if (any_oriented && any_position_only) models.push_back(intent::loadModel(intent::shippedModel(false)));
+        if (models.size() == 2 && models[0].window != models[1].window)
+          throw InputError(intent::shippedModel(false), 0, "--model",
+                           fmt::format("the shipped models' windows differ ({} and {} samples): pass --model", models[0].window,
+                                       models[1].window),
+                           "option");
+      }
+      opt->config.window = models[0].window;
     }
-    for (const auto& name : intent::methodNames())
-      if (all || opt->method == name) methods.push_back(intent::makeMethod(name, mo));
+    // Each method: one predictor per input kind (a second one only for an LSTM method on a mix).
+    struct Method {
+      std::unique_ptr<intent::Predictor> oriented, position_only;
+    };
+    std::vector<Method> methods;
+    for (const auto& name : intent::methodNames()) {
+      if (!all && opt->method != name) continue;
+      Method m{nullptr, nullptr};
+      mo.model = models.empty() ? nullptr : &models[0];
+      m.oriented = intent::makeMethod(name, mo);
+      if (models.size() == 2 && intent::methodNeedsModel(name)) {
+        mo.model = &models[1];
+        m.position_only = intent::makeMethod(name, mo);
+      }
+      methods.push_back(std::move(m));
+    }
     nlohmann::ordered_json out;
     out["results"] = nlohmann::ordered_json::array();
     if (!opt->json)
@@ -80,7 +103,12 @@ void addEvaluate(CLI::App& app, Registry& registry) {
           trials.size(), opt->config.window, opt->config.rate, opt->config.estimate.cap, opt->config.estimate.hysteresis,
           "method", "trials", "TPR pooled", "TPR mean", "earliness [s]", "switches", "steady", "followed", "latency [s]");
     for (auto& m : methods) {
-      const intent::MethodScore s = intent::evaluateMethod(*m, trials, opt->config);
+      std::vector<intent::TrialScore> per_trial;
+      per_trial.reserve(trials.size());
+      for (const auto& t : trials)
+        per_trial.push_back(
+            intent::evaluateTrial(!t.has_orientation && m.position_only ? *m.position_only : *m.oriented, t, opt->config));
+      const intent::MethodScore s = intent::poolScores(m.oriented->name(), std::move(per_trial));
       const double steady_rate = experiments::steadySwitches(s);
       if (opt->json) {
         out["results"].push_back(experiments::scoreJson(s));

@@ -326,6 +326,37 @@ TEST_F(Cli, EvaluateScoresFusionFirstWithTheRuntimeEstimatorAndReadsAByteOrderMa
   EXPECT_TRUE(j["results"][0].contains("switches_per_steady_trial"));
   EXPECT_TRUE(j["results"][0].contains("follow_latency_median_s"));
 
+  // A folder with and without orientation: each trial is scored with the shipped model for its
+  // input (the per-trial switches of the mix are those of the two halves scored apart).
+  fs::create_directories(dir_ / "oriented");
+  fs::create_directories(dir_ / "position_only");
+  fs::create_directories(dir_ / "mix");
+  const CliRun fam = run("simulate --family ofc --trials 10 --seed 12 --out " + (dir_ / "mixsrc").string());
+  ASSERT_EQ(fam.code, 0) << fam.output;
+  int n_oriented = 0, n_position = 0;
+  for (const auto& e : fs::directory_iterator(dir_ / "mixsrc")) {
+    if (e.path().extension() != ".csv") continue;
+    const bool position_only = slurp(e.path()).find("position only true") != std::string::npos;
+    ++(position_only ? n_position : n_oriented);
+    fs::copy_file(e.path(), dir_ / (position_only ? "position_only" : "oriented") / e.path().filename());
+    fs::copy_file(e.path(), dir_ / "mix" / e.path().filename());
+  }
+  ASSERT_GT(n_oriented, 0);
+  ASSERT_GT(n_position, 0);
+  const auto lstm = [&](const std::string& folder) {
+    const CliRun r = run("evaluate --json --method lstm --trials " + (dir_ / folder).string());
+    EXPECT_EQ(r.code, 0) << r.output;
+    return nlohmann::json::parse(r.output)["results"][0];
+  };
+  const auto a = lstm("oriented"), b = lstm("position_only"), c = lstm("mix");
+  EXPECT_EQ(c["trials"], n_oriented + n_position);
+  EXPECT_NEAR(c["switches_per_trial"].get<double>(),
+              (a["switches_per_trial"].get<double>() * n_oriented + b["switches_per_trial"].get<double>() * n_position) /
+                  (n_oriented + n_position),
+              1e-9);
+  EXPECT_GE(c["tpr_pooled"].get<double>(), std::min(a["tpr_pooled"].get<double>(), b["tpr_pooled"].get<double>()));
+  EXPECT_LE(c["tpr_pooled"].get<double>(), std::max(a["tpr_pooled"].get<double>(), b["tpr_pooled"].get<double>()));
+
   // --config: fusion and the estimator as a session file sets them. The shipped file scores as
   // the defaults; a file that changes fusion's parameters changes the score; a typo is refused.
   const std::string shipped = (fs::path(INTENTGUIDE_SOURCE_DIR) / "config/intentguide.yaml").string();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace intentguide::intent {
 
@@ -65,12 +66,18 @@ TrialScore evaluateTrial(Predictor& predictor, const Trial& raw, const Evaluatio
 }
 
 MethodScore evaluateMethod(Predictor& predictor, const std::vector<Trial>& trials, const EvaluationConfig& config) {
+  std::vector<TrialScore> per_trial;
+  per_trial.reserve(trials.size());
+  for (const auto& t : trials) per_trial.push_back(evaluateTrial(predictor, t, config));
+  return poolScores(predictor.name(), std::move(per_trial));
+}
+
+MethodScore poolScores(std::string method, std::vector<TrialScore> per_trial) {
   MethodScore m;
-  m.method = predictor.name();
+  m.method = std::move(method);
   long scored = 0, correct = 0;
   std::vector<double> latencies;
-  for (const auto& t : trials) {
-    TrialScore s = evaluateTrial(predictor, t, config);
+  for (const auto& s : per_trial) {
     scored += s.scored_rows;
     correct += s.correct_rows;
     m.tpr_mean += s.tpr;
@@ -79,9 +86,9 @@ MethodScore evaluateMethod(Predictor& predictor, const std::vector<Trial>& trial
     m.goal_changes += s.goal_changes;
     m.goal_changes_followed += static_cast<int>(s.switch_latencies.size());
     latencies.insert(latencies.end(), s.switch_latencies.begin(), s.switch_latencies.end());
-    m.per_trial.push_back(std::move(s));
   }
-  m.trials = static_cast<int>(trials.size());
+  m.per_trial = std::move(per_trial);
+  m.trials = static_cast<int>(m.per_trial.size());
   if (m.trials > 0) {
     m.tpr_mean /= m.trials;
     m.earliness_s /= m.trials;

@@ -67,5 +67,8 @@ void replayTrial(Predictor& predictor, const Trial& trial, Visit&& visit) {
 /// Runs it over every trial and pools the scores.
 [[nodiscard]] MethodScore evaluateMethod(Predictor& predictor, const std::vector<Trial>& trials,
                                          const EvaluationConfig& config = {});
+/// Pools per-trial scores as evaluateMethod does (for trials scored by different predictors of
+/// one method, e.g. one LSTM model for trials with orientation, another without).
+[[nodiscard]] MethodScore poolScores(std::string method, std::vector<TrialScore> per_trial);
 
 }  // namespace intentguide::intent
