@@ -16,6 +16,7 @@
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/progress.hpp"
 #include "intentguide/experiments/experiments.hpp"
+#include "intentguide/experiments/score_json.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/intent/methods.hpp"
@@ -30,46 +31,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Pooled {
-  std::string method;
-  int trials{0};
-  double tpr{0}, earliness{0}, switches{0}, switches_steady{0};
-  int steady_trials{0}, changes{0}, followed{0};
-  double latency_median{0};
-};
-
-Pooled pool(const std::string& method, const std::vector<intent::TrialScore>& scores) {
-  Pooled p;
-  p.method = method;
-  long scored = 0, correct = 0;
-  std::vector<double> lat;
-  for (const auto& s : scores) {
-    scored += s.scored_rows;
-    correct += s.correct_rows;
-    p.earliness += s.earliness;
-    p.switches += s.switches;
-    if (s.goal_changes == 0) {
-      p.switches_steady += s.switches;
-      ++p.steady_trials;
-    }
-    p.changes += s.goal_changes;
-    p.followed += static_cast<int>(s.switch_latencies.size());
-    lat.insert(lat.end(), s.switch_latencies.begin(), s.switch_latencies.end());
-  }
-  p.trials = static_cast<int>(scores.size());
-  if (p.trials) {
-    p.earliness /= p.trials;
-    p.switches /= p.trials;
-  }
-  if (p.steady_trials) p.switches_steady /= p.steady_trials;
-  p.tpr = scored ? static_cast<double>(correct) / static_cast<double>(scored) : 0.0;
-  if (!lat.empty()) {
-    std::nth_element(lat.begin(), lat.begin() + static_cast<std::ptrdiff_t>(lat.size() / 2), lat.end());
-    p.latency_median = lat[lat.size() / 2];
-  }
-  return p;
-}
-
 using Factory = std::function<std::unique_ptr<intent::Predictor>(bool has_orientation)>;
 
 // Scores one method on trials; a factory per input kind (the LSTM model depends on it).
@@ -82,6 +43,14 @@ std::vector<intent::TrialScore> score(const Factory& make, const std::vector<Tri
     if (!p) p = make(t.has_orientation);
     out.push_back(intent::evaluateTrial(*p, t));
   }
+  return out;
+}
+
+// The scores (one per trial, in order) of the trials with orientation.
+std::vector<intent::TrialScore> withOrientation(const std::vector<intent::TrialScore>& scores, const std::vector<Trial>& trials) {
+  std::vector<intent::TrialScore> out;
+  for (std::size_t i = 0; i < trials.size(); ++i)
+    if (trials[i].has_orientation) out.push_back(scores[i]);
   return out;
 }
 
@@ -101,7 +70,7 @@ bool fusionFirst(const std::map<std::string, double>& tpr) {
 }
 
 // Selection objective: pooled TPR less a cost for goal switches (guidance follows every one).
-double objective(const Pooled& p) { return p.tpr - 0.01 * p.switches; }
+double objective(const intent::MethodScore& p) { return p.tpr_pooled - 0.01 * p.switches_per_trial; }
 
 std::vector<intent::FusionConfig> fusionGrid() {
   std::vector<intent::FusionConfig> grid;
@@ -134,7 +103,7 @@ intent::FusionConfig selectFusion(const std::vector<const std::vector<Trial>*>& 
   for (const auto& c : grid) {
     double sum = 0;
     for (const auto* trials : train)
-      sum += objective(pool("fusion", score([&](bool) { return intent::makeFusion(c); }, *trials)));
+      sum += objective(intent::poolScores("fusion", score([&](bool) { return intent::makeFusion(c); }, *trials)));
     if (sum > best) best = sum, chosen = c;
   }
   return chosen;
@@ -368,13 +337,18 @@ int runGeneralization(const ExperimentOptions& o) {
       rows.emplace_back("closing", score([](bool) { return intent::makeClosing(); }, *trials));
       rows.emplace_back("nearest", score([](bool) { return intent::makeNearest(); }, *trials));
       rows.emplace_back("heading", score([](bool) { return intent::makeHeading(); }, *trials));
-      rows.emplace_back(kFusionOriented, score([&](bool) { return intent::makeFusion(chosen); }, *trials, true));
+      rows.emplace_back(kFusionOriented, withOrientation(rows.front().second, *trials));
       rows.emplace_back("angle", score([](bool) { return intent::makeAngle(); }, *trials, true));
       const std::string key = families[held].name + "/" + suite_name;
       suite_order.push_back(key);
       nlohmann::ordered_json suite{{"suite", suite_name}, {"trials", trials->size()}};
       suite["results"] = nlohmann::ordered_json::array();
-      for (const auto& [m, s] : rows) tpr_table[key][m] = pool(m, s).tpr;
+      std::vector<intent::MethodScore> pooled;
+      pooled.reserve(rows.size());
+      for (auto& [m, s] : rows) {
+        pooled.push_back(intent::poolScores(m, std::move(s)));
+        tpr_table[key][m] = pooled.back().tpr_pooled;
+      }
       const auto& tprs = tpr_table[key];
       const bool fusion_first = fusionFirst(tprs);
       nlohmann::ordered_json beaten_by = nlohmann::ordered_json::object();
@@ -382,22 +356,24 @@ int runGeneralization(const ExperimentOptions& o) {
         if (rivals(m) && v > fusionLikeFor(m, tprs)) beaten_by[m] = v - fusionLikeFor(m, tprs);
       suite["fusion_first"] = fusion_first;
       suite["beaten_by"] = beaten_by;
-      for (const auto& [m, s] : rows) {
-        const Pooled p = pool(m, s);
+      for (const auto& p : pooled) {
+        const std::string& m = p.method;
+        const double steady = steadySwitches(p);
         if (std::find(method_order.begin(), method_order.end(), m) == method_order.end()) method_order.push_back(m);
         suite["results"].push_back({{"method", m},
                                     {"trials", p.trials},
-                                    {"tpr_pooled", p.tpr},
-                                    {"earliness_s", p.earliness},
-                                    {"switches_per_trial", p.switches},
-                                    {"switches_per_steady_trial", p.switches_steady},
-                                    {"goal_changes", p.changes},
-                                    {"goal_changes_followed", p.followed},
-                                    {"follow_latency_median_s", p.latency_median}});
+                                    {"tpr_pooled", p.tpr_pooled},
+                                    {"earliness_s", p.earliness_s},
+                                    {"switches_per_trial", p.switches_per_trial},
+                                    {"switches_per_steady_trial", steady},
+                                    {"goal_changes", p.goal_changes},
+                                    {"goal_changes_followed", p.goal_changes_followed},
+                                    {"follow_latency_median_s", p.switch_latency_median_s}});
         const bool bold = m == "fusion" ? fusion_first : beaten_by.contains(m);
         md += fmt::format("| {} | {} | {}{:.1f}%{} | {:.2f} | {:.2f} | {:.2f} | {} / {} | {} |\n", suite_name, m,
-                          bold ? "**" : "", 100 * p.tpr, bold ? "**" : "", p.earliness, p.switches, p.switches_steady, p.followed,
-                          p.changes, p.followed ? fmt::format("{:.2f}", p.latency_median) : "-");
+                          bold ? "**" : "", 100 * p.tpr_pooled, bold ? "**" : "", p.earliness_s, p.switches_per_trial, steady,
+                          p.goal_changes_followed, p.goal_changes,
+                          p.goal_changes_followed ? fmt::format("{:.2f}", p.switch_latency_median_s) : "-");
       }
       fold["suites"].push_back(suite);
     }
