@@ -65,7 +65,8 @@ void addConsole(CLI::App& app, Registry& registry) {
   auto* cmd = app.add_subcommand("console", "Drive the simulated UR5 from a browser: intent, guidance, recording");
   cmd->add_option("--scene", o->scene, "scene: " + fmt::format("{}", fmt::join(sim::sceneNames(), ", ")))->capture_default_str();
   cmd->add_option("--objects", o->objects, "objects of the random scene")->check(CLI::Range(1, 7))->capture_default_str();
-  cmd->add_option("--model", o->model, "intent model (.igm) when the config says intent.method: lstm (default: the shipped one)");
+  cmd->add_option("--model", o->model,
+                  "intent model (.igm) when the config says intent.method: lstm or fusion-lstm (default: the shipped one)");
   cmd->add_option("--config", o->config, "session YAML (config/intentguide.yaml)");
   cmd->add_option("--port", o->port, "port (0: any free one)")->check(CLI::Range(0, 65535))->capture_default_str();
   cmd->add_option("--bind", o->bind, "address to listen on; not loopback: a token is printed and required")
@@ -89,9 +90,7 @@ void addConsole(CLI::App& app, Registry& registry) {
     if (!o->replay.empty()) co.replay = std::make_shared<const Trial>(readTrialCsv(o->replay));
     co.session = o->config.empty() ? sim::simSessionConfig() : session::loadSessionConfig(o->config);
     co.session.prediction_mode = session::PredictionMode::Thread;
-    std::shared_ptr<intent::IntentModel> model;
-    if (co.session.runtime.intent.method == runtime::IntentMethod::Lstm)
-      model = std::make_shared<intent::IntentModel>(intent::loadModel(o->model.empty() ? intent::shippedModel(true) : o->model));
+    const std::shared_ptr<intent::IntentModel> model = runtime::loadIntentModel(co.session.runtime.intent, o->model, "--model");
     const auto settings = co.session.runtime.intent;
     console::ConsoleEngine engine(
         co, [settings, model] { return runtime::makeIntentPredictor(settings, model.get(), runtime::kMaxObjects); });

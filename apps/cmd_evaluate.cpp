@@ -39,14 +39,15 @@ void addEvaluate(CLI::App& app, Registry& registry) {
       ->capture_default_str();
   auto* hysteresis = cmd->get_option("--hysteresis");
   cmd->add_option("--config", opt->session_config,
-                  "Session YAML (config/intentguide.yaml): fusion's parameters and the goal estimator as the runtime runs them")
+                  "Session YAML (config/intentguide.yaml): fusion's and fusion-lstm's parameters and the goal estimator as the "
+                  "runtime runs them")
       ->excludes(hysteresis);
   cmd->add_flag("--json", opt->json, "Print one JSON object");
   registry["evaluate"] = [opt] {
-    intent::FusionConfig fusion;
+    runtime::IntentSettings intent_settings;
     if (!opt->session_config.empty()) {
       const session::SessionConfig sc = session::loadSessionConfig(opt->session_config);
-      fusion = sc.runtime.intent.fusion;
+      intent_settings = sc.runtime.intent;
       opt->config.estimate = sc.runtime.control.estimate;
     }
     const std::vector<Trial> trials = experiments::loadTrialInputs(opt->trials, "--trials");
@@ -58,7 +59,8 @@ void addEvaluate(CLI::App& app, Registry& registry) {
     std::vector<intent::IntentModel> models;  // [0] with orientation (or --model), [1] without
     intent::MethodOptions mo;
     mo.max_objects = max_objects;
-    mo.fusion = fusion;
+    mo.fusion = intent_settings.fusion;
+    mo.fusion_lstm = intent_settings.fusion_lstm;
     bool any_oriented = false, any_position_only = false;
     for (const auto& t : trials) (t.has_orientation ? any_oriented : any_position_only) = true;
     if (all || intent::methodNeedsModel(opt->method)) {

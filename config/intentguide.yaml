@@ -5,7 +5,7 @@ ee_timeout_s: 0.05                       # no EE pose for longer: the force ramp
 prediction_timeout_s: 0.05               # prediction older than this: the force ramps to zero
 prediction_mode: inline                  # inline: in the device loop (deterministic) | thread: on its own thread (live)
 intent:
-  method: fusion                         # fusion (shipped: leads on held-out operator families) | lstm (needs a model)
+  method: fusion                         # fusion (shipped) | lstm | fusion-lstm (fusion x the low-passed LSTM); the last two need a model
   fusion:
     position_tau_s: 0.05                 # causal low-pass of the EE position
     step_m: 0.005                        # evidence every this much path
@@ -24,6 +24,9 @@ intent:
     w_axis: 5                            # EE axis in the score, times P(informative)^3
     w_near: 2                            # proximity, -w ln(d + near_m)
     near_m: 0.02                         # proximity softening
+  fusion_lstm:
+    weight: 0.5                          # exponent of the LSTM in fusion-lstm's product
+    tau_s: 0.3                           # causal low-pass of the LSTM's log-probabilities
 estimate:
   cap: 0.99                              # top goal probability cap
   hysteresis: 0.1                        # margin to switch goal

@@ -71,7 +71,7 @@ geometry_msgs::Pose toMsg(const ig::Pose& p) {
 
 class Node {
  public:
-  /// `model`: only for the lstm method (null otherwise).
+  /// `model`: only for the methods that run one, lstm and fusion-lstm (null otherwise).
   Node(ros::NodeHandle& pnh, const Params& p, const ig::session::SessionConfig& sc,
        std::unique_ptr<ig::intent::IntentModel> model)
       : p_(p), session_config_(sc), model_(std::move(model)) {
@@ -447,11 +447,11 @@ int main(int argc, char** argv) {
     ig::session::SessionConfig bc = p.config.empty() ? ig::session::SessionConfig{} : ig::session::loadSessionConfig(p.config);
     bc.prediction_mode = ig::session::PredictionMode::Thread;  // the force timer never waits for a prediction
     applyRosParameters(pnh, bc);
-    std::unique_ptr<ig::intent::IntentModel> model;
-    if (bc.runtime.intent.method == ig::runtime::IntentMethod::Lstm) {
-      const std::string path = p.model.empty() ? ig::intent::shippedModel(true, "~model") : p.model;
-      model = std::make_unique<ig::intent::IntentModel>(ig::intent::loadModel(path));
-      ROS_INFO("intentguide: intent method lstm, model %s", path.c_str());
+    std::string model_file;
+    std::unique_ptr<ig::intent::IntentModel> model =
+        ig::runtime::loadIntentModel(bc.runtime.intent, p.model, "~model", &model_file);
+    if (model) {
+      ROS_INFO("intentguide: intent method %s, model %s", ig::runtime::toString(bc.runtime.intent.method), model_file.c_str());
       // The model's rate against the prediction period and the EE stream (at the robot rate):
       // refused when it cannot be fed as trained, said when it is sampled down.
       const std::string note = ig::session::checkPredictionRate(model->rate, bc.robot_rate, bc.runtime.control.prediction_period);

@@ -355,11 +355,12 @@ int main(int argc, char** argv) {
     ig::ros2node::NodeParams p;
     if (!ig::ros2node::parseNodeArgs(std::vector<std::string>(argv + 1, argv + argc), p)) return 0;
     p.session.prediction_mode = ig::session::PredictionMode::Thread;  // the force loop never waits for a prediction
-    std::unique_ptr<ig::intent::IntentModel> model;
-    if (p.session.runtime.intent.method == ig::runtime::IntentMethod::Lstm) {
-      const std::string path = p.model.empty() ? ig::intent::shippedModel(true, "model") : p.model;
-      model = std::make_unique<ig::intent::IntentModel>(ig::intent::loadModel(path));
-      log("INFO", "intent method lstm, model " + path);
+    std::string model_file;
+    std::unique_ptr<ig::intent::IntentModel> model =
+        ig::runtime::loadIntentModel(p.session.runtime.intent, p.model, "model", &model_file);
+    if (model) {
+      log("INFO",
+          std::string("intent method ") + ig::runtime::toString(p.session.runtime.intent.method) + ", model " + model_file);
       const std::string note =
           ig::session::checkPredictionRate(model->rate, p.session.robot_rate, p.session.runtime.control.prediction_period);
       if (!note.empty()) log("INFO", note);

@@ -327,4 +327,15 @@ TEST(Ros2Node, TheShippedParameterFileRuns) {
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text;
   EXPECT_NE(text.find("intent method fusion"), std::string::npos) << text;
   EXPECT_NE(text.find("force: "), std::string::npos) << text;
+  // fusion-lstm from a parameter: the node loads the shipped EE-axis model and runs.
+  const fs::path log2 = kTmp / "fusion_lstm.log";
+  const pid_t b =
+      spawn({INTENTGUIDE_ROS2_NODE, "--ros-args", "-p", "intent.method:=fusion-lstm", "-p", "duration:=1.0", "-p", "sim:=true"},
+            log2.string(), domainFor(2));
+  ::waitpid(b, &status, 0);
+  const std::string text2 = readFile(log2);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text2;
+  EXPECT_NE(text2.find("intent method fusion-lstm, model "), std::string::npos) << text2;
+  EXPECT_NE(text2.find("intent_ee_axis.igm"), std::string::npos) << text2;
+  EXPECT_NE(text2.find("force: "), std::string::npos) << text2;
 }

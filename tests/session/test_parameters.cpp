@@ -86,12 +86,23 @@ TEST(SessionConfigFile, IntentSectionSelectsTheMethodAndFusionParameters) {
   EXPECT_EQ(back.intent.method, IntentMethod::Lstm);
   EXPECT_DOUBLE_EQ(back.intent.fusion.beta, 12.5);
   EXPECT_THAT(err("intent:\n  method: oracle\n"),
-              AllOf(HasSubstr("cfg.yaml:2"), HasSubstr("'intent.method'"), HasSubstr("fusion or lstm")));
+              AllOf(HasSubstr("cfg.yaml:2"), HasSubstr("'intent.method'"), HasSubstr("fusion | lstm | fusion-lstm")));
   EXPECT_THAT(err("intent:\n  fusion:\n    beta: 3\n"), AllOf(HasSubstr("'intent.fusion.beta'"), HasSubstr("unknown key")));
   EXPECT_THAT(err("intent:\n  fusion:\n    axis_prior: 2\n"), HasSubstr("out of range"));
-  // The factory: fusion needs nothing, lstm needs a model.
+  // The factory: fusion needs nothing, lstm and fusion-lstm need a model.
   EXPECT_EQ(makeIntentPredictor(d.intent, nullptr, 7)->name(), "fusion");
   EXPECT_THROW((void)makeIntentPredictor(c.intent, nullptr, 7), std::invalid_argument);
+  EXPECT_EQ(loadIntentModel(d.intent, "", "--model"), nullptr) << "fusion loads no model";
+  const RuntimeConfig fl =
+      parseSessionConfig("intent:\n  method: fusion-lstm\n  fusion_lstm:\n    weight: 0.75\n    tau_s: 0.5\n", "cfg.yaml")
+          .runtime;
+  EXPECT_EQ(fl.intent.method, IntentMethod::FusionLstm);
+  EXPECT_DOUBLE_EQ(fl.intent.fusion_lstm.weight, 0.75);
+  EXPECT_DOUBLE_EQ(fl.intent.fusion_lstm.tau, 0.5);
+  EXPECT_THROW((void)makeIntentPredictor(fl.intent, nullptr, 7), std::invalid_argument);
+  EXPECT_THAT(err("intent:\n  fusion_lstm:\n    tau_s: -1\n"),
+              AllOf(HasSubstr("'intent.fusion_lstm.tau_s'"), HasSubstr("out of range")));
+  EXPECT_THROW((void)loadIntentModel(fl.intent, "/nonexistent/model.igm", "--model"), InputError);
 }
 
 // Each parameter is declared once: every one of them is in the printout, round-trips through

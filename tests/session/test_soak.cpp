@@ -13,6 +13,7 @@
 #include "../support/counting_allocator.hpp"
 #include "intentguide/core/rng.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
+#include "intentguide/runtime/settings.hpp"
 #include "intentguide/session/closed_loop.hpp"
 #include "intentguide/sim/operator_model.hpp"
 #include "intentguide/sim/scenes.hpp"
@@ -54,9 +55,23 @@ struct Wander {
 
 }  // namespace
 
-TEST(Soak, TenSecondsOfSteadyStateAllocateNothing) {
+// Every method the runtime runs (intent.method), built as the drivers build it.
+class SoakMethods : public ::testing::TestWithParam<IntentMethod> {};
+INSTANTIATE_TEST_SUITE_P(Soak, SoakMethods, ::testing::Values(IntentMethod::Fusion, IntentMethod::Lstm, IntentMethod::FusionLstm),
+                         [](const ::testing::TestParamInfo<IntentMethod>& p) {
+                           return std::string(p.param == IntentMethod::FusionLstm ? "FusionLstm"
+                                              : p.param == IntentMethod::Lstm     ? "Lstm"
+                                                                                  : "Fusion");
+                         });
+
+TEST_P(SoakMethods, TenSecondsOfSteadyStateAllocateNothing) {
   session::SessionConfig c;
-  session::Session ses(std::make_unique<intent::LstmPredictor>(model()), c);
+  c.runtime.intent.method = GetParam();
+  const auto m = loadIntentModel(c.runtime.intent, std::string(INTENTGUIDE_SOURCE_DIR) + "/models/intent_ee_axis.igm", "model");
+  ASSERT_EQ(m != nullptr, GetParam() != IntentMethod::Fusion);
+  auto predictor = makeIntentPredictor(c.runtime.intent, m.get(), kMaxObjects);
+  EXPECT_EQ(predictor->name(), toString(GetParam()));
+  session::Session ses(std::move(predictor), c);
   Rng rng(5);
   const auto objects = randomScene(rng, 7);
   const Wander w(rng);

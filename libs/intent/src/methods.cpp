@@ -44,7 +44,7 @@ std::unique_ptr<Predictor> makeMethod(const std::string& name, const MethodOptio
     if (name == "lstm") return lstm;
     if (name == "fusion-lstm")
       return std::make_unique<Named>(
-          name, makeProduct(makeFusion(o.fusion), std::move(lstm), kFusionLstmWeight, o.max_objects, kFusionLstmTau));
+          name, makeProduct(makeFusion(o.fusion), std::move(lstm), o.fusion_lstm.weight, o.max_objects, o.fusion_lstm.tau));
     return makeGoalFilter(std::move(lstm), {}, o.max_objects);
   }
   if (name == "bayes") return makeBayes();

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/runtime/settings.hpp"
 
 namespace intentguide::runtime {
@@ -23,13 +22,34 @@ const char* toString(Fault f) noexcept {
 
 const char* toString(Field f) noexcept { return f == Field::Harmonic ? "harmonic" : "potential"; }
 
-const char* toString(IntentMethod m) noexcept { return m == IntentMethod::Lstm ? "lstm" : "fusion"; }
+const char* toString(IntentMethod m) noexcept {
+  switch (m) {
+    case IntentMethod::Fusion: return "fusion";
+    case IntentMethod::Lstm: return "lstm";
+    case IntentMethod::FusionLstm: return "fusion-lstm";
+  }
+  return "?";
+}
+
+bool needsModel(IntentMethod m) noexcept { return m != IntentMethod::Fusion; }
 
 std::unique_ptr<intent::Predictor> makeIntentPredictor(const IntentSettings& settings, const intent::IntentModel* model,
                                                        int max_objects) {
-  if (settings.method == IntentMethod::Fusion) return intent::makeFusion(settings.fusion);
-  if (!model) throw std::invalid_argument("intent method lstm needs a model file");
-  return std::make_unique<intent::LstmPredictor>(*model, max_objects);
+  intent::MethodOptions o;
+  o.model = model;
+  o.max_objects = max_objects;
+  o.fusion = settings.fusion;
+  o.fusion_lstm = settings.fusion_lstm;
+  return intent::makeMethod(toString(settings.method), o);
+}
+
+std::unique_ptr<intent::IntentModel> loadIntentModel(const IntentSettings& settings, const std::string& path,
+                                                     const std::string& option, std::string* loaded) {
+  if (!needsModel(settings.method)) return nullptr;
+  const std::string file = path.empty() ? intent::shippedModel(true, option) : path;
+  auto model = std::make_unique<intent::IntentModel>(intent::loadModel(file));
+  if (loaded) *loaded = file;
+  return model;
 }
 
 PredictionStage::PredictionStage(std::unique_ptr<intent::Predictor> predictor, const intent::GoalEstimateConfig& estimate)

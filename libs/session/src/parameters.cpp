@@ -83,9 +83,14 @@ std::vector<Parameter> makeTable() {
       [](C& c, const std::string& v) { c.prediction_mode = v == "thread" ? PredictionMode::Thread : PredictionMode::Inline; }));
   // Intent.
   t.push_back(choice(
-      "intent.method", {"fusion", "lstm"}, "fusion (shipped: leads on held-out operator families) | lstm (needs a model)",
+      "intent.method", {"fusion", "lstm", "fusion-lstm"},
+      "fusion (shipped) | lstm | fusion-lstm (fusion x the low-passed LSTM); the last two need a model",
       [](const C& c) { return runtime::toString(c.runtime.intent.method); },
-      [](C& c, const std::string& v) { c.runtime.intent.method = v == "lstm" ? IntentMethod::Lstm : IntentMethod::Fusion; }));
+      [](C& c, const std::string& v) {
+        c.runtime.intent.method = v == "lstm"          ? IntentMethod::Lstm
+                                  : v == "fusion-lstm" ? IntentMethod::FusionLstm
+                                                       : IntentMethod::Fusion;
+      }));
   const auto fusion = [](double intent::FusionConfig::*m) { return [m](C& c) -> double& { return c.runtime.intent.fusion.*m; }; };
   t.push_back(number("intent.fusion.position_tau_s", "s", 0.0, 2.0, "causal low-pass of the EE position",
                      fusion(&intent::FusionConfig::position_tau)));
@@ -120,6 +125,10 @@ std::vector<Parameter> makeTable() {
   t.push_back(
       number("intent.fusion.w_near", "", 0.0, 100.0, "proximity, -w ln(d + near_m)", fusion(&intent::FusionConfig::w_near)));
   t.push_back(number("intent.fusion.near_m", "m", 1e-4, 1.0, "proximity softening", fusion(&intent::FusionConfig::near_m)));
+  t.push_back(number("intent.fusion_lstm.weight", "", 0.0, 10.0, "exponent of the LSTM in fusion-lstm's product",
+                     [](C& c) -> double& { return c.runtime.intent.fusion_lstm.weight; }));
+  t.push_back(number("intent.fusion_lstm.tau_s", "s", 0.0, 5.0, "causal low-pass of the LSTM's log-probabilities",
+                     [](C& c) -> double& { return c.runtime.intent.fusion_lstm.tau; }));
   t.push_back(number("estimate.cap", "", 0.5, 1.0, "top goal probability cap",
                      [](C& c) -> double& { return c.runtime.control.estimate.cap; }));
   t.push_back(number("estimate.hysteresis", "", 0.0, 1.0, "margin to switch goal",

@@ -17,15 +17,18 @@ namespace intentguide::intent {
 [[nodiscard]] bool methodNeedsModel(const std::string& name);
 
 /// fusion-lstm: a product of experts (makeProduct), fusion · P̃_lstm^weight, where P̃_lstm is the
-/// LSTM's output with its log-probabilities low-passed over `tau` s. Both fixed before the
-/// leave-one-family-out harness scored it (on suites apart from its report), not tuned on it.
-inline constexpr double kFusionLstmWeight = 0.5;
-inline constexpr double kFusionLstmTau = 0.3;  ///< s
+/// LSTM's output with its log-probabilities low-passed over `tau` s. The defaults were fixed on
+/// tuning suites apart from the leave-one-family-out report, not tuned on it.
+struct FusionLstmConfig {
+  double weight{0.5};  ///< exponent of the LSTM's probabilities in the product (0: fusion alone)
+  double tau{0.3};     ///< s, causal low-pass of the LSTM's log-probabilities (0: none)
+};
 
 struct MethodOptions {
   const IntentModel* model{nullptr};  ///< required by lstm, lstm+filter and fusion-lstm (copied)
   int max_objects{16};                ///< buffers of the LSTM methods
   FusionConfig fusion{};              ///< fusion's parameters
+  FusionLstmConfig fusion_lstm{};     ///< fusion-lstm's product
 };
 
 /// The predictor of method `name`; std::invalid_argument for an unknown name or a missing model.
