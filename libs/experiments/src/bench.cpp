@@ -14,6 +14,7 @@
 #include "intentguide/intent/engine.hpp"
 #include "intentguide/intent/fma_peak.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
+#include "intentguide/intent/methods.hpp"
 #include "intentguide/runtime/settings.hpp"
 #include "intentguide/session/realtime.hpp"
 #include "intentguide/session/session.hpp"
@@ -86,25 +87,39 @@ int runBench(const BenchOptions& options) {
   if (j.contains("torch_n7_us")) j["torch_over_engine_n7"] = j["torch_n7_us"].get<double>() / j["intent_n7_us"].get<double>();
   // The shipped method (fusion) on 7 objects, one prediction, against the LSTM window forward
   // measured above in the same run; and its share of one core at the 10 ms prediction period.
+  // fusion-lstm (fusion × the windowed LSTM, on the same network) likewise.
   {
-    auto fusion = intent::makeFusion();
-    fusion->reset(7);
     std::vector<Eigen::Vector3d> objects(7);
     for (int k = 0; k < 7; ++k) objects[static_cast<std::size_t>(k)] = Eigen::Vector3d(0.5 + 0.02 * k, -0.3 + 0.1 * k, 0.05);
-    double probs[7];
-    double t = 0.0;
-    j["fusion_n7_us"] = medianMicros(std::max(1000, opt->reps * 10), [&] {
-      t += 0.01;
-      intent::Sample s;
-      s.t = t;
-      s.ee = Eigen::Vector3d(0.25 + 0.002 * std::fmod(t, 10.0), 0.1, 0.3);  // 2 mm per sample: an evidence step each
-      s.has_rotation = true;
-      s.objects = objects.data();
-      s.count = 7;
-      (void)fusion->update(s, probs);
-    });
+    auto timeMethod = [&](const std::string& name, int reps) {
+      intent::IntentModel model;
+      model.network = net;
+      intent::MethodOptions mo;
+      mo.model = &model;
+      mo.max_objects = 7;
+      auto predictor = intent::makeMethod(name, mo);
+      predictor->reset(7);
+      double probs[7];
+      double t = 0.0;
+      auto step = [&] {
+        t += 0.01;
+        intent::Sample s;
+        s.t = t;
+        s.ee = Eigen::Vector3d(0.25 + 0.002 * std::fmod(t, 10.0), 0.1, 0.3);  // 2 mm per sample: an evidence step each
+        s.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * t, Eigen::Vector3d::UnitX()));
+        s.has_rotation = true;
+        s.objects = objects.data();
+        s.count = 7;
+        (void)predictor->update(s, probs);
+      };
+      for (int i = 0; i < model.window; ++i) step();  // the LSTM's window fills
+      return medianMicros(reps, step);
+    };
+    j["fusion_n7_us"] = timeMethod("fusion", std::max(1000, opt->reps * 10));
     j["lstm_over_fusion_n7"] = j["intent_n7_us"].get<double>() / j["fusion_n7_us"].get<double>();
     j["fusion_core_share_at_10ms"] = j["fusion_n7_us"].get<double>() / 1e4;
+    j["fusion_lstm_n7_us"] = timeMethod("fusion-lstm", opt->reps);
+    j["fusion_lstm_core_share_at_10ms"] = j["fusion_lstm_n7_us"].get<double>() / 1e4;
   }
   // One guidance update (fault checks, dual-phase force, shaping), single-threaded.
   {
