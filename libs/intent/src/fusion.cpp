@@ -113,10 +113,11 @@ class Fusion final : public Predictor {
     Sample s = in;
     s.objects = objects_.data();
     if (!started_) {
-      filtered_ = anchor_ = s.ee;
+      filtered_ = anchor_ = slow_ = slow_anchor_ = s.ee;
       started_ = true;
     } else {
       filtered_ += dt / (c_.position_tau + dt) * (s.ee - filtered_);
+      slow_ = c_.trigger_tau > 0 ? Eigen::Vector3d(slow_ + dt / (c_.trigger_tau + dt) * (s.ee - slow_)) : filtered_;
     }
     since_step_ += dt;
     leak(c_.hazard_per_s * dt);
@@ -129,7 +130,7 @@ class Fusion final : public Predictor {
       axis_ = (axis_ + dt / (c_.axis_tau + dt) * (raw_axis - axis_)).normalized();
     const Eigen::Vector3d& axis = axis_;
     if (s.has_rotation && c_.kappa_axis_per_s > 0 && dt > 0) axisEvidence(axis, s, c_.kappa_axis_per_s * dt);
-    if (len >= c_.step) {
+    if ((slow_ - slow_anchor_).norm() >= c_.step && len > 0) {
       leak(c_.hazard_per_m * len);
       for (int k = 0; k < n_; ++k) {
         const double progress = c_.beta * ((s.objects[k] - anchor_).norm() - (s.objects[k] - filtered_).norm());
@@ -142,6 +143,7 @@ class Fusion final : public Predictor {
         normalise();
       heading_ = moved / len;
       anchor_ = filtered_;
+      slow_anchor_ = slow_;
       since_step_ = 0.0;
     }
     const double heading_w =
@@ -235,9 +237,10 @@ class Fusion final : public Predictor {
   bool started_{false};
   double since_step_{1e9};
   Eigen::Vector3d filtered_{Eigen::Vector3d::Zero()}, anchor_{Eigen::Vector3d::Zero()}, heading_{Eigen::Vector3d::Zero()};
-  std::vector<Eigen::Vector3d> objects_;           ///< low-passed object centres
-  Eigen::Vector3d axis_{Eigen::Vector3d::Zero()};  ///< low-passed EE axis (unit)
-  std::vector<double> scores_;                     ///< low-passed log-scores (max 0)
+  Eigen::Vector3d slow_{Eigen::Vector3d::Zero()}, slow_anchor_{Eigen::Vector3d::Zero()};  ///< the step's trigger
+  std::vector<Eigen::Vector3d> objects_;                                                  ///< low-passed object centres
+  Eigen::Vector3d axis_{Eigen::Vector3d::Zero()};                                         ///< low-passed EE axis (unit)
+  std::vector<double> scores_;                                                            ///< low-passed log-scores (max 0)
   bool scored_{false};
 };
 

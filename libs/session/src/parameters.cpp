@@ -96,6 +96,9 @@ std::vector<Parameter> makeTable() {
                      fusion(&intent::FusionConfig::position_tau)));
   t.push_back(
       number("intent.fusion.step_m", "m", 1e-4, 0.1, "evidence every this much path", fusion(&intent::FusionConfig::step)));
+  t.push_back(number("intent.fusion.trigger_tau_s", "s", 0.0, 2.0,
+                     "the step is taken when a slower low-pass has moved step_m (0: off)",
+                     fusion(&intent::FusionConfig::trigger_tau)));
   t.push_back(number("intent.fusion.beta_per_m", "1/m", 0.0, 1e4, "rationality on the progress toward each object",
                      fusion(&intent::FusionConfig::beta)));
   t.push_back(number("intent.fusion.hazard_per_m", "1/m", 0.0, 1e3, "change-of-mind rate per metre of path",

@@ -101,8 +101,12 @@ struct HeadingConfig {
 /// from the report's (they cut goal switches on trials without a change of mind by a third at
 /// the same TPR).
 struct FusionConfig {
-  double position_tau{0.05};     ///< s, causal low-pass of the EE position
-  double step{0.005};            ///< m, spatial evidence step
+  double position_tau{0.05};  ///< s, causal low-pass of the EE position
+  double step{0.005};         ///< m, spatial evidence step
+  /// s: the step is taken once a slower low-pass of the EE position (this time constant) has
+  /// moved `step`, the evidence still from the position_tau one: sensor noise near the step
+  /// size (a few mm at a low rate) then seldom fakes a step while the hand stands. 0: that one.
+  double trigger_tau{0.0};
   double beta{160.0};            ///< 1/m, rationality on the progress toward each object
   double hazard_per_m{8.0};      ///< 1/m of path, change-of-mind rate
   double hazard_per_s{0.02};     ///< 1/s
