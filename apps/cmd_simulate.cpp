@@ -48,7 +48,17 @@ void addSimulate(CLI::App& app, Registry& registry) {
   cmd->add_option("--moving", family_opts->moving_probability, "--family: probability that the objects move")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  registry["simulate"] = [opt, family, family_objects, family_opts] {
+  auto* sensor_rate = cmd->add_option("--sensor-rate", family_opts->sensors.rate_hz,
+                                      "--family: fixed sensor conditions instead of randomised ones: this sample rate (Hz), "
+                                      "--position-noise and --position-only, no other noise, jitter, drops or flicker")
+                          ->check(CLI::Range(1.0, 1000.0));
+  cmd->add_option("--position-noise", family_opts->sensors.position_noise_m, "--sensor-rate: σ of the EE position noise (m)")
+      ->check(CLI::Range(0.0, 0.05))
+      ->needs(sensor_rate);
+  cmd->add_flag("--position-only", family_opts->sensors.position_only, "--sensor-rate: no orientation columns")
+      ->needs(sensor_rate);
+  registry["simulate"] = [opt, family, family_objects, family_opts, sensor_rate] {
+    family_opts->random_sensors = sensor_rate->count() == 0;
     if (!family->empty()) {
       namespace fs = std::filesystem;
       sim::FamilyTrialOptions f = *family_opts;

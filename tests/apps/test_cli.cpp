@@ -299,6 +299,25 @@ TEST_F(Cli, GeneralizationTrainsTheLstmsPerFoldOnTheOtherFamilies) {
 }
 #endif
 
+// Fixed sensor conditions for a family (a slow, noisy, position-only tracker): the trial files
+// carry that rate and noise, no orientation, and --position-noise alone is refused.
+TEST_F(Cli, SimulateFixesTheSensorConditionsOfAFamilyWhenAsked) {
+  const std::string trials = (dir_ / "slow").string();
+  const CliRun sim = run(
+      "simulate --family teleop --trials 2 --seed 3 --sensor-rate 9.4 --position-noise 0.003 --position-only --out " + trials);
+  ASSERT_EQ(sim.code, 0) << sim.output;
+  const std::string text = slurp(fs::path(trials) / "trial_001.csv");
+  EXPECT_THAT(text, HasSubstr("sensor: rate 9.4 Hz, jitter 0.00, drop 0.000, noise 3.0 mm"));
+  EXPECT_THAT(text, HasSubstr("\nt,ee_x,ee_y,ee_z,goal,"));  // no orientation columns
+  std::istringstream lines(text);
+  std::vector<double> t;
+  for (std::string line; std::getline(lines, line);)
+    if (!line.empty() && line[0] != '#' && line[0] != 't') t.push_back(std::stod(line));
+  ASSERT_GT(t.size(), 20u);
+  for (std::size_t r = 1; r < t.size(); ++r) ASSERT_NEAR(t[r] - t[r - 1], 1.0 / 9.4, 1e-5) << r;
+  EXPECT_NE(run("simulate --family teleop --trials 1 --position-noise 0.003 --out " + trials + "2").code, 0);
+}
+
 TEST_F(Cli, EvaluateScoresFusionFirstWithTheRuntimeEstimatorAndReadsAByteOrderMark) {
   const std::string trials = (dir_ / "fam").string();
   const CliRun sim = run("simulate --family ofc --trials 3 --seed 4 --out " + trials);

@@ -135,8 +135,8 @@ TEST(Fusion, StandingStillWithSensorNoiseAddsNoEvidence) {
 
 // The same wait at 9.4 Hz with 3 mm noise (a slow, noisy tracker): the 0.05 s position low-pass
 // averages almost nothing at that rate, so noise alone moves it past the 5 mm step and fakes
-// evidence; with the step triggered by a slower low-pass (trigger_tau) far fewer steps fire
-// and the reach's belief survives the wait.
+// evidence; with the step triggered by a slower low-pass (trigger_tau, 0.2 s by default) far
+// fewer steps fire and the reach's belief survives the wait.
 TEST(Fusion, ASlowerStepTriggerKeepsTheBeliefThroughNoiseAtALowRate) {
   const Trial reach = straightReach(kObjects, 0, 9.4, 1.0);
   const Trial still = straightReach(kObjects, 0, 9.4, 1.0, 40.0, 0.003, 5);
@@ -145,9 +145,9 @@ TEST(Fusion, ASlowerStepTriggerKeepsTheBeliefThroughNoiseAtALowRate) {
     const double before = finalProbabilities(*f, reach)[0];
     return std::abs(finalProbabilities(*f, still)[0] - before);
   };
-  FusionConfig slow_trigger;
-  slow_trigger.trigger_tau = 0.2;
-  const double plain = drift(FusionConfig{}), triggered = drift(slow_trigger);
+  FusionConfig plain_trigger;
+  plain_trigger.trigger_tau = 0.0;
+  const double plain = drift(plain_trigger), triggered = drift(FusionConfig{});
   std::printf("belief drift over 40 s of 3 mm noise at 9.4 Hz: plain %.3f, trigger_tau 0.2 s %.3f\n", plain, triggered);
   EXPECT_GT(plain, 0.05);
   EXPECT_LT(triggered, 0.3 * plain);

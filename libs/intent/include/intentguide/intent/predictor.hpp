@@ -105,8 +105,9 @@ struct FusionConfig {
   double step{0.005};         ///< m, spatial evidence step
   /// s: the step is taken once a slower low-pass of the EE position (this time constant) has
   /// moved `step`, the evidence still from the position_tau one: sensor noise near the step
-  /// size (a few mm at a low rate) then seldom fakes a step while the hand stands. 0: that one.
-  double trigger_tau{0.0};
+  /// size (a few mm at a low rate) then seldom fakes a step, with its leak and heading, while
+  /// the hand stands. 0: the position_tau low-pass triggers too.
+  double trigger_tau{0.2};
   double beta{160.0};            ///< 1/m, rationality on the progress toward each object
   double hazard_per_m{8.0};      ///< 1/m of path, change-of-mind rate
   double hazard_per_s{0.02};     ///< 1/s
