@@ -387,8 +387,9 @@ TEST_F(Cli, EvaluateScoresFusionFirstWithTheRuntimeEstimatorAndReadsAByteOrderMa
       << "intent:\n  fusion:\n    beta_per_m: 10\n    hazard_per_m: 20\nestimate:\n  hysteresis: 0\n";
   const CliRun tuned = run("evaluate --json --method fusion --config " + (dir_ / "tuned.yaml").string() + " --trials " + trials);
   ASSERT_EQ(tuned.code, 0) << tuned.output;
-  EXPECT_NE(nlohmann::json::parse(tuned.output)["results"][0]["switches_per_trial"],
-            nlohmann::json::parse(defaults.output)["results"][0]["switches_per_trial"]);
+  const auto tuned_score = nlohmann::json::parse(tuned.output)["results"][0];
+  const auto default_score = nlohmann::json::parse(defaults.output)["results"][0];
+  EXPECT_NE(tuned_score["tpr_pooled"], default_score["tpr_pooled"]) << tuned_score << " vs " << default_score;
   std::ofstream(dir_ / "typo.yaml") << "intent:\n  fusion:\n    beta: 10\n";
   const CliRun typo = run("evaluate --method fusion --config " + (dir_ / "typo.yaml").string() + " --trials " + trials);
   EXPECT_NE(typo.code, 0);
