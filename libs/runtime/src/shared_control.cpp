@@ -31,7 +31,7 @@ const char* toString(IntentMethod m) noexcept {
   return "?";
 }
 
-bool needsModel(IntentMethod m) noexcept { return m != IntentMethod::Fusion; }
+bool needsModel(IntentMethod m) { return intent::methodNeedsModel(toString(m)); }
 
 std::unique_ptr<intent::Predictor> makeIntentPredictor(const IntentSettings& settings, const intent::IntentModel* model,
                                                        int max_objects) {

@@ -18,7 +18,7 @@ enum class IntentMethod { Fusion, Lstm, FusionLstm };
 /// "fusion", "lstm", "fusion-lstm": the method's name in intent::makeMethod.
 [[nodiscard]] const char* toString(IntentMethod m) noexcept;
 /// True for the methods that run an LSTM model.
-[[nodiscard]] bool needsModel(IntentMethod m) noexcept;
+[[nodiscard]] bool needsModel(IntentMethod m);
 
 struct IntentSettings {
   IntentMethod method{IntentMethod::Fusion};
