@@ -4,6 +4,7 @@
 #include "commands.hpp"
 #include "intentguide/experiments/experiments.hpp"
 #include "intentguide/intent/methods.hpp"
+#include "intentguide/session/parameters.hpp"
 #include "intentguide/sim/scenes.hpp"
 
 namespace intentguide::apps {
@@ -53,7 +54,16 @@ void addExperiment(CLI::App& app, Registry& registry) {
       ->capture_default_str();
   cmd->add_flag("--reuse", opt->reuse, "windows: load OUT/model_wW.igm when present instead of training (with --force)");
   cmd->add_flag("--force", opt->force, "Replace an existing report");
-  registry["experiment"] = [opt] {
+  auto config = std::make_shared<std::string>();
+  cmd->add_option("--config", *config,
+                  "completion-time, objects, moving: session YAML (config/intentguide.yaml) whose intent parameters the "
+                  "methods run with (completion-time: and its shared control, but --gain and --field)");
+  registry["experiment"] = [opt, config] {
+    if (!config->empty()) {
+      const session::SessionConfig sc = session::loadSessionConfig(*config);
+      opt->intent = sc.runtime.intent;
+      opt->control = sc.runtime.control;
+    }
     if (opt->name == "completion-time") return experiments::runCompletionTime(*opt);
     if (opt->name == "windows") return experiments::runWindowExperiment(*opt);
     if (opt->name == "generalization") return experiments::runGeneralization(*opt);

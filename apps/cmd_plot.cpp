@@ -11,12 +11,13 @@
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/intent/methods.hpp"
 #include "intentguide/report/trial_figure.hpp"
+#include "intentguide/session/parameters.hpp"
 
 namespace intentguide::apps {
 
 void addPlot(CLI::App& app, Registry& registry) {
   struct Options {
-    std::string file, out, model;
+    std::string file, out, model, session_config;
     std::vector<std::string> methods;
     bool force{false};
   };
@@ -26,11 +27,13 @@ void addPlot(CLI::App& app, Registry& registry) {
   cmd->add_option("--out", opt->out, "Output SVG (default: the trial's name with .svg)");
   cmd->add_flag("--force", opt->force, "Replace an existing output file");
   cmd->add_option("--method", opt->methods,
-                  "Add a panel of p(object) over time per method: fusion, lstm, lstm+filter, bayes, hmm, closing, nearest, "
-                  "heading, angle, or all")
+                  "Add a panel of p(object) over time per method: fusion, lstm, lstm+filter, fusion-lstm, bayes, hmm, closing, "
+                  "nearest, heading, angle, or all")
       ->delimiter(',')
       ->check(CLI::IsMember(withAll(intent::methodNames())));
   cmd->add_option("--model", opt->model, "Intent model for lstm (default: the shipped one for the trial's input)");
+  cmd->add_option("--config", opt->session_config,
+                  "Session YAML (config/intentguide.yaml): fusion's and fusion-lstm's parameters as the runtime runs them");
   registry["plot"] = [opt] {
     const Trial t = readTrialCsv(opt->file);
     if (!opt->model.empty() && opt->methods.empty()) opt->methods = {"lstm"};
@@ -46,7 +49,14 @@ void addPlot(CLI::App& app, Registry& registry) {
     intent::IntentModel m;
     intent::MethodOptions mo;
     mo.max_objects = t.num_objects;
-    if (wants("lstm") || wants("lstm+filter")) {
+    if (!opt->session_config.empty()) {
+      const session::SessionConfig sc = session::loadSessionConfig(opt->session_config);
+      mo.fusion = sc.runtime.intent.fusion;
+      mo.fusion_lstm = sc.runtime.intent.fusion_lstm;
+    }
+    bool needs_model = false;
+    for (const auto& name : intent::methodNames()) needs_model = needs_model || (wants(name) && intent::methodNeedsModel(name));
+    if (needs_model) {
       m = intent::loadModel(opt->model.empty() ? intent::shippedModel(t.has_orientation) : opt->model);
       if (m.feature_mode == features::FeatureMode::EeAxis && !t.has_orientation)
         throw InputError(opt->model, 0, "--model", "model uses the EE-axis feature but the trial has no orientation", "option");

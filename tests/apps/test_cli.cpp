@@ -408,13 +408,28 @@ TEST_F(Cli, PlotDrawsProbabilitiesOfTheChosenMethods) {
   EXPECT_THAT(text, ::testing::Not(HasSubstr("p(object) over time: hmm")));
   const CliRun bad = run("plot " + trials + "/trial_000.csv --method oracle --out " + svg + " --force");
   EXPECT_NE(bad.code, 0);
+  // --config: fusion as a session file sets it (the panel changes), a typo is refused.
+  std::ofstream(dir_ / "flat.yaml") << "intent:\n  fusion:\n    beta_per_m: 0\n    w_near: 0\n    w_heading: 0\n";
+  const std::string flat = (dir_ / "flat.svg").string();
+  ASSERT_EQ(run("plot " + trials + "/trial_000.csv --method fusion,bayes --out " + flat + " --config " +
+                (dir_ / "flat.yaml").string())
+                .code,
+            0);
+  EXPECT_NE(slurp(flat), text);
+  std::ofstream(dir_ / "typo.yaml") << "intent:\n  fusion:\n    beta: 10\n";
+  const CliRun typo = run("plot " + trials + "/trial_000.csv --method fusion --force --out " + flat + " --config " +
+                          (dir_ / "typo.yaml").string());
+  EXPECT_NE(typo.code, 0);
+  EXPECT_THAT(typo.output, HasSubstr("typo.yaml:3"));
 }
 
 // Guidance must not fool the predictor: with the same seeded operators, the time the runtime
-// spends on a wrong goal is no longer with the force than without, and the guided reach is faster.
+// spends on a wrong goal is no longer with the force than without, the TPR at equal progress
+// not lower (within 2 points: 40 trials give about 400 progress samples per operator; at 6
+// trials one sample is 2 points), and the guided reach is faster.
 TEST_F(Cli, CompletionTimeGuidanceDoesNotAddTimeOnAWrongGoal) {
   const std::string out = (dir_ / "ct").string();
-  const CliRun r = run("experiment completion-time --seed 3 --trials 6 --out " + out);
+  const CliRun r = run("experiment completion-time --seed 3 --trials 40 --out " + out);
   ASSERT_EQ(r.code, 0) << r.output;
   const auto js = nlohmann::json::parse(slurp(fs::path(out) / "summary.json"));
   for (const char* op : {"expert", "novice"}) {
@@ -427,4 +442,23 @@ TEST_F(Cli, CompletionTimeGuidanceDoesNotAddTimeOnAWrongGoal) {
     EXPECT_LT(js["completion_time_s"][op]["guidance"].get<double>(), js["completion_time_s"][op]["no_guidance"].get<double>());
   }
   EXPECT_THAT(slurp(fs::path(out) / "summary.md"), HasSubstr("time on a wrong goal"));
+
+  // --config: the methods and the shared control as a session file sets them; with the
+  // guidance's agreement gate shut (min_cos 0.99: no pull unless the hand heads straight at the
+  // goal) the guided reach is no faster than at the shipped settings.
+  std::ofstream(dir_ / "gate.yaml") << "agreement:\n  min_cos: 0.99\n";
+  const std::string gated = (dir_ / "ct-gated").string();
+  ASSERT_EQ(run("experiment completion-time --seed 3 --trials 6 --out " + gated + " --config " + (dir_ / "gate.yaml").string())
+                .code,
+            0);
+  const CliRun shipped = run("experiment completion-time --seed 3 --trials 6 --out " + (dir_ / "ct-6").string());
+  ASSERT_EQ(shipped.code, 0);
+  const auto g = nlohmann::json::parse(slurp(fs::path(gated) / "summary.json"));
+  const auto d = nlohmann::json::parse(slurp(dir_ / "ct-6" / "summary.json"));
+  EXPECT_GT(g["completion_time_s"]["novice"]["guidance"].get<double>(), d["completion_time_s"]["novice"]["guidance"].get<double>());
+  std::ofstream(dir_ / "typo.yaml") << "agreement:\n  min_cosine: 1\n";
+  const CliRun typo =
+      run("experiment completion-time --seed 3 --trials 2 --force --out " + gated + " --config " + (dir_ / "typo.yaml").string());
+  EXPECT_NE(typo.code, 0);
+  EXPECT_THAT(typo.output, HasSubstr("typo.yaml:2"));
 }

@@ -385,3 +385,45 @@ TEST(Fusion, AnAimedWristDecidesAHoverWithWristEvidenceOverTime) {
   auto c = makeFusion(cosine);
   EXPECT_GT(pb[1], finalProbabilities(*c, t)[1]) << "the angle cue separates the aimed object more than the cosine";
 }
+
+// A detour: the hand bows 12 cm toward object 0 on its way to object 1 (a via-point around an
+// obstacle), the wrist aimed at object 1 all along. The motion alone favours object 0 for the
+// first half; the wrist's density evidence (wrist_kappa) tells that this wrist points within
+// a degree of one object and outweighs the detour. A wrist that points at nothing (straight
+// up) is told apart as uninformative: the probabilities are those of position-only input.
+TEST(Fusion, AnAimedWristOutweighsADetourAndAWristAimedAtNothingIsIgnored) {
+  Trial t = straightReach(kObjects, 1, 100.0, 2.0, 0.3);
+  const Eigen::Vector3d start = t.ee_position.front(), end = t.ee_position.back();
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    const double s = std::clamp((t.ee_position[r] - start).dot(end - start) / (end - start).squaredNorm(), 0.0, 1.0);
+    t.ee_position[r] += Eigen::Vector3d(0.0, -0.12, 0.0) * std::sin(3.14159265358979 * s);
+  }
+  Trial aimed = t, up = t;
+  aimed.has_orientation = up.has_orientation = true;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    aimed.ee_orientation.push_back(Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), kObjects[1] - t.ee_position[r]));
+    up.ee_orientation.push_back(Eigen::Quaterniond::Identity());  // tool z points up, at no object
+  }
+  FusionConfig off;
+  off.wrist_kappa = 0.0;
+  auto with = makeFusion(), without = makeFusion(off);
+  const double tpr_with = evaluateTrial(*with, aimed).tpr, tpr_without = evaluateTrial(*without, aimed).tpr;
+  EXPECT_GT(tpr_with, tpr_without + 0.15) << "with " << tpr_with << ", without " << tpr_without;
+  EXPECT_LT(evaluateTrial(*without, t).tpr, 0.7) << "the detour does mislead the motion cues";
+  const auto p_up = finalProbabilities(*with, up), p_plain = finalProbabilities(*with, t);
+  const auto mid = [&](const Trial& trial) {  // probabilities half-way through the reach
+    Trial half = trial;
+    const std::size_t rows = trial.rows() / 2;
+    half.t.resize(rows);
+    half.ee_position.resize(rows);
+    half.goal.resize(rows);
+    if (half.has_orientation) half.ee_orientation.resize(rows);
+    half.object_position.resize(rows * static_cast<std::size_t>(trial.num_objects));
+    return finalProbabilities(*with, half);
+  };
+  const auto m_up = mid(up), m_plain = mid(t);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(p_up[static_cast<std::size_t>(k)], p_plain[static_cast<std::size_t>(k)], 0.02) << k;
+    EXPECT_NEAR(m_up[static_cast<std::size_t>(k)], m_plain[static_cast<std::size_t>(k)], 0.05) << k;
+  }
+}

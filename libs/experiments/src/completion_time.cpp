@@ -34,6 +34,8 @@ std::unique_ptr<intent::Predictor> makePredictor(const ExperimentOptions& o, int
   used = method;
   intent::MethodOptions mo;
   mo.max_objects = max_objects;
+  mo.fusion = o.intent.fusion;
+  mo.fusion_lstm = o.intent.fusion_lstm;
   if (intent::methodNeedsModel(method)) {
     // Read and verified once per run, not once per trial.
     static std::map<std::string, intent::IntentModel> loaded;
@@ -165,6 +167,11 @@ int runCompletionTime(const ExperimentOptions& o) {
       auto runWith = [&](double gain, OnlineScore& online) {
         sim::SimConfig guided = cfg;
         auto& control = guided.session.runtime.control;
+        if (o.control) {  // the simulated rig keeps its handle frame
+          const auto frame = control.shaping.device_to_robot;
+          control = *o.control;
+          control.shaping.device_to_robot = frame;
+        }
         control.shaping.gain = gain;
         control.field = o.field == "harmonic" ? runtime::Field::Harmonic : runtime::Field::Potential;
         std::vector<std::pair<double, int>> predicted;  // (t, goal) at each guidance step

@@ -61,9 +61,11 @@ std::vector<Trial> simulateSuite(const std::string& scene, const std::string& pr
   return out;
 }
 
-std::vector<std::unique_ptr<intent::Predictor>> intentMethods(const intent::IntentModel* model, int max_objects) {
+std::vector<std::unique_ptr<intent::Predictor>> intentMethods(const intent::IntentModel* model, int max_objects,
+                                                              const intent::FusionConfig& fusion) {
   std::vector<std::unique_ptr<intent::Predictor>> methods;
   intent::MethodOptions mo;
+  mo.fusion = fusion;
   mo.model = model;
   mo.max_objects = max_objects;
   if (model) methods.push_back(intent::makeMethod("lstm", mo));
@@ -106,7 +108,7 @@ int runIntentSuites(const ExperimentOptions& o) {
                                                       (out / "trials" / fmt::format("{}_{}", scene, profile)).string(), o.force);
       int max_objects = 1;
       for (const auto& t : trials) max_objects = std::max(max_objects, t.num_objects);
-      auto methods = intentMethods(model.get(), max_objects);
+      auto methods = intentMethods(model.get(), max_objects, o.intent.fusion);
       nlohmann::ordered_json suite{{"scene", scene}, {"operator", profile}, {"trials", trials.size()}};
       suite["results"] = nlohmann::ordered_json::array();
       for (auto& m : methods) {

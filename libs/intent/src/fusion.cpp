@@ -130,6 +130,7 @@ class Fusion final : public Predictor {
       axis_ = (axis_ + dt / (c_.axis_tau + dt) * (raw_axis - axis_)).normalized();
     const Eigen::Vector3d& axis = axis_;
     if (s.has_rotation && c_.kappa_axis_per_s > 0 && dt > 0) axisEvidence(axis, s, c_.kappa_axis_per_s * dt);
+    if (s.has_rotation && c_.wrist_kappa > 0 && dt > 0) wristEvidence(axis, s, dt / std::max(c_.wrist_obs, 1e-6));
     if ((slow_ - slow_anchor_).norm() >= c_.step && len > 0) {
       leak(c_.hazard_per_m * len);
       for (int k = 0; k < n_; ++k) {
@@ -193,6 +194,16 @@ class Fusion final : public Predictor {
     for (int k = 0; k < n_; ++k) {
       uninformativeAt(k) -= ln_n;
       informativeAt(k) += kappa * axis_cos_[static_cast<std::size_t>(k)] - ln_z;
+    }
+    normalise();
+  }
+  // The axis density about the direction to each object (von Mises–Fisher, a share of outliers)
+  // against the uninformative wrist's uniform density over the hemisphere it points into.
+  void wristEvidence(const Eigen::Vector3d& axis, const Sample& s, double weight) noexcept {
+    const double kappa = c_.wrist_kappa, eps = std::clamp(c_.wrist_outlier, 0.0, 1.0);
+    for (int k = 0; k < n_; ++k) {
+      const double vmf = kappa * std::exp(kappa * (cosTo(axis, s.objects[k] - filtered_) - 1.0));
+      informativeAt(k) += weight * std::log((1.0 - eps) * vmf + eps + 1e-300);
     }
     normalise();
   }

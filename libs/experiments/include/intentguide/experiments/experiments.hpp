@@ -2,10 +2,12 @@
 // The experiments and the demo as a library: the CLI (apps/) only parses options and calls these.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 #include "intentguide/core/trial.hpp"
 #include "intentguide/intent/model_file.hpp"
+#include "intentguide/runtime/settings.hpp"
 #include "intentguide/intent/predictor.hpp"
 #include "intentguide/report/svg_plot.hpp"
 
@@ -38,6 +40,10 @@ struct ExperimentOptions {
   bool force{false};
   bool progress{true};
   bool print{true};
+  // completion-time, objects, moving: the intent methods' parameters (fusion's, fusion-lstm's)
+  // and, completion-time, the shared control (guidance) as a session YAML states them (--config).
+  runtime::IntentSettings intent{};
+  std::optional<runtime::SharedControlConfig> control;
   // experiment windows only:
   std::vector<int> windows{20, 40, 60, 80, 100, 120};  ///< samples at 100 Hz
   int train_trials{32};                                ///< simulated training trials per scene and operator
@@ -83,7 +89,8 @@ int runGeneralization(const ExperimentOptions& options);
 
 /// Every intent method: the LSTM first when `model` is given, fusion (the shipped method),
 /// then bayes, hmm, closing, nearest, heading and angle.
-[[nodiscard]] std::vector<std::unique_ptr<intent::Predictor>> intentMethods(const intent::IntentModel* model, int max_objects);
+[[nodiscard]] std::vector<std::unique_ptr<intent::Predictor>> intentMethods(const intent::IntentModel* model, int max_objects,
+                                                                           const intent::FusionConfig& fusion = {});
 
 /// Probability of every object over time for one method, as the thesis's figures show it.
 [[nodiscard]] report::Panel probabilityPanel(intent::Predictor& predictor, const Trial& trial, const std::string& title);

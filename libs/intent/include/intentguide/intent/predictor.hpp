@@ -84,8 +84,10 @@ struct HeadingConfig {
 ///  - the EE axis (tool z) is evidence only as far as this operator's wrist has shown to point
 ///    at the goal: the filter runs over (goal, wrist) pairs, wrist ∈ {uninformative,
 ///    informative} with prior `axis_prior`; each step of length s adds κs·cos θ_k − ln Σ_j exp(κs·cos θ_j)
-///    to the informative states only, so a wrist that never turns, lags or points elsewhere
-///    loses its weight as the motion evidence accrues (position-only input: no axis evidence);
+///    to the informative states only, and with time each reading adds the axis density of an
+///    aimed wrist against that of a wrist pointing anywhere (`wrist_kappa`), so a wrist that
+///    never turns, lags or points elsewhere loses its weight, and one aimed within a few degrees
+///    of an object gains it, while the hand moves or hovers (position-only input: no axis evidence);
 ///  - the reported score adds cues that are not accumulated: the heading of the last step
 ///    (w_heading·cos θ_k, fading over `heading_fade` s once the hand stops), the EE axis as the
 ///    angle rule reads it, weighted by the posterior that the wrist is informative
@@ -118,11 +120,22 @@ struct FusionConfig {
   double score_tau{0.0};         ///< s, causal low-pass of the reported log-scores (steadier, later)
   double kappa_axis{25.0};       ///< 1/m of path: concentration of an informative wrist's axis on the goal
   double kappa_axis_per_s{0.0};  ///< 1/s: the same evidence accrued with time (a wrist aimed while the hand hovers)
-  bool axis_angle{true};         ///< the axis cue is −∠(axis, object k) in rad (sharper near the goal) instead of its cosine
-  double axis_prior{0.5};        ///< prior probability that the wrist points at the goal
-  double w_axis{5.0};            ///< weight of cos(EE axis → k) in the reported score, times P(informative wrist)³
-  double w_near{2.0};            ///< weight of −ln(d_k + near_m)
-  double near_m{0.02};           ///< m
+  /// Concentration κ_w of an informative wrist's axis about the direction to the goal, as a
+  /// density (von Mises–Fisher, ≈ κ_w/2π·exp(κ_w(cos θ − 1))) against the uninformative wrist's
+  /// uniform one over the hemisphere it points into (1/2π), with a share `wrist_outlier` of
+  /// readings that point anywhere: each reading adds ln((1 − ε)·κ_w·exp(κ_w(cos θ_k − 1)) + ε),
+  /// times dt/wrist_obs, to the informative states of goal k. A wrist that points within a few
+  /// degrees of one object is so told from one that points anywhere, whatever the layout (the
+  /// per-metre evidence above compares the objects only with each other), and it is evidence
+  /// while the hand hovers. 0: off.
+  double wrist_kappa{150.0};
+  double wrist_outlier{0.3};  ///< share of an informative wrist's readings that point anywhere (a turn not yet made)
+  double wrist_obs{1.0};     ///< s: one axis reading counts as dt/wrist_obs of an independent observation
+  bool axis_angle{true};      ///< the axis cue is −∠(axis, object k) in rad (sharper near the goal) instead of its cosine
+  double axis_prior{0.5};     ///< prior probability that the wrist points at the goal
+  double w_axis{5.0};         ///< weight of cos(EE axis → k) in the reported score, times P(informative wrist)³
+  double w_near{2.0};         ///< weight of −ln(d_k + near_m)
+  double near_m{0.02};        ///< m
 };
 
 /// A temporal filter on top of any scorer (an HMM whose observation likelihood is the
