@@ -20,8 +20,9 @@ intent:
     score_tau_s: 0                       # causal low-pass of the reported scores
     kappa_axis_per_m: 25                 # EE axis concentration of an informative wrist
     kappa_axis_per_s: 0                  # the same EE axis evidence accrued with time
-    wrist_kappa: 150                     # informative wrist: axis density about the goal (0: off)
-    wrist_outlier: 0.3                   # share of an informative wrist's readings that point anywhere
+    wrist_kappa: 150                     # aimed wrist: axis density about the goal (0: off)
+    aimed_prior: 0.5                     # share of axis_prior on a wrist aimed within a few degrees
+    wrist_outlier: 0.3                   # share of an aimed wrist's readings that point anywhere
     wrist_obs_s: 1                       # one axis reading counts as dt/this observations
     axis_angle: true                     # the EE axis cue is minus the angle to each object (else its cosine)
     axis_prior: 0.5                      # prior that the wrist points at the goal

@@ -411,10 +411,10 @@ TEST_F(Cli, PlotDrawsProbabilitiesOfTheChosenMethods) {
   // --config: fusion as a session file sets it (the panel changes), a typo is refused.
   std::ofstream(dir_ / "flat.yaml") << "intent:\n  fusion:\n    beta_per_m: 0\n    w_near: 0\n    w_heading: 0\n";
   const std::string flat = (dir_ / "flat.svg").string();
-  ASSERT_EQ(run("plot " + trials + "/trial_000.csv --method fusion,bayes --out " + flat + " --config " +
-                (dir_ / "flat.yaml").string())
-                .code,
-            0);
+  ASSERT_EQ(
+      run("plot " + trials + "/trial_000.csv --method fusion,bayes --out " + flat + " --config " + (dir_ / "flat.yaml").string())
+          .code,
+      0);
   EXPECT_NE(slurp(flat), text);
   std::ofstream(dir_ / "typo.yaml") << "intent:\n  fusion:\n    beta: 10\n";
   const CliRun typo = run("plot " + trials + "/trial_000.csv --method fusion --force --out " + flat + " --config " +
@@ -448,14 +448,15 @@ TEST_F(Cli, CompletionTimeGuidanceDoesNotAddTimeOnAWrongGoal) {
   // goal) the guided reach is no faster than at the shipped settings.
   std::ofstream(dir_ / "gate.yaml") << "agreement:\n  min_cos: 0.99\n";
   const std::string gated = (dir_ / "ct-gated").string();
-  ASSERT_EQ(run("experiment completion-time --seed 3 --trials 6 --out " + gated + " --config " + (dir_ / "gate.yaml").string())
-                .code,
-            0);
+  ASSERT_EQ(
+      run("experiment completion-time --seed 3 --trials 6 --out " + gated + " --config " + (dir_ / "gate.yaml").string()).code,
+      0);
   const CliRun shipped = run("experiment completion-time --seed 3 --trials 6 --out " + (dir_ / "ct-6").string());
   ASSERT_EQ(shipped.code, 0);
   const auto g = nlohmann::json::parse(slurp(fs::path(gated) / "summary.json"));
   const auto d = nlohmann::json::parse(slurp(dir_ / "ct-6" / "summary.json"));
-  EXPECT_GT(g["completion_time_s"]["novice"]["guidance"].get<double>(), d["completion_time_s"]["novice"]["guidance"].get<double>());
+  EXPECT_GT(g["completion_time_s"]["novice"]["guidance"].get<double>(),
+            d["completion_time_s"]["novice"]["guidance"].get<double>());
   std::ofstream(dir_ / "typo.yaml") << "agreement:\n  min_cosine: 1\n";
   const CliRun typo =
       run("experiment completion-time --seed 3 --trials 2 --force --out " + gated + " --config " + (dir_ / "typo.yaml").string());

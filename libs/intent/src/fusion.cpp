@@ -82,16 +82,21 @@ class Fusion final : public Predictor {
  public:
   explicit Fusion(const FusionConfig& c) : c_(c) {}
   std::string name() const override { return "fusion"; }
-  // belief_[m·n + k]: log P(goal k, wrist m), m = 0 uninformative, 1 informative.
+  // belief_[m·n + k]: log P(goal k, wrist m), m = 0 uninformative, 1 informative (the axis
+  // closer to the goal than to the others), 2 aimed (also within a few degrees of it; only
+  // with wrist_kappa > 0).
   void reset(int n) override {
     n_ = n;
+    wrists_ = c_.wrist_kappa > 0 ? 3 : 2;
     const double prior = std::clamp(c_.axis_prior, 1e-6, 1.0 - 1e-6);
+    const double aimed = wrists_ == 3 ? std::clamp(c_.aimed_prior, 1e-6, 1.0 - 1e-6) : 0.0;
     const double ln_n = std::log(static_cast<double>(std::max(n, 1)));
-    belief_.assign(2 * static_cast<std::size_t>(std::max(n, 0)), 0.0);
+    belief_.assign(static_cast<std::size_t>(wrists_) * static_cast<std::size_t>(std::max(n, 0)), 0.0);
     axis_cos_.assign(static_cast<std::size_t>(std::max(n, 0)), 0.0);
     for (int k = 0; k < n; ++k) {
-      uninformativeAt(k) = std::log(1.0 - prior) - ln_n;
-      informativeAt(k) = std::log(prior) - ln_n;
+      at(kUninformative, k) = std::log(1.0 - prior) - ln_n;
+      at(kRelative, k) = std::log(prior * (1.0 - aimed)) - ln_n;
+      if (wrists_ == 3) at(kAimed, k) = std::log(prior * aimed) - ln_n;
     }
     last_t_ = -1e18;
     started_ = false;
@@ -135,8 +140,7 @@ class Fusion final : public Predictor {
       leak(c_.hazard_per_m * len);
       for (int k = 0; k < n_; ++k) {
         const double progress = c_.beta * ((s.objects[k] - anchor_).norm() - (s.objects[k] - filtered_).norm());
-        uninformativeAt(k) += progress;
-        informativeAt(k) += progress;
+        for (int m = 0; m < wrists_; ++m) at(m, k) += progress;
       }
       if (s.has_rotation && c_.kappa_axis > 0)
         axisEvidence(axis, s, c_.kappa_axis * len);  // per metre travelled
@@ -152,9 +156,10 @@ class Fusion final : public Predictor {
     // p[k] holds P(goal k) first; the score is built on it.
     double informative = 0, total = 0;
     for (int k = 0; k < n_; ++k) {
-      const double b1 = std::exp(informativeAt(k));
+      double b1 = 0;
+      for (int m = kRelative; m < wrists_; ++m) b1 += std::exp(at(m, k));
       informative += b1;
-      total += (p[k] = std::exp(uninformativeAt(k)) + b1);
+      total += (p[k] = std::exp(at(kUninformative, k)) + b1);
     }
     informative = s.has_rotation && c_.w_axis != 0 && total > 0 ? c_.w_axis * std::pow(informative / total, 3.0) : 0.0;
     for (int k = 0; k < n_; ++k) {
@@ -192,24 +197,26 @@ class Fusion final : public Predictor {
     for (int k = 0; k < n_; ++k) sum += std::exp(kappa * axis_cos_[static_cast<std::size_t>(k)] - mx);
     const double ln_z = mx + std::log(sum), ln_n = std::log(static_cast<double>(n_));
     for (int k = 0; k < n_; ++k) {
-      uninformativeAt(k) -= ln_n;
-      informativeAt(k) += kappa * axis_cos_[static_cast<std::size_t>(k)] - ln_z;
+      at(kUninformative, k) -= ln_n;
+      for (int m = kRelative; m < wrists_; ++m) at(m, k) += kappa * axis_cos_[static_cast<std::size_t>(k)] - ln_z;
     }
     normalise();
   }
-  // The axis density about the direction to each object (von Mises–Fisher, a share of outliers)
-  // against the uninformative wrist's uniform density over the hemisphere it points into.
+  // The aimed wrist's axis density about the direction to each object (von Mises–Fisher, a
+  // share of outliers) against a uniform density over the hemisphere it points into.
   void wristEvidence(const Eigen::Vector3d& axis, const Sample& s, double weight) noexcept {
     const double kappa = c_.wrist_kappa, eps = std::clamp(c_.wrist_outlier, 0.0, 1.0);
     for (int k = 0; k < n_; ++k) {
       const double vmf = kappa * std::exp(kappa * (cosTo(axis, s.objects[k] - filtered_) - 1.0));
-      informativeAt(k) += weight * std::log((1.0 - eps) * vmf + eps + 1e-300);
+      at(kAimed, k) += weight * std::log((1.0 - eps) * vmf + eps + 1e-300);
     }
     normalise();
   }
-  // log P(goal k, wrist uninformative) and log P(goal k, wrist informative).
-  double& uninformativeAt(int k) noexcept { return belief_[static_cast<std::size_t>(k)]; }
-  double& informativeAt(int k) noexcept { return belief_[static_cast<std::size_t>(n_) + static_cast<std::size_t>(k)]; }
+  static constexpr int kUninformative = 0, kRelative = 1, kAimed = 2;
+  // log P(goal k, wrist m).
+  double& at(int m, int k) noexcept {
+    return belief_[static_cast<std::size_t>(m) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(k)];
+  }
   static double cosTo(const Eigen::Vector3d& unit, const Eigen::Vector3d& rel) noexcept {
     const double d = rel.norm();
     return d > 1e-9 ? unit.dot(rel) / d : 0.0;
@@ -223,7 +230,7 @@ class Fusion final : public Predictor {
   void leak(double hazard) noexcept {
     if (hazard <= 0 || n_ < 2) return;
     const double stay = std::exp(-hazard);
-    for (int m = 0; m < 2; ++m) {
+    for (int m = 0; m < wrists_; ++m) {
       double* b = belief_.data() + static_cast<std::ptrdiff_t>(m) * n_;
       double mass = 0;
       for (int k = 0; k < n_; ++k) mass += std::exp(b[k]);
@@ -242,6 +249,7 @@ class Fusion final : public Predictor {
 
   FusionConfig c_;
   int n_{0};
+  int wrists_{2};  ///< wrist hypotheses: uninformative, informative (, aimed)
   std::vector<double> belief_;
   std::vector<double> axis_cos_;  ///< axisCue(EE axis → k) of the current step
   double last_t_{-1e18};

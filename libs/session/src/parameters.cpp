@@ -119,9 +119,11 @@ std::vector<Parameter> makeTable() {
                      fusion(&intent::FusionConfig::kappa_axis)));
   t.push_back(number("intent.fusion.kappa_axis_per_s", "1/s", 0.0, 1e4, "the same EE axis evidence accrued with time",
                      fusion(&intent::FusionConfig::kappa_axis_per_s)));
-  t.push_back(number("intent.fusion.wrist_kappa", "", 0.0, 1e4, "informative wrist: axis density about the goal (0: off)",
+  t.push_back(number("intent.fusion.wrist_kappa", "", 0.0, 1e4, "aimed wrist: axis density about the goal (0: off)",
                      fusion(&intent::FusionConfig::wrist_kappa)));
-  t.push_back(number("intent.fusion.wrist_outlier", "", 0.0, 1.0, "share of an informative wrist's readings that point anywhere",
+  t.push_back(number("intent.fusion.aimed_prior", "", 0.0, 1.0, "share of axis_prior on a wrist aimed within a few degrees",
+                     fusion(&intent::FusionConfig::aimed_prior)));
+  t.push_back(number("intent.fusion.wrist_outlier", "", 0.0, 1.0, "share of an aimed wrist's readings that point anywhere",
                      fusion(&intent::FusionConfig::wrist_outlier)));
   t.push_back(number("intent.fusion.wrist_obs_s", "s", 1e-3, 60.0, "one axis reading counts as dt/this observations",
                      fusion(&intent::FusionConfig::wrist_obs)));

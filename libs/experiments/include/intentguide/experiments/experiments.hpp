@@ -7,9 +7,9 @@
 #include <vector>
 #include "intentguide/core/trial.hpp"
 #include "intentguide/intent/model_file.hpp"
-#include "intentguide/runtime/settings.hpp"
 #include "intentguide/intent/predictor.hpp"
 #include "intentguide/report/svg_plot.hpp"
+#include "intentguide/runtime/settings.hpp"
 
 namespace intentguide::experiments {
 
@@ -90,7 +90,7 @@ int runGeneralization(const ExperimentOptions& options);
 /// Every intent method: the LSTM first when `model` is given, fusion (the shipped method),
 /// then bayes, hmm, closing, nearest, heading and angle.
 [[nodiscard]] std::vector<std::unique_ptr<intent::Predictor>> intentMethods(const intent::IntentModel* model, int max_objects,
-                                                                           const intent::FusionConfig& fusion = {});
+                                                                            const intent::FusionConfig& fusion = {});
 
 /// Probability of every object over time for one method, as the thesis's figures show it.
 [[nodiscard]] report::Panel probabilityPanel(intent::Predictor& predictor, const Trial& trial, const std::string& title);

@@ -83,11 +83,14 @@ struct HeadingConfig {
 ///    `hazard_per_m` per metre travelled plus `hazard_per_s` per second;
 ///  - the EE axis (tool z) is evidence only as far as this operator's wrist has shown to point
 ///    at the goal: the filter runs over (goal, wrist) pairs, wrist ∈ {uninformative,
-///    informative} with prior `axis_prior`; each step of length s adds κs·cos θ_k − ln Σ_j exp(κs·cos θ_j)
-///    to the informative states only, and with time each reading adds the axis density of an
-///    aimed wrist against that of a wrist pointing anywhere (`wrist_kappa`), so a wrist that
-///    never turns, lags or points elsewhere loses its weight, and one aimed within a few degrees
-///    of an object gains it, while the hand moves or hovers (position-only input: no axis evidence);
+///    informative, aimed}, prior `axis_prior` on the last two (`aimed_prior` of it on aimed);
+///    each step of length s adds κs·cos θ_k − ln Σ_j exp(κs·cos θ_j) to the informative and aimed
+///    states (the axis nearer the goal than the other objects), and with time each reading adds
+///    to the aimed states the axis density of a wrist aimed at the goal within a few degrees
+///    against that of one pointing anywhere (`wrist_kappa`). A wrist that never turns, lags or
+///    points elsewhere so loses its weight, one that turns part-way keeps the informative one,
+///    and one aimed at an object gains the aimed one while the hand moves or hovers
+///    (position-only input: no axis evidence);
 ///  - the reported score adds cues that are not accumulated: the heading of the last step
 ///    (w_heading·cos θ_k, fading over `heading_fade` s once the hand stops), the EE axis as the
 ///    angle rule reads it, weighted by the posterior that the wrist is informative
@@ -120,17 +123,18 @@ struct FusionConfig {
   double score_tau{0.0};         ///< s, causal low-pass of the reported log-scores (steadier, later)
   double kappa_axis{25.0};       ///< 1/m of path: concentration of an informative wrist's axis on the goal
   double kappa_axis_per_s{0.0};  ///< 1/s: the same evidence accrued with time (a wrist aimed while the hand hovers)
-  /// Concentration κ_w of an informative wrist's axis about the direction to the goal, as a
-  /// density (von Mises–Fisher, ≈ κ_w/2π·exp(κ_w(cos θ − 1))) against the uninformative wrist's
-  /// uniform one over the hemisphere it points into (1/2π), with a share `wrist_outlier` of
-  /// readings that point anywhere: each reading adds ln((1 − ε)·κ_w·exp(κ_w(cos θ_k − 1)) + ε),
-  /// times dt/wrist_obs, to the informative states of goal k. A wrist that points within a few
-  /// degrees of one object is so told from one that points anywhere, whatever the layout (the
-  /// per-metre evidence above compares the objects only with each other), and it is evidence
-  /// while the hand hovers. 0: off.
+  /// Concentration κ_w of an aimed wrist's axis about the direction to the goal, as a density
+  /// (von Mises–Fisher, ≈ κ_w/2π·exp(κ_w(cos θ − 1))) against a uniform one over the hemisphere
+  /// the tool points into (1/2π), with a share `wrist_outlier` of readings that point anywhere:
+  /// each reading adds ln((1 − ε)·κ_w·exp(κ_w(cos θ_k − 1)) + ε), times dt/wrist_obs, to the
+  /// aimed states of goal k. A wrist that points within a few degrees of one object is so told
+  /// from one that merely points nearer it than the others (the per-metre evidence above
+  /// compares the objects only with each other), and it is evidence while the hand hovers.
+  /// 0: off (two wrist hypotheses).
   double wrist_kappa{150.0};
-  double wrist_outlier{0.3};  ///< share of an informative wrist's readings that point anywhere (a turn not yet made)
-  double wrist_obs{1.0};     ///< s: one axis reading counts as dt/wrist_obs of an independent observation
+  double aimed_prior{0.5};    ///< share of axis_prior on the aimed wrist hypothesis (with wrist_kappa > 0)
+  double wrist_outlier{0.3};  ///< share of an aimed wrist's readings that point anywhere (a turn not yet made)
+  double wrist_obs{1.0};      ///< s: one axis reading counts as dt/wrist_obs of an independent observation
   bool axis_angle{true};      ///< the axis cue is −∠(axis, object k) in rad (sharper near the goal) instead of its cosine
   double axis_prior{0.5};     ///< prior probability that the wrist points at the goal
   double w_axis{5.0};         ///< weight of cos(EE axis → k) in the reported score, times P(informative wrist)³
