@@ -13,6 +13,9 @@ intent:
     beta_per_m: 160                      # rationality on the progress toward each object
     hazard_per_m: 8                      # change-of-mind rate per metre of path
     hazard_per_s: 0.02                   # and per second
+    coherence_gain: 0.6                  # steps count times the low-passed cos between consecutive steps (this gain; 0: off)
+    coherence_floor: 0.3                 # the least a step counts (coherence_gain > 0)
+    hazard_tau_s: 0.3                    # hazard_per_m counts the path of this slower low-pass (0: position_tau_s's)
     w_heading: 1                         # heading of the last step
     heading_fade_s: 0.5                  # the heading cue fades after the hand stops
     object_tau_s: 0.2                    # causal low-pass of the object positions

@@ -94,6 +94,7 @@ TEST(Fusion, ReducesToMaxEntInferenceWithTheCuesOff) {
   c.hazard_per_m = c.hazard_per_s = 0.0;
   c.w_heading = c.w_axis = c.w_near = 0.0;
   c.kappa_axis = 0.0;
+  c.coherence_gain = 0.0;  // every step counts fully
   c.beta = 25.0;
   auto fusion = makeFusion(c);
   auto bayes = makeBayes(BayesConfig{25.0});
@@ -145,12 +146,17 @@ TEST(Fusion, ASlowerStepTriggerKeepsTheBeliefThroughNoiseAtALowRate) {
     const double before = finalProbabilities(*f, reach)[0];
     return std::abs(finalProbabilities(*f, still)[0] - before);
   };
-  FusionConfig plain_trigger;
+  FusionConfig trigger_only;  // the trigger alone: every step counts fully, the hazard on the step's path
+  trigger_only.coherence_gain = 0.0;
+  trigger_only.hazard_tau = 0.0;
+  FusionConfig plain_trigger = trigger_only;
   plain_trigger.trigger_tau = 0.0;
-  const double plain = drift(plain_trigger), triggered = drift(FusionConfig{});
-  std::printf("belief drift over 40 s of 3 mm noise at 9.4 Hz: plain %.3f, trigger_tau 0.2 s %.3f\n", plain, triggered);
+  const double plain = drift(plain_trigger), triggered = drift(trigger_only), defaults = drift(FusionConfig{});
+  std::printf("belief drift over 40 s of 3 mm noise at 9.4 Hz: plain %.3f, trigger_tau 0.2 s %.3f, defaults %.3f\n", plain,
+              triggered, defaults);
   EXPECT_GT(plain, 0.05);
   EXPECT_LT(triggered, 0.3 * plain);
+  EXPECT_LT(defaults, 0.3 * plain);
 }
 
 // Slow clutch teleoperation toward moving objects, seen through noisy sensors (3° orientation
@@ -177,6 +183,35 @@ TEST(Fusion, NoisySensorsFlipTheGoalLessWithTheLowPasses) {
   const double filtered = switches(FusionConfig{});
   const double unfiltered = switches(raw);
   EXPECT_LT(filtered, 0.6 * unfiltered) << "filtered " << filtered << ", raw " << unfiltered << " switches per trial";
+}
+
+// A tracker like a Kinect's hand joint (30 Hz, 1 cm of position noise, position only, 6
+// objects): the jitter makes 5 mm evidence steps back and forth. Weighted by the coherence of
+// consecutive steps (and the hazard counting a slower low-pass's path) the goal flips far less,
+// at no cost in accuracy.
+TEST(Fusion, IncoherentStepsOfANoisyTrackerFlipTheGoalLess) {
+  sim::FamilyTrialOptions o;
+  o.family = sim::Family::MinJerk;
+  o.min_objects = o.max_objects = 6;
+  o.change_of_mind_probability = 0.0;
+  o.moving_probability = 0.0;
+  o.random_sensors = false;
+  o.sensors.rate_hz = 30.0;
+  o.sensors.position_noise_m = 0.01;
+  o.sensors.position_only = true;
+  const auto suite = sim::generateFamilySuite(o, 16, 24);
+  const auto score = [&](const FusionConfig& c) {
+    auto fusion = makeFusion(c);
+    return evaluateMethod(*fusion, suite, EvaluationConfig{});  // the runtime's goal estimator
+  };
+  FusionConfig every_step;
+  every_step.coherence_gain = 0.0;
+  every_step.hazard_tau = 0.0;
+  const auto weighted = score(FusionConfig{}), plain = score(every_step);
+  std::printf("1 cm at 30 Hz: switches per trial %.2f (every step counts) -> %.2f, TPR %.3f -> %.3f\n",
+              plain.switches_per_trial, weighted.switches_per_trial, plain.tpr_pooled, weighted.tpr_pooled);
+  EXPECT_LT(weighted.switches_per_trial, 0.75 * plain.switches_per_trial);
+  EXPECT_GT(weighted.tpr_pooled, plain.tpr_pooled - 0.01);
 }
 
 TEST(Fusion, FollowsAChangeOfMind) {

@@ -103,6 +103,7 @@ class Fusion final : public Predictor {
     scored_ = false;
     since_step_ = 1e9;
     heading_.setZero();
+    coherence_ = step_weight_ = 1.0;
     objects_.assign(static_cast<std::size_t>(std::max(n, 0)), Eigen::Vector3d::Zero());
     axis_.setZero();
     scores_.assign(static_cast<std::size_t>(std::max(n, 0)), 0.0);
@@ -118,11 +119,12 @@ class Fusion final : public Predictor {
     Sample s = in;
     s.objects = objects_.data();
     if (!started_) {
-      filtered_ = anchor_ = slow_ = slow_anchor_ = s.ee;
+      filtered_ = anchor_ = slow_ = slow_anchor_ = path_ = path_anchor_ = s.ee;
       started_ = true;
     } else {
       filtered_ += dt / (c_.position_tau + dt) * (s.ee - filtered_);
       slow_ = c_.trigger_tau > 0 ? Eigen::Vector3d(slow_ + dt / (c_.trigger_tau + dt) * (s.ee - slow_)) : filtered_;
+      path_ = c_.hazard_tau > 0 ? Eigen::Vector3d(path_ + dt / (c_.hazard_tau + dt) * (s.ee - path_)) : filtered_;
     }
     since_step_ += dt;
     leak(c_.hazard_per_s * dt);
@@ -137,9 +139,15 @@ class Fusion final : public Predictor {
     if (s.has_rotation && c_.kappa_axis_per_s > 0 && dt > 0) axisEvidence(axis, s, c_.kappa_axis_per_s * dt);
     if (s.has_rotation && c_.wrist_kappa > 0 && dt > 0) wristEvidence(axis, s, dt / std::max(c_.wrist_obs, 1e-6));
     if ((slow_ - slow_anchor_).norm() >= c_.step && len > 0) {
-      leak(c_.hazard_per_m * len);
+      if (c_.coherence_gain > 0 && heading_.squaredNorm() > 0)
+        coherence_ += std::clamp(c_.coherence_gain, 0.0, 1.0) * (heading_.dot(moved) / len - coherence_);
+      const double fl = std::clamp(c_.coherence_floor, 0.0, 1.0);
+      const double w = c_.coherence_gain > 0 ? fl + (1.0 - fl) * std::clamp(coherence_, 0.0, 1.0) : 1.0;
+      step_weight_ = w;
+      leak(w * c_.hazard_per_m * (c_.hazard_tau > 0 ? (path_ - path_anchor_).norm() : len));
+      path_anchor_ = path_;
       for (int k = 0; k < n_; ++k) {
-        const double progress = c_.beta * ((s.objects[k] - anchor_).norm() - (s.objects[k] - filtered_).norm());
+        const double progress = w * c_.beta * ((s.objects[k] - anchor_).norm() - (s.objects[k] - filtered_).norm());
         for (int m = 0; m < wrists_; ++m) at(m, k) += progress;
       }
       if (s.has_rotation && c_.kappa_axis > 0)
@@ -152,7 +160,9 @@ class Fusion final : public Predictor {
       since_step_ = 0.0;
     }
     const double heading_w =
-        heading_.squaredNorm() > 0 ? c_.w_heading * std::max(0.0, 1.0 - since_step_ / std::max(c_.heading_fade, 1e-6)) : 0.0;
+        heading_.squaredNorm() > 0
+            ? step_weight_ * c_.w_heading * std::max(0.0, 1.0 - since_step_ / std::max(c_.heading_fade, 1e-6))
+            : 0.0;
     // p[k] holds P(goal k) first; the score is built on it.
     double informative = 0, total = 0;
     for (int k = 0; k < n_; ++k) {
@@ -257,6 +267,9 @@ class Fusion final : public Predictor {
   double since_step_{1e9};
   Eigen::Vector3d filtered_{Eigen::Vector3d::Zero()}, anchor_{Eigen::Vector3d::Zero()}, heading_{Eigen::Vector3d::Zero()};
   Eigen::Vector3d slow_{Eigen::Vector3d::Zero()}, slow_anchor_{Eigen::Vector3d::Zero()};  ///< the step's trigger
+  Eigen::Vector3d path_{Eigen::Vector3d::Zero()}, path_anchor_{Eigen::Vector3d::Zero()};  ///< the hazard's path
+  double coherence_{1.0};    ///< low-passed cos between consecutive steps
+  double step_weight_{1.0};  ///< max(coherence, 0) of the last step
   std::vector<Eigen::Vector3d> objects_;                                                  ///< low-passed object centres
   Eigen::Vector3d axis_{Eigen::Vector3d::Zero()};                                         ///< low-passed EE axis (unit)
   std::vector<double> scores_;                                                            ///< low-passed log-scores (max 0)

@@ -105,6 +105,14 @@ std::vector<Parameter> makeTable() {
                      fusion(&intent::FusionConfig::hazard_per_m)));
   t.push_back(
       number("intent.fusion.hazard_per_s", "1/s", 0.0, 1e3, "and per second", fusion(&intent::FusionConfig::hazard_per_s)));
+  t.push_back(number("intent.fusion.coherence_gain", "", 0.0, 1.0,
+                     "steps count times the low-passed cos between consecutive steps (this gain; 0: off)",
+                     fusion(&intent::FusionConfig::coherence_gain)));
+  t.push_back(number("intent.fusion.coherence_floor", "", 0.0, 1.0, "the least a step counts (coherence_gain > 0)",
+                     fusion(&intent::FusionConfig::coherence_floor)));
+  t.push_back(number("intent.fusion.hazard_tau_s", "s", 0.0, 5.0,
+                     "hazard_per_m counts the path of this slower low-pass (0: position_tau_s's)",
+                     fusion(&intent::FusionConfig::hazard_tau)));
   t.push_back(
       number("intent.fusion.w_heading", "", 0.0, 100.0, "heading of the last step", fusion(&intent::FusionConfig::w_heading)));
   t.push_back(number("intent.fusion.heading_fade_s", "s", 1e-3, 60.0, "the heading cue fades after the hand stops",

@@ -113,9 +113,21 @@ struct FusionConfig {
   /// size (a few mm at a low rate) then seldom fakes a step, with its leak and heading, while
   /// the hand stands. 0: the position_tau low-pass triggers too.
   double trigger_tau{0.2};
+  /// Per-step gain g of the motion's coherence c ← c + g·(cos(last step, this step) − c):
+  /// each step's progress evidence, leak and heading count w = f + (1 − f)·clamp(c, 0, 1)
+  /// times (f = coherence_floor), so the steps a hand standing in sensor noise makes (back and
+  /// forth: c ≤ 0) count little, a reach's (c → 1) fully. Noise then flips the goal far less
+  /// (an evidence step is 5 mm; millimetres of jitter at a low rate make such steps).
+  /// 0: off (every step counts fully).
+  double coherence_gain{0.6};
+  double coherence_floor{0.3};  ///< the least a step counts, with coherence_gain > 0
   double beta{160.0};            ///< 1/m, rationality on the progress toward each object
   double hazard_per_m{8.0};      ///< 1/m of path, change-of-mind rate
   double hazard_per_s{0.02};     ///< 1/s
+  /// s: the path that hazard_per_m counts is that of a low-pass of the EE position with this
+  /// time constant: a hand standing in sensor noise then travels (and forgets) little, a
+  /// reach the same distance as before, a little later. 0: the position_tau low-pass.
+  double hazard_tau{0.3};
   double w_heading{1.0};         ///< weight of cos(last step's heading → k)
   double heading_fade{0.5};      ///< s, the heading cue fades linearly to 0 this long after the last step
   double object_tau{0.2};        ///< s, causal low-pass of each object's position (perception noise, flicker)
