@@ -208,8 +208,8 @@ TEST(Fusion, IncoherentStepsOfANoisyTrackerFlipTheGoalLess) {
   every_step.coherence_gain = 0.0;
   every_step.hazard_tau = 0.0;
   const auto weighted = score(FusionConfig{}), plain = score(every_step);
-  std::printf("1 cm at 30 Hz: switches per trial %.2f (every step counts) -> %.2f, TPR %.3f -> %.3f\n",
-              plain.switches_per_trial, weighted.switches_per_trial, plain.tpr_pooled, weighted.tpr_pooled);
+  std::printf("1 cm at 30 Hz: switches per trial %.2f (every step counts) -> %.2f, TPR %.3f -> %.3f\n", plain.switches_per_trial,
+              weighted.switches_per_trial, plain.tpr_pooled, weighted.tpr_pooled);
   EXPECT_LT(weighted.switches_per_trial, 0.75 * plain.switches_per_trial);
   EXPECT_GT(weighted.tpr_pooled, plain.tpr_pooled - 0.01);
 }

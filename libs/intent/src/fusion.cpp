@@ -159,10 +159,9 @@ class Fusion final : public Predictor {
       slow_anchor_ = slow_;
       since_step_ = 0.0;
     }
-    const double heading_w =
-        heading_.squaredNorm() > 0
-            ? step_weight_ * c_.w_heading * std::max(0.0, 1.0 - since_step_ / std::max(c_.heading_fade, 1e-6))
-            : 0.0;
+    const double heading_w = heading_.squaredNorm() > 0 ? step_weight_ * c_.w_heading *
+                                                              std::max(0.0, 1.0 - since_step_ / std::max(c_.heading_fade, 1e-6))
+                                                        : 0.0;
     // p[k] holds P(goal k) first; the score is built on it.
     double informative = 0, total = 0;
     for (int k = 0; k < n_; ++k) {
@@ -268,11 +267,11 @@ class Fusion final : public Predictor {
   Eigen::Vector3d filtered_{Eigen::Vector3d::Zero()}, anchor_{Eigen::Vector3d::Zero()}, heading_{Eigen::Vector3d::Zero()};
   Eigen::Vector3d slow_{Eigen::Vector3d::Zero()}, slow_anchor_{Eigen::Vector3d::Zero()};  ///< the step's trigger
   Eigen::Vector3d path_{Eigen::Vector3d::Zero()}, path_anchor_{Eigen::Vector3d::Zero()};  ///< the hazard's path
-  double coherence_{1.0};    ///< low-passed cos between consecutive steps
-  double step_weight_{1.0};  ///< max(coherence, 0) of the last step
-  std::vector<Eigen::Vector3d> objects_;                                                  ///< low-passed object centres
-  Eigen::Vector3d axis_{Eigen::Vector3d::Zero()};                                         ///< low-passed EE axis (unit)
-  std::vector<double> scores_;                                                            ///< low-passed log-scores (max 0)
+  double coherence_{1.0};                          ///< low-passed cos between consecutive steps
+  double step_weight_{1.0};                        ///< how much the last step counted
+  std::vector<Eigen::Vector3d> objects_;           ///< low-passed object centres
+  Eigen::Vector3d axis_{Eigen::Vector3d::Zero()};  ///< low-passed EE axis (unit)
+  std::vector<double> scores_;                     ///< low-passed log-scores (max 0)
   bool scored_{false};
 };
 

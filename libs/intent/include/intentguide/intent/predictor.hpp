@@ -121,9 +121,9 @@ struct FusionConfig {
   /// 0: off (every step counts fully).
   double coherence_gain{0.6};
   double coherence_floor{0.3};  ///< the least a step counts, with coherence_gain > 0
-  double beta{160.0};            ///< 1/m, rationality on the progress toward each object
-  double hazard_per_m{8.0};      ///< 1/m of path, change-of-mind rate
-  double hazard_per_s{0.02};     ///< 1/s
+  double beta{160.0};           ///< 1/m, rationality on the progress toward each object
+  double hazard_per_m{8.0};     ///< 1/m of path, change-of-mind rate
+  double hazard_per_s{0.02};    ///< 1/s
   /// s: the path that hazard_per_m counts is that of a low-pass of the EE position with this
   /// time constant: a hand standing in sensor noise then travels (and forgets) little, a
   /// reach the same distance as before, a little later. 0: the position_tau low-pass.
