@@ -20,6 +20,11 @@ void angleRule(const Eigen::Vector3d& direction, const Sample& s, double scale, 
   softmaxInPlace(p, s.count);
 }
 
+// One step of a causal first-order low-pass of x, time constant tau (s), dt (s) since the last.
+Eigen::Vector3d lowPass(const Eigen::Vector3d& y, const Eigen::Vector3d& x, double tau, double dt) noexcept {
+  return y + dt / (tau + dt) * (x - y);
+}
+
 // Interval since the last sample, bounded (first sample, stamps going back, long gaps).
 double stepTime(double& last_t, double t) noexcept {
   if (!std::isfinite(t)) return 0.0;
@@ -122,9 +127,9 @@ class Fusion final : public Predictor {
       filtered_ = anchor_ = slow_ = slow_anchor_ = path_ = path_anchor_ = s.ee;
       started_ = true;
     } else {
-      filtered_ += dt / (c_.position_tau + dt) * (s.ee - filtered_);
-      slow_ = c_.trigger_tau > 0 ? Eigen::Vector3d(slow_ + dt / (c_.trigger_tau + dt) * (s.ee - slow_)) : filtered_;
-      path_ = c_.hazard_tau > 0 ? Eigen::Vector3d(path_ + dt / (c_.hazard_tau + dt) * (s.ee - path_)) : filtered_;
+      filtered_ = lowPass(filtered_, s.ee, c_.position_tau, dt);
+      slow_ = c_.trigger_tau > 0 ? lowPass(slow_, s.ee, c_.trigger_tau, dt) : filtered_;
+      path_ = c_.hazard_tau > 0 ? lowPass(path_, s.ee, c_.hazard_tau, dt) : filtered_;
     }
     since_step_ += dt;
     leak(c_.hazard_per_s * dt);
