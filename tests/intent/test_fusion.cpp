@@ -214,6 +214,19 @@ TEST(Fusion, IncoherentStepsOfANoisyTrackerFlipTheGoalLess) {
   EXPECT_GT(weighted.tpr_pooled, plain.tpr_pooled - 0.01);
 }
 
+// position_tau_s may be 0 (no low-pass); two samples on the same timestamp then must not
+// divide 0 by 0 and poison the belief.
+TEST(Fusion, NoLowPassAndARepeatedTimestampStayFinite) {
+  FusionConfig c;
+  c.position_tau = 0.0;
+  auto fusion = makeFusion(c);
+  Trial t = straightReach(kObjects, 2, 100.0, 1.0);
+  for (std::size_t r = 1; r < t.rows(); r += 7) t.t[r] = t.t[r - 1];
+  const auto p = finalProbabilities(*fusion, t);
+  for (double v : p) EXPECT_TRUE(std::isfinite(v));
+  EXPECT_EQ(std::max_element(p.begin(), p.end()) - p.begin(), 2);
+}
+
 TEST(Fusion, FollowsAChangeOfMind) {
   // Toward object 0 for 15 cm, then to object 2.
   Trial a = straightReach(kObjects, 0, 100.0, 1.0);

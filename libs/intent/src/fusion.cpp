@@ -22,7 +22,7 @@ void angleRule(const Eigen::Vector3d& direction, const Sample& s, double scale, 
 
 // One step of a causal first-order low-pass of x, time constant tau (s), dt (s) since the last.
 Eigen::Vector3d lowPass(const Eigen::Vector3d& y, const Eigen::Vector3d& x, double tau, double dt) noexcept {
-  return y + dt / (tau + dt) * (x - y);
+  return tau + dt > 0 ? Eigen::Vector3d(y + dt / (tau + dt) * (x - y)) : x;  // tau 0: no low-pass, even at dt 0
 }
 
 // Interval since the last sample, bounded (first sample, stamps going back, long gaps).
