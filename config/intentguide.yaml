@@ -27,6 +27,8 @@ intent:
     aimed_prior: 0.5                     # share of axis_prior on a wrist aimed within a few degrees
     wrist_outlier: 0.3                   # share of an aimed wrist's readings that point anywhere
     wrist_obs_s: 1                       # one axis reading counts as dt/this observations
+    rotation_beta_per_rad: 30            # an informative wrist turns toward the goal: concentration per radian turned (0: off)
+    rotation_step_rad: 0.05              # the turn evidence every this much turn
     axis_angle: true                     # the EE axis cue is minus the angle to each object (else its cosine)
     axis_prior: 0.5                      # prior that the wrist points at the goal
     w_axis: 5                            # EE axis in the score, times P(informative)^3

@@ -178,9 +178,11 @@ TEST(Fusion, NoisySensorsFlipTheGoalLessWithTheLowPasses) {
     auto fusion = makeFusion(c);
     return evaluateMethod(*fusion, suite, EvaluationConfig{}).switches_per_trial;  // the runtime's goal estimator
   };
-  FusionConfig raw;
+  FusionConfig filtered_config;
+  filtered_config.rotation_beta = 0.0;  // the low-passes alone (the turn evidence: below)
+  FusionConfig raw = filtered_config;
   raw.object_tau = raw.axis_tau = 0.0;
-  const double filtered = switches(FusionConfig{});
+  const double filtered = switches(filtered_config);
   const double unfiltered = switches(raw);
   EXPECT_LT(filtered, 0.6 * unfiltered) << "filtered " << filtered << ", raw " << unfiltered << " switches per trial";
 }
@@ -452,9 +454,11 @@ TEST(Fusion, AnAimedWristOutweighsADetourAndAWristAimedAtNothingIsIgnored) {
     aimed.ee_orientation.push_back(Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), kObjects[1] - t.ee_position[r]));
     up.ee_orientation.push_back(Eigen::Quaterniond::Identity());  // tool z points up, at no object
   }
-  FusionConfig off;
+  FusionConfig on;
+  on.rotation_beta = 0.0;  // the density evidence alone (the turns also follow object 1 here)
+  FusionConfig off = on;
   off.wrist_kappa = 0.0;
-  auto with = makeFusion(), without = makeFusion(off);
+  auto with = makeFusion(on), without = makeFusion(off);
   const double tpr_with = evaluateTrial(*with, aimed).tpr, tpr_without = evaluateTrial(*without, aimed).tpr;
   EXPECT_GT(tpr_with, tpr_without + 0.15) << "with " << tpr_with << ", without " << tpr_without;
   EXPECT_LT(evaluateTrial(*without, t).tpr, 0.7) << "the detour does mislead the motion cues";
@@ -474,4 +478,78 @@ TEST(Fusion, AnAimedWristOutweighsADetourAndAWristAimedAtNothingIsIgnored) {
     EXPECT_NEAR(p_up[static_cast<std::size_t>(k)], p_plain[static_cast<std::size_t>(k)], 0.02) << k;
     EXPECT_NEAR(m_up[static_cast<std::size_t>(k)], m_plain[static_cast<std::size_t>(k)], 0.05) << k;
   }
+}
+
+// Via-point and hesitant reaches (the path detours toward a distractor or hovers between two),
+// randomised sensors with 1–5° of orientation noise: where the operator's wrist turns toward
+// the goal at the onset of the reach and keeps tracking it, the direction of each turn tells
+// the goal while the path misleads. With the turn evidence fusion reads such wrists at least as
+// well as the angle rule does (which trusts every wrist); where the wrist never turns only the
+// orientation noise makes turns (of a few degrees, in every direction), which cost little.
+TEST(Fusion, AWristThatTurnsTowardTheGoalTellsItDuringADetour) {
+  std::vector<Trial> lead, fixed;
+  for (const auto family : {sim::Family::ViaPoint, sim::Family::Hesitant}) {
+    sim::FamilyTrialOptions o;
+    o.family = family;
+    o.min_objects = o.max_objects = 4;
+    o.change_of_mind_probability = 0.0;
+    o.moving_probability = 0.0;
+    for (auto& t : sim::generateFamilySuite(o, 40, 41)) {
+      if (!t.has_orientation) continue;
+      if (t.meta("wrist") == std::optional<std::string>("lead")) lead.push_back(t);
+      if (t.meta("wrist") == std::optional<std::string>("fixed")) fixed.push_back(t);
+    }
+  }
+  ASSERT_GE(lead.size(), 20u);
+  ASSERT_GE(fixed.size(), 8u);
+  FusionConfig no_turns;
+  no_turns.rotation_beta = 0.0;
+  const auto tpr = [](const std::unique_ptr<Predictor>& p, const std::vector<Trial>& suite) {
+    return evaluateMethod(*p, suite).tpr_pooled;
+  };
+  const double with = tpr(makeFusion(), lead), without = tpr(makeFusion(no_turns), lead), angle = tpr(makeAngle(), lead);
+  std::printf("lead wrists (%zu trials): fusion %.3f, without turns %.3f, angle rule %.3f\n", lead.size(), with, without, angle);
+  EXPECT_GT(with, without + 0.05);
+  EXPECT_GE(with, angle);
+  const double fixed_with = tpr(makeFusion(), fixed), fixed_without = tpr(makeFusion(no_turns), fixed);
+  std::printf("fixed wrists (%zu trials): fusion %.3f, without turns %.3f\n", fixed.size(), fixed_with, fixed_without);
+  EXPECT_GT(fixed_with, fixed_without - 0.06) << "orientation noise makes a few turns of a still wrist";
+}
+
+// A wrist held still gives no turn evidence at all, even aimed at a distractor; a turn toward
+// the goal after the onset raises the goal's probability; a NaN-free belief either way.
+TEST(Fusion, OnlyTheWristsTurnsAreTurnEvidence) {
+  Trial t = straightReach(kObjects, 1, 100.0, 1.5, 0.3);
+  t.has_orientation = true;
+  Trial turning = t;
+  const Eigen::Vector3d down(0, 0, -1);
+  Eigen::Vector3d axis = down;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    t.ee_orientation.push_back(Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), kObjects[3] - t.ee_position[0]));
+    if (r > 20) axis = (axis + 0.05 * ((kObjects[1] - t.ee_position[r]).normalized() - axis)).normalized();
+    turning.ee_orientation.push_back(Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis));
+  }
+  FusionConfig no_turns;
+  no_turns.rotation_beta = 0.0;
+  auto a = makeFusion(), b = makeFusion(no_turns);
+  const auto still = finalProbabilities(*a, t), still_off = finalProbabilities(*b, t);
+  for (std::size_t k = 0; k < still.size(); ++k) EXPECT_DOUBLE_EQ(still[k], still_off[k]) << k;
+  const auto mean_goal = [&](Predictor& p) {  // mean P(object 1) over the reach
+    double sum = 0;
+    int rows = 0;
+    for (std::size_t upto = 10; upto <= 150; upto += 10, ++rows) {
+      Trial prefix = turning;
+      prefix.t.resize(upto);
+      prefix.ee_position.resize(upto);
+      prefix.ee_orientation.resize(upto);
+      prefix.goal.resize(upto);
+      prefix.object_position.resize(upto * kObjects.size());
+      sum += finalProbabilities(p, prefix)[1];
+    }
+    return sum / rows;
+  };
+  const double on = mean_goal(*a), off = mean_goal(*b);
+  std::printf("a wrist turning toward object 1: mean P(object 1) %.3f, without turn evidence %.3f\n", on, off);
+  EXPECT_GT(on, off + 0.05) << "the turn toward object 1 tells it before the path does: " << on << " vs " << off;
+  for (double v : finalProbabilities(*a, turning)) EXPECT_TRUE(std::isfinite(v));
 }

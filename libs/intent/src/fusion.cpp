@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "intentguide/core/geometry.hpp"
@@ -111,6 +112,9 @@ class Fusion final : public Predictor {
     coherence_ = step_weight_ = 1.0;
     objects_.assign(static_cast<std::size_t>(std::max(n, 0)), Eigen::Vector3d::Zero());
     axis_.setZero();
+    turn_anchor_.setZero();
+    last_turn_.setZero();
+    turn_coherence_ = 1.0;
     scores_.assign(static_cast<std::size_t>(std::max(n, 0)), 0.0);
   }
   bool update(const Sample& in, double* p) noexcept override {
@@ -143,11 +147,9 @@ class Fusion final : public Predictor {
     const Eigen::Vector3d& axis = axis_;
     if (s.has_rotation && c_.kappa_axis_per_s > 0 && dt > 0) axisEvidence(axis, s, c_.kappa_axis_per_s * dt);
     if (s.has_rotation && c_.wrist_kappa > 0 && dt > 0) wristEvidence(axis, s, dt / std::max(c_.wrist_obs, 1e-6));
+    if (s.has_rotation && c_.rotation_beta > 0) turnEvidence(axis, s);
     if ((slow_ - slow_anchor_).norm() >= c_.step && len > 0) {
-      if (c_.coherence_gain > 0 && heading_.squaredNorm() > 0)
-        coherence_ += std::clamp(c_.coherence_gain, 0.0, 1.0) * (heading_.dot(moved) / len - coherence_);
-      const double fl = std::clamp(c_.coherence_floor, 0.0, 1.0);
-      const double w = c_.coherence_gain > 0 ? fl + (1.0 - fl) * std::clamp(coherence_, 0.0, 1.0) : 1.0;
+      const double w = coherenceWeight(coherence_, heading_, moved / len);
       step_weight_ = w;
       leak(w * c_.hazard_per_m * (c_.hazard_tau > 0 ? (path_ - path_anchor_).norm() : len));
       path_anchor_ = path_;
@@ -216,6 +218,40 @@ class Fusion final : public Predictor {
     }
     normalise();
   }
+  // How much a step (or a turn) in direction `now` (unit) counts: c ← c + g·(cos(last, now) − c)
+  // (no last one yet: c kept), then f + (1 − f)·clamp(c, 0, 1); 1 with coherence_gain 0.
+  [[nodiscard]] double coherenceWeight(double& c, const Eigen::Vector3d& last, const Eigen::Vector3d& now) const noexcept {
+    if (c_.coherence_gain <= 0) return 1.0;
+    if (last.squaredNorm() > 0) c += std::clamp(c_.coherence_gain, 0.0, 1.0) * (last.dot(now) - c);
+    const double fl = std::clamp(c_.coherence_floor, 0.0, 1.0);
+    return fl + (1.0 - fl) * std::clamp(c, 0.0, 1.0);
+  }
+  // The wrist's turns: once the low-passed axis has turned rotation_step from the last turn's
+  // end, an informative wrist's turn direction is a von Mises density about the way to the goal
+  // on the sphere, concentration κ = rotation_beta·turn (against a uniform one for the
+  // uninformative wrist): ln p_k = rotation_beta·(∠(before, r_k) − ∠(now, r_k)) − ln I₀(κ),
+  // r_k the way to object k from the hand now (the hand's own motion does not count).
+  void turnEvidence(const Eigen::Vector3d& axis, const Sample& s) noexcept {
+    if (turn_anchor_.squaredNorm() == 0) {
+      turn_anchor_ = axis;
+      return;
+    }
+    const double turned = angleBetween(turn_anchor_, axis);
+    if (!(turned >= c_.rotation_step)) return;                        // (also NaN)
+    const Eigen::Vector3d turn = (axis - turn_anchor_).normalized();  // the turn's direction (≈ tangent)
+    const double beta = c_.rotation_beta * coherenceWeight(turn_coherence_, last_turn_, turn);
+    last_turn_ = turn;
+    const double kappa = beta * turned;
+    const double ln_i0 =
+        kappa > 50 ? kappa - 0.5 * std::log(2.0 * std::numbers::pi * kappa) : std::log(std::cyl_bessel_i(0.0, kappa));
+    for (int k = 0; k < n_; ++k) {
+      const Eigen::Vector3d rel = s.objects[k] - filtered_;
+      const double toward = angleBetween(turn_anchor_, rel) - angleBetween(axis, rel);
+      for (int m = kRelative; m < wrists_; ++m) at(m, k) += beta * toward - ln_i0;
+    }
+    normalise();
+    turn_anchor_ = axis;
+  }
   // The aimed wrist's axis density about the direction to each object (von Mises–Fisher, a
   // share of outliers) against a uniform density over the hemisphere it points into.
   void wristEvidence(const Eigen::Vector3d& axis, const Sample& s, double weight) noexcept {
@@ -272,11 +308,14 @@ class Fusion final : public Predictor {
   Eigen::Vector3d filtered_{Eigen::Vector3d::Zero()}, anchor_{Eigen::Vector3d::Zero()}, heading_{Eigen::Vector3d::Zero()};
   Eigen::Vector3d slow_{Eigen::Vector3d::Zero()}, slow_anchor_{Eigen::Vector3d::Zero()};  ///< the step's trigger
   Eigen::Vector3d path_{Eigen::Vector3d::Zero()}, path_anchor_{Eigen::Vector3d::Zero()};  ///< the hazard's path
-  double coherence_{1.0};                          ///< low-passed cos between consecutive steps
-  double step_weight_{1.0};                        ///< how much the last step counted
-  std::vector<Eigen::Vector3d> objects_;           ///< low-passed object centres
-  Eigen::Vector3d axis_{Eigen::Vector3d::Zero()};  ///< low-passed EE axis (unit)
-  std::vector<double> scores_;                     ///< low-passed log-scores (max 0)
+  double coherence_{1.0};                                 ///< low-passed cos between consecutive steps
+  double step_weight_{1.0};                               ///< how much the last step counted
+  std::vector<Eigen::Vector3d> objects_;                  ///< low-passed object centres
+  Eigen::Vector3d axis_{Eigen::Vector3d::Zero()};         ///< low-passed EE axis (unit)
+  Eigen::Vector3d turn_anchor_{Eigen::Vector3d::Zero()};  ///< the axis at the end of the last turn
+  Eigen::Vector3d last_turn_{Eigen::Vector3d::Zero()};    ///< direction of the last turn
+  double turn_coherence_{1.0};                            ///< low-passed cos between consecutive turns
+  std::vector<double> scores_;                            ///< low-passed log-scores (max 0)
   bool scored_{false};
 };
 

@@ -135,6 +135,11 @@ std::vector<Parameter> makeTable() {
                      fusion(&intent::FusionConfig::wrist_outlier)));
   t.push_back(number("intent.fusion.wrist_obs_s", "s", 1e-3, 60.0, "one axis reading counts as dt/this observations",
                      fusion(&intent::FusionConfig::wrist_obs)));
+  t.push_back(number("intent.fusion.rotation_beta_per_rad", "1/rad", 0.0, 1e3,
+                     "an informative wrist turns toward the goal: concentration per radian turned (0: off)",
+                     fusion(&intent::FusionConfig::rotation_beta)));
+  t.push_back(number("intent.fusion.rotation_step_rad", "rad", 1e-3, 1.0, "the turn evidence every this much turn",
+                     fusion(&intent::FusionConfig::rotation_step)));
   t.push_back(boolean("intent.fusion.axis_angle", "the EE axis cue is minus the angle to each object (else its cosine)",
                       [](C& c) -> bool& { return c.runtime.intent.fusion.axis_angle; }));
   t.push_back(number("intent.fusion.axis_prior", "", 0.0, 1.0, "prior that the wrist points at the goal",

@@ -87,7 +87,10 @@ struct HeadingConfig {
 ///    each step of length s adds κs·cos θ_k − ln Σ_j exp(κs·cos θ_j) to the informative and aimed
 ///    states (the axis nearer the goal than the other objects), and with time each reading adds
 ///    to the aimed states the axis density of a wrist aimed at the goal within a few degrees
-///    against that of one pointing anywhere (`wrist_kappa`). A wrist that never turns, lags or
+///    against that of one pointing anywhere (`wrist_kappa`), and each turn of the axis its
+///    direction: toward the goal for an informative wrist, any way for the other
+///    (`rotation_beta`: a wrist that turns toward an object at the onset of a reach and keeps
+///    tracking it is so told from one that points near it by chance). A wrist that never turns, lags or
 ///    points elsewhere so loses its weight, one that turns part-way keeps the informative one,
 ///    and one aimed at an object gains the aimed one while the hand moves or hovers
 ///    (position-only input: no axis evidence);
@@ -147,11 +150,18 @@ struct FusionConfig {
   double aimed_prior{0.5};    ///< share of axis_prior on the aimed wrist hypothesis (with wrist_kappa > 0)
   double wrist_outlier{0.3};  ///< share of an aimed wrist's readings that point anywhere (a turn not yet made)
   double wrist_obs{1.0};      ///< s: one axis reading counts as dt/wrist_obs of an independent observation
-  bool axis_angle{true};      ///< the axis cue is −∠(axis, object k) in rad (sharper near the goal) instead of its cosine
-  double axis_prior{0.5};     ///< prior probability that the wrist points at the goal
-  double w_axis{5.0};         ///< weight of cos(EE axis → k) in the reported score, times P(informative wrist)³
-  double w_near{2.0};         ///< weight of −ln(d_k + near_m)
-  double near_m{0.02};        ///< m
+  /// 1/rad: an informative wrist turns toward the goal. Each time the low-passed axis has
+  /// turned `rotation_step` (rad), the turn's direction is evidence: ln p_k = rotation_beta·
+  /// (∠(axis before, r_k) − ∠(axis now, r_k)) − ln I₀(rotation_beta·turn), r_k the direction
+  /// from the hand to object k now, against a wrist that turns any way. A wrist that never
+  /// turns gives none, whatever it points at. 0: off.
+  double rotation_beta{30.0};
+  double rotation_step{0.05};  ///< rad of the low-passed axis's turn per piece of turn evidence
+  bool axis_angle{true};       ///< the axis cue is −∠(axis, object k) in rad (sharper near the goal) instead of its cosine
+  double axis_prior{0.5};      ///< prior probability that the wrist points at the goal
+  double w_axis{5.0};          ///< weight of cos(EE axis → k) in the reported score, times P(informative wrist)³
+  double w_near{2.0};          ///< weight of −ln(d_k + near_m)
+  double near_m{0.02};         ///< m
 };
 
 /// A temporal filter on top of any scorer (an HMM whose observation likelihood is the
