@@ -153,8 +153,10 @@ struct FusionConfig {
   /// 1/rad: an informative wrist turns toward the goal. Each time the low-passed axis has
   /// turned `rotation_step` (rad), the turn's direction is evidence: ln p_k = rotation_beta·
   /// (∠(axis before, r_k) − ∠(axis now, r_k)) − ln I₀(rotation_beta·turn), r_k the direction
-  /// from the hand to object k now, against a wrist that turns any way. A wrist that never
-  /// turns gives none, whatever it points at. 0: off.
+  /// from the hand to object k now, against a wrist that turns any way; rotation_beta is
+  /// scaled by the coherence of consecutive turns as the steps are (coherence_gain,
+  /// coherence_floor), so orientation noise, which turns the axis a few degrees every way,
+  /// counts little. A wrist that never turns gives none, whatever it points at. 0: off.
   double rotation_beta{30.0};
   double rotation_step{0.05};  ///< rad of the low-passed axis's turn per piece of turn evidence
   bool axis_angle{true};       ///< the axis cue is −∠(axis, object k) in rad (sharper near the goal) instead of its cosine
