@@ -143,7 +143,7 @@ class Fusion final : public Predictor {
     if (axis_.squaredNorm() == 0 || c_.axis_tau <= 0)
       axis_ = raw_axis;
     else
-      axis_ = (axis_ + dt / (c_.axis_tau + dt) * (raw_axis - axis_)).normalized();
+      axis_ = lowPass(axis_, raw_axis, c_.axis_tau, dt).normalized();
     const Eigen::Vector3d& axis = axis_;
     if (s.has_rotation && c_.kappa_axis_per_s > 0 && dt > 0) axisEvidence(axis, s, c_.kappa_axis_per_s * dt);
     if (s.has_rotation && c_.wrist_kappa > 0 && dt > 0) wristEvidence(axis, s, dt / std::max(c_.wrist_obs, 1e-6));
