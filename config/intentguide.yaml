@@ -34,6 +34,12 @@ intent:
     w_axis: 5                            # EE axis in the score, times P(informative)^3
     w_near: 2                            # proximity, -w ln(d + near_m)
     near_m: 0.02                         # proximity softening
+    w_stop: 3                            # where the hand would stop at its deceleration, -w ln(|o - stop| + near_m) (0: off)
+    stop_max_m: 0.3                      # cap of the predicted stopping distance
+    stop_tau_s: 0.2                      # causal low-pass of the stopping point and its weight
+    decel_tau_s: 0.1                     # causal low-pass of the deceleration
+    stop_min_speed_m_per_s: 0.02         # no stopping point below this speed
+    stop_min_decel_m_per_s2: 0.05        # nor below this deceleration
   fusion_lstm:
     weight: 0.5                          # exponent of the LSTM in fusion-lstm's product
     tau_s: 0.3                           # causal low-pass of the LSTM's log-probabilities

@@ -92,7 +92,7 @@ TEST(Fusion, ReducesToMaxEntInferenceWithTheCuesOff) {
   c.object_tau = 0.0;
   c.step = 1e-12;
   c.hazard_per_m = c.hazard_per_s = 0.0;
-  c.w_heading = c.w_axis = c.w_near = 0.0;
+  c.w_heading = c.w_axis = c.w_near = c.w_stop = 0.0;
   c.kappa_axis = 0.0;
   c.coherence_gain = 0.0;  // every step counts fully
   c.beta = 25.0;
@@ -206,14 +206,21 @@ TEST(Fusion, IncoherentStepsOfANoisyTrackerFlipTheGoalLess) {
     auto fusion = makeFusion(c);
     return evaluateMethod(*fusion, suite, EvaluationConfig{});  // the runtime's goal estimator
   };
-  FusionConfig every_step;
+  FusionConfig no_stop;  // the stopping point's cue apart (its own cost in such noise below)
+  no_stop.w_stop = 0.0;
+  FusionConfig every_step = no_stop;
   every_step.coherence_gain = 0.0;
   every_step.hazard_tau = 0.0;
-  const auto weighted = score(FusionConfig{}), plain = score(every_step);
-  std::printf("1 cm at 30 Hz: switches per trial %.2f (every step counts) -> %.2f, TPR %.3f -> %.3f\n", plain.switches_per_trial,
-              weighted.switches_per_trial, plain.tpr_pooled, weighted.tpr_pooled);
+  const auto weighted = score(no_stop), plain = score(every_step), shipped = score(FusionConfig{});
+  std::printf(
+      "1 cm at 30 Hz: switches per trial %.2f (every step counts) -> %.2f, TPR %.3f -> %.3f; with the stopping point "
+      "%.2f, %.3f\n",
+      plain.switches_per_trial, weighted.switches_per_trial, plain.tpr_pooled, weighted.tpr_pooled, shipped.switches_per_trial,
+      shipped.tpr_pooled);
   EXPECT_LT(weighted.switches_per_trial, 0.75 * plain.switches_per_trial);
   EXPECT_GT(weighted.tpr_pooled, plain.tpr_pooled - 0.01);
+  EXPECT_LT(shipped.switches_per_trial, 0.8 * plain.switches_per_trial);
+  EXPECT_GT(shipped.tpr_pooled, weighted.tpr_pooled - 0.02);
 }
 
 // position_tau_s may be 0 (no low-pass); two samples on the same timestamp then must not
@@ -552,4 +559,45 @@ TEST(Fusion, OnlyTheWristsTurnsAreTurnEvidence) {
   std::printf("a wrist turning toward object 1: mean P(object 1) %.3f, without turn evidence %.3f\n", on, off);
   EXPECT_GT(on, off + 0.05) << "the turn toward object 1 tells it before the path does: " << on << " vs " << off;
   for (double v : finalProbabilities(*a, turning)) EXPECT_TRUE(std::isfinite(v));
+}
+
+TEST(Fusion, WhereTheHandWouldStopTellsApartObjectsAlongTheLine) {
+  // A minimum-jerk reach that stops 8 cm short of the near object (an approach point); the far
+  // object lies 20 cm further on the same line, a third one off it. Until the hand stops, the
+  // progress toward both is the same.
+  const std::vector<Eigen::Vector3d> objects{{0.48, 0.0, 0.3}, {0.68, 0.0, 0.3}, {0.4, 0.25, 0.3}};
+  const Eigen::Vector3d start(0.2, 0.0, 0.3), end(0.4, 0.0, 0.3);
+  auto reach = [&](double until) {  // the first `until` of a 1.2 s stroke at 100 Hz
+    Trial t;
+    t.num_objects = 3;
+    for (int i = 0; i <= static_cast<int>(until * 120); ++i) {
+      const double s = i / 120.0, mj = s * s * s * (10 - 15 * s + 6 * s * s);
+      t.t.push_back(i / 100.0);
+      t.ee_position.push_back(start + mj * (end - start));
+      t.goal.push_back(0);
+      for (const auto& o : objects) t.object_position.push_back(o);
+    }
+    return t;
+  };
+  FusionConfig off;
+  off.w_stop = 0.0;
+  auto with = makeFusion(), without = makeFusion(off);
+  for (double until : {0.7, 0.8}) {
+    const auto p = finalProbabilities(*with, reach(until)), q = finalProbabilities(*without, reach(until));
+    std::printf("%.0f %% of the stroke: P(near) %.3f with the stopping point, %.3f without\n", 100 * until, p[0], q[0]);
+    EXPECT_GT(p[0], 0.9) << until;
+    EXPECT_GT(p[0], q[0] + 0.05) << until;
+  }
+  // Passing the near object at speed to stop short of the far one: no stopping point near it.
+  Trial past;
+  past.num_objects = 3;
+  const Eigen::Vector3d far_end(0.6, 0.0, 0.3);
+  for (int i = 0; i <= 150; ++i) {
+    const double s = i / 150.0, mj = s * s * s * (10 - 15 * s + 6 * s * s);
+    past.t.push_back(i / 100.0);
+    past.ee_position.push_back(start + mj * (far_end - start));
+    past.goal.push_back(1);
+    for (const auto& o : objects) past.object_position.push_back(o);
+  }
+  EXPECT_GT(finalProbabilities(*with, past)[1], 0.9);
 }

@@ -116,6 +116,11 @@ class Fusion final : public Predictor {
     last_turn_.setZero();
     turn_coherence_ = 1.0;
     scores_.assign(static_cast<std::size_t>(std::max(n, 0)), 0.0);
+    velocity_.setZero();
+    stop_.setZero();
+    origin_.setZero();
+    speed_ = decel_ = stop_weight_ = 0.0;
+    moving_ = false;
   }
   bool update(const Sample& in, double* p) noexcept override {
     if (!acceptSample(in, n_, p)) return false;
@@ -128,10 +133,12 @@ class Fusion final : public Predictor {
     Sample s = in;
     s.objects = objects_.data();
     if (!started_) {
-      filtered_ = anchor_ = slow_ = slow_anchor_ = path_ = path_anchor_ = s.ee;
+      filtered_ = anchor_ = slow_ = slow_anchor_ = path_ = path_anchor_ = origin_ = s.ee;
       started_ = true;
     } else {
+      const Eigen::Vector3d before = filtered_;
       filtered_ = lowPass(filtered_, s.ee, c_.position_tau, dt);
+      if (c_.w_stop > 0 && dt > 0) stopPoint(before, dt);
       slow_ = c_.trigger_tau > 0 ? lowPass(slow_, s.ee, c_.trigger_tau, dt) : filtered_;
       path_ = c_.hazard_tau > 0 ? lowPass(path_, s.ee, c_.hazard_tau, dt) : filtered_;
     }
@@ -182,6 +189,7 @@ class Fusion final : public Predictor {
       const Eigen::Vector3d rel = s.objects[k] - filtered_;
       double score = std::log(std::max(p[k], 1e-300)) - c_.w_near * std::log(rel.norm() + c_.near_m);
       if (heading_w > 0) score += heading_w * cosTo(heading_, rel);
+      if (stop_weight_ > 0) score -= stop_weight_ * std::log((s.objects[k] - stop_).norm() + c_.near_m);
       if (informative > 0) score += informative * axisCue(axis, rel);
       p[k] = score;
     }
@@ -217,6 +225,24 @@ class Fusion final : public Predictor {
       for (int m = kRelative; m < wrists_; ++m) at(m, k) += kappa * axis_cos_[static_cast<std::size_t>(k)] - ln_z;
     }
     normalise();
+  }
+  // The point where the hand would stop at its present deceleration, and the weight of its cue.
+  void stopPoint(const Eigen::Vector3d& before, double dt) noexcept {
+    velocity_ = lowPass(velocity_, (filtered_ - before) / dt, c_.position_tau, dt);
+    const double speed = velocity_.norm();
+    if (moving_) decel_ += dt / (c_.decel_tau + dt) * ((speed_ - speed) / dt - decel_);
+    speed_ = speed;
+    moving_ = true;
+    if (speed <= c_.stop_min_speed) origin_ = filtered_;
+    const bool stopping = speed > c_.stop_min_speed && decel_ > c_.stop_min_decel;
+    const double a = c_.stop_tau > 0 ? dt / (c_.stop_tau + dt) : 1.0;
+    if (stopping) {
+      // A bell-shaped stroke has no more left after its peak speed than it has behind it.
+      const double left = std::min({c_.stop_max, speed * speed / (2.0 * decel_), (filtered_ - origin_).norm()});
+      const Eigen::Vector3d e = filtered_ + velocity_ / speed * left;
+      stop_ = stop_weight_ > 0 ? Eigen::Vector3d(stop_ + a * (e - stop_)) : e;
+    }
+    stop_weight_ += a * ((stopping ? c_.w_stop : 0.0) - stop_weight_);
   }
   // How much a step (or a turn) in direction `now` (unit) counts: c ← c + g·(cos(last, now) − c)
   // (no last one yet: c kept), then f + (1 − f)·clamp(c, 0, 1); 1 with coherence_gain 0.
@@ -317,6 +343,12 @@ class Fusion final : public Predictor {
   double turn_coherence_{1.0};                            ///< low-passed cos between consecutive turns
   std::vector<double> scores_;                            ///< low-passed log-scores (max 0)
   bool scored_{false};
+  Eigen::Vector3d velocity_{Eigen::Vector3d::Zero()};  ///< low-passed EE velocity (m/s)
+  Eigen::Vector3d stop_{Eigen::Vector3d::Zero()};      ///< low-passed stopping point
+  Eigen::Vector3d origin_{Eigen::Vector3d::Zero()};    ///< where the hand last stood (the stroke's start)
+  double speed_{0.0}, decel_{0.0};                     ///< |velocity_|, low-passed −d|v|/dt (m/s²)
+  double stop_weight_{0.0};                            ///< low-passed weight of the stopping-point cue
+  bool moving_{false};                                 ///< velocity_ has a previous value
 };
 
 class GoalFilter final : public Predictor {

@@ -149,6 +149,19 @@ std::vector<Parameter> makeTable() {
   t.push_back(
       number("intent.fusion.w_near", "", 0.0, 100.0, "proximity, -w ln(d + near_m)", fusion(&intent::FusionConfig::w_near)));
   t.push_back(number("intent.fusion.near_m", "m", 1e-4, 1.0, "proximity softening", fusion(&intent::FusionConfig::near_m)));
+  t.push_back(number("intent.fusion.w_stop", "", 0.0, 100.0,
+                     "where the hand would stop at its deceleration, -w ln(|o - stop| + near_m) (0: off)",
+                     fusion(&intent::FusionConfig::w_stop)));
+  t.push_back(number("intent.fusion.stop_max_m", "m", 1e-3, 5.0, "cap of the predicted stopping distance",
+                     fusion(&intent::FusionConfig::stop_max)));
+  t.push_back(number("intent.fusion.stop_tau_s", "s", 0.0, 5.0, "causal low-pass of the stopping point and its weight",
+                     fusion(&intent::FusionConfig::stop_tau)));
+  t.push_back(number("intent.fusion.decel_tau_s", "s", 1e-3, 5.0, "causal low-pass of the deceleration",
+                     fusion(&intent::FusionConfig::decel_tau)));
+  t.push_back(number("intent.fusion.stop_min_speed_m_per_s", "m/s", 0.0, 10.0, "no stopping point below this speed",
+                     fusion(&intent::FusionConfig::stop_min_speed)));
+  t.push_back(number("intent.fusion.stop_min_decel_m_per_s2", "m/s^2", 0.0, 100.0, "nor below this deceleration",
+                     fusion(&intent::FusionConfig::stop_min_decel)));
   t.push_back(number("intent.fusion_lstm.weight", "", 0.0, 10.0, "exponent of the LSTM in fusion-lstm's product",
                      [](C& c) -> double& { return c.runtime.intent.fusion_lstm.weight; }));
   t.push_back(number("intent.fusion_lstm.tau_s", "s", 0.0, 5.0, "causal low-pass of the LSTM's log-probabilities",

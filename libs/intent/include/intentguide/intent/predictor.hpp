@@ -97,8 +97,8 @@ struct HeadingConfig {
 ///  - the reported score adds cues that are not accumulated: the heading of the last step
 ///    (w_heading·cos θ_k, fading over `heading_fade` s once the hand stops), the EE axis as the
 ///    angle rule reads it, weighted by the posterior that the wrist is informative
-///    (w_axis·P(informative)³·cos θ_k: a wrist that merely follows the motion is not trusted), and proximity (−w_near·ln(d_k +
-///    near_m)).
+///    (w_axis·P(informative)³·cos θ_k: a wrist that merely follows the motion is not trusted), proximity (−w_near·ln(d_k +
+///    near_m)), and proximity to where the decelerating hand would stop (`w_stop`).
 /// Inputs are low-passed causally first: the EE position (`position_tau`), each object's
 /// position (`object_tau`: perception noise and 1–3 cm flicker otherwise move the cues every
 /// sample) and the EE axis (`axis_tau`: orientation noise); `score_tau` optionally smooths the
@@ -107,7 +107,7 @@ struct HeadingConfig {
 /// hazards and the weights are the values `intentguide experiment generalization` selects on
 /// held-out operator families; `step`, `object_tau` and `axis_tau` were chosen on suites apart
 /// from the report's (they cut goal switches on trials without a change of mind by a third at
-/// the same TPR).
+/// the same TPR), the stopping point's parameters on the tuning suites (seeds 21/22).
 struct FusionConfig {
   double position_tau{0.05};  ///< s, causal low-pass of the EE position
   double step{0.005};         ///< m, spatial evidence step
@@ -164,6 +164,20 @@ struct FusionConfig {
   double w_axis{5.0};          ///< weight of cos(EE axis → k) in the reported score, times P(informative wrist)³
   double w_near{2.0};          ///< weight of −ln(d_k + near_m)
   double near_m{0.02};         ///< m
+  /// Weight of −ln(|o_k − e| + near_m) in the reported score, e the point where the hand would
+  /// stop: a reach decelerates into its goal (minimum jerk: a bell-shaped speed), so while the
+  /// speed v falls at a rate a (m/s²), e = x + v̂·min(v²/2a, stop_max), x the low-passed
+  /// position, v the position_tau low-pass of its derivative, a the decel_tau low-pass of dv/dt.
+  /// From 70 % of a minimum-jerk stroke's duration on, v²/2a is within 1 % of the stroke's
+  /// length of the distance left (at 60 %: 0.52 of the length against 0.32; hence the cap). It tells apart objects along
+  /// the same line, which the progress evidence cannot until the hand has stopped. e and the
+  /// term's weight (w_stop while decelerating, else 0) are low-passed over stop_tau. 0: off.
+  double w_stop{3.0};
+  double stop_max{0.3};         ///< m, cap of the predicted stopping distance
+  double stop_tau{0.2};         ///< s, causal low-pass of the stopping point and of its weight (on while decelerating, else 0)
+  double decel_tau{0.1};        ///< s, causal low-pass of the speed's rate of change
+  double stop_min_speed{0.02};  ///< m/s: slower, no stopping point
+  double stop_min_decel{0.05};  ///< m/s²: decelerating less, no stopping point
 };
 
 /// A temporal filter on top of any scorer (an HMM whose observation likelihood is the

@@ -1,0 +1,101 @@
+# intentguide session configuration (intentguide config). Units in the key names; every key optional.
+guidance_rate_hz: 1000                   # device loop: the handle force (thesis: 100)
+prediction_period_s: 0.01                # prediction every ... (thesis: 0.06)
+ee_timeout_s: 0.05                       # no EE pose for longer: the force ramps to zero
+prediction_timeout_s: 0.05               # prediction older than this: the force ramps to zero
+prediction_mode: inline                  # inline: in the device loop (deterministic) | thread: on its own thread (live)
+intent:
+  method: fusion                         # fusion (shipped) | lstm | fusion-lstm (fusion x the low-passed LSTM); the last two need a model
+  fusion:
+    position_tau_s: 0.05                 # causal low-pass of the EE position
+    step_m: 0.005                        # evidence every this much path
+    trigger_tau_s: 0.2                   # the step is taken when a slower low-pass has moved step_m (0: off)
+    beta_per_m: 160                      # rationality on the progress toward each object
+    hazard_per_m: 8                      # change-of-mind rate per metre of path
+    hazard_per_s: 0.02                   # and per second
+    coherence_gain: 0.6                  # steps count times the low-passed cos between consecutive steps (this gain; 0: off)
+    coherence_floor: 0.3                 # the least a step counts (coherence_gain > 0)
+    hazard_tau_s: 0.3                    # hazard_per_m counts the path of this slower low-pass (0: position_tau_s's)
+    w_heading: 1                         # heading of the last step
+    heading_fade_s: 0.5                  # the heading cue fades after the hand stops
+    object_tau_s: 0.2                    # causal low-pass of the object positions
+    axis_tau_s: 0.1                      # causal low-pass of the EE axis
+    score_tau_s: 0                       # causal low-pass of the reported scores
+    kappa_axis_per_m: 25                 # EE axis concentration of an informative wrist
+    kappa_axis_per_s: 0                  # the same EE axis evidence accrued with time
+    wrist_kappa: 150                     # aimed wrist: axis density about the goal (0: off)
+    aimed_prior: 0.5                     # share of axis_prior on a wrist aimed within a few degrees
+    wrist_outlier: 0.3                   # share of an aimed wrist's readings that point anywhere
+    wrist_obs_s: 1                       # one axis reading counts as dt/this observations
+    rotation_beta_per_rad: 30            # an informative wrist turns toward the goal: concentration per radian turned (0: off)
+    rotation_step_rad: 0.05              # the turn evidence every this much turn
+    axis_angle: true                     # the EE axis cue is minus the angle to each object (else its cosine)
+    axis_prior: 0.5                      # prior that the wrist points at the goal
+    w_axis: 5                            # EE axis in the score, times P(informative)^3
+    w_near: 2                            # proximity, -w ln(d + near_m)
+    near_m: 0.02                         # proximity softening
+    w_stop: 3                            # where the hand would stop at its deceleration, -w ln(|o - stop| + near_m) (0: off)
+    stop_max_m: 0.3                      # cap of the predicted stopping distance
+    stop_tau_s: 0.2                      # causal low-pass of the stopping point and its weight
+    decel_tau_s: 0.1                     # causal low-pass of the deceleration
+    stop_min_speed_m_per_s: 0.02         # no stopping point below this speed
+    stop_min_decel_m_per_s2: 0.05        # nor below this deceleration
+  fusion_lstm:
+    weight: 0.5                          # exponent of the LSTM in fusion-lstm's product
+    tau_s: 0.3                           # causal low-pass of the LSTM's log-probabilities
+estimate:
+  cap: 0.99                              # top goal probability cap
+  hysteresis: 0.1                        # margin to switch goal
+potential:
+  kind: dual_phase                       # attractive potential toward the predicted goal (paraboloidal | conical | exponential | gaussian | dual_phase)
+  k: 20                                  # paraboloidal (N/m) or conical (N) gain
+  amplitude_j: 2                         # A of exponential, gaussian, dual_phase
+  sigma_m: 0.15                          # width of exponential, gaussian, dual_phase
+  threshold_m: 0.5                       # dual_phase switch distance
+  goal_radius_m: 0.01                    # the force tapers to zero inside
+agreement:
+  enabled: true                          # pull scaled by how far the operator's own motion heads to the predicted goal
+  min_cos: 0.5                           # cos of the angle at which the pull is zero
+  tau_s: 0.1                             # velocity low-pass
+  speed_m_per_s: 0.02                    # slower: no gating
+field: potential                         # potential (straight to the goal) | harmonic (around the other objects, no local minima)
+harmonic:
+  workspace_min_m: [0, -0.7, 0]          # grid box, world frame (field: harmonic)
+  workspace_max_m: [0.95, 0.7, 0.6]
+  resolution_m: 0.02                     # per cell
+  obstacle_padding_m: 0.02               # added around non-goal objects
+  max_iterations: 3000                   # relaxation sweeps
+repulsion:
+  enabled: false                         # Khatib, from non-goal objects (off in thesis mode)
+  eta: 0.002                             # gain
+  rho0_m: 0.08                           # influence distance
+  max_force_n: 4                         # cap
+shaping:
+  frame: mapping                         # mapping (R_dr^T F) | ee_then_fixed (thesis G' = R^-1 G, then ee_to_device)
+  device_to_robot: [1, 0, 0, 0, 1, 0, 0, 0, 1] # THE device -> robot rotation (row-major); the clutch mapping uses it too
+  ee_to_device: [1, 0, 0, 0, 1, 0, 0, 0, 1] # for frame: ee_then_fixed
+  gain: 1                                # guidance gain
+  max_gain: 3                            # the gain's ceiling
+  max_force_n: 12                        # saturation (omega.7: 12 N)
+  slew_rate_n_per_s: 1500                # force rate limit
+  fault_ramp_time_s: 0.01                # a fault takes the force to zero in this time
+  confidence_scaling: true               # force scaled by the goal's probability
+robot:
+  rate_hz: 125                           # robot command rate (UR CB3: 125, e-series: 500)
+  objects_timeout_s: 1                   # no object list for longer: no objects, the force ramps to zero
+  joints_timeout_s: 0.1                  # no joint state for longer: zero joint velocities
+  twist_gain_per_s: 4                    # twist = gain (target - EE), for MoveIt Servo
+  max_twist_speed_m_per_s: 0.25          # cap on the linear twist
+  joint_gain_per_s: 8                    # joint-space P gain of the velocity controller
+  max_joint_jump_rad: 0.6                # IK solutions farther than this from q are rejected
+  singularity_slowdown_m3: 0.02          # manipulability below which the speed is scaled down
+  singularity_min_scale: 0.2             # speed scale reached at manipulability 0
+mapping:
+  position_scale: 5                      # robot metres per handle metre
+  map_orientation: true                  # false: the orientation stays at the clutch press's
+  table_z_m: 0                           # table top height, world frame
+  min_height_m: 0.02                     # lowest target above the table
+  max_height_m: 0.9                      # highest target above the table
+  shoulder_m: [0, 0, 0.089159]           # reach is measured from here (UR5 d1)
+  max_reach_m: 0.8                       # farthest target from the shoulder (UR5 reach 0.85)
+  min_reach_m: 0.15                      # nearest target to the shoulder axis
