@@ -166,12 +166,15 @@ struct FusionConfig {
   double near_m{0.02};         ///< m
   /// Weight of −ln(|o_k − e| + near_m) in the reported score, e the point where the hand would
   /// stop: a reach decelerates into its goal (minimum jerk: a bell-shaped speed), so while the
-  /// speed v falls at a rate a (m/s²), e = x + v̂·min(v²/2a, stop_max), x the low-passed
-  /// position, v the position_tau low-pass of its derivative, a the decel_tau low-pass of dv/dt.
+  /// speed v falls at a rate a (m/s²), e = x + v̂·min(v²/2a, |x − x₀|, stop_max), x the
+  /// low-passed position, x₀ where the hand last moved slower than stop_min_speed (the stroke's
+  /// start), v the position_tau low-pass of x's derivative, a the decel_tau low-pass of −d|v|/dt.
   /// From 70 % of a minimum-jerk stroke's duration on, v²/2a is within 1 % of the stroke's
-  /// length of the distance left (at 60 %: 0.52 of the length against 0.32; hence the cap). It tells apart objects along
-  /// the same line, which the progress evidence cannot until the hand has stopped. e and the
-  /// term's weight (w_stop while decelerating, else 0) are low-passed over stop_tau. 0: off.
+  /// length of the distance left; just after the peak speed it points far beyond (a → 0), hence
+  /// the cap |x − x₀|: a bell-shaped stroke has no more left after its peak than behind it. It
+  /// tells apart objects along the same line, which the progress evidence cannot until the hand
+  /// has stopped. e and the term's weight (w_stop while decelerating, else 0) are low-passed over
+  /// stop_tau. 0: off.
   double w_stop{3.0};
   double stop_max{0.3};         ///< m, cap of the predicted stopping distance
   double stop_tau{0.2};         ///< s, causal low-pass of the stopping point and of its weight (on while decelerating, else 0)
