@@ -211,7 +211,9 @@ TEST(Fusion, IncoherentStepsOfANoisyTrackerFlipTheGoalLess) {
   FusionConfig every_step = no_stop;
   every_step.coherence_gain = 0.0;
   every_step.hazard_tau = 0.0;
-  const auto weighted = score(no_stop), plain = score(every_step), shipped = score(FusionConfig{});
+  FusionConfig stop;
+  stop.w_stop = 3.0;
+  const auto weighted = score(no_stop), plain = score(every_step), shipped = score(stop);
   std::printf(
       "1 cm at 30 Hz: switches per trial %.2f (every step counts) -> %.2f, TPR %.3f -> %.3f; with the stopping point "
       "%.2f, %.3f\n",
@@ -579,9 +581,10 @@ TEST(Fusion, WhereTheHandWouldStopTellsApartObjectsAlongTheLine) {
     }
     return t;
   };
-  FusionConfig off;
+  FusionConfig on, off;
+  on.w_stop = 3.0;
   off.w_stop = 0.0;
-  auto with = makeFusion(), without = makeFusion(off);
+  auto with = makeFusion(on), without = makeFusion(off);
   for (double until : {0.7, 0.8}) {
     const auto p = finalProbabilities(*with, reach(until)), q = finalProbabilities(*without, reach(until));
     std::printf("%.0f %% of the stroke: P(near) %.3f with the stopping point, %.3f without\n", 100 * until, p[0], q[0]);

@@ -174,8 +174,9 @@ struct FusionConfig {
   /// the cap |x − x₀|: a bell-shaped stroke has no more left after its peak than behind it. It
   /// tells apart objects along the same line, which the progress evidence cannot until the hand
   /// has stopped. e and the term's weight (w_stop while decelerating, else 0) are low-passed over
-  /// stop_tau. 0: off.
-  double w_stop{3.0};
+  /// stop_tau. 0: off (the default: 3 gains 0.3 points in the harness but ends the console
+  /// test's hover above an object on another one, not yet understood).
+  double w_stop{0.0};
   double stop_max{0.3};         ///< m, cap of the predicted stopping distance
   double stop_tau{0.2};         ///< s, causal low-pass of the stopping point and of its weight (on while decelerating, else 0)
   double decel_tau{0.1};        ///< s, causal low-pass of the speed's rate of change
