@@ -89,6 +89,7 @@ void addConsole(CLI::App& app, Registry& registry) {
     co.record_dir = o->replay.empty() ? o->record : "";
     if (!o->replay.empty()) co.replay = std::make_shared<const Trial>(readTrialCsv(o->replay));
     co.session = o->config.empty() ? sim::simSessionConfig() : session::loadSessionConfig(o->config);
+    if (o->config.empty() && !co.replay) co.session.runtime.intent.fusion.approach_m = console::kPointerApproachM;
     co.session.prediction_mode = session::PredictionMode::Thread;
     const std::shared_ptr<intent::IntentModel> model = runtime::loadIntentModel(co.session.runtime.intent, o->model, "--model");
     const auto settings = co.session.runtime.intent;

@@ -107,13 +107,13 @@ try {
   s = await state();
   check(s.contact_time > 0, 'the prompted object is reached; time to contact shown', `${s.contact_time.toFixed(2)} s`);
   // Guidance off: no arrow; on again: back.
+  // (Within 2 s: the latency is measured below, on its own; a loaded machine may take a while.)
+  const arrowGone = () => page.waitForFunction(() => window.ig.arrowDir === null, { timeout: 2000 }).then(() => true, () => false);
   await page.click('#guidance');
-  await sleep(300);
-  check((await page.evaluate(() => window.ig.arrowDir)) === null, 'guidance off: the arrow vanishes');
+  check(await arrowGone(), 'guidance off: the arrow vanishes');
   await page.click('#guidance');
   await page.keyboard.up('Space');
-  await sleep(300);
-  check((await page.evaluate(() => window.ig.arrowDir)) === null, 'clutch released: the arrow vanishes');
+  check(await arrowGone(), 'clutch released: the arrow vanishes');
   const frozen = (await state()).ee;
   await page.mouse.move(200, 200, { steps: 5 });
   await sleep(400);

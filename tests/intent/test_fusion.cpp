@@ -93,6 +93,7 @@ TEST(Fusion, ReducesToMaxEntInferenceWithTheCuesOff) {
   c.step = 1e-12;
   c.hazard_per_m = c.hazard_per_s = 0.0;
   c.w_heading = c.w_axis = c.w_near = c.w_stop = 0.0;
+  c.approach_m = 0.0;  // distances to the centres, as bayes measures them
   c.kappa_axis = 0.0;
   c.coherence_gain = 0.0;  // every step counts fully
   c.beta = 25.0;
@@ -211,11 +212,10 @@ TEST(Fusion, IncoherentStepsOfANoisyTrackerFlipTheGoalLess) {
   FusionConfig every_step = no_stop;
   every_step.coherence_gain = 0.0;
   every_step.hazard_tau = 0.0;
-  FusionConfig stop;
-  stop.w_stop = 3.0;
-  const auto weighted = score(no_stop), plain = score(every_step), shipped = score(stop);
+  const auto weighted = score(no_stop), plain = score(every_step), shipped = score(FusionConfig{});
   std::printf(
-      "1 cm at 30 Hz: switches per trial %.2f (every step counts) -> %.2f, TPR %.3f -> %.3f; with the stopping point "
+      "1 cm at 30 Hz: switches per trial %.2f (every step counts) -> %.2f, TPR %.3f -> %.3f; shipped (with the stopping "
+      "point) "
       "%.2f, %.3f\n",
       plain.switches_per_trial, weighted.switches_per_trial, plain.tpr_pooled, weighted.tpr_pooled, shipped.switches_per_trial,
       shipped.tpr_pooled);
@@ -603,4 +603,47 @@ TEST(Fusion, WhereTheHandWouldStopTellsApartObjectsAlongTheLine) {
     for (const auto& o : objects) past.object_position.push_back(o);
   }
   EXPECT_GT(finalProbabilities(*with, past)[1], 0.9);
+}
+
+// The console's way (and a grasp's from above): a stroke at constant height to a point 21 cm
+// above the goal (the console's hover), a hold, then down. Measured to the centres, the level
+// stroke makes more progress toward a farther object ahead than toward the one it ends above
+// (whose distance stops falling at 21 cm); measured to approach segments of the console's
+// height (20 cm), not. Passing 9 cm above another object at speed does not take the goal.
+TEST(Fusion, AHandThatComesOverItsGoalThenDescendsKeepsIt) {
+  const std::vector<Eigen::Vector3d> objects{{0.55, -0.3, 0.05}, {0.68, -0.05, 0.06}, {0.62, 0.25, 0.04}, {0.42, 0.45, 0.07}};
+  auto path = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to, double seconds, double hold, int goal) {
+    Trial t;
+    t.num_objects = 4;
+    for (int i = 0; i <= static_cast<int>((seconds + hold) * 100); ++i) {
+      const double s = std::min(1.0, i / (100 * seconds)), mj = s * s * s * (10 - 15 * s + 6 * s * s);
+      t.t.push_back(i / 100.0);
+      t.ee_position.push_back(from + mj * (to - from));
+      t.goal.push_back(goal);
+      for (const auto& o : objects) t.object_position.push_back(o);
+    }
+    return t;
+  };
+  const Eigen::Vector3d start(0.40, -0.37, 0.25), above(0.62, 0.25, 0.25);
+  FusionConfig segment, centre;  // centre: the default
+  segment.approach_m = 0.2;
+  auto with = makeFusion(segment), without = makeFusion(centre);
+  const Trial over = path(start, above, 1.2, 1.0, 2);
+  const auto p = finalProbabilities(*with, over), q = finalProbabilities(*without, over);
+  std::printf("held 21 cm above the goal: P(goal) %.3f to the approach segments, %.3f to the centres (P(ahead) %.3f)\n", p[2],
+              q[2], q[3]);
+  EXPECT_GT(p[2], 0.9);
+  EXPECT_LT(q[2], 0.5);  // what the segments mend
+  Trial down = path(above, objects[2] + Eigen::Vector3d(0, 0, 0.02), 0.8, 0.3, 2);
+  Trial whole = over;
+  for (std::size_t r = 1; r < down.rows(); ++r) {
+    whole.t.push_back(over.t.back() + down.t[r]);
+    whole.ee_position.push_back(down.ee_position[r]);
+    whole.goal.push_back(2);
+    for (int k = 0; k < 4; ++k) whole.object_position.push_back(down.object(r, k));
+  }
+  EXPECT_GT(finalProbabilities(*with, whole)[2], 0.95);
+  // 9 cm over object 1 at full speed, on to stop above object 2.
+  const Trial past = path(Eigen::Vector3d(0.68, -0.35, 0.14), Eigen::Vector3d(0.62, 0.25, 0.14), 1.2, 0.5, 2);
+  EXPECT_GT(finalProbabilities(*with, past)[2], 0.9);
 }

@@ -161,7 +161,7 @@ class Fusion final : public Predictor {
       leak(w * c_.hazard_per_m * (c_.hazard_tau > 0 ? (path_ - path_anchor_).norm() : len));
       path_anchor_ = path_;
       for (int k = 0; k < n_; ++k) {
-        const double progress = w * c_.beta * ((s.objects[k] - anchor_).norm() - (s.objects[k] - filtered_).norm());
+        const double progress = w * c_.beta * (toGoal(s.objects[k], anchor_).norm() - toGoal(s.objects[k], filtered_).norm());
         for (int m = 0; m < wrists_; ++m) at(m, k) += progress;
       }
       if (s.has_rotation && c_.kappa_axis > 0)
@@ -186,10 +186,10 @@ class Fusion final : public Predictor {
     }
     informative = s.has_rotation && c_.w_axis != 0 && total > 0 ? c_.w_axis * std::pow(informative / total, 3.0) : 0.0;
     for (int k = 0; k < n_; ++k) {
-      const Eigen::Vector3d rel = s.objects[k] - filtered_;
-      double score = std::log(std::max(p[k], 1e-300)) - c_.w_near * std::log(rel.norm() + c_.near_m);
-      if (heading_w > 0) score += heading_w * cosTo(heading_, rel);
-      if (stop_weight_ > 0) score -= stop_weight_ * std::log((s.objects[k] - stop_).norm() + c_.near_m);
+      const Eigen::Vector3d rel = s.objects[k] - filtered_, to = toGoal(s.objects[k], filtered_);
+      double score = std::log(std::max(p[k], 1e-300)) - c_.w_near * std::log(to.norm() + c_.near_m);
+      if (heading_w > 0) score += heading_w * cosTo(heading_, to);
+      if (stop_weight_ > 0) score -= stop_weight_ * std::log(toGoal(s.objects[k], stop_).norm() + c_.near_m);
       if (informative > 0) score += informative * axisCue(axis, rel);
       p[k] = score;
     }
@@ -225,6 +225,12 @@ class Fusion final : public Predictor {
       for (int m = kRelative; m < wrists_; ++m) at(m, k) += kappa * axis_cos_[static_cast<std::size_t>(k)] - ln_z;
     }
     normalise();
+  }
+  // From x to the nearest point of object o's approach segment (o up to approach_m above it).
+  [[nodiscard]] Eigen::Vector3d toGoal(const Eigen::Vector3d& o, const Eigen::Vector3d& x) const noexcept {
+    Eigen::Vector3d g = o;
+    g.z() += std::clamp(x.z() - o.z(), 0.0, c_.approach_m);
+    return g - x;
   }
   // The point where the hand would stop at its present deceleration, and the weight of its cue.
   void stopPoint(const Eigen::Vector3d& before, double dt) noexcept {

@@ -148,6 +148,10 @@ std::vector<Parameter> makeTable() {
                      fusion(&intent::FusionConfig::w_axis)));
   t.push_back(
       number("intent.fusion.w_near", "", 0.0, 100.0, "proximity, -w ln(d + near_m)", fusion(&intent::FusionConfig::w_near)));
+  t.push_back(
+      number("intent.fusion.approach_m", "m", 0.0, 1.0,
+             "each object's goal: the vertical segment from it up to this height above it (a hand comes over, then descends)",
+             fusion(&intent::FusionConfig::approach_m)));
   t.push_back(number("intent.fusion.near_m", "m", 1e-4, 1.0, "proximity softening", fusion(&intent::FusionConfig::near_m)));
   t.push_back(number("intent.fusion.w_stop", "", 0.0, 100.0,
                      "where the hand would stop at its deceleration, -w ln(|o - stop| + near_m) (0: off)",

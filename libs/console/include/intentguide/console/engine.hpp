@@ -31,6 +31,13 @@ struct VirtualHandleConfig {
   double max_speed{0.35};  ///< m/s (world): how fast the spring's anchor follows the pointer
 };
 
+/// m: the page's pointer moves the hand in a plane 0.25 m up (console/web/app.js, input.height),
+/// some 0.2 m over the objects' centres, and Q/E lower it onto one: without a session file the
+/// console measures fusion's progress to each object's approach segment up to that height
+/// (intent.fusion.approach_m), where the default's distance to the centre would favour an
+/// object ahead of the one the hand stands over.
+inline constexpr double kPointerApproachM = 0.2;
+
 struct ConsoleOptions {
   std::string scene{"training"};  ///< sim::makeScene name
   int objects{4};                 ///< for the "random" scene

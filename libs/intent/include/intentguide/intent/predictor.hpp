@@ -76,7 +76,8 @@ struct HeadingConfig {
 ///  - evidence comes in space, not time: each time the low-pass EE position has moved `step`
 ///    from the last anchor, L_k += β·(d_k(anchor) − d_k(now)) (MaxEnt's path-length cost,
 ///    Dragan & Srinivasa 2013, accumulated stroke by stroke; objects at their current
-///    positions, so their own motion is no evidence); standing still, pauses, slow or fast
+///    positions, so their own motion is no evidence; d_k to the object's approach segment,
+///    `approach_m`); standing still, pauses, slow or fast
 ///    operators, 9 Hz or 200 Hz, give the same evidence for the same path, and sensor noise
 ///    below `step` gives none;
 ///  - changes of mind: before each update the belief leaks toward uniform with hazard
@@ -163,7 +164,16 @@ struct FusionConfig {
   double axis_prior{0.5};      ///< prior probability that the wrist points at the goal
   double w_axis{5.0};          ///< weight of cos(EE axis → k) in the reported score, times P(informative wrist)³
   double w_near{2.0};          ///< weight of −ln(d_k + near_m)
-  double near_m{0.02};         ///< m
+  /// m: each object's goal is the vertical segment from its centre up to approach_m above it
+  /// (+z of the world frame up: a table-mounted arm), for operators who bring the hand over an
+  /// object at a height and then descend: progress, heading, proximity and the stopping point
+  /// are measured to the segment's point nearest the hand. Measured to the centre, a level
+  /// stroke to a point 21 cm above the goal makes more progress toward a farther object ahead
+  /// than toward the one below. 0 (the default; the console sets its pointer plane's height):
+  /// the centre — 0.1 cost 1.7 points in the leave-one-family-out harness, whose operators
+  /// reach for the objects directly.
+  double approach_m{0.0};
+  double near_m{0.02};  ///< m
   /// Weight of −ln(|o_k − e| + near_m) in the reported score, e the point where the hand would
   /// stop: a reach decelerates into its goal (minimum jerk: a bell-shaped speed), so while the
   /// speed v falls at a rate a (m/s²), e = x + v̂·min(v²/2a, |x − x₀|, stop_max), x the
@@ -174,9 +184,8 @@ struct FusionConfig {
   /// the cap |x − x₀|: a bell-shaped stroke has no more left after its peak than behind it. It
   /// tells apart objects along the same line, which the progress evidence cannot until the hand
   /// has stopped. e and the term's weight (w_stop while decelerating, else 0) are low-passed over
-  /// stop_tau. 0: off (the default: 3 gains 0.3 points in the harness but ends the console
-  /// test's hover above an object on another one, not yet understood).
-  double w_stop{0.0};
+  /// stop_tau. 0: off.
+  double w_stop{3.0};
   double stop_max{0.3};         ///< m, cap of the predicted stopping distance
   double stop_tau{0.2};         ///< s, causal low-pass of the stopping point and of its weight (on while decelerating, else 0)
   double decel_tau{0.1};        ///< s, causal low-pass of the speed's rate of change

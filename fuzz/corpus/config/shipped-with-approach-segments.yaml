@@ -33,8 +33,9 @@ intent:
     axis_prior: 0.5                      # prior that the wrist points at the goal
     w_axis: 5                            # EE axis in the score, times P(informative)^3
     w_near: 2                            # proximity, -w ln(d + near_m)
+    approach_m: 0                        # each object's goal: the vertical segment from it up to this height above it (a hand comes over, then descends)
     near_m: 0.02                         # proximity softening
-    w_stop: 0                            # where the hand would stop at its deceleration, -w ln(|o - stop| + near_m) (0: off)
+    w_stop: 3                            # where the hand would stop at its deceleration, -w ln(|o - stop| + near_m) (0: off)
     stop_max_m: 0.3                      # cap of the predicted stopping distance
     stop_tau_s: 0.2                      # causal low-pass of the stopping point and its weight
     decel_tau_s: 0.1                     # causal low-pass of the deceleration
