@@ -609,7 +609,7 @@ TEST(Fusion, WhereTheHandWouldStopTellsApartObjectsAlongTheLine) {
 // above the goal (the console's hover), a hold, then down. Measured to the centres, the level
 // stroke makes more progress toward a farther object ahead than toward the one it ends above
 // (whose distance stops falling at 21 cm); measured to approach segments of the console's
-// height (20 cm), not. Passing 9 cm above another object at speed does not take the goal.
+// height (20 cm), not. Passing 8 cm above another object at speed does not take the goal.
 TEST(Fusion, AHandThatComesOverItsGoalThenDescendsKeepsIt) {
   const std::vector<Eigen::Vector3d> objects{{0.55, -0.3, 0.05}, {0.68, -0.05, 0.06}, {0.62, 0.25, 0.04}, {0.42, 0.45, 0.07}};
   auto path = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to, double seconds, double hold, int goal) {
@@ -643,7 +643,7 @@ TEST(Fusion, AHandThatComesOverItsGoalThenDescendsKeepsIt) {
     for (int k = 0; k < 4; ++k) whole.object_position.push_back(down.object(r, k));
   }
   EXPECT_GT(finalProbabilities(*with, whole)[2], 0.95);
-  // 9 cm over object 1 at full speed, on to stop above object 2.
+  // 8 cm over object 1 at full speed, on to stop above object 2.
   const Trial past = path(Eigen::Vector3d(0.68, -0.35, 0.14), Eigen::Vector3d(0.62, 0.25, 0.14), 1.2, 0.5, 2);
   EXPECT_GT(finalProbabilities(*with, past)[2], 0.9);
 }
