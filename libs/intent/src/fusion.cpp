@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 #include <vector>
 
 #include "intentguide/core/geometry.hpp"
@@ -22,8 +23,9 @@ void angleRule(const Eigen::Vector3d& direction, const Sample& s, double scale, 
 }
 
 // One step of a causal first-order low-pass of x, time constant tau (s), dt (s) since the last.
-Eigen::Vector3d lowPass(const Eigen::Vector3d& y, const Eigen::Vector3d& x, double tau, double dt) noexcept {
-  return tau + dt > 0 ? Eigen::Vector3d(y + dt / (tau + dt) * (x - y)) : x;  // tau 0: no low-pass, even at dt 0
+template <class T>  // double or Eigen::Vector3d
+T lowPass(const T& y, const std::type_identity_t<T>& x, double tau, double dt) noexcept {
+  return tau + dt > 0 ? T(y + dt / (tau + dt) * (x - y)) : x;  // tau 0: no low-pass, even at dt 0
 }
 
 // Interval since the last sample, bounded (first sample, stamps going back, long gaps).
@@ -236,19 +238,18 @@ class Fusion final : public Predictor {
   void stopPoint(const Eigen::Vector3d& before, double dt) noexcept {
     velocity_ = lowPass(velocity_, (filtered_ - before) / dt, c_.position_tau, dt);
     const double speed = velocity_.norm();
-    if (moving_) decel_ += dt / (c_.decel_tau + dt) * ((speed_ - speed) / dt - decel_);
+    if (moving_) decel_ = lowPass(decel_, (speed_ - speed) / dt, c_.decel_tau, dt);
     speed_ = speed;
     moving_ = true;
     if (speed <= c_.stop_min_speed) origin_ = filtered_;
     const bool stopping = speed > c_.stop_min_speed && decel_ > c_.stop_min_decel;
-    const double a = c_.stop_tau > 0 ? dt / (c_.stop_tau + dt) : 1.0;
     if (stopping) {
       // A bell-shaped stroke has no more left after its peak speed than it has behind it.
       const double left = std::min({c_.stop_max, speed * speed / (2.0 * decel_), (filtered_ - origin_).norm()});
       const Eigen::Vector3d e = filtered_ + velocity_ / speed * left;
-      stop_ = stop_weight_ > 0 ? Eigen::Vector3d(stop_ + a * (e - stop_)) : e;
+      stop_ = stop_weight_ > 0 ? lowPass(stop_, e, c_.stop_tau, dt) : e;
     }
-    stop_weight_ += a * ((stopping ? c_.w_stop : 0.0) - stop_weight_);
+    stop_weight_ = lowPass(stop_weight_, stopping ? c_.w_stop : 0.0, c_.stop_tau, dt);
   }
   // How much a step (or a turn) in direction `now` (unit) counts: c ← c + g·(cos(last, now) − c)
   // (no last one yet: c kept), then f + (1 − f)·clamp(c, 0, 1); 1 with coherence_gain 0.
