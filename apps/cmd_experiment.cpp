@@ -49,6 +49,10 @@ void addExperiment(CLI::App& app, Registry& registry) {
   cmd->add_flag("--train-lstm", opt->train_lstm,
                 "generalization: also train the LSTM per fold on the other families (independent sigmoids and softmax across "
                 "the candidates; --epochs each; needs LibTorch)");
+  cmd->add_option("--hold-out", opt->hold_out,
+                  "generalization: the families to hold out, one fold each, comma separated (default: every family; the "
+                  "others still train and select each fold)")
+      ->delimiter(',');
   cmd->add_option("--epochs", opt->epochs, "windows, generalization --train-lstm: maximum epochs per model")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # clang-tidy (checks and their reasons in .clang-tidy) over the project's own translation
-# units, using build/compile_commands.json from `bash scripts/dev.sh build`. Any finding fails.
+# units, using build/compile_commands.json from `bash scripts/dev.sh build`. Any finding fails;
+# a unit unchanged since a clean check is not checked again (scripts/tidy-one.sh, its cache).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [[ -f build/compile_commands.json ]] || { echo "run bash scripts/dev.sh build first" >&2; exit 2; }
@@ -11,12 +12,11 @@ echo "clang-tidy: ${#files[@]} files, $(nproc) at a time"
 log=build/clang-tidy.log
 : > "$log"
 rc=0
-printf '%s\n' "${files[@]}" | xargs -P "$(nproc)" -I{} sh -c \
-  'out=$(clang-tidy -p build --quiet --warnings-as-errors="*" "{}" 2>&1) || { printf "%s\n" "$out" | grep -v -E "^[0-9]+ (warnings?|errors?)( and [0-9]+ errors?)? generated\.?$" >> '"$log"'; exit 1; }' \
+printf '%s\n' "${files[@]}" | xargs -P "$(nproc)" -I{} bash scripts/tidy-one.sh {} "$log" \
   || rc=$?
 if ((rc != 0)); then
   cat "$log"
   echo "clang-tidy: findings above (also in $log)"
   exit 1
 fi
-echo "clang-tidy: no finding"
+echo "clang-tidy: no finding ($(find "${INTENTGUIDE_TIDY_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/intentguide/clang-tidy}" -type f -newer "$log" 2> /dev/null | wc -l) units checked anew, the others unchanged since a clean check: scripts/tidy-one.sh)"

@@ -1,9 +1,19 @@
 include(GoogleTest)
+# intentguide_test(NAME SOURCES... [LONG gtest-filter]): a gtest executable, its tests
+# discovered one by one. LONG names the end-to-end runs (whole experiments, the soak) that take
+# minutes in a release build: they get the ctest label `long`, which the sanitizer preset leaves
+# out (there the LSTM's loops run 10-20x slower; the same code runs there through the unit tests).
 function(intentguide_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "LONG" "")
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock intentguide::warnings)
   target_compile_definitions(${name} PRIVATE INTENTGUIDE_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(arg_LONG)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${arg_LONG}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${arg_LONG}" PROPERTIES LABELS long)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 intentguide_test(test_core core/test_trial.cpp core/test_geometry.cpp)
@@ -18,7 +28,7 @@ target_link_libraries(test_teleop PRIVATE intentguide::teleop)
 intentguide_test(test_sim sim/test_sim.cpp sim/test_families.cpp)
 target_link_libraries(test_sim PRIVATE intentguide::sim)
 
-intentguide_test(test_cli apps/test_cli.cpp)
+intentguide_test(test_cli apps/test_cli.cpp LONG "Cli.IntentExperimentsWriteTheirSummaries:Cli.Generalization*:Cli.EvaluateScores*")
 target_compile_definitions(test_cli PRIVATE INTENTGUIDE_CLI="$<TARGET_FILE:intentguide>" INTENTGUIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                           $<$<BOOL:${INTENTGUIDE_WITH_PCL}>:INTENTGUIDE_HAVE_PCL=1>
                           $<$<BOOL:${INTENTGUIDE_WITH_TORCH}>:INTENTGUIDE_HAVE_TORCH=1>)
@@ -97,7 +107,7 @@ endif()
 intentguide_test(test_session session/test_session.cpp)
 target_link_libraries(test_session PRIVATE intentguide::session intentguide::sim)
 
-intentguide_test(test_soak session/test_soak.cpp)
+intentguide_test(test_soak session/test_soak.cpp LONG "Soak.TenMinutes*")
 target_link_libraries(test_soak PRIVATE intentguide::session intentguide::sim)
 target_compile_definitions(test_soak PRIVATE INTENTGUIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 

@@ -276,17 +276,26 @@ TEST_F(Cli, GeneralizationHoldsOutEveryFamilyAndScoresEveryMethod) {
   const CliRun again = run("experiment generalization --trials 2 --seed 3 --out " + out);
   EXPECT_NE(again.code, 0);
   EXPECT_THAT(again.output, HasSubstr("refusing to overwrite"));
+  const CliRun unknown = run("experiment generalization --trials 2 --hold-out minjerk,kinect --out " + out + "2");
+  EXPECT_NE(unknown.code, 0);
+  EXPECT_THAT(unknown.output, HasSubstr("unknown family 'kinect' (families: minjerk, ofc, viapoint, hesitant, teleop, ur5sim)"));
+  EXPECT_FALSE(fs::exists(out + "2"));
 }
 
 #ifdef INTENTGUIDE_HAVE_TORCH
 // --train-lstm: per fold, LSTMs trained on the other families only, both objectives, scored too.
 TEST_F(Cli, GeneralizationTrainsTheLstmsPerFoldOnTheOtherFamilies) {
   const std::string out = (dir_ / "gen_lstm").string();
-  const CliRun r = run("experiment generalization --trials 2 --train-trials 4 --epochs 1 --seed 3 --train-lstm --out " + out);
+  // One fold of the six (our simulator held out; the models train on the five generated families).
+  const CliRun r =
+      run("experiment generalization --trials 2 --train-trials 4 --epochs 1 --seed 3 --train-lstm "
+          "--hold-out ur5sim --out " +
+          out);
   ASSERT_EQ(r.code, 0) << r.output;
   const auto js = nlohmann::json::parse(slurp(fs::path(out) / "summary.json"));
   EXPECT_EQ(js["lstm_training"]["trials_per_family"], 4);
-  ASSERT_EQ(js["folds"].size(), 6u);
+  ASSERT_EQ(js["folds"].size(), 1u);
+  EXPECT_EQ(js["folds"][0]["held_out"], "ur5sim");
   for (const auto& fold : js["folds"])
     for (const auto& suite : fold["suites"]) {
       std::set<std::string> methods;

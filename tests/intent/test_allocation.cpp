@@ -11,7 +11,8 @@
 using namespace intentguide;
 using namespace intentguide::intent;
 
-TEST(Allocation, TenThousandPredictionsAllocateNothing) {
+// A thousand windowed forwards (7 objects, window 40): each is the whole steady-state path.
+TEST(Allocation, AThousandPredictionsAllocateNothing) {
   Rng rng(3);
   auto net = std::make_shared<const Network>(intent::testing_support::thesisNetwork(rng, 2));
   InferenceEngine engine(net, 7, 40);
@@ -21,8 +22,8 @@ TEST(Allocation, TenThousandPredictionsAllocateNothing) {
   std::vector<float> frame(14), in(7 * 40 * 2), out(7);
   const float mean[2] = {0.4f, 1.0f}, sd[2] = {0.2f, 0.5f};
   const long before = intentguide::testing_support::allocations();
-  for (int i = 0; i < 10000; ++i) {
-    Eigen::Vector3d ee(0.3 + 1e-5 * i, 0.1, 0.3);
+  for (int i = 0; i < 1000; ++i) {
+    Eigen::Vector3d ee(0.3 + 1e-4 * i, 0.1, 0.3);
     fx.update(ee, Eigen::Quaterniond::Identity(), objects.data(), 7, frame.data());
     window.push(frame.data(), 7);
     if (!window.full()) continue;

@@ -165,6 +165,16 @@ int runGeneralization(const ExperimentOptions& o) {
   const fs::path out(o.out);
   if (fs::exists(out / "summary.json") && !o.force)
     throw InputError(o.out, 0, "--out", "already holds an experiment summary; refusing to overwrite (use --force)", "option");
+  std::vector<std::string> names;
+  for (sim::Family f : sim::allFamilies()) names.push_back(sim::toString(f));
+  names.emplace_back("ur5sim");
+  for (const auto& h : o.hold_out)
+    if (std::find(names.begin(), names.end(), h) == names.end())
+      throw InputError("", 0, "--hold-out", fmt::format("unknown family '{}' (families: {})", h, fmt::join(names, ", ")),
+                       "option");
+  const auto heldOut = [&](const std::string& name) {
+    return o.hold_out.empty() || std::find(o.hold_out.begin(), o.hold_out.end(), name) != o.hold_out.end();
+  };
   fs::create_directories(out);
   const int n_test = o.trials, n_train = std::max(4, o.trials / 2);
 
@@ -274,8 +284,11 @@ int runGeneralization(const ExperimentOptions& o) {
   std::map<std::string, std::map<std::string, double>> tpr_table;  // suite -> method -> TPR
   std::vector<std::string> suite_order;
   std::vector<std::string> method_order;
-  ProgressBar bar("folds", families.size(), "folds", o.progress);
+  const auto folds =
+      static_cast<std::size_t>(std::count_if(families.begin(), families.end(), [&](const Family& f) { return heldOut(f.name); }));
+  ProgressBar bar("folds", folds, "folds", o.progress);
   for (std::size_t held = 0; held < families.size(); ++held) {
+    if (!heldOut(families[held].name)) continue;
     std::vector<const std::vector<Trial>*> train;
     train.reserve(families.size());
     for (std::size_t j = 0; j < families.size(); ++j)

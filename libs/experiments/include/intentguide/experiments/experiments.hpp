@@ -51,6 +51,9 @@ struct ExperimentOptions {
   bool reuse{false};                                   ///< reuse the models already in OUT
   // experiment generalization only:
   bool train_lstm{false};  ///< also train the LSTMs per fold on the training families (both objectives; `epochs`)
+  /// The families held out, one fold each, in the harness's order (empty: every family). The
+  /// others are still generated: each fold trains and selects on all but its held-out family.
+  std::vector<std::string> hold_out;
 };
 
 /// Completion time with and without guidance for expert and novice operators (thesis
