@@ -53,6 +53,10 @@ void addExperiment(CLI::App& app, Registry& registry) {
                   "generalization: the families to hold out, one fold each, comma separated (default: every family; the "
                   "others still train and select each fold)")
       ->delimiter(',');
+  cmd->add_option("--threads", opt->threads,
+                  "generalization: threads scoring the trials (0: every hardware thread; the report does not depend on it)")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
   cmd->add_option("--epochs", opt->epochs, "windows, generalization --train-lstm: maximum epochs per model")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();

@@ -1,9 +1,16 @@
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <mutex>
 #include <numbers>
+#include <set>
+#include <stdexcept>
+#include <thread>
+#include <vector>
 
 #include "intentguide/core/geometry.hpp"
+#include "intentguide/core/parallel.hpp"
 #include "intentguide/core/rng.hpp"
 #include "intentguide/core/scene.hpp"
 
@@ -53,4 +60,34 @@ TEST(Rng, DeterministicUniformAndNormalMoments) {
   EXPECT_LT(hi, 1.0);
   EXPECT_NEAR(sum / n, 0.0, 0.01);
   EXPECT_NEAR(sum2 / n, 1.0, 0.01);
+}
+
+TEST(ParallelFor, EveryIndexOnceWhateverTheThreadsAndTheFirstErrorComesBack) {
+  for (int threads : {0, 1, 3, 64}) {
+    std::vector<int> hits(1000, 0);
+    parallelFor(1000, threads, [&](int i) { hits[static_cast<std::size_t>(i)] += i; });
+    for (int i = 0; i < 1000; ++i) EXPECT_EQ(hits[static_cast<std::size_t>(i)], i) << threads;
+  }
+  std::set<std::thread::id> ids;
+  std::mutex m;
+  parallelFor(64, 4, [&](int) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const std::lock_guard lock(m);
+    ids.insert(std::this_thread::get_id());
+  });
+  EXPECT_GT(ids.size(), 1u);  // 64 sleeps of 5 ms: more than one thread took some
+  parallelFor(0, 4, [](int) { FAIL() << "no index"; });
+  for (int threads : {1, 2}) {
+    std::atomic<int> after{0};
+    EXPECT_THROW(parallelFor(100, threads,
+                             [&](int i) {
+                               if (i == 10) throw std::runtime_error("trial 10");
+                               if (i > 10) ++after;
+                             }),
+                 std::runtime_error);
+    if (threads == 1) {
+      EXPECT_EQ(after, 0);  // handing out stops at the error
+    }
+  }
+  EXPECT_GE(hardwareThreads(), 1);
 }

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "intentguide/core/error.hpp"
+#include "intentguide/core/parallel.hpp"
 #include "intentguide/core/progress.hpp"
 #include "intentguide/experiments/experiments.hpp"
 #include "intentguide/experiments/score_json.hpp"
@@ -33,16 +34,19 @@ namespace {
 
 using Factory = std::function<std::unique_ptr<intent::Predictor>(bool has_orientation)>;
 
-// Scores one method on trials; a factory per input kind (the LSTM model depends on it).
-std::vector<intent::TrialScore> score(const Factory& make, const std::vector<Trial>& trials, bool orientation_only = false) {
-  std::vector<intent::TrialScore> out;
-  std::map<bool, std::unique_ptr<intent::Predictor>> by_kind;
-  for (const auto& t : trials) {
-    if (orientation_only && !t.has_orientation) continue;
-    auto& p = by_kind[t.has_orientation];
-    if (!p) p = make(t.has_orientation);
-    out.push_back(intent::evaluateTrial(*p, t));
-  }
+// Scores one method on trials (those with orientation only if asked), in order: a fresh
+// predictor per trial from the factory, which is told the trial's input kind (the LSTM's model
+// depends on it); trials are scored on `threads` threads, the result does not depend on it.
+std::vector<intent::TrialScore> score(const Factory& make, const std::vector<Trial>& trials, int threads,
+                                      bool orientation_only = false) {
+  std::vector<std::size_t> picked;
+  for (std::size_t i = 0; i < trials.size(); ++i)
+    if (!orientation_only || trials[i].has_orientation) picked.push_back(i);
+  std::vector<intent::TrialScore> out(picked.size());
+  parallelFor(static_cast<int>(picked.size()), threads, [&](int k) {
+    const Trial& t = trials[picked[static_cast<std::size_t>(k)]];
+    out[static_cast<std::size_t>(k)] = intent::evaluateTrial(*make(t.has_orientation), t);
+  });
   return out;
 }
 
@@ -96,14 +100,14 @@ std::string describe(const intent::FusionConfig& c) {
 }
 
 // The grid point that scores best on `train` (mean objective over the families given).
-intent::FusionConfig selectFusion(const std::vector<const std::vector<Trial>*>& train) {
+intent::FusionConfig selectFusion(const std::vector<const std::vector<Trial>*>& train, int threads) {
   const auto grid = fusionGrid();
   double best = -1e9;
   intent::FusionConfig chosen;
   for (const auto& c : grid) {
     double sum = 0;
     for (const auto* trials : train)
-      sum += objective(intent::poolScores("fusion", score([&](bool) { return intent::makeFusion(c); }, *trials)));
+      sum += objective(intent::poolScores("fusion", score([&](bool) { return intent::makeFusion(c); }, *trials, threads)));
     if (sum > best) best = sum, chosen = c;
   }
   return chosen;
@@ -174,6 +178,10 @@ int runGeneralization(const ExperimentOptions& o) {
                        "option");
   const auto heldOut = [&](const std::string& name) {
     return o.hold_out.empty() || std::find(o.hold_out.begin(), o.hold_out.end(), name) != o.hold_out.end();
+  };
+  const int threads = o.threads > 0 ? o.threads : hardwareThreads();
+  const auto run = [threads](const Factory& make, const std::vector<Trial>& trials, bool orientation_only = false) {
+    return score(make, trials, threads, orientation_only);
   };
   fs::create_directories(out);
   const int n_test = o.trials, n_train = std::max(4, o.trials / 2);
@@ -293,7 +301,7 @@ int runGeneralization(const ExperimentOptions& o) {
     train.reserve(families.size());
     for (std::size_t j = 0; j < families.size(); ++j)
       if (j != held) train.push_back(&families[j].train);
-    const intent::FusionConfig chosen = selectFusion(train);
+    const intent::FusionConfig chosen = selectFusion(train, threads);
     ModelPair dr, softmax;  // --train-lstm: trained on this fold's training families
 #ifdef INTENTGUIDE_HAVE_TORCH
     if (o.train_lstm) {
@@ -315,10 +323,10 @@ int runGeneralization(const ExperimentOptions& o) {
     for (const auto& [suite_name, trials] :
          {std::pair{std::string("mixed"), &families[held].mixed}, std::pair{std::string("static4"), &families[held].static4}}) {
       std::vector<std::pair<std::string, std::vector<intent::TrialScore>>> rows;
-      rows.emplace_back("fusion", score([&](bool) { return intent::makeFusion(chosen); }, *trials));
+      rows.emplace_back("fusion", run([&](bool) { return intent::makeFusion(chosen); }, *trials));
       if (have_models) {
-        rows.emplace_back("lstm", score(lstm, *trials));
-        rows.emplace_back("lstm+filter", score([&](bool o2) { return intent::makeGoalFilter(lstm(o2), {}, kMax); }, *trials));
+        rows.emplace_back("lstm", run(lstm, *trials));
+        rows.emplace_back("lstm+filter", run([&](bool o2) { return intent::makeGoalFilter(lstm(o2), {}, kMax); }, *trials));
       }
       if (dr.ee) {
         auto make = [&](const ModelPair& pair) {
@@ -326,16 +334,15 @@ int runGeneralization(const ExperimentOptions& o) {
             return std::make_unique<intent::LstmPredictor>(pair.pick(o2), kMax);
           };
         };
-        rows.emplace_back("lstm-dr", score(make(dr), *trials));
-        rows.emplace_back("lstm-softmax", score(make(softmax), *trials));
+        rows.emplace_back("lstm-dr", run(make(dr), *trials));
+        rows.emplace_back("lstm-softmax", run(make(softmax), *trials));
         rows.emplace_back("lstm-softmax+filter",
-                          score([&](bool o2) { return intent::makeGoalFilter(make(softmax)(o2), {}, kMax); }, *trials));
+                          run([&](bool o2) { return intent::makeGoalFilter(make(softmax)(o2), {}, kMax); }, *trials));
         rows.emplace_back(
             "fusion×lstm-softmax",
-            score(
-                [&](bool o2) { return intent::makeProduct(intent::makeFusion(chosen), make(softmax)(o2), kProductWeight, kMax); },
+            run([&](bool o2) { return intent::makeProduct(intent::makeFusion(chosen), make(softmax)(o2), kProductWeight, kMax); },
                 *trials));
-        rows.emplace_back("fusion×lstm-softmax-lp", score(
+        rows.emplace_back("fusion×lstm-softmax-lp", run(
                                                         [&](bool o2) {
                                                           intent::MethodOptions mo;
                                                           mo.model = &softmax.pick(o2);
@@ -345,13 +352,13 @@ int runGeneralization(const ExperimentOptions& o) {
                                                         },
                                                         *trials));
       }
-      rows.emplace_back("bayes", score([](bool) { return intent::makeBayes(); }, *trials));
-      rows.emplace_back("hmm", score([](bool) { return intent::makeHmm(); }, *trials));
-      rows.emplace_back("closing", score([](bool) { return intent::makeClosing(); }, *trials));
-      rows.emplace_back("nearest", score([](bool) { return intent::makeNearest(); }, *trials));
-      rows.emplace_back("heading", score([](bool) { return intent::makeHeading(); }, *trials));
+      rows.emplace_back("bayes", run([](bool) { return intent::makeBayes(); }, *trials));
+      rows.emplace_back("hmm", run([](bool) { return intent::makeHmm(); }, *trials));
+      rows.emplace_back("closing", run([](bool) { return intent::makeClosing(); }, *trials));
+      rows.emplace_back("nearest", run([](bool) { return intent::makeNearest(); }, *trials));
+      rows.emplace_back("heading", run([](bool) { return intent::makeHeading(); }, *trials));
       rows.emplace_back(kFusionOriented, withOrientation(rows.front().second, *trials));
-      rows.emplace_back("angle", score([](bool) { return intent::makeAngle(); }, *trials, true));
+      rows.emplace_back("angle", run([](bool) { return intent::makeAngle(); }, *trials, true));
       const std::string key = families[held].name + "/" + suite_name;
       suite_order.push_back(key);
       nlohmann::ordered_json suite{{"suite", suite_name}, {"trials", trials->size()}};
@@ -399,7 +406,7 @@ int runGeneralization(const ExperimentOptions& o) {
   std::vector<const std::vector<Trial>*> all;
   all.reserve(families.size());
   for (const auto& f : families) all.push_back(&f.train);
-  const intent::FusionConfig on_all = selectFusion(all);
+  const intent::FusionConfig on_all = selectFusion(all, threads);
   summary["fusion_selected_on_all_families"] = describe(on_all);
   std::string table = "| held-out suite | " + fmt::format("{}", fmt::join(method_order, " | ")) + " |\n|---|";
   for (std::size_t i = 0; i < method_order.size(); ++i) table += "---|";

@@ -2,14 +2,13 @@
 
 #include <fmt/format.h>
 
-#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "intentguide/core/error.hpp"
+#include "intentguide/core/parallel.hpp"
 #include "intentguide/core/progress.hpp"
 
 namespace intentguide::sim {
@@ -60,56 +59,40 @@ std::vector<TrialSummary> runBatch(const BatchOptions& o, std::vector<TrialResul
   ProgressBar bar(fmt::format("simulate {}/{}", o.scene, o.operator_profile), static_cast<std::size_t>(o.trials), "trials",
                   o.progress);
   std::mutex bar_mutex;
-  std::atomic<int> next{0};
-  std::exception_ptr failure;
-  auto worker = [&] {
-    for (int i = next++; i < o.trials; i = next++) {
-      try {
-        const std::uint64_t seed = trialSeed(o.seed, i);
-        Rng rng(seed);
-        const SceneSpec scene = makeScene(o.scene, rng, o.random_objects);
-        const int k = static_cast<int>(scene.objects.size());
-        // Balanced goals: each object is the first goal equally often, in a seeded order.
-        Rng order(o.seed ^ 0x676f616cULL);
-        std::vector<int> perm(static_cast<std::size_t>(k));
-        for (int j = 0; j < k; ++j) perm[static_cast<std::size_t>(j)] = j;
-        for (int j = k - 1; j > 0; --j)
-          std::swap(perm[static_cast<std::size_t>(j)], perm[static_cast<std::size_t>(order.index(j + 1))]);
-        const int goal = perm[static_cast<std::size_t>(i % k)];
-        TrialResult r = runTrial(scene, profile, goal, seed, o.config);
-        r.trial.setMeta("trial", fmt::format("{}", i));
-        r.trial.source = fmt::format("trial_{:03d}.csv", i);
-        TrialSummary& s = summaries[static_cast<std::size_t>(i)];
-        s.file = fmt::format("trial_{:03d}.csv", i);
-        s.index = i;
-        s.seed = seed;
-        s.initial_goal = goal;
-        s.final_goal = r.final_goal;
-        s.outcome = r.outcome;
-        s.duration = r.duration;
-        s.path_length = r.path_length;
-        s.goal_changes = r.goal_changes;
-        s.corrections = r.corrections;
-        s.ik_failures = r.ik_failures;
-        s.rows = static_cast<int>(r.trial.rows());
-        if (!o.out_dir.empty()) writeTrialCsv((fs::path(o.out_dir) / s.file).string(), r.trial, false);
-        if (keep) (*keep)[static_cast<std::size_t>(i)] = std::move(r);
-        std::lock_guard lock(bar_mutex);
-        bar.tick();
-      } catch (...) {
-        std::lock_guard lock(bar_mutex);
-        if (!failure) failure = std::current_exception();
-        next = o.trials;
-      }
-    }
-  };
-  const int nthreads = std::max(1, std::min(o.threads, o.trials));
-  std::vector<std::thread> pool;
-  for (int i = 1; i < nthreads; ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool) th.join();
+  parallelFor(o.trials, o.threads, [&](int i) {
+    const std::uint64_t seed = trialSeed(o.seed, i);
+    Rng rng(seed);
+    const SceneSpec scene = makeScene(o.scene, rng, o.random_objects);
+    const int k = static_cast<int>(scene.objects.size());
+    // Balanced goals: each object is the first goal equally often, in a seeded order.
+    Rng order(o.seed ^ 0x676f616cULL);
+    std::vector<int> perm(static_cast<std::size_t>(k));
+    for (int j = 0; j < k; ++j) perm[static_cast<std::size_t>(j)] = j;
+    for (int j = k - 1; j > 0; --j)
+      std::swap(perm[static_cast<std::size_t>(j)], perm[static_cast<std::size_t>(order.index(j + 1))]);
+    const int goal = perm[static_cast<std::size_t>(i % k)];
+    TrialResult r = runTrial(scene, profile, goal, seed, o.config);
+    r.trial.setMeta("trial", fmt::format("{}", i));
+    r.trial.source = fmt::format("trial_{:03d}.csv", i);
+    TrialSummary& s = summaries[static_cast<std::size_t>(i)];
+    s.file = fmt::format("trial_{:03d}.csv", i);
+    s.index = i;
+    s.seed = seed;
+    s.initial_goal = goal;
+    s.final_goal = r.final_goal;
+    s.outcome = r.outcome;
+    s.duration = r.duration;
+    s.path_length = r.path_length;
+    s.goal_changes = r.goal_changes;
+    s.corrections = r.corrections;
+    s.ik_failures = r.ik_failures;
+    s.rows = static_cast<int>(r.trial.rows());
+    if (!o.out_dir.empty()) writeTrialCsv((fs::path(o.out_dir) / s.file).string(), r.trial, false);
+    if (keep) (*keep)[static_cast<std::size_t>(i)] = std::move(r);
+    std::lock_guard lock(bar_mutex);
+    bar.tick();
+  });
   bar.finish();
-  if (failure) std::rethrow_exception(failure);
 
   if (!o.out_dir.empty()) {
     const fs::path manifest = fs::path(o.out_dir) / "manifest.jsonl";

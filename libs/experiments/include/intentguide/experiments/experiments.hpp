@@ -54,6 +54,7 @@ struct ExperimentOptions {
   /// The families held out, one fold each, in the harness's order (empty: every family). The
   /// others are still generated: each fold trains and selects on all but its held-out family.
   std::vector<std::string> hold_out;
+  int threads{0};  ///< generalization: threads scoring the trials (0: every hardware thread; results do not depend on it)
 };
 
 /// Completion time with and without guidance for expert and novice operators (thesis
