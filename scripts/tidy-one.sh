@@ -8,7 +8,7 @@
 # Hand-written because Debian packages no clang-tidy cache; ccache does not cover clang-tidy.
 set -euo pipefail
 file=$1 log=$2 root=$PWD
-cache=${INTENTGUIDE_TIDY_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/intentguide/clang-tidy}
+cache=$INTENTGUIDE_TIDY_CACHE  # set by scripts/tidy.sh
 # The unit's compile command without its object file (-o X), run from its directory.
 read -r dir command < <(python3 -c 'import json, re, sys
 for e in json.load(open("build/compile_commands.json")):

@@ -10,6 +10,7 @@ cd "$(dirname "$0")/.."
 mapfile -t files < <(git ls-files 'libs/*/src/*.cpp' 'apps/*.cpp' 'ros/src/*.cpp' 'ros2/src/*.cpp' 'examples/*.cpp' | grep -v '^libs/training/src/trainer.cpp$')
 echo "clang-tidy: ${#files[@]} files, $(nproc) at a time"
 log=build/clang-tidy.log
+export INTENTGUIDE_TIDY_CACHE=${INTENTGUIDE_TIDY_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/intentguide/clang-tidy}
 : > "$log"
 rc=0
 printf '%s\n' "${files[@]}" | xargs -P "$(nproc)" -I{} bash scripts/tidy-one.sh {} "$log" \
@@ -19,4 +20,4 @@ if ((rc != 0)); then
   echo "clang-tidy: findings above (also in $log)"
   exit 1
 fi
-echo "clang-tidy: no finding ($(find "${INTENTGUIDE_TIDY_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/intentguide/clang-tidy}" -type f -newer "$log" 2> /dev/null | wc -l) units checked anew, the others unchanged since a clean check: scripts/tidy-one.sh)"
+echo "clang-tidy: no finding ($(find "$INTENTGUIDE_TIDY_CACHE" -type f -newer "$log" 2> /dev/null | wc -l) units checked anew, the others unchanged since a clean check: scripts/tidy-one.sh)"
