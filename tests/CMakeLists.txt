@@ -1,18 +1,24 @@
 include(GoogleTest)
-# intentguide_test(NAME SOURCES... [LONG gtest-filter]): a gtest executable, its tests
+# intentguide_test(NAME SOURCES... [SERIAL] [LONG gtest-filter]): a gtest executable, its tests
 # discovered one by one. LONG names the end-to-end runs (whole experiments, the soak) that take
 # minutes in a release build: they get the ctest label `long`, which the sanitizer preset leaves
 # out (there the LSTM's loops run 10-20x slower; the same code runs there through the unit tests).
+# SERIAL: ctest runs these tests alone (they assert a real-time rate, which a parallel test's
+# load would take away).
 function(intentguide_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "LONG" "")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "SERIAL" "LONG" "")
   add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock intentguide::warnings)
   target_compile_definitions(${name} PRIVATE INTENTGUIDE_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
+  set(serial)
+  if(arg_SERIAL)
+    set(serial RUN_SERIAL TRUE)
+  endif()
   if(arg_LONG)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${arg_LONG}")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${arg_LONG}" PROPERTIES LABELS long)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${arg_LONG}" PROPERTIES ${serial})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${arg_LONG}" PROPERTIES LABELS long ${serial})
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${serial})
   endif()
 endfunction()
 
@@ -128,7 +134,7 @@ intentguide_test(test_ros2_wire ros2/test_cdr.cpp ros2/test_bag2trials.cpp)
 target_link_libraries(test_ros2_wire PRIVATE intentguide::ros2 PkgConfig::SQLITE3)
 
 if(INTENTGUIDE_WITH_DDS)
-  intentguide_test(test_ros2_dds ros2/test_dds_node.cpp)
+  intentguide_test(test_ros2_dds ros2/test_dds_node.cpp SERIAL)
   target_link_libraries(test_ros2_dds PRIVATE intentguide_ros2_node_core intentguide::ros2 Eigen3::Eigen)
   target_compile_definitions(test_ros2_dds PRIVATE INTENTGUIDE_ROS2_NODE="$<TARGET_FILE:intentguide_ros2_node>"
                                                   INTENTGUIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
