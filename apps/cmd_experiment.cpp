@@ -53,6 +53,8 @@ void addExperiment(CLI::App& app, Registry& registry) {
                   "generalization: the families to hold out, one fold each, comma separated (default: every family; the "
                   "others still train and select each fold)")
       ->delimiter(',');
+  cmd->add_flag("--no-shipped-lstm", opt->skip_shipped_lstm,
+                "generalization: leave out the shipped LSTM's rows (lstm, lstm+filter; about 3/4 of the run's time)");
   cmd->add_option("--threads", opt->threads,
                   "generalization: threads scoring the trials (0: every hardware thread; the report does not depend on it)")
       ->check(CLI::Range(0, 256))

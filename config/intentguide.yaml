@@ -9,6 +9,7 @@ intent:
   fusion:
     position_tau_s: 0.05                 # causal low-pass of the EE position
     step_m: 0.005                        # evidence every this much path
+    min_step_m: 0                        # the step shrinks to this as the motion's coherence rises (0: step_m always)
     trigger_tau_s: 0.2                   # the step is taken when a slower low-pass has moved step_m (0: off)
     beta_per_m: 160                      # rationality on the progress toward each object
     hazard_per_m: 8                      # change-of-mind rate per metre of path

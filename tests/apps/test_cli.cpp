@@ -280,6 +280,20 @@ TEST_F(Cli, GeneralizationHoldsOutEveryFamilyAndScoresEveryMethod) {
   EXPECT_NE(unknown.code, 0);
   EXPECT_THAT(unknown.output, HasSubstr("unknown family 'kinect' (families: minjerk, ofc, viapoint, hesitant, teleop, ur5sim)"));
   EXPECT_FALSE(fs::exists(out + "2"));
+  // --no-shipped-lstm, one fold: the same trials and figures as that fold above, without the LSTM's rows.
+  const CliRun quick =
+      run("experiment generalization --trials 2 --seed 3 --hold-out minjerk --no-shipped-lstm --out " + out + "3");
+  ASSERT_EQ(quick.code, 0) << quick.output;
+  const auto js3 = nlohmann::json::parse(slurp(fs::path(out + "3") / "summary.json"));
+  ASSERT_EQ(js3["folds"].size(), 1u);
+  ASSERT_EQ(js["folds"][0]["held_out"], "minjerk");
+  for (std::size_t s = 0; s < 2; ++s) {
+    const auto& res = js3["folds"][0]["suites"][s]["results"];
+    ASSERT_EQ(res.size(), 8u);
+    for (const auto& m : res) EXPECT_EQ(m["method"].get<std::string>().rfind("lstm", 0), std::string::npos) << m["method"];
+    EXPECT_EQ(res[0]["method"], "fusion");
+    EXPECT_EQ(res[0]["tpr_pooled"], js["folds"][0]["suites"][s]["results"][0]["tpr_pooled"]);
+  }
 }
 
 #ifdef INTENTGUIDE_HAVE_TORCH

@@ -647,3 +647,37 @@ TEST(Fusion, AHandThatComesOverItsGoalThenDescendsKeepsIt) {
   const Trial past = path(Eigen::Vector3d(0.68, -0.35, 0.14), Eigen::Vector3d(0.62, 0.25, 0.14), 1.2, 0.5, 2);
   EXPECT_GT(finalProbabilities(*with, past)[2], 0.9);
 }
+
+// A clean sensor's reach: with min_step the steps shrink to a millimetre once they run the same
+// way, so the goal leads from the reach's first centimetre; with the fixed 5 mm step (the
+// default, and the trigger's lag) less so. Standing in noise the steps stay long (coherence).
+TEST(Fusion, CoherentStepsShrinkWithMinStepSoACleanReachIsReadEarlier) {
+  const Trial reach = straightReach(kObjects, 1, 100.0, 2.0);
+  const auto goalAfter = [&](const FusionConfig& c, double travelled) {
+    auto f = makeFusion(c);
+    Trial part = reach;
+    std::size_t r = 0;
+    while (r + 1 < reach.rows() && (reach.ee_position[r] - reach.ee_position[0]).norm() < travelled) ++r;
+    part.t.resize(r + 1);
+    part.ee_position.resize(r + 1);
+    part.goal.resize(r + 1);
+    part.object_position.resize((r + 1) * kObjects.size());
+    return finalProbabilities(*f, part)[1];
+  };
+  FusionConfig shrinking;
+  shrinking.min_step = 0.001;
+  for (double d : {0.005, 0.01, 0.02})
+    std::printf("P(goal) after %.0f mm: min_step 1 mm %.3f, fixed step %.3f\n", 1e3 * d, goalAfter(shrinking, d),
+                goalAfter(FusionConfig{}, d));
+  EXPECT_GT(goalAfter(shrinking, 0.01), goalAfter(FusionConfig{}, 0.01) + 0.04);  // measured 0.322 against 0.268
+  EXPECT_GT(goalAfter(shrinking, 0.01), 0.3);
+  // 40 s of 3 mm noise at 9.4 Hz after a reach: the belief drifts about as little as with the
+  // fixed step (the drift test above: 0.015 with the defaults, 0.09 with neither trigger nor coherence).
+  const Trial reach_slow = straightReach(kObjects, 0, 9.4, 1.0);
+  const Trial still = straightReach(kObjects, 0, 9.4, 1.0, 40.0, 0.003, 5);
+  auto f = makeFusion(shrinking);
+  const double before = finalProbabilities(*f, reach_slow)[0];
+  const double drift = std::abs(finalProbabilities(*f, still)[0] - before);
+  std::printf("belief drift over 40 s of 3 mm noise at 9.4 Hz with min_step 1 mm: %.3f\n", drift);
+  EXPECT_LT(drift, 0.04);
+}

@@ -50,6 +50,87 @@ std::vector<intent::TrialScore> score(const Factory& make, const std::vector<Tri
   return out;
 }
 
+// One run of a predictor over a trial: each update's probabilities and readiness, in order.
+struct Recording {
+  int n{0};
+  std::vector<double> probs;  ///< n per update
+  std::vector<char> ready;
+};
+// Runs `inner` and records what it said (sized for `rows` updates of `n` objects beforehand).
+class Recorder final : public intent::Predictor {
+ public:
+  Recorder(std::unique_ptr<intent::Predictor> inner, Recording& out, std::size_t rows, int n)
+      : inner_(std::move(inner)), out_(out) {
+    out_.n = n;
+    out_.probs.reserve(rows * static_cast<std::size_t>(n));
+    out_.ready.reserve(rows);
+  }
+  std::string name() const override { return inner_->name(); }
+  void reset(int n) override {
+    inner_->reset(n);
+    out_.n = n;
+    out_.probs.clear();
+    out_.ready.clear();
+  }
+  bool update(const intent::Sample& s, double* p) noexcept override {
+    const bool ok = inner_->update(s, p);
+    if (out_.ready.size() < out_.ready.capacity()) {  // (no allocation here)
+      out_.probs.insert(out_.probs.end(), p, p + out_.n);
+      out_.ready.push_back(ok ? 1 : 0);
+    }
+    return ok;
+  }
+
+ private:
+  std::unique_ptr<intent::Predictor> inner_;
+  Recording& out_;
+};
+// Says again what a recorded predictor said, update by update (the samples are not read).
+class Replay final : public intent::Predictor {
+ public:
+  explicit Replay(const Recording& r, std::string name) : r_(r), name_(std::move(name)) {}
+  std::string name() const override { return name_; }
+  void reset(int) override { i_ = 0; }
+  bool update(const intent::Sample&, double* p) noexcept override {
+    if (i_ >= r_.ready.size()) {
+      std::fill(p, p + r_.n, 1.0 / std::max(r_.n, 1));
+      return false;
+    }
+    std::copy_n(r_.probs.begin() + static_cast<std::ptrdiff_t>(i_ * static_cast<std::size_t>(r_.n)), r_.n, p);
+    return r_.ready[i_++] != 0;
+  }
+
+ private:
+  const Recording& r_;
+  std::string name_;
+  std::size_t i_{0};
+};
+
+using Wrapper = std::function<std::unique_ptr<intent::Predictor>(std::unique_ptr<intent::Predictor>)>;
+// Scores `make`'s predictor, then each wrapper around it (the goal filter, a product with
+// fusion), on the trials, running the inner predictor once per trial: the wrappers read its
+// recorded outputs, the same numbers (the trials are on the evaluation grid already). For the
+// LSTM, whose windowed inference is most of a harness run, this saves a run per wrapper.
+// Returns the inner predictor's scores first, then each wrapper's.
+std::vector<std::vector<intent::TrialScore>> scoreWithWrappers(const Factory& make, const std::vector<Wrapper>& wrappers,
+                                                               const std::vector<Trial>& trials, int threads) {
+  std::vector<std::vector<intent::TrialScore>> out(wrappers.size() + 1, std::vector<intent::TrialScore>(trials.size()));
+  parallelFor(static_cast<int>(trials.size()), threads, [&](int k) {
+    const auto i = static_cast<std::size_t>(k);
+    const Trial& t = trials[i];
+    Recording rec;
+    auto first = make(t.has_orientation);
+    const std::string name = first->name();
+    Recorder recorder(std::move(first), rec, t.rows(), t.num_objects);
+    out[0][i] = intent::evaluateTrial(recorder, t);
+    for (std::size_t w = 0; w < wrappers.size(); ++w) {
+      auto wrapped = wrappers[w](std::make_unique<Replay>(rec, name));
+      out[w + 1][i] = intent::evaluateTrial(*wrapped, t);
+    }
+  });
+  return out;
+}
+
 // The scores (one per trial, in order) of the trials with orientation.
 std::vector<intent::TrialScore> withOrientation(const std::vector<intent::TrialScore>& scores, const std::vector<Trial>& trials) {
   std::vector<intent::TrialScore> out;
@@ -244,7 +325,8 @@ int runGeneralization(const ExperimentOptions& o) {
     for (auto* suite : {&f.train, &f.mixed, &f.static4, &f.lstm_train})
       for (auto& t : *suite) t = resampleTrial(t, 100.0);
 
-  const bool have_models = fs::exists(fs::path(intent::shippedModel(true))) && fs::exists(fs::path(intent::shippedModel(false)));
+  const bool have_models = !o.skip_shipped_lstm && fs::exists(fs::path(intent::shippedModel(true))) &&
+                           fs::exists(fs::path(intent::shippedModel(false)));
   std::unique_ptr<intent::IntentModel> ee_model, heading_model;
   if (have_models) {
     ee_model = std::make_unique<intent::IntentModel>(intent::loadModel(intent::shippedModel(true)));
@@ -323,10 +405,12 @@ int runGeneralization(const ExperimentOptions& o) {
     for (const auto& [suite_name, trials] :
          {std::pair{std::string("mixed"), &families[held].mixed}, std::pair{std::string("static4"), &families[held].static4}}) {
       std::vector<std::pair<std::string, std::vector<intent::TrialScore>>> rows;
+      const Wrapper filter = [](std::unique_ptr<intent::Predictor> p) { return intent::makeGoalFilter(std::move(p), {}, kMax); };
       rows.emplace_back("fusion", run([&](bool) { return intent::makeFusion(chosen); }, *trials));
       if (have_models) {
-        rows.emplace_back("lstm", run(lstm, *trials));
-        rows.emplace_back("lstm+filter", run([&](bool o2) { return intent::makeGoalFilter(lstm(o2), {}, kMax); }, *trials));
+        auto scores = scoreWithWrappers(lstm, {filter}, *trials, threads);
+        rows.emplace_back("lstm", std::move(scores[0]));
+        rows.emplace_back("lstm+filter", std::move(scores[1]));
       }
       if (dr.ee) {
         auto make = [&](const ModelPair& pair) {
@@ -335,13 +419,13 @@ int runGeneralization(const ExperimentOptions& o) {
           };
         };
         rows.emplace_back("lstm-dr", run(make(dr), *trials));
-        rows.emplace_back("lstm-softmax", run(make(softmax), *trials));
-        rows.emplace_back("lstm-softmax+filter",
-                          run([&](bool o2) { return intent::makeGoalFilter(make(softmax)(o2), {}, kMax); }, *trials));
-        rows.emplace_back(
-            "fusion×lstm-softmax",
-            run([&](bool o2) { return intent::makeProduct(intent::makeFusion(chosen), make(softmax)(o2), kProductWeight, kMax); },
-                *trials));
+        const Wrapper times_fusion = [&](std::unique_ptr<intent::Predictor> p) {
+          return intent::makeProduct(intent::makeFusion(chosen), std::move(p), kProductWeight, kMax);
+        };
+        auto scores = scoreWithWrappers(make(softmax), {filter, times_fusion}, *trials, threads);
+        rows.emplace_back("lstm-softmax", std::move(scores[0]));
+        rows.emplace_back("lstm-softmax+filter", std::move(scores[1]));
+        rows.emplace_back("fusion×lstm-softmax", std::move(scores[2]));
         rows.emplace_back("fusion×lstm-softmax-lp", run(
                                                         [&](bool o2) {
                                                           intent::MethodOptions mo;

@@ -157,7 +157,7 @@ class Fusion final : public Predictor {
     if (s.has_rotation && c_.kappa_axis_per_s > 0 && dt > 0) axisEvidence(axis, s, c_.kappa_axis_per_s * dt);
     if (s.has_rotation && c_.wrist_kappa > 0 && dt > 0) wristEvidence(axis, s, dt / std::max(c_.wrist_obs, 1e-6));
     if (s.has_rotation && c_.rotation_beta > 0) turnEvidence(axis, s);
-    if ((slow_ - slow_anchor_).norm() >= c_.step && len > 0) {
+    if ((slow_ - slow_anchor_).norm() >= stepLength() && len > 0) {
       const double w = coherenceWeight(coherence_, heading_, moved / len);
       step_weight_ = w;
       leak(w * c_.hazard_per_m * (c_.hazard_tau > 0 ? (path_ - path_anchor_).norm() : len));
@@ -250,6 +250,12 @@ class Fusion final : public Predictor {
       stop_ = stop_weight_ > 0 ? lowPass(stop_, e, c_.stop_tau, dt) : e;
     }
     stop_weight_ = lowPass(stop_weight_, stopping ? c_.w_stop : 0.0, c_.stop_tau, dt);
+  }
+  // The step: `step`, or with min_step > 0 from min_step (coherent motion) up to step (steps
+  // that go back and forth: sensor noise).
+  [[nodiscard]] double stepLength() const noexcept {
+    if (c_.coherence_gain <= 0 || c_.min_step <= 0 || c_.min_step >= c_.step) return c_.step;
+    return c_.min_step + (c_.step - c_.min_step) * (1.0 - std::clamp(coherence_, 0.0, 1.0));
   }
   // How much a step (or a turn) in direction `now` (unit) counts: c ← c + g·(cos(last, now) − c)
   // (no last one yet: c kept), then f + (1 − f)·clamp(c, 0, 1); 1 with coherence_gain 0.

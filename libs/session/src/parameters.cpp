@@ -96,6 +96,9 @@ std::vector<Parameter> makeTable() {
                      fusion(&intent::FusionConfig::position_tau)));
   t.push_back(
       number("intent.fusion.step_m", "m", 1e-4, 0.1, "evidence every this much path", fusion(&intent::FusionConfig::step)));
+  t.push_back(number("intent.fusion.min_step_m", "m", 0.0, 0.1,
+                     "the step shrinks to this as the motion's coherence rises (0: step_m always)",
+                     fusion(&intent::FusionConfig::min_step)));
   t.push_back(number("intent.fusion.trigger_tau_s", "s", 0.0, 2.0,
                      "the step is taken when a slower low-pass has moved step_m (0: off)",
                      fusion(&intent::FusionConfig::trigger_tau)));

@@ -54,6 +54,9 @@ struct ExperimentOptions {
   /// The families held out, one fold each, in the harness's order (empty: every family). The
   /// others are still generated: each fold trains and selects on all but its held-out family.
   std::vector<std::string> hold_out;
+  /// Leave out the shipped LSTM's rows (lstm, lstm+filter; their windowed inference is about
+  /// three quarters of the run): for a quick comparison of the other methods.
+  bool skip_shipped_lstm{false};
   int threads{0};  ///< generalization: threads scoring the trials (0: every hardware thread; results do not depend on it)
 };
 

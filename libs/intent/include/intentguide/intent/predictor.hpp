@@ -112,6 +112,14 @@ struct HeadingConfig {
 struct FusionConfig {
   double position_tau{0.05};  ///< s, causal low-pass of the EE position
   double step{0.005};         ///< m, spatial evidence step
+  /// m: with coherence_gain > 0, the step shrinks toward this length as the motion's coherence
+  /// c (below) rises: step_now = min_step + (step − min_step)·(1 − clamp(c, 0, 1)). A clean
+  /// sensor's reach is then read every millimetre or so from its first centimetre on, while a
+  /// hand standing in sensor noise (steps back and forth: c ≤ 0) is read every `step`.
+  /// 0 (the default): the step is `step`. 1 mm gained 0.5 points on the tuning suites (our UR5
+  /// simulator's clean reaches +2.4 to +2.8) and 0.1 in the leave-one-family-out harness, with
+  /// more goal switches (hesitant/mixed 2.1 → 3.1 per steady trial): not shipped.
+  double min_step{0.0};
   /// s: the step is taken once a slower low-pass of the EE position (this time constant) has
   /// moved `step`, the evidence still from the position_tau one: sensor noise near the step
   /// size (a few mm at a low rate) then seldom fakes a step, with its leak and heading, while
