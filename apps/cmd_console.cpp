@@ -59,7 +59,7 @@ void addConsole(CLI::App& app, Registry& registry) {
   struct Options {
     std::string scene{"training"}, model, bind{"127.0.0.1"}, web, record{"console-trials"}, config, replay;
     int objects{4}, port{8080}, seed{1};
-    double duration{0.0};
+    double duration{0.0}, input_timeout{console::ConsoleOptions{}.input_timeout};
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("console", "Drive the simulated UR5 from a browser: intent, guidance, recording");
@@ -76,6 +76,10 @@ void addConsole(CLI::App& app, Registry& registry) {
   cmd->add_option("--web", o->web, "the page's folder (default: found beside the program)");
   cmd->add_option("--seed", o->seed, "seed of scenes and prompts")->capture_default_str();
   cmd->add_option("--duration", o->duration, "s; > 0: stop after this long (tests)");
+  cmd->add_option("--input-timeout", o->input_timeout,
+                  "s without input from the controlling page (a frozen tab) before the clutch is released")
+      ->check(CLI::Range(0.05, 60.0))
+      ->capture_default_str();
   cmd->add_option("--replay", o->replay,
                   "play this trial file (EE and objects) with the predictor's probabilities, over and over")
       ->check(CLI::ExistingFile);
@@ -86,6 +90,7 @@ void addConsole(CLI::App& app, Registry& registry) {
     co.scene = o->scene;
     co.objects = o->objects;
     co.seed = o->seed;
+    co.input_timeout = o->input_timeout;
     co.record_dir = o->replay.empty() ? o->record : "";
     if (!o->replay.empty()) co.replay = std::make_shared<const Trial>(readTrialCsv(o->replay));
     co.session = o->config.empty() ? sim::simSessionConfig() : session::loadSessionConfig(o->config);

@@ -266,7 +266,8 @@ function render() {
   $('goal').textContent = s.goal >= 0 ? `object ${s.goal}` : '–';
   $('probs').textContent = s.p.map((p, k) => `${k}: ${(100 * p).toFixed(0)}%`).join('  ');
   $('force').textContent = `${s.force_n.toFixed(2)} N${s.guidance ? '' : ' (guidance off)'}`;
-  $('clutch').textContent = s.clutch ? 'pressed' : 'released (robot frozen)';
+  $('clutch').textContent = (s.clutch ? 'pressed' : 'released (robot frozen)') +
+      (s.input_timeouts ? `; ${s.input_timeouts} released for want of input` : '');
   $('fault').textContent = s.fault;
   $('loop').textContent = `${s.loop.rate_hz.toFixed(0)} Hz, late ≤ ${s.loop.late_max_us.toFixed(0)} µs, ${s.loop.overruns} overruns`;
   $('recorded').textContent = `${s.recorded} trials`;

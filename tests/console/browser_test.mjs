@@ -121,7 +121,9 @@ try {
   check(Math.hypot(after[0] - frozen[0], after[1] - frozen[1], after[2] - frozen[2]) < 0.005, 'clutch released: the robot holds still');
   await page.waitForFunction(() => window.ig.recorded.length > 0, { timeout: 5000 }).catch(() => {});
   const recorded = await page.evaluate(() => window.ig.recorded);
-  check(recorded.length === 1 && !recorded[0].startsWith('error'), 'the clutch press was recorded as one trial file', recorded.join(', '));
+  const timeouts = (await state()).input_timeouts;
+  check(recorded.length === 1 && !recorded[0].startsWith('error'), 'the clutch press was recorded as one trial file',
+        `${recorded.join(', ')} (clutch released for want of input: ${timeouts} times)`);
   writeFileSync(`${shots}/console-recorded.txt`, recorded.join('\n') + '\n');
 
   // Speed: round trip input -> state, state rate, the loop's own timing.

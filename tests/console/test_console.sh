@@ -18,7 +18,10 @@ shots=$build/console-screenshots
 records=$(mktemp -d)
 log=$(mktemp)
 mkdir -p "$shots"
-"$cli" console --port 0 --record "$records" --duration 120 > "$log" 2>&1 &
+# --input-timeout 5: headless Chromium renders in software on the same two cores as the loop
+# and the rest of ctest; a CI run stalled its page past the default 1 s, which released the
+# clutch mid-reach (a new prompt, two trial files). The timeout itself: test_engine.cpp.
+"$cli" console --port 0 --record "$records" --duration 120 --input-timeout 5 > "$log" 2>&1 &
 pid=$!
 trap 'kill $pid 2>/dev/null || true; wait $pid 2>/dev/null || true; rm -rf "$records" "$log"' EXIT
 for _ in $(seq 100); do grep -q 'http://' "$log" && break; sleep 0.1; done

@@ -86,3 +86,42 @@ TEST(ConsoleEngine, ThePointerPullsTheArmAndTheClutchFreezesIt) {
   EXPECT_EQ(files, 1);
   fs::remove_all(dir);
 }
+
+// A page that stops sending (a frozen tab) has its clutch released after input_timeout: the
+// press ends as its own trial file, and the release is counted for the page and the log.
+TEST(ConsoleEngine, AFrozenPageReleasesTheClutchAfterTheInputTimeout) {
+  const fs::path dir = fs::temp_directory_path() / "intentguide_console_timeout_test";
+  fs::remove_all(dir);
+  c::ConsoleOptions o;
+  o.session = intentguide::sim::simSessionConfig();
+  o.session.prediction_mode = intentguide::session::PredictionMode::Thread;
+  o.record_dir = dir.string();
+  o.input_timeout = 0.5;
+  const auto settings = o.session.runtime.intent;
+  c::ConsoleEngine engine(
+      o, [settings] { return intentguide::runtime::makeIntentPredictor(settings, nullptr, intentguide::runtime::kMaxObjects); });
+  engine.start();
+  c::ConsoleState s = waitState(engine);
+  long long seq = 0;
+  s = hold(engine, s.ee.position, true, 0.4, seq);
+  ASSERT_TRUE(s.clutch);
+  EXPECT_EQ(s.input_timeouts, 0);
+  std::this_thread::sleep_for(100ms);  // silent, within the timeout: still pressed
+  s = waitState(engine);
+  EXPECT_TRUE(s.clutch);
+  std::this_thread::sleep_for(800ms);  // silent past it
+  s = waitState(engine);
+  EXPECT_FALSE(s.clutch);
+  EXPECT_EQ(s.input_timeouts, 1);
+  EXPECT_LT(s.force_device.norm(), 1e-9);
+  s = hold(engine, s.ee.position, false, 0.2, seq);  // input again, clutch released: no new count
+  EXPECT_EQ(s.input_timeouts, 1);
+  engine.stop();
+  int files = 0;
+  for (const auto& f : fs::directory_iterator(dir)) {
+    EXPECT_GT(intentguide::readTrialCsv(f.path().string()).rows(), 10u);
+    ++files;
+  }
+  EXPECT_EQ(files, 1);
+  fs::remove_all(dir);
+}

@@ -51,6 +51,7 @@ class VirtualHandle final : public session::Operator {
     if (pointer_.update()) last_ = pointer_.latest();
     const bool fresh = nowS() - last_.received < timeout_;
     const bool clutch = fresh && last_.in.clutch;
+    if (clutch_ && !clutch && last_.in.clutch) ++timeouts_;
     if (clutch && !clutch_) {  // a press: a new prompt, another object than the last
       const int n = static_cast<int>(v.objects.size());
       if (n > 0) {
@@ -83,6 +84,7 @@ class VirtualHandle final : public session::Operator {
     return {h, clutch, prompted_};
   }
   [[nodiscard]] long long seq() const noexcept { return last_.in.seq; }
+  [[nodiscard]] int inputTimeouts() const noexcept { return timeouts_; }
   [[nodiscard]] const Eigen::Vector3d& pointerTarget() const noexcept { return last_.in.target; }
 
  private:
@@ -95,6 +97,7 @@ class VirtualHandle final : public session::Operator {
   Pointer last_;
   bool clutch_{false};
   int prompted_{-1};
+  int timeouts_{0};
   Eigen::Vector3d x_{Eigen::Vector3d::Zero()}, vel_{Eigen::Vector3d::Zero()}, anchor_{Eigen::Vector3d::Zero()};
 };
 
@@ -188,6 +191,8 @@ void ConsoleEngine::setTask(const TaskMsg& t) {
 }
 
 void ConsoleEngine::reset() { impl_->restart = true; }
+
+const ConsoleOptions& ConsoleEngine::options() const noexcept { return impl_->o; }
 
 bool ConsoleEngine::latest(ConsoleState& out) {
   if (!impl_->state.update()) return false;
@@ -341,6 +346,7 @@ void ConsoleEngine::Impl::runLoop() {
       s.loop_rate = shown_rate;
       s.late_max_us = shown_late;
       s.overruns = overruns;
+      s.input_timeouts = hand.inputTimeouts();
       s.recorded = recorded.load(std::memory_order_relaxed);
       state.publish();
       if (!o.record_dir.empty() && (e.out.robot_period || pressed != clutch)) {

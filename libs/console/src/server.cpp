@@ -143,6 +143,7 @@ struct ConsoleServer::Impl {
                           {"trial_time", s.trial_time},
                           {"contact_time", s.contact_time},
                           {"loop", {{"rate_hz", s.loop_rate}, {"late_max_us", s.late_max_us}, {"overruns", s.overruns}}},
+                          {"input_timeouts", s.input_timeouts},
                           {"recorded", s.recorded},
                           {"replay", s.replay},
                           {"replay_duration", s.replay_duration},
@@ -158,9 +159,15 @@ struct ConsoleServer::Impl {
     long long sent_seq = -2;
     const double period = 1.0 / o.push_rate;
     double last_push = 0.0;
+    int timeouts_logged = 0;
     while (!stop) {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
       pending = engine.latest(s) || pending;
+      if (s.input_timeouts > timeouts_logged) {
+        timeouts_logged = s.input_timeouts;
+        log(fmt::format("no input from the controlling page for {:.2f} s: the clutch is released ({} so far)",
+                        engine.options().input_timeout, timeouts_logged));
+      }
       const auto recorded = engine.takeRecorded();
       const double now = nowS();
       const bool due = pending && (s.seq != sent_seq || now - last_push >= period);

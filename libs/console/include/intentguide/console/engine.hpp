@@ -80,9 +80,10 @@ struct ConsoleState {
   double loop_rate{0.0};                                  ///< periods per second over the last second
   double late_max_us{0.0};                                ///< largest wake-up lateness over the last second
   long overruns{0};                                       ///< periods woken more than one period late, since start
-  int recorded{0};                                        ///< trial files written
-  bool replay{false};                                     ///< a replayed trial, not the live arm (q is not known)
-  double replay_duration{0.0};                            ///< s
+  int input_timeouts{0};        ///< clutch presses released by ConsoleOptions::input_timeout (no input that long), since start
+  int recorded{0};              ///< trial files written
+  bool replay{false};           ///< a replayed trial, not the live arm (q is not known)
+  double replay_duration{0.0};  ///< s
 };
 
 class ConsoleEngine {
@@ -109,6 +110,7 @@ class ConsoleEngine {
   /// Trial files written since the last call (for the page).
   std::vector<std::string> takeRecorded();
   [[nodiscard]] std::string sceneName() const;
+  [[nodiscard]] const ConsoleOptions& options() const noexcept;
 
  private:
   struct Impl;
