@@ -3,7 +3,7 @@
 # .msg definitions (../shared/data/ros2/msg) with the rmw's DDS names (pkg::msg::dds_::T_).
 find_package(CycloneDDS 0.10 REQUIRED)
 idlc_generate(TARGET intentguide_ros2_msgs
-              FILES idl/builtin_interfaces.idl idl/std_msgs.idl idl/geometry_msgs.idl idl/sensor_msgs.idl
+              FILES idl/builtin_interfaces.idl idl/std_msgs.idl idl/geometry_msgs.idl idl/sensor_msgs.idl idl/tf2_msgs.idl
               DEFAULT_EXTENSIBILITY final)
 # idlc_generate makes an INTERFACE target whose .c files each user would compile again (with
 # its own warnings): compiled once here, as C, without the project's warning set.
@@ -12,7 +12,7 @@ target_link_libraries(intentguide_ros2_types PRIVATE intentguide_ros2_msgs PUBLI
 target_include_directories(intentguide_ros2_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})  # where idlc writes
 set_target_properties(intentguide_ros2_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(intentguide_ros2_node_core STATIC src/dds.cpp src/params.cpp)
+add_library(intentguide_ros2_node_core STATIC src/dds.cpp src/params.cpp src/tf_tree.cpp)
 target_link_libraries(intentguide_ros2_node_core PUBLIC intentguide_ros2_types intentguide::session
                       PRIVATE intentguide::yaml yaml-cpp fmt::fmt intentguide::warnings)
 target_include_directories(intentguide_ros2_node_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -8,7 +8,8 @@ intentguide:
     perception_config: ""         # perception YAML for ~/points: "" = defaults, see config/perception.yaml
     model: ""                     # intent model (.igm) for intent.method lstm or fusion-lstm; "" = the shipped EE-axis model
     frame_id: world               # world frame of the EE pose and the objects
-    ee_source: topic              # topic (~/ee/pose) | joints (FK of ~/joint_states)
+    ee_source: topic              # topic (~/ee/pose) | joints (FK of ~/joint_states) | tf (ee_frame in frame_id)
+    ee_frame: tool0               # the EE's frame on /tf, for ee_source: tf
     joint_names: [shoulder_pan_joint, shoulder_lift_joint, elbow_joint, wrist_1_joint, wrist_2_joint, wrist_3_joint]
     robot_output: joint_velocity  # joint_velocity (~/robot/joint_velocity, forward velocity controller) | twist (~/robot/twist, MoveIt Servo) | both
     sim_scene: training           # simulation: training | random | objects3 | objects7 | dynamic

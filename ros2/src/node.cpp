@@ -8,7 +8,10 @@
 
 #include <csignal>
 #include <cstring>
+#include <optional>
+#include <string_view>
 #include <thread>
+#include <utility>
 
 #include "dds.hpp"
 #include "geometry_msgs.h"
@@ -22,6 +25,8 @@
 #include "params.hpp"
 #include "sensor_msgs.h"
 #include "std_msgs.h"
+#include "tf2_msgs.h"
+#include "tf_tree.hpp"
 #ifdef INTENTGUIDE_HAVE_PCL
 #include "intentguide/perception/config.hpp"
 #include "intentguide/perception/tabletop.hpp"
@@ -49,6 +54,7 @@ using Int32 = std_msgs_msg_dds__Int32_;
 using Bool = std_msgs_msg_dds__Bool_;
 using JointState = sensor_msgs_msg_dds__JointState_;
 using PointCloud2 = sensor_msgs_msg_dds__PointCloud2_;
+using TFMessage = tf2_msgs_msg_dds__TFMessage_;
 
 // The node's private names (~/handle/force) under its name, as rclcpp resolves them.
 std::string privateName(const char* name) { return std::string("/intentguide/") + name; }
@@ -188,6 +194,31 @@ void runLive(ig::dds::Participant& part, const ig::ros2node::NodeParams& p, std:
                          p.ee_source != "topic");
   Reader<JointState> joints(part, sensor_msgs_msg_dds__JointState__desc, privateName("joint_states"), Qos::ros2Default(),
                             p.ee_source != "joints");
+  // ee_source tf: /tf (ROS 2's tf QoS: reliable, depth 100) and /tf_static (transient local, as
+  // tf2_ros's static broadcaster publishes it), the EE frame looked up in frame_id each period.
+  std::optional<Reader<TFMessage>> tf, tf_static;
+  if (p.ee_source == "tf") {
+    tf.emplace(part, tf2_msgs_msg_dds__TFMessage__desc, "/tf", Qos{true, 100, false});
+    tf_static.emplace(part, tf2_msgs_msg_dds__TFMessage__desc, "/tf_static", Qos{true, 100, true}, true);
+  }
+  ig::ros2node::TfTree tree;
+  bool tf_refused[8] = {}, tf_found = false;
+  const auto takeTf = [&](Reader<TFMessage>& r, bool is_static) {
+    r.takeAll([&](const TFMessage& m) {
+      for (std::uint32_t i = 0; i < m.transforms._length; ++i) {
+        const auto& t = m.transforms._buffer[i];
+        const auto& tr = t.transform;
+        const ig::Pose pose{Eigen::Vector3d(tr.translation.x, tr.translation.y, tr.translation.z),
+                            Eigen::Quaterniond(tr.rotation.w, tr.rotation.x, tr.rotation.y, tr.rotation.z)};
+        const auto parent = t.header.frame_id ? std::string_view(t.header.frame_id) : std::string_view();
+        const auto child = t.child_frame_id ? std::string_view(t.child_frame_id) : std::string_view();
+        const auto result = tree.set(parent, child, pose, seconds(t.header.stamp), is_static);
+        if (result != ig::ros2node::TfTree::Set::Ok && !std::exchange(tf_refused[static_cast<int>(result)], true))
+          log("WARN", fmt::format("{}: refused the transform {} -> {} ({}); further ones refused so are not logged",
+                                  is_static ? "/tf_static" : "/tf", parent, child, ig::ros2node::toString(result)));
+      }
+    });
+  };
   // Objects come as poses or as a cloud: neither alone is required.
   Reader<PoseArray> objects(part, geometry_msgs_msg_dds__PoseArray__desc, privateName("objects"), Qos::ros2Default(), true);
   Reader<PointCloud2> points(part, sensor_msgs_msg_dds__PointCloud2__desc, privateName("points"), Qos::sensorData(), true);
@@ -218,6 +249,17 @@ void runLive(ig::dds::Participant& part, const ig::ros2node::NodeParams& p, std:
     ee.takeAll([&](const PoseStamped& m) {
       if (p.ee_source == "topic") session.setEePose(rel(m.header.stamp), fromMsg(m.pose));
     });
+    if (tf) {
+      takeTf(*tf, false);
+      takeTf(*tf_static, true);
+      if (const auto l = tree.lookup(p.frame_id, p.ee_frame)) {
+        if (!std::exchange(tf_found, true))
+          log("INFO", fmt::format("EE from tf: {} in {} ({} frames known)", p.ee_frame, p.frame_id, tree.frames()));
+        // An all-static chain has no age: stamped now (a fixed EE is still an EE).
+        const double stamp = l->stamp > 0 ? l->stamp : 1e-9 * static_cast<double>(wallNs());
+        session.setEePose(stamp - 1e-9 * static_cast<double>(wall0), l->target_T_source);
+      }
+    }
     joints.takeAll([&](const JointState& m) {
       ig::robot::Joints q;
       for (int j = 0; j < 6; ++j) {

@@ -74,7 +74,8 @@ std::string yamlText(const YAML::Node& n) {
 
 std::string usage() {
   return "usage: intentguide_ros2_node [--sim] [--duration S] [--ros-args] [--params-file FILE] [-p name:=value]...\n"
-         "  node parameters: sim, config, perception_config, model, frame_id, ee_source (topic|joints), joint_names,\n"
+         "  node parameters: sim, config, perception_config, model, frame_id, ee_source (topic|joints|tf), ee_frame, "
+         "joint_names,\n"
          "    robot_output (joint_velocity|twist|both), sim_scene, sim_operator, sim_seed, duration\n"
          "  session parameters: every key of config/intentguide.yaml, dotted (shaping.max_force_n, robot.rate_hz, ...)\n"
          "  ROS_DOMAIN_ID selects the DDS domain (0 when unset).\n";
@@ -132,7 +133,9 @@ bool parseNodeArgs(const std::vector<std::string>& args, NodeParams& out) {
     else if (key == "frame_id")
       out.frame_id = as<std::string>(v, "a frame name");
     else if (key == "ee_source")
-      out.ee_source = as<std::string>(v, "topic or joints");
+      out.ee_source = as<std::string>(v, "topic, joints or tf");
+    else if (key == "ee_frame")
+      out.ee_frame = as<std::string>(v, "a frame name");
     else if (key == "joint_names")
       out.joint_names = as<std::vector<std::string>>(v, "a list of 6 joint names");
     else if (key == "robot_output")
@@ -150,9 +153,11 @@ bool parseNodeArgs(const std::vector<std::string>& args, NodeParams& out) {
     else
       throw bad(v, "unknown parameter (intentguide_ros2_node --help lists them)");
   }
-  if (out.ee_source != "topic" && out.ee_source != "joints")
-    throw InputError("parameters", 0, "ee_source", fmt::format("must be topic or joints, found '{}'", out.ee_source),
+  if (out.ee_source != "topic" && out.ee_source != "joints" && out.ee_source != "tf")
+    throw InputError("parameters", 0, "ee_source", fmt::format("must be topic, joints or tf, found '{}'", out.ee_source),
                      "parameter");
+  if (out.ee_frame.empty() || out.ee_frame == out.frame_id)
+    throw InputError("parameters", 0, "ee_frame", "must name a frame other than frame_id", "parameter");
   if (out.robot_output != "joint_velocity" && out.robot_output != "twist" && out.robot_output != "both")
     throw InputError("parameters", 0, "robot_output",
                      fmt::format("must be joint_velocity, twist or both, found '{}'", out.robot_output), "parameter");

@@ -16,7 +16,8 @@ struct NodeParams {
   std::string perception_config;  ///< perception YAML, for ~/points
   std::string model;              ///< LSTM model file (method lstm); empty: the shipped one
   std::string frame_id{"world"};
-  std::string ee_source{"topic"};  ///< topic (~/ee/pose) or joints (~/joint_states through the UR5's kinematics)
+  std::string ee_source{"topic"};  ///< topic (~/ee/pose), joints (~/joint_states through the UR5's kinematics) or tf
+  std::string ee_frame{"tool0"};   ///< ee_source tf: the EE's frame, looked up in frame_id on /tf and /tf_static
   std::vector<std::string> joint_names{"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
                                        "wrist_1_joint",      "wrist_2_joint",       "wrist_3_joint"};
   std::string robot_output{"joint_velocity"};  ///< joint_velocity, twist or both

@@ -29,6 +29,8 @@
 #include "intentguide/ros2/messages.hpp"
 #include "sensor_msgs.h"
 #include "std_msgs.h"
+#include "tf2_msgs.h"
+#include "tf_tree.hpp"
 
 namespace fs = std::filesystem;
 namespace r2 = intentguide::ros2;
@@ -311,11 +313,11 @@ TEST(Ros2Node, BadParametersAreRefusedByName) {
   EXPECT_EQ(WEXITSTATUS(status), 2);
   std::string text = readFile(log);
   EXPECT_NE(text.find(params.string() + ":5: parameter 'shaping.max_force_nn': unknown parameter"), std::string::npos) << text;
-  const pid_t b = spawn({INTENTGUIDE_ROS2_NODE, "-p", "ee_source:=tf"}, log.string(), domainFor(2));
+  const pid_t b = spawn({INTENTGUIDE_ROS2_NODE, "-p", "ee_source:=camera"}, log.string(), domainFor(2));
   ::waitpid(b, &status, 0);
   EXPECT_EQ(WEXITSTATUS(status), 2);
   text = readFile(log);
-  EXPECT_NE(text.find("ee_source"), std::string::npos) << text;
+  EXPECT_NE(text.find("parameter 'ee_source': must be topic, joints or tf, found 'camera'"), std::string::npos) << text;
 }
 
 TEST(Ros2Node, TheShippedParameterFileRuns) {
@@ -341,4 +343,133 @@ TEST(Ros2Node, TheShippedParameterFileRuns) {
   EXPECT_NE(text2.find("intent method fusion-lstm, model "), std::string::npos) << text2;
   EXPECT_NE(text2.find("intent_ee_axis.igm"), std::string::npos) << text2;
   EXPECT_NE(text2.find("force: "), std::string::npos) << text2;
+}
+
+// The transform tree alone: a chain through a common ancestor, loops, foreign parents, bad
+// numbers and a flood of new frame names are refused, by kind.
+TEST(TfTree, ComposesTheChainAndRefusesWhatTf2WouldNot) {
+  using intentguide::Pose;
+  using Set = intentguide::ros2node::TfTree::Set;
+  intentguide::ros2node::TfTree tree;
+  const Eigen::Quaterniond yaw90(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));
+  ASSERT_EQ(tree.set("world", "base_link", {{0.3, 0.0, 0.0}, yaw90}, 0.0, true), Set::Ok);
+  ASSERT_EQ(tree.set("base_link", "tool0", {{0.1, 0.2, 0.3}, Eigen::Quaterniond::Identity()}, 12.5, false), Set::Ok);
+  ASSERT_EQ(tree.set("world", "camera", {{0.0, 0.0, 1.0}, Eigen::Quaterniond::Identity()}, 11.0, false), Set::Ok);
+  const auto l = tree.lookup("world", "tool0");
+  ASSERT_TRUE(l.has_value());
+  // base_link is yawed 90°: its (0.1, 0.2) is the world's (-0.2, 0.1), plus the base's 0.3 in x.
+  EXPECT_NEAR((l->target_T_source.position - Eigen::Vector3d(0.1, 0.1, 0.3)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(l->target_T_source.orientation.angularDistance(yaw90), 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(l->stamp, 12.5);
+  // Through the common ancestor: tool0 seen from the camera; the older dynamic stamp.
+  const auto c = tree.lookup("camera", "tool0");
+  ASSERT_TRUE(c.has_value());
+  EXPECT_NEAR((c->target_T_source.position - Eigen::Vector3d(0.1, 0.1, -0.7)).norm(), 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(c->stamp, 11.0);
+  EXPECT_FALSE(tree.lookup("world", "gripper").has_value());
+  ASSERT_EQ(tree.set("map", "odom", Pose{}, 1.0, false), Set::Ok);
+  EXPECT_FALSE(tree.lookup("world", "odom").has_value()) << "two trees are not connected";
+  // The latest transform of an edge wins.
+  ASSERT_EQ(tree.set("base_link", "tool0", {{0.0, 0.0, 0.5}, Eigen::Quaterniond::Identity()}, 13.0, false), Set::Ok);
+  EXPECT_NEAR((tree.lookup("world", "tool0")->target_T_source.position - Eigen::Vector3d(0.3, 0.0, 0.5)).norm(), 0.0, 1e-12);
+  EXPECT_EQ(tree.set("tool0", "world", Pose{}, 1.0, false), Set::Loop);
+  EXPECT_EQ(tree.set("camera", "tool0", Pose{}, 1.0, false), Set::NewParent);
+  EXPECT_EQ(tree.set("", "x", Pose{}, 1.0, false), Set::BadName);
+  EXPECT_EQ(tree.set("x", "x", Pose{}, 1.0, false), Set::BadName);
+  EXPECT_EQ(tree.set("world", "x", {{std::nan(""), 0, 0}, Eigen::Quaterniond::Identity()}, 1.0, false), Set::NotFinite);
+  EXPECT_EQ(tree.set("world", "x", {{0, 0, 0}, Eigen::Quaterniond(2, 0, 0, 0)}, 1.0, false), Set::NotFinite);
+  std::size_t refused = 0;
+  for (int i = 0; i < 1000; ++i) refused += tree.set("world", "flood_" + std::to_string(i), Pose{}, 1.0, false) == Set::Full;
+  EXPECT_EQ(tree.frames(), intentguide::ros2node::TfTree::kMaxFrames);
+  EXPECT_GT(refused, 700u);
+  EXPECT_TRUE(tree.lookup("world", "tool0").has_value()) << "the frames known before the flood still resolve";
+}
+
+// ee_source tf over DDS: the peer publishes the base on /tf_static (transient local, yawed 90°
+// and offset, as a robot description's static broadcaster would) and the tool on /tf in the
+// base's frame; the node composes them and predicts the goal the world-frame reach heads for
+// (read in the base's frame, the same numbers would head elsewhere).
+TEST(Ros2Node, TheEePoseFromTfDrivesThePrediction) {
+  fs::create_directories(kTmp);
+  const int domain = domainFor(3);
+  const fs::path log = kTmp / "tf.log";
+  const pid_t node =
+      spawn({INTENTGUIDE_ROS2_NODE, "--ros-args", "-p", "ee_source:=tf", "-p", "ee_frame:=tool0"}, log.string(), domain);
+  struct Stopper {
+    pid_t pid;
+    ~Stopper() { stop(pid); }
+  } stopper{node};
+  namespace d = intentguide::dds;
+  d::Participant peer(static_cast<dds_domainid_t>(domain));
+  d::Writer<std_msgs_msg_dds__Bool_> clutch(peer, std_msgs_msg_dds__Bool__desc, "/intentguide/handle/clutch", d::Qos::latched());
+  d::Writer<geometry_msgs_msg_dds__PoseStamped_> handle(peer, geometry_msgs_msg_dds__PoseStamped__desc,
+                                                        "/intentguide/handle/pose", d::Qos::ros2Default());
+  d::Writer<geometry_msgs_msg_dds__PoseArray_> objects_pub(peer, geometry_msgs_msg_dds__PoseArray__desc, "/intentguide/objects",
+                                                           d::Qos::ros2Default());
+  d::Writer<tf2_msgs_msg_dds__TFMessage_> tf(peer, tf2_msgs_msg_dds__TFMessage__desc, "/tf", d::Qos{true, 100, false});
+  d::Writer<tf2_msgs_msg_dds__TFMessage_> tf_static(peer, tf2_msgs_msg_dds__TFMessage__desc, "/tf_static", d::Qos{true, 1, true});
+  d::Reader<std_msgs_msg_dds__Float32MultiArray_> probs_rd(peer, std_msgs_msg_dds__Float32MultiArray__desc,
+                                                           "/intentguide/intent/probabilities", d::Qos::ros2Default());
+  const auto matched = [](dds_entity_t w) {
+    dds_publication_matched_status_t s{};
+    return dds_get_publication_matched_status(w, &s) == DDS_RETCODE_OK && s.current_count > 0;
+  };
+  ASSERT_TRUE(waitFor([&] { return matched(tf.id()) && matched(objects_pub.id()) && matched(clutch.id()); }, 20.0))
+      << "the node did not subscribe to /tf; log:\n"
+      << readFile(log);
+
+  const Eigen::Vector3d base_in_world(0.3, -0.1, 0.0);
+  const Eigen::Quaterniond base_yaw(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));
+  std::string world = "world", base = "base_link", tool = "tool0";
+  const auto stamped = [](std::int64_t ns, char* parent, char* child, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
+    geometry_msgs_msg_dds__TransformStamped_ t{};
+    t.header.stamp = {static_cast<std::int32_t>(ns / 1000000000), static_cast<std::uint32_t>(ns % 1000000000)};
+    t.header.frame_id = parent;
+    t.child_frame_id = child;
+    t.transform = {{p.x(), p.y(), p.z()}, {q.x(), q.y(), q.z(), q.w()}};
+    return t;
+  };
+  geometry_msgs_msg_dds__TransformStamped_ static_tr = stamped(wallNs(), world.data(), base.data(), base_in_world, base_yaw);
+  tf2_msgs_msg_dds__TFMessage_ static_msg{};
+  static_msg.transforms = {1, 1, &static_tr, false};
+  tf_static.write(static_msg);
+
+  const std::vector<Eigen::Vector3d> objects{{0.6, 0.35, 0.05}, {0.55, -0.25, 0.05}, {0.15, -0.45, 0.05}};
+  const int goal = 1;
+  geometry_msgs_msg_dds__Pose_ obj_poses[3];
+  for (int k = 0; k < 3; ++k) obj_poses[k] = {{objects[k].x(), objects[k].y(), objects[k].z()}, {0, 0, 0, 1}};
+  geometry_msgs_msg_dds__PoseArray_ arr{};
+  arr.header.frame_id = world.data();
+  arr.poses = {3, 3, obj_poses, false};
+  clutch.write(std_msgs_msg_dds__Bool_{true});
+  const Eigen::Vector3d start(0.25, 0.1, 0.4);
+  const Eigen::Vector3d dir = (objects[goal] - start).normalized();
+  const Eigen::Quaterniond toward = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), dir);
+  // The tool's pose in the base's frame: base_T_tool = (world_T_base)^-1 * world_T_tool.
+  const intentguide::Pose world_T_base{base_in_world, base_yaw};
+  std::vector<float> probs;
+  auto next = Clock::now();
+  for (int i = 0; i < 500; ++i) {  // 2.5 s toward object 1 at 8 cm/s, tf at 200 Hz
+    const intentguide::Pose world_T_tool{start + 0.08 * (i / 200.0) * dir, toward};
+    const intentguide::Pose base_T_tool = world_T_base.inverse() * world_T_tool;
+    geometry_msgs_msg_dds__TransformStamped_ tr =
+        stamped(wallNs(), base.data(), tool.data(), base_T_tool.position, base_T_tool.orientation);
+    tf2_msgs_msg_dds__TFMessage_ msg{};
+    msg.transforms = {1, 1, &tr, false};
+    tf.write(msg);
+    if (i % 10 == 0) objects_pub.write(arr);
+    handle.write(pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), world.data()));
+    next += std::chrono::milliseconds(5);
+    std::this_thread::sleep_until(next);
+    probs_rd.takeAll(
+        [&](const std_msgs_msg_dds__Float32MultiArray_& m) { probs.assign(m.data._buffer, m.data._buffer + m.data._length); });
+  }
+  stop(node);
+  stopper.pid = -1;
+  const std::string text = readFile(log);
+  ASSERT_EQ(probs.size(), objects.size()) << text;
+  EXPECT_EQ(std::max_element(probs.begin(), probs.end()) - probs.begin(), goal) << text;
+  EXPECT_GT(probs[goal], 0.5f) << text;
+  EXPECT_NE(text.find("EE from tf: tool0 in world (3 frames known)"), std::string::npos) << text;
+  EXPECT_EQ(text.find("stale EE pose"), std::string::npos) << "the tf stream kept the EE fresh:\n" << text;
 }
