@@ -34,18 +34,27 @@ c::ConsoleState hold(c::ConsoleEngine& e, const Eigen::Vector3d& target, bool cl
   return waitState(e);
 }
 
-}  // namespace
-
-TEST(ConsoleEngine, ThePointerPullsTheArmAndTheClutchFreezesIt) {
-  const fs::path dir = fs::temp_directory_path() / "intentguide_console_engine_test";
+// The simulated setup, the prediction on its own thread as live, trials recorded in `dir` (emptied).
+c::ConsoleOptions simOptions(const fs::path& dir) {
   fs::remove_all(dir);
   c::ConsoleOptions o;
   o.session = intentguide::sim::simSessionConfig();
   o.session.prediction_mode = intentguide::session::PredictionMode::Thread;
   o.record_dir = dir.string();
+  return o;
+}
+
+c::ConsoleEngine::PredictorFactory fusionFactory(const c::ConsoleOptions& o) {
   const auto settings = o.session.runtime.intent;
-  c::ConsoleEngine engine(
-      o, [settings] { return intentguide::runtime::makeIntentPredictor(settings, nullptr, intentguide::runtime::kMaxObjects); });
+  return [settings] { return intentguide::runtime::makeIntentPredictor(settings, nullptr, intentguide::runtime::kMaxObjects); };
+}
+
+}  // namespace
+
+TEST(ConsoleEngine, ThePointerPullsTheArmAndTheClutchFreezesIt) {
+  const fs::path dir = fs::temp_directory_path() / "intentguide_console_engine_test";
+  const c::ConsoleOptions o = simOptions(dir);
+  c::ConsoleEngine engine(o, fusionFactory(o));
   engine.start();
   c::ConsoleState s = waitState(engine);
   ASSERT_GT(s.count, 0);
@@ -91,15 +100,9 @@ TEST(ConsoleEngine, ThePointerPullsTheArmAndTheClutchFreezesIt) {
 // press ends as its own trial file, and the release is counted for the page and the log.
 TEST(ConsoleEngine, AFrozenPageReleasesTheClutchAfterTheInputTimeout) {
   const fs::path dir = fs::temp_directory_path() / "intentguide_console_timeout_test";
-  fs::remove_all(dir);
-  c::ConsoleOptions o;
-  o.session = intentguide::sim::simSessionConfig();
-  o.session.prediction_mode = intentguide::session::PredictionMode::Thread;
-  o.record_dir = dir.string();
+  c::ConsoleOptions o = simOptions(dir);
   o.input_timeout = 0.5;
-  const auto settings = o.session.runtime.intent;
-  c::ConsoleEngine engine(
-      o, [settings] { return intentguide::runtime::makeIntentPredictor(settings, nullptr, intentguide::runtime::kMaxObjects); });
+  c::ConsoleEngine engine(o, fusionFactory(o));
   engine.start();
   c::ConsoleState s = waitState(engine);
   long long seq = 0;

@@ -83,6 +83,35 @@ struct Force {
   Eigen::Vector3d f;
 };
 
+struct Stopper {
+  pid_t pid;
+  ~Stopper() { stop(pid); }  // idempotent: a reaped pid is not signalled again
+};
+
+bool matched(dds_entity_t writer) {
+  dds_publication_matched_status_t s{};
+  return dds_get_publication_matched_status(writer, &s) == DDS_RETCODE_OK && s.current_count > 0;
+}
+
+// The live tests' scene (world frame): three objects, a reach from `start` toward object 1.
+struct ReachScene {
+  ReachScene() {
+    for (int k = 0; k < 3; ++k) obj_poses[k] = {{objects[k].x(), objects[k].y(), objects[k].z()}, {0, 0, 0, 1}};
+    arr.header.frame_id = world.data();
+    arr.poses = {3, 3, obj_poses, false};
+  }
+  ReachScene(const ReachScene&) = delete;  // arr points into obj_poses
+  ReachScene& operator=(const ReachScene&) = delete;
+  const std::vector<Eigen::Vector3d> objects{{0.6, 0.35, 0.05}, {0.55, -0.25, 0.05}, {0.15, -0.45, 0.05}};
+  const int goal = 1;
+  std::string world = "world";
+  geometry_msgs_msg_dds__Pose_ obj_poses[3]{};
+  geometry_msgs_msg_dds__PoseArray_ arr{};
+  const Eigen::Vector3d start{0.25, 0.1, 0.4};
+  const Eigen::Vector3d dir = (objects[static_cast<std::size_t>(goal)] - start).normalized();
+  const Eigen::Quaterniond toward = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), dir);
+};
+
 }  // namespace
 
 TEST(Ros2Node, ForceTowardTheGoalOverDdsAndZeroWhenThePeerStops) {
@@ -90,10 +119,7 @@ TEST(Ros2Node, ForceTowardTheGoalOverDdsAndZeroWhenThePeerStops) {
   const int domain = domainFor(0);
   const fs::path log = kTmp / "live.log";
   const pid_t node = spawn({INTENTGUIDE_ROS2_NODE, "--ros-args", "-p", "intent.method:=fusion"}, log.string(), domain);
-  struct Stopper {
-    pid_t pid;
-    ~Stopper() { stop(pid); }  // idempotent: a reaped pid is not signalled again
-  } stopper{node};
+  Stopper stopper{node};
 
   namespace d = intentguide::dds;
   d::Participant peer(static_cast<dds_domainid_t>(domain));
@@ -167,26 +193,13 @@ TEST(Ros2Node, ForceTowardTheGoalOverDdsAndZeroWhenThePeerStops) {
         [&](const std_msgs_msg_dds__Float32MultiArray_& m) { probs.assign(m.data._buffer, m.data._buffer + m.data._length); });
     goal_rd.takeAll([&](const std_msgs_msg_dds__Int32_& m) { goal_seen = m.data; });
   };
-  const auto matched = [](dds_entity_t w) {
-    dds_publication_matched_status_t s{};
-    return dds_get_publication_matched_status(w, &s) == DDS_RETCODE_OK && s.current_count > 0;
-  };
   ASSERT_TRUE(waitFor([&] { return matched(ee_pub.id()) && matched(objects_pub.id()) && matched(clutch.id()); }, 20.0))
       << "the node did not subscribe; log:\n"
       << readFile(log);
 
-  const std::vector<Eigen::Vector3d> objects{{0.6, 0.35, 0.05}, {0.55, -0.25, 0.05}, {0.15, -0.45, 0.05}};
-  const int goal = 1;
-  std::string world = "world";
-  geometry_msgs_msg_dds__Pose_ obj_poses[3];
-  for (int k = 0; k < 3; ++k) obj_poses[k] = {{objects[k].x(), objects[k].y(), objects[k].z()}, {0, 0, 0, 1}};
-  geometry_msgs_msg_dds__PoseArray_ arr{};
-  arr.header.frame_id = world.data();
-  arr.poses = {3, 3, obj_poses, false};
+  ReachScene scene;
+  auto& [objects, goal, world, obj_poses, arr, start, dir, toward] = scene;
   clutch.write(std_msgs_msg_dds__Bool_{true});
-  const Eigen::Vector3d start(0.25, 0.1, 0.4);
-  const Eigen::Vector3d dir = (objects[goal] - start).normalized();
-  const Eigen::Quaterniond toward = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), dir);
   Eigen::Vector3d ee = start;
   {
     const std::lock_guard<std::mutex> lock(mutex);
@@ -395,10 +408,7 @@ TEST(Ros2Node, TheEePoseFromTfDrivesThePrediction) {
   const fs::path log = kTmp / "tf.log";
   const pid_t node =
       spawn({INTENTGUIDE_ROS2_NODE, "--ros-args", "-p", "ee_source:=tf", "-p", "ee_frame:=tool0"}, log.string(), domain);
-  struct Stopper {
-    pid_t pid;
-    ~Stopper() { stop(pid); }
-  } stopper{node};
+  Stopper stopper{node};
   namespace d = intentguide::dds;
   d::Participant peer(static_cast<dds_domainid_t>(domain));
   d::Writer<std_msgs_msg_dds__Bool_> clutch(peer, std_msgs_msg_dds__Bool__desc, "/intentguide/handle/clutch", d::Qos::latched());
@@ -410,10 +420,6 @@ TEST(Ros2Node, TheEePoseFromTfDrivesThePrediction) {
   d::Writer<tf2_msgs_msg_dds__TFMessage_> tf_static(peer, tf2_msgs_msg_dds__TFMessage__desc, "/tf_static", d::Qos{true, 1, true});
   d::Reader<std_msgs_msg_dds__Float32MultiArray_> probs_rd(peer, std_msgs_msg_dds__Float32MultiArray__desc,
                                                            "/intentguide/intent/probabilities", d::Qos::ros2Default());
-  const auto matched = [](dds_entity_t w) {
-    dds_publication_matched_status_t s{};
-    return dds_get_publication_matched_status(w, &s) == DDS_RETCODE_OK && s.current_count > 0;
-  };
   ASSERT_TRUE(waitFor([&] { return matched(tf.id()) && matched(objects_pub.id()) && matched(clutch.id()); }, 20.0))
       << "the node did not subscribe to /tf; log:\n"
       << readFile(log);
@@ -434,17 +440,9 @@ TEST(Ros2Node, TheEePoseFromTfDrivesThePrediction) {
   static_msg.transforms = {1, 1, &static_tr, false};
   tf_static.write(static_msg);
 
-  const std::vector<Eigen::Vector3d> objects{{0.6, 0.35, 0.05}, {0.55, -0.25, 0.05}, {0.15, -0.45, 0.05}};
-  const int goal = 1;
-  geometry_msgs_msg_dds__Pose_ obj_poses[3];
-  for (int k = 0; k < 3; ++k) obj_poses[k] = {{objects[k].x(), objects[k].y(), objects[k].z()}, {0, 0, 0, 1}};
-  geometry_msgs_msg_dds__PoseArray_ arr{};
-  arr.header.frame_id = world.data();
-  arr.poses = {3, 3, obj_poses, false};
+  const ReachScene scene;
+  const auto& [objects, goal, scene_world, obj_poses, arr, start, dir, toward] = scene;
   clutch.write(std_msgs_msg_dds__Bool_{true});
-  const Eigen::Vector3d start(0.25, 0.1, 0.4);
-  const Eigen::Vector3d dir = (objects[goal] - start).normalized();
-  const Eigen::Quaterniond toward = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), dir);
   // The tool's pose in the base's frame: base_T_tool = (world_T_base)^-1 * world_T_tool.
   const intentguide::Pose world_T_base{base_in_world, base_yaw};
   std::vector<float> probs;
