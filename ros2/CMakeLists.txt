@@ -3,7 +3,7 @@
 # .msg definitions (../shared/data/ros2/msg) with the rmw's DDS names (pkg::msg::dds_::T_).
 find_package(CycloneDDS 0.10 REQUIRED)
 idlc_generate(TARGET intentguide_ros2_msgs
-              FILES idl/builtin_interfaces.idl idl/std_msgs.idl idl/geometry_msgs.idl idl/sensor_msgs.idl idl/tf2_msgs.idl
+              FILES idl/builtin_interfaces.idl idl/std_msgs.idl idl/geometry_msgs.idl idl/sensor_msgs.idl idl/tf2_msgs.idl idl/visualization_msgs.idl
               DEFAULT_EXTENSIBILITY final)
 # idlc_generate makes an INTERFACE target whose .c files each user would compile again (with
 # its own warnings): compiled once here, as C, without the project's warning set.

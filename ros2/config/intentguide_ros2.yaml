@@ -12,6 +12,7 @@ intentguide:
     ee_frame: tool0               # the EE's frame on /tf, for ee_source: tf
     joint_names: [shoulder_pan_joint, shoulder_lift_joint, elbow_joint, wrist_1_joint, wrist_2_joint, wrist_3_joint]
     robot_output: joint_velocity  # joint_velocity (~/robot/joint_velocity, forward velocity controller) | twist (~/robot/twist, MoveIt Servo) | both
+    marker_rate_hz: 10.0          # ~/markers (visualization_msgs/MarkerArray, RViz); 0: none
     sim_scene: training           # simulation: training | random | objects3 | objects7 | dynamic
     sim_operator: expert          # simulation: expert | novice
     sim_seed: 1

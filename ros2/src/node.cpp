@@ -27,6 +27,7 @@
 #include "std_msgs.h"
 #include "tf2_msgs.h"
 #include "tf_tree.hpp"
+#include "visualization_msgs.h"
 #ifdef INTENTGUIDE_HAVE_PCL
 #include "intentguide/perception/config.hpp"
 #include "intentguide/perception/tabletop.hpp"
@@ -55,6 +56,8 @@ using Bool = std_msgs_msg_dds__Bool_;
 using JointState = sensor_msgs_msg_dds__JointState_;
 using PointCloud2 = sensor_msgs_msg_dds__PointCloud2_;
 using TFMessage = tf2_msgs_msg_dds__TFMessage_;
+using Marker = visualization_msgs_msg_dds__Marker_;
+using MarkerArray = visualization_msgs_msg_dds__MarkerArray_;
 
 // The node's private names (~/handle/force) under its name, as rclcpp resolves them.
 std::string privateName(const char* name) { return std::string("/intentguide/") + name; }
@@ -91,7 +94,55 @@ class Outputs {
         probabilities_(p, std_msgs_msg_dds__Float32MultiArray__desc, privateName("intent/probabilities"), Qos::ros2Default()),
         goal_(p, std_msgs_msg_dds__Int32__desc, privateName("intent/goal"), Qos::ros2Default()),
         joint_velocity_(p, std_msgs_msg_dds__Float64MultiArray__desc, privateName("robot/joint_velocity"), Qos::ros2Default()),
-        twist_(p, geometry_msgs_msg_dds__TwistStamped__desc, privateName("robot/twist"), Qos::ros2Default()) {}
+        twist_(p, geometry_msgs_msg_dds__TwistStamped__desc, privateName("robot/twist"), Qos::ros2Default()),
+        markers_(p, visualization_msgs_msg_dds__MarkerArray__desc, privateName("markers"), Qos::ros2Default()) {}
+
+  // RViz markers at marker_rate_hz, as the ROS 1 node draws them: each object a cube from red
+  // (unlikely) to green (the predicted goal) with its probability above it, and the force as an
+  // arrow from the EE (2 cm per newton), world frame. Into preallocated messages.
+  void publishMarkers(const TickOutput& out, const Eigen::Vector3d* objects, int count, const ig::Pose& ee,
+                      std::int64_t stamp_ns) {
+    if (params_.marker_rate <= 0 || stamp_ns - last_marker_ns_ < static_cast<std::int64_t>(1e9 / params_.marker_rate)) return;
+    last_marker_ns_ = stamp_ns;
+    const int n = std::min({count, out.count, ig::runtime::kMaxObjects});
+    int m = 0;
+    const auto next = [&](const std::string& ns, int id, std::int32_t type) -> Marker& {
+      Marker& k = marker_[m++];
+      k = Marker{};
+      k.header = {stampOf(stamp_ns), text(params_.frame_id)};
+      k.ns = text(ns);
+      k.id = id;
+      k.type = type;
+      k.pose.orientation.w = 1.0;
+      k.lifetime = {1, 0};
+      k.texture_resource = k.text = k.mesh_resource = text(empty_);
+      k.texture.header.frame_id = k.texture.format = k.mesh_file.filename = text(empty_);
+      return k;
+    };
+    for (int i = 0; i < n; ++i) {
+      const auto pr = static_cast<float>(out.probabilities[i]);
+      Marker& c = next(objects_ns_, i, 1);  // CUBE
+      c.pose.position = {objects[i].x(), objects[i].y(), objects[i].z()};
+      c.scale = {0.05, 0.05, 0.1};
+      c.color = {1.0F - pr, pr, 0.0F, 0.9F};
+      Marker& t = next(probabilities_ns_, i, 9);  // TEXT_VIEW_FACING
+      t.pose.position = {objects[i].x(), objects[i].y(), objects[i].z() + 0.1};
+      t.scale.z = 0.04;
+      t.color = {1.0F, 1.0F, 1.0F, 0.9F};
+      std::snprintf(labels_[i], sizeof labels_[i], "%d: %.0f%%", i, 100.0 * pr);
+      t.text = labels_[i];
+    }
+    Marker& f = next(force_ns_, 0, 0);  // ARROW
+    const Eigen::Vector3d world = params_.session.runtime.control.shaping.device_to_robot * out.control.force;
+    arrow_[0] = {ee.position.x(), ee.position.y(), ee.position.z()};
+    arrow_[1] = {ee.position.x() + 0.02 * world.x(), ee.position.y() + 0.02 * world.y(), ee.position.z() + 0.02 * world.z()};
+    f.points = {2, 2, arrow_, false};
+    f.scale = {0.01, 0.02, 0.0};
+    f.color = {1.0F, 1.0F, 0.0F, 1.0F};
+    MarkerArray a{};
+    a.markers = {static_cast<std::uint32_t>(m), static_cast<std::uint32_t>(m), marker_, false};
+    markers_.write(a);
+  }
 
   void publish(const TickOutput& out, std::int64_t stamp_ns) {
     WrenchStamped w{};
@@ -152,7 +203,13 @@ class Outputs {
   Writer<Int32> goal_;
   Writer<Float64MultiArray> joint_velocity_;
   Writer<TwistStamped> twist_;
+  Writer<MarkerArray> markers_;
   std::string handle_frame_{"handle"}, object_label_{"object"};
+  std::string objects_ns_{"objects"}, probabilities_ns_{"probabilities"}, force_ns_{"force"}, empty_;
+  Marker marker_[2 * ig::runtime::kMaxObjects + 1]{};
+  char labels_[ig::runtime::kMaxObjects][32]{};
+  geometry_msgs_msg_dds__Point_ arrow_[2]{};
+  std::int64_t last_marker_ns_{0};
   long steps_{0}, forces_{0};
   std::int64_t first_stamp_ns_{0}, last_stamp_ns_{0}, largest_gap_ns_{0};
   ig::runtime::Fault last_fault_{ig::runtime::Fault::None};
@@ -314,6 +371,7 @@ void runLive(ig::dds::Participant& part, const ig::ros2node::NodeParams& p, std:
     const std::int64_t now = wallNs();
     const TickOutput& out = session.tick(1e-9 * static_cast<double>(now - wall0));
     outputs.publish(out, now);
+    outputs.publishMarkers(out, centres.data(), static_cast<int>(centres.size()), session.ee(), now);
     if (out.robot_period) outputs.publishCommand(session.command(), now);
   }
   const auto j = period.stats().jitter();
@@ -363,6 +421,7 @@ void runSim(ig::dds::Participant& part, const ig::ros2node::NodeParams& p, std::
       continue;
     }
     outputs.publish(o.out, o.wall_ns);
+    outputs.publishMarkers(o.out, o.objects, o.count, o.ee, o.wall_ns);
     if (o.out.robot_period) {
       outputs.publishCommand(o.command, o.wall_ns);
       PoseStamped e{{stampOf(o.wall_ns), text(frame_id)}, toMsg(o.ee)};

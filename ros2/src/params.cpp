@@ -76,7 +76,7 @@ std::string usage() {
   return "usage: intentguide_ros2_node [--sim] [--duration S] [--ros-args] [--params-file FILE] [-p name:=value]...\n"
          "  node parameters: sim, config, perception_config, model, frame_id, ee_source (topic|joints|tf), ee_frame, "
          "joint_names,\n"
-         "    robot_output (joint_velocity|twist|both), sim_scene, sim_operator, sim_seed, duration\n"
+         "    robot_output (joint_velocity|twist|both), marker_rate_hz, sim_scene, sim_operator, sim_seed, duration\n"
          "  session parameters: every key of config/intentguide.yaml, dotted (shaping.max_force_n, robot.rate_hz, ...)\n"
          "  ROS_DOMAIN_ID selects the DDS domain (0 when unset).\n";
 }
@@ -140,6 +140,8 @@ bool parseNodeArgs(const std::vector<std::string>& args, NodeParams& out) {
       out.joint_names = as<std::vector<std::string>>(v, "a list of 6 joint names");
     else if (key == "robot_output")
       out.robot_output = as<std::string>(v, "joint_velocity, twist or both");
+    else if (key == "marker_rate_hz")
+      out.marker_rate = as<double>(v, "Hz");
     else if (key == "sim_scene")
       out.sim_scene = as<std::string>(v, "a scene name");
     else if (key == "sim_operator")
@@ -163,6 +165,8 @@ bool parseNodeArgs(const std::vector<std::string>& args, NodeParams& out) {
                      fmt::format("must be joint_velocity, twist or both, found '{}'", out.robot_output), "parameter");
   if (out.joint_names.size() != 6) throw InputError("parameters", 0, "joint_names", "must list the 6 UR5 joints", "parameter");
   if (!(out.duration >= 0.0)) throw InputError("parameters", 0, "duration", "must be >= 0 s", "parameter");
+  if (!(out.marker_rate >= 0.0 && out.marker_rate <= 1000.0))
+    throw InputError("parameters", 0, "marker_rate_hz", "must be in [0, 1000] Hz", "parameter");
   session::checkSessionConfig(out.session);
   return true;
 }

@@ -21,6 +21,7 @@ struct NodeParams {
   std::vector<std::string> joint_names{"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
                                        "wrist_1_joint",      "wrist_2_joint",       "wrist_3_joint"};
   std::string robot_output{"joint_velocity"};  ///< joint_velocity, twist or both
+  double marker_rate{10.0};                    ///< Hz of ~/markers (RViz MarkerArray); 0: none
   std::string sim_scene{"training"}, sim_operator{"expert"};
   int sim_seed{1};
   double duration{0.0};  ///< s; > 0: exit after this long (tests, recordings)

@@ -31,6 +31,7 @@
 #include "std_msgs.h"
 #include "tf2_msgs.h"
 #include "tf_tree.hpp"
+#include "visualization_msgs.h"
 
 namespace fs = std::filesystem;
 namespace r2 = intentguide::ros2;
@@ -402,7 +403,7 @@ TEST(TfTree, ComposesTheChainAndRefusesWhatTf2WouldNot) {
 // and offset, as a robot description's static broadcaster would) and the tool on /tf in the
 // base's frame; the node composes them and predicts the goal the world-frame reach heads for
 // (read in the base's frame, the same numbers would head elsewhere).
-TEST(Ros2Node, TheEePoseFromTfDrivesThePrediction) {
+TEST(Ros2Node, TheEePoseFromTfDrivesThePredictionAndTheMarkers) {
   fs::create_directories(kTmp);
   const int domain = domainFor(3);
   const fs::path log = kTmp / "tf.log";
@@ -420,6 +421,8 @@ TEST(Ros2Node, TheEePoseFromTfDrivesThePrediction) {
   d::Writer<tf2_msgs_msg_dds__TFMessage_> tf_static(peer, tf2_msgs_msg_dds__TFMessage__desc, "/tf_static", d::Qos{true, 1, true});
   d::Reader<std_msgs_msg_dds__Float32MultiArray_> probs_rd(peer, std_msgs_msg_dds__Float32MultiArray__desc,
                                                            "/intentguide/intent/probabilities", d::Qos::ros2Default());
+  d::Reader<visualization_msgs_msg_dds__MarkerArray_> markers_rd(peer, visualization_msgs_msg_dds__MarkerArray__desc,
+                                                                 "/intentguide/markers", d::Qos::ros2Default());
   ASSERT_TRUE(waitFor([&] { return matched(tf.id()) && matched(objects_pub.id()) && matched(clutch.id()); }, 20.0))
       << "the node did not subscribe to /tf; log:\n"
       << readFile(log);
@@ -446,6 +449,16 @@ TEST(Ros2Node, TheEePoseFromTfDrivesThePrediction) {
   // The tool's pose in the base's frame: base_T_tool = (world_T_base)^-1 * world_T_tool.
   const intentguide::Pose world_T_base{base_in_world, base_yaw};
   std::vector<float> probs;
+  // The last marker array, copied out of the loan: (ns, id, type, colour r/g, text, arrow).
+  struct Seen {
+    std::string ns, text;
+    int id, type;
+    float r, g;
+    std::vector<Eigen::Vector3d> points;
+  };
+  std::vector<Seen> markers;
+  int marker_arrays = 0;
+  Eigen::Vector3d ee_sent = Eigen::Vector3d::Zero();
   auto next = Clock::now();
   for (int i = 0; i < 500; ++i) {  // 2.5 s toward object 1 at 8 cm/s, tf at 200 Hz
     const intentguide::Pose world_T_tool{start + 0.08 * (i / 200.0) * dir, toward};
@@ -461,6 +474,18 @@ TEST(Ros2Node, TheEePoseFromTfDrivesThePrediction) {
     std::this_thread::sleep_until(next);
     probs_rd.takeAll(
         [&](const std_msgs_msg_dds__Float32MultiArray_& m) { probs.assign(m.data._buffer, m.data._buffer + m.data._length); });
+    markers_rd.takeAll([&](const visualization_msgs_msg_dds__MarkerArray_& a) {
+      ++marker_arrays;
+      markers.clear();
+      for (std::uint32_t k = 0; k < a.markers._length; ++k) {
+        const auto& mk = a.markers._buffer[k];
+        Seen seen{mk.ns, mk.text, mk.id, mk.type, mk.color.r, mk.color.g, {}};
+        for (std::uint32_t j = 0; j < mk.points._length; ++j)
+          seen.points.emplace_back(mk.points._buffer[j].x, mk.points._buffer[j].y, mk.points._buffer[j].z);
+        markers.push_back(seen);
+      }
+    });
+    ee_sent = start + 0.08 * (i / 200.0) * dir;
   }
   stop(node);
   stopper.pid = -1;
@@ -470,4 +495,24 @@ TEST(Ros2Node, TheEePoseFromTfDrivesThePrediction) {
   EXPECT_GT(probs[goal], 0.5f) << text;
   EXPECT_NE(text.find("EE from tf: tool0 in world (3 frames known)"), std::string::npos) << text;
   EXPECT_EQ(text.find("stale EE pose"), std::string::npos) << "the tf stream kept the EE fresh:\n" << text;
+  // ~/markers at 10 Hz: per object a cube (greener the likelier) and its probability, and the
+  // force arrow from the EE toward the goal.
+  EXPECT_GE(marker_arrays, 10) << "about 25 in 2.5 s";
+  ASSERT_EQ(markers.size(), 2 * objects.size() + 1);
+  int greenest = -1;
+  float green = -1.0F;
+  for (const auto& mk : markers) {
+    if (mk.ns == "objects" && mk.type == 1 && mk.g > green) green = mk.g, greenest = mk.id;
+    if (mk.ns == "probabilities") {
+      EXPECT_EQ(mk.type, 9);
+      EXPECT_EQ(mk.text.rfind(std::to_string(mk.id) + ": ", 0), 0u) << mk.text;
+    }
+  }
+  EXPECT_EQ(greenest, goal);
+  const auto arrow = std::find_if(markers.begin(), markers.end(), [](const Seen& mk) { return mk.ns == "force"; });
+  ASSERT_NE(arrow, markers.end());
+  EXPECT_EQ(arrow->type, 0);
+  ASSERT_EQ(arrow->points.size(), 2u);
+  EXPECT_LT((arrow->points[0] - ee_sent).norm(), 0.03) << "the arrow starts at the EE (world frame, through tf)";
+  EXPECT_GT((arrow->points[1] - arrow->points[0]).normalized().dot((objects[goal] - ee_sent).normalized()), 0.9);
 }
