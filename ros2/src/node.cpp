@@ -259,7 +259,7 @@ void runLive(ig::dds::Participant& part, const ig::ros2node::NodeParams& p, std:
     tf_static.emplace(part, tf2_msgs_msg_dds__TFMessage__desc, "/tf_static", Qos{true, 100, true}, true);
   }
   ig::ros2node::TfTree tree;
-  bool tf_refused[8] = {}, tf_found = false;
+  bool tf_refused[8] = {}, tf_found = false, tf_warned = false;
   const auto takeTf = [&](Reader<TFMessage>& r, bool is_static) {
     r.takeAll([&](const TFMessage& m) {
       for (std::uint32_t i = 0; i < m.transforms._length; ++i) {
@@ -309,6 +309,11 @@ void runLive(ig::dds::Participant& part, const ig::ros2node::NodeParams& p, std:
     if (tf) {
       takeTf(*tf, false);
       takeTf(*tf_static, true);
+      if (!tf_found && !tf_warned && std::chrono::steady_clock::now() - start > std::chrono::seconds(3)) {
+        tf_warned = true;
+        log("WARN", fmt::format("no transform of {} in {} after 3 s (the EE is stale until there is); transforms seen: {}",
+                                p.ee_frame, p.frame_id, tree.describe(12)));
+      }
       if (const auto l = tree.lookup(p.frame_id, p.ee_frame)) {
         if (!std::exchange(tf_found, true))
           log("INFO", fmt::format("EE from tf: {} in {} ({} frames known)", p.ee_frame, p.frame_id, tree.frames()));

@@ -77,6 +77,20 @@ std::optional<TfTree::Lookup> TfTree::lookup(std::string_view target, std::strin
   return out;
 }
 
+std::string TfTree::describe(std::size_t most) const {
+  std::string out;
+  std::size_t shown = 0, edges = 0;
+  for (const Frame& f : frames_) {
+    if (f.parent < 0) continue;
+    ++edges;
+    if (shown == most) continue;
+    if (shown++) out += ", ";
+    out += f.name + " <- " + frames_[static_cast<std::size_t>(f.parent)].name;
+  }
+  if (edges > shown) out += ", ... (" + std::to_string(edges - shown) + " more)";
+  return edges ? out : "none";
+}
+
 const char* toString(TfTree::Set s) noexcept {
   switch (s) {
     case TfTree::Set::Ok: return "ok";

@@ -34,6 +34,8 @@ class TfTree {
   /// Empty when either frame is unknown or they are not connected. No allocation.
   [[nodiscard]] std::optional<Lookup> lookup(std::string_view target, std::string_view source) const;
   [[nodiscard]] std::size_t frames() const noexcept { return frames_.size(); }
+  /// "child <- parent" per known edge, at most `most` of them, for a log line (allocates).
+  [[nodiscard]] std::string describe(std::size_t most) const;
 
  private:
   struct Frame {

@@ -381,6 +381,9 @@ TEST(TfTree, ComposesTheChainAndRefusesWhatTf2WouldNot) {
   EXPECT_NEAR((c->target_T_source.position - Eigen::Vector3d(0.1, 0.1, -0.7)).norm(), 0.0, 1e-12);
   EXPECT_DOUBLE_EQ(c->stamp, 11.0);
   EXPECT_FALSE(tree.lookup("world", "gripper").has_value());
+  EXPECT_EQ(tree.describe(12), "base_link <- world, tool0 <- base_link, camera <- world");
+  EXPECT_EQ(tree.describe(1), "base_link <- world, ... (2 more)");
+  EXPECT_EQ(intentguide::ros2node::TfTree{}.describe(12), "none");
   ASSERT_EQ(tree.set("map", "odom", Pose{}, 1.0, false), Set::Ok);
   EXPECT_FALSE(tree.lookup("world", "odom").has_value()) << "two trees are not connected";
   // The latest transform of an edge wins.
