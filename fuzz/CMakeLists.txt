@@ -1,6 +1,6 @@
 # libFuzzer targets (clang): cmake --preset fuzz && cmake --build --preset fuzz
 # -> build-fuzz/bin/fuzz_<name>; seed corpora in fuzz/corpus/<name>.
-set(fuzz_targets trial_csv model_file keras config ros2_cdr console_message)
+set(fuzz_targets trial_csv model_file keras config ros2_cdr console_message tf_tree)
 if(INTENTGUIDE_WITH_PCL)
   list(APPEND fuzz_targets pcd)
 endif()
@@ -15,6 +15,10 @@ target_link_libraries(fuzz_keras PRIVATE intentguide::keras)
 target_link_libraries(fuzz_config PRIVATE intentguide::session)
 target_link_libraries(fuzz_ros2_cdr PRIVATE intentguide::ros2)
 target_link_libraries(fuzz_console_message PRIVATE intentguide::console)
+# The ROS 2 node's transform tree, compiled in (it needs only core; the node's library needs DDS).
+target_sources(fuzz_tf_tree PRIVATE ${PROJECT_SOURCE_DIR}/ros2/src/tf_tree.cpp)
+target_include_directories(fuzz_tf_tree PRIVATE ${PROJECT_SOURCE_DIR}/ros2/src)
+target_link_libraries(fuzz_tf_tree PRIVATE intentguide::core)
 if(INTENTGUIDE_WITH_PCL)
   target_link_libraries(fuzz_pcd PRIVATE intentguide::perception)
 endif()

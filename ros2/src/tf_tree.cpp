@@ -16,7 +16,8 @@ TfTree::Set TfTree::set(std::string_view parent, std::string_view child, const P
   const auto finite = [](const auto& v) { return v.allFinite(); };
   if (parent.empty() || child.empty() || parent == child) return Set::BadName;
   const Eigen::Vector4d q = parent_T_child.orientation.coeffs();
-  if (!finite(parent_T_child.position) || !finite(q) || !std::isfinite(stamp) || std::abs(q.norm() - 1.0) > 1e-3)
+  if (!finite(parent_T_child.position) || !finite(q) || !std::isfinite(stamp) || std::abs(q.norm() - 1.0) > 1e-3 ||
+      parent_T_child.position.norm() > kMaxTranslation)
     return Set::NotFinite;
   int p = find(parent), c = find(child);
   const std::size_t added = (p < 0 ? 1 : 0) + (c < 0 ? 1 : 0);
@@ -97,7 +98,7 @@ const char* toString(TfTree::Set s) noexcept {
     case TfTree::Set::Full: return "too many frames";
     case TfTree::Set::Loop: return "the transform would close a loop";
     case TfTree::Set::BadName: return "empty frame name, or a frame its own parent";
-    case TfTree::Set::NotFinite: return "not a finite transform with a unit quaternion";
+    case TfTree::Set::NotFinite: return "not a finite transform (at most 1e6 m) with a unit quaternion";
     case TfTree::Set::NewParent: return "the child frame already has another parent";
   }
   return "?";

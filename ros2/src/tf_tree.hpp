@@ -18,6 +18,8 @@ class TfTree {
   /// At most this many frames: a stream of new names (a hostile or broken publisher) is refused
   /// past it instead of growing the tree.
   static constexpr std::size_t kMaxFrames = 256;
+  /// m: a longer translation is refused (so that a chain of kMaxFrames edges stays finite).
+  static constexpr double kMaxTranslation = 1e6;
   enum class Set { Ok, Full, Loop, BadName, NotFinite, NewParent };
   TfTree() { frames_.reserve(kMaxFrames); }
 

@@ -395,6 +395,7 @@ TEST(TfTree, ComposesTheChainAndRefusesWhatTf2WouldNot) {
   EXPECT_EQ(tree.set("x", "x", Pose{}, 1.0, false), Set::BadName);
   EXPECT_EQ(tree.set("world", "x", {{std::nan(""), 0, 0}, Eigen::Quaterniond::Identity()}, 1.0, false), Set::NotFinite);
   EXPECT_EQ(tree.set("world", "x", {{0, 0, 0}, Eigen::Quaterniond(2, 0, 0, 0)}, 1.0, false), Set::NotFinite);
+  EXPECT_EQ(tree.set("world", "x", {{2e6, 0, 0}, Eigen::Quaterniond::Identity()}, 1.0, false), Set::NotFinite);
   std::size_t refused = 0;
   for (int i = 0; i < 1000; ++i) refused += tree.set("world", "flood_" + std::to_string(i), Pose{}, 1.0, false) == Set::Full;
   EXPECT_EQ(tree.frames(), intentguide::ros2node::TfTree::kMaxFrames);
