@@ -1,6 +1,6 @@
 # libFuzzer targets (clang): cmake --preset fuzz && cmake --build --preset fuzz
 # -> build-fuzz/bin/fuzz_<name>; seed corpora in fuzz/corpus/<name>.
-set(fuzz_targets trial_csv model_file keras config ros2_cdr console_message tf_tree)
+set(fuzz_targets trial_csv model_file keras config ros2_cdr console_message tf_tree ros2_params)
 if(INTENTGUIDE_WITH_PCL)
   list(APPEND fuzz_targets pcd)
 endif()
@@ -19,6 +19,10 @@ target_link_libraries(fuzz_console_message PRIVATE intentguide::console)
 target_sources(fuzz_tf_tree PRIVATE ${PROJECT_SOURCE_DIR}/ros2/src/tf_tree.cpp)
 target_include_directories(fuzz_tf_tree PRIVATE ${PROJECT_SOURCE_DIR}/ros2/src)
 target_link_libraries(fuzz_tf_tree PRIVATE intentguide::core)
+# The ROS 2 node's parameter parser, compiled in the same way (it needs the session library).
+target_sources(fuzz_ros2_params PRIVATE ${PROJECT_SOURCE_DIR}/ros2/src/params.cpp)
+target_include_directories(fuzz_ros2_params PRIVATE ${PROJECT_SOURCE_DIR}/ros2/src)
+target_link_libraries(fuzz_ros2_params PRIVATE intentguide::session yaml-cpp fmt::fmt)
 if(INTENTGUIDE_WITH_PCL)
   target_link_libraries(fuzz_pcd PRIVATE intentguide::perception)
 endif()

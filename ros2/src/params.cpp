@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "intentguide/core/error.hpp"
+#include "intentguide/core/file_io.hpp"
 #include "intentguide/session/parameters.hpp"
 
 namespace intentguide::ros2node {
@@ -39,11 +40,10 @@ void flatten(const YAML::Node& n, const std::string& prefix, const std::string& 
 }
 
 void readParamsFile(const std::string& file, std::vector<Value>& out) {
+  const std::string text = readWholeFile(file, kMaxConfigBytes);
   YAML::Node root;
   try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    throw InputError(file, 0, "", "cannot read the parameter file");
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(file, static_cast<std::size_t>(e.mark.line + 1), "", e.msg);
   }
@@ -158,7 +158,7 @@ bool parseNodeArgs(const std::vector<std::string>& args, NodeParams& out) {
   if (out.ee_source != "topic" && out.ee_source != "joints" && out.ee_source != "tf")
     throw InputError("parameters", 0, "ee_source", fmt::format("must be topic, joints or tf, found '{}'", out.ee_source),
                      "parameter");
-  if (out.ee_frame.empty() || out.ee_frame == out.frame_id)
+  if (out.ee_source == "tf" && (out.ee_frame.empty() || out.ee_frame == out.frame_id))
     throw InputError("parameters", 0, "ee_frame", "must name a frame other than frame_id", "parameter");
   if (out.robot_output != "joint_velocity" && out.robot_output != "twist" && out.robot_output != "both")
     throw InputError("parameters", 0, "robot_output",

@@ -1,11 +1,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "intentguide/core/error.hpp"
+#include "intentguide/core/file_io.hpp"
 #include "intentguide/core/trial.hpp"
 
 using namespace intentguide;
@@ -153,6 +156,32 @@ TEST(TrialCsv, UnreadableFileIsNamed) {
     EXPECT_THAT(e.what(), HasSubstr("/nonexistent/dir/trial.csv"));
     EXPECT_EQ(e.line(), 0u);
   }
+}
+
+// A path that is not a regular file would be read forever (/dev/zero, a pipe nobody writes)
+// and one too large would be read whole: both are refused before a byte is read.
+TEST(FileIo, DevicesPipesAndOversizedFilesAreRefusedByName) {
+  auto message = [](const std::string& path, std::size_t max_bytes) {
+    try {
+      (void)readWholeFile(path, max_bytes);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("read");
+  };
+  EXPECT_THAT(message("/dev/zero", kMaxFileBytes), AllOf(HasSubstr("/dev/zero"), HasSubstr("not a regular file")));
+  const auto dir = std::filesystem::temp_directory_path() / ("intentguide_file_io_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string fifo = (dir / "pipe").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_THAT(message(fifo, kMaxFileBytes), HasSubstr("not a regular file"));
+  EXPECT_THAT(message(dir.string(), kMaxFileBytes), HasSubstr("is a directory"));
+  const std::string big = (dir / "big.csv").string();
+  std::ofstream(big) << std::string(2048, 'x');
+  EXPECT_THAT(message(big, 1024), AllOf(HasSubstr(big), HasSubstr("more than")));
+  EXPECT_EQ(readWholeFile(big, 2048), std::string(2048, 'x'));
+  EXPECT_THAT(message((dir / "none.csv").string(), kMaxFileBytes), HasSubstr("no such file"));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(TrialCsv, RoundTripIsExactAtWrittenPrecisionAndByteStable) {

@@ -25,8 +25,10 @@
 #include "../support/child_process.hpp"
 #include "dds.hpp"
 #include "geometry_msgs.h"
+#include "intentguide/core/error.hpp"
 #include "intentguide/ros2/cdr.hpp"
 #include "intentguide/ros2/messages.hpp"
+#include "params.hpp"
 #include "sensor_msgs.h"
 #include "std_msgs.h"
 #include "tf2_msgs.h"
@@ -332,6 +334,38 @@ TEST(Ros2Node, BadParametersAreRefusedByName) {
   EXPECT_EQ(WEXITSTATUS(status), 2);
   text = readFile(log);
   EXPECT_NE(text.find("parameter 'ee_source': must be topic, joints or tf, found 'camera'"), std::string::npos) << text;
+}
+
+// The parser alone: what is refused names the parameter (and the file and line where there is
+// one); a device as the parameter file is refused before it is read (it would never end).
+TEST(Ros2Params, RefusalsNameTheParameterAndDevicesAreNotRead) {
+  namespace p2 = intentguide::ros2node;
+  auto refusal = [](const std::vector<std::string>& args) {
+    p2::NodeParams out;
+    try {
+      (void)p2::parseNodeArgs(args, out);
+    } catch (const intentguide::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  // ee_frame only matters, and is only checked, where the EE comes from tf.
+  EXPECT_EQ(refusal({"-p", "ee_frame:=world"}), "accepted");
+  EXPECT_NE(refusal({"-p", "ee_source:=tf", "-p", "ee_frame:=world"}).find("'ee_frame': must name a frame other than frame_id"),
+            std::string::npos);
+  EXPECT_NE(refusal({"--params-file", "/dev/zero"}).find("/dev/zero: is not a regular file"), std::string::npos)
+      << refusal({"--params-file", "/dev/zero"});
+  fs::create_directories(kTmp);
+  const fs::path bad = kTmp / "bad_yaml.yaml";
+  std::ofstream(bad) << "intentguide:\n  ros__parameters:\n    sim: [true\n";
+  EXPECT_NE(refusal({"--params-file", bad.string()}).find(bad.string() + ":"), std::string::npos);
+  EXPECT_NE(refusal({"-p", "marker_rate_hz:=fast"}).find("'marker_rate_hz': expected Hz"), std::string::npos)
+      << refusal({"-p", "marker_rate_hz:=fast"});
+  p2::NodeParams out;
+  ASSERT_TRUE(p2::parseNodeArgs({"--ros-args", "-p", "ee_source:=tf", "-p", "shaping/max_force_n:=3.5"}, out));
+  EXPECT_EQ(out.ee_source, "tf");
+  EXPECT_EQ(out.ee_frame, "tool0");
+  EXPECT_DOUBLE_EQ(out.session.runtime.control.shaping.max_force, 3.5);
 }
 
 TEST(Ros2Node, TheShippedParameterFileRuns) {

@@ -1,21 +1,34 @@
 #include "intentguide/core/file_io.hpp"
 
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "intentguide/core/error.hpp"
 
 namespace intentguide {
 
-std::string readWholeFile(const std::string& path) {
+std::string readWholeFile(const std::string& path, std::size_t max_bytes) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path, 0, "", "is a directory, expected a file");
+  const auto status = fs::status(path, ec);
+  if (!fs::exists(status)) throw InputError(path, 0, "", "cannot open: no such file");
+  if (fs::is_directory(status)) throw InputError(path, 0, "", "is a directory, expected a file");
+  if (!fs::is_regular_file(status)) throw InputError(path, 0, "", "is not a regular file (a device or a pipe?), expected a file");
+  const auto size = fs::file_size(path, ec);
+  if (ec) throw InputError(path, 0, "", "cannot read the file's size: " + ec.message());
+  if (size > max_bytes)
+    throw InputError(path, 0, "",
+                     fmt::format("is {:.1f} MiB, more than the {:.0f} MiB this reader accepts",
+                                 static_cast<double>(size) / (1 << 20), static_cast<double>(max_bytes) / (1 << 20)));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", "cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(size));
+  if (in.gcount() != static_cast<std::streamsize>(size))
+    throw InputError(path, 0, "", "read failed (the file shrank while read?)");
+  return bytes;
 }
 
 void writeFileAtomically(const std::string& path, const std::string& bytes, bool overwrite) {

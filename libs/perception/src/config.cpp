@@ -106,7 +106,9 @@ PerceptionConfig parsePerceptionConfig(const std::string& yaml, const std::strin
   return c;
 }
 
-PerceptionConfig loadPerceptionConfig(const std::string& path) { return parsePerceptionConfig(readWholeFile(path), path); }
+PerceptionConfig loadPerceptionConfig(const std::string& path) {
+  return parsePerceptionConfig(readWholeFile(path, kMaxConfigBytes), path);
+}
 
 std::string formatPerceptionConfig(const PerceptionConfig& c) {
   const auto& t = c.tabletop;

@@ -385,7 +385,9 @@ SessionConfig parseSessionConfig(const std::string& yaml, const std::string& sou
   return c;
 }
 
-SessionConfig loadSessionConfig(const std::string& path) { return parseSessionConfig(readWholeFile(path), path); }
+SessionConfig loadSessionConfig(const std::string& path) {
+  return parseSessionConfig(readWholeFile(path, kMaxConfigBytes), path);
+}
 
 void setParameter(SessionConfig& config, const std::string& key, const std::string& yaml_value, const std::string& source) {
   const YamlReader r{source};
