@@ -52,7 +52,7 @@ void readParamsFile(const std::string& file, std::vector<Value>& out) {
     for (const auto& kv : root) {
       const std::string node = kv.first.Scalar();
       if (node != "intentguide" && node != "/intentguide" && node != "/**") continue;
-      const YAML::Node params = kv.second["ros__parameters"];
+      const YAML::Node params = kv.second.IsMap() ? kv.second["ros__parameters"] : YAML::Node();
       if (!params || !params.IsMap())
         throw InputError(file, static_cast<std::size_t>(kv.second.Mark().line + 1), node, "expected a ros__parameters: map",
                          "key");

@@ -359,6 +359,12 @@ TEST(Ros2Params, RefusalsNameTheParameterAndDevicesAreNotRead) {
   const fs::path bad = kTmp / "bad_yaml.yaml";
   std::ofstream(bad) << "intentguide:\n  ros__parameters:\n    sim: [true\n";
   EXPECT_NE(refusal({"--params-file", bad.string()}).find(bad.string() + ":"), std::string::npos);
+  // Found by fuzz_ros2_params: a scalar where the node's map belongs threw past the parser.
+  const fs::path scalar = kTmp / "scalar_node.yaml";
+  std::ofstream(scalar) << "/**:\n  ros__parameters\n";
+  EXPECT_NE(refusal({"--params-file", scalar.string()}).find(scalar.string() + ":2: key '/**': expected a ros__parameters: map"),
+            std::string::npos)
+      << refusal({"--params-file", scalar.string()});
   EXPECT_NE(refusal({"-p", "marker_rate_hz:=fast"}).find("'marker_rate_hz': expected Hz"), std::string::npos)
       << refusal({"-p", "marker_rate_hz:=fast"});
   p2::NodeParams out;
