@@ -42,6 +42,8 @@ intent:
     decel_tau_s: 0.1                     # causal low-pass of the deceleration
     stop_min_speed_m_per_s: 0.02         # no stopping point below this speed
     stop_min_decel_m_per_s2: 0.05        # nor below this deceleration
+    stop_velocity_tau_s: 0.1             # causal low-pass of the velocity the stopping point reads (sensor noise differentiated)
+    stop_coherent: true                  # the stopping point's weight times the steps' coherence (none in sensor noise)
   fusion_lstm:
     weight: 0.5                          # exponent of the LSTM in fusion-lstm's product
     tau_s: 0.3                           # causal low-pass of the LSTM's log-probabilities

@@ -225,6 +225,36 @@ TEST(Fusion, IncoherentStepsOfANoisyTrackerFlipTheGoalLess) {
   EXPECT_GT(shipped.tpr_pooled, weighted.tpr_pooled - 0.02);
 }
 
+// Slow teleoperation on a slow, noisy tracker (9.4 Hz, 3 mm, position only: a joystick and a
+// camera). The stopping point reads a derivative: from the position_tau velocity and at full
+// weight whatever the steps' coherence, the tracker's noise makes decelerations that move the
+// goal; from a slower velocity and weighted by the coherence, far fewer, at no cost in TPR.
+TEST(Fusion, TheStoppingPointIsNotReadFromSensorNoise) {
+  sim::FamilyTrialOptions o;
+  o.family = sim::Family::Teleop;
+  o.change_of_mind_probability = 0.0;
+  o.moving_probability = 0.0;
+  o.random_sensors = false;
+  o.sensors.rate_hz = 9.4;
+  o.sensors.position_noise_m = 0.003;
+  o.sensors.position_only = true;
+  const auto suite = sim::generateFamilySuite(o, 16, 77);
+  EvaluationConfig e;
+  e.window = 10;
+  const auto score = [&](const FusionConfig& c) {
+    auto fusion = makeFusion(c);
+    return evaluateMethod(*fusion, suite, e);
+  };
+  FusionConfig before;
+  before.stop_velocity_tau = before.position_tau;
+  before.stop_coherent = false;
+  const auto old_way = score(before), shipped = score(FusionConfig{});
+  std::printf("9.4 Hz, 3 mm: switches per trial %.2f -> %.2f, TPR %.3f -> %.3f\n", old_way.switches_per_trial,
+              shipped.switches_per_trial, old_way.tpr_pooled, shipped.tpr_pooled);
+  EXPECT_LT(shipped.switches_per_trial, 0.8 * old_way.switches_per_trial);
+  EXPECT_GT(shipped.tpr_pooled, old_way.tpr_pooled - 0.01);
+}
+
 // position_tau_s may be 0 (no low-pass); two samples on the same timestamp then must not
 // divide 0 by 0 and poison the belief.
 TEST(Fusion, NoLowPassAndARepeatedTimestampStayFinite) {
@@ -581,15 +611,22 @@ TEST(Fusion, WhereTheHandWouldStopTellsApartObjectsAlongTheLine) {
     }
     return t;
   };
-  FusionConfig on, off;
+  FusionConfig on, off, fast;
   on.w_stop = 3.0;
   off.w_stop = 0.0;
-  auto with = makeFusion(on), without = makeFusion(off);
-  for (double until : {0.7, 0.8}) {
-    const auto p = finalProbabilities(*with, reach(until)), q = finalProbabilities(*without, reach(until));
-    std::printf("%.0f %% of the stroke: P(near) %.3f with the stopping point, %.3f without\n", 100 * until, p[0], q[0]);
-    EXPECT_GT(p[0], 0.9) << until;
-    EXPECT_GT(p[0], q[0] + 0.05) << until;
+  fast.stop_velocity_tau = fast.position_tau;  // the velocity of the evidence: the cue from 70 % of the stroke
+  auto with = makeFusion(on), without = makeFusion(off), with_fast = makeFusion(fast);
+  for (double until : {0.7, 0.75, 0.8}) {
+    const auto p = finalProbabilities(*with, reach(until)), q = finalProbabilities(*without, reach(until)),
+               f = finalProbabilities(*with_fast, reach(until));
+    std::printf("%.0f %% of the stroke: P(near) %.3f with the stopping point (%.3f from the faster velocity), %.3f without\n",
+                100 * until, p[0], f[0], q[0]);
+    EXPECT_GT(f[0], 0.9) << until;
+    EXPECT_GT(f[0], q[0] + 0.05) << until;
+    if (until >= 0.75) {  // the shipped 0.1 s velocity low-pass reads the deceleration a little later
+      EXPECT_GT(p[0], 0.9) << until;
+      EXPECT_GT(p[0], q[0] + 0.05) << until;
+    }
   }
   // Passing the near object at speed to stop short of the far one: no stopping point near it.
   Trial past;

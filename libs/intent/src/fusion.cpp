@@ -236,7 +236,7 @@ class Fusion final : public Predictor {
   }
   // The point where the hand would stop at its present deceleration, and the weight of its cue.
   void stopPoint(const Eigen::Vector3d& before, double dt) noexcept {
-    velocity_ = lowPass(velocity_, (filtered_ - before) / dt, c_.position_tau, dt);
+    velocity_ = lowPass(velocity_, (filtered_ - before) / dt, c_.stop_velocity_tau, dt);
     const double speed = velocity_.norm();
     if (moving_) decel_ = lowPass(decel_, (speed_ - speed) / dt, c_.decel_tau, dt);
     speed_ = speed;
@@ -249,7 +249,8 @@ class Fusion final : public Predictor {
       const Eigen::Vector3d e = filtered_ + velocity_ / speed * left;
       stop_ = stop_weight_ > 0 ? lowPass(stop_, e, c_.stop_tau, dt) : e;
     }
-    stop_weight_ = lowPass(stop_weight_, stopping ? c_.w_stop : 0.0, c_.stop_tau, dt);
+    const double coherent = c_.stop_coherent && c_.coherence_gain > 0 ? std::clamp(coherence_, 0.0, 1.0) : 1.0;
+    stop_weight_ = lowPass(stop_weight_, stopping ? c_.w_stop * coherent : 0.0, c_.stop_tau, dt);
   }
   // The step: `step`, or with min_step > 0 from min_step (coherent motion) up to step (steps
   // that go back and forth: sensor noise).

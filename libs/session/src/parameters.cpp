@@ -169,6 +169,12 @@ std::vector<Parameter> makeTable() {
                      fusion(&intent::FusionConfig::stop_min_speed)));
   t.push_back(number("intent.fusion.stop_min_decel_m_per_s2", "m/s^2", 0.0, 100.0, "nor below this deceleration",
                      fusion(&intent::FusionConfig::stop_min_decel)));
+  t.push_back(number("intent.fusion.stop_velocity_tau_s", "s", 0.0, 5.0,
+                     "causal low-pass of the velocity the stopping point reads (sensor noise differentiated)",
+                     fusion(&intent::FusionConfig::stop_velocity_tau)));
+  t.push_back(boolean("intent.fusion.stop_coherent",
+                      "the stopping point's weight times the steps' coherence (none in sensor noise)",
+                      [](C& c) -> bool& { return c.runtime.intent.fusion.stop_coherent; }));
   t.push_back(number("intent.fusion_lstm.weight", "", 0.0, 10.0, "exponent of the LSTM in fusion-lstm's product",
                      [](C& c) -> double& { return c.runtime.intent.fusion_lstm.weight; }));
   t.push_back(number("intent.fusion_lstm.tau_s", "s", 0.0, 5.0, "causal low-pass of the LSTM's log-probabilities",

@@ -199,6 +199,15 @@ struct FusionConfig {
   double decel_tau{0.1};        ///< s, causal low-pass of the speed's rate of change
   double stop_min_speed{0.02};  ///< m/s: slower, no stopping point
   double stop_min_decel{0.05};  ///< m/s²: decelerating less, no stopping point
+  /// s: causal low-pass of the velocity the stopping point reads (its speed, deceleration and
+  /// direction), slower than position_tau: differentiated, 1–3 mm of sensor noise at 10–30 Hz
+  /// reads as decelerations that move the stopping point every sample.
+  double stop_velocity_tau{0.1};
+  /// The stopping point's weight is w_stop·clamp(c, 0, 1), c the steps' coherence (with
+  /// coherence_gain > 0), as the progress evidence is weighted: a hand standing or creeping in
+  /// sensor noise has no stopping point. On a 9.4 Hz tracker with 3 mm of noise (slow
+  /// teleoperation) this and stop_velocity_tau took goal switches per trial from 4.6 to 3.1.
+  bool stop_coherent{true};
 };
 
 /// A temporal filter on top of any scorer (an HMM whose observation likelihood is the
