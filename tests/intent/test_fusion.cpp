@@ -74,6 +74,17 @@ class Fixed final : public Predictor {
 };
 
 // The hand at rest before the first three objects.
+// A family's trials without changes of mind or moving objects, under fixed sensor conditions
+// (set o.sensors), so a test compares configurations on one kind of noise.
+sim::FamilyTrialOptions fixedSensorTrials(sim::Family family) {
+  sim::FamilyTrialOptions o;
+  o.family = family;
+  o.change_of_mind_probability = 0.0;
+  o.moving_probability = 0.0;
+  o.random_sensors = false;
+  return o;
+}
+
 Sample threeObjects() {
   Sample s;
   s.ee = Eigen::Vector3d(0.2, 0, 0.3);
@@ -165,11 +176,8 @@ TEST(Fusion, ASlowerStepTriggerKeepsTheBeliefThroughNoiseAtALowRate) {
 // low-passed (the defaults object_tau, axis_tau) the goal flips far less than reading each
 // raw sample.
 TEST(Fusion, NoisySensorsFlipTheGoalLessWithTheLowPasses) {
-  sim::FamilyTrialOptions o;
-  o.family = sim::Family::Teleop;
-  o.change_of_mind_probability = 0.0;
+  sim::FamilyTrialOptions o = fixedSensorTrials(sim::Family::Teleop);
   o.moving_probability = 1.0;
-  o.random_sensors = false;
   o.sensors.position_noise_m = 0.001;
   o.sensors.orientation_noise_rad = 0.05;
   o.sensors.object_noise_m = 0.0025;
@@ -193,12 +201,8 @@ TEST(Fusion, NoisySensorsFlipTheGoalLessWithTheLowPasses) {
 // consecutive steps (and the hazard counting a slower low-pass's path) the goal flips far less,
 // at no cost in accuracy.
 TEST(Fusion, IncoherentStepsOfANoisyTrackerFlipTheGoalLess) {
-  sim::FamilyTrialOptions o;
-  o.family = sim::Family::MinJerk;
+  sim::FamilyTrialOptions o = fixedSensorTrials(sim::Family::MinJerk);
   o.min_objects = o.max_objects = 6;
-  o.change_of_mind_probability = 0.0;
-  o.moving_probability = 0.0;
-  o.random_sensors = false;
   o.sensors.rate_hz = 30.0;
   o.sensors.position_noise_m = 0.01;
   o.sensors.position_only = true;
@@ -230,11 +234,7 @@ TEST(Fusion, IncoherentStepsOfANoisyTrackerFlipTheGoalLess) {
 // weight whatever the steps' coherence, the tracker's noise makes decelerations that move the
 // goal; from a slower velocity and weighted by the coherence, far fewer, at no cost in TPR.
 TEST(Fusion, TheStoppingPointIsNotReadFromSensorNoise) {
-  sim::FamilyTrialOptions o;
-  o.family = sim::Family::Teleop;
-  o.change_of_mind_probability = 0.0;
-  o.moving_probability = 0.0;
-  o.random_sensors = false;
+  sim::FamilyTrialOptions o = fixedSensorTrials(sim::Family::Teleop);
   o.sensors.rate_hz = 9.4;
   o.sensors.position_noise_m = 0.003;
   o.sensors.position_only = true;
