@@ -206,7 +206,8 @@ struct FusionConfig {
   /// The stopping point's weight is w_stop·clamp(c, 0, 1), c the steps' coherence (with
   /// coherence_gain > 0), as the progress evidence is weighted: a hand standing or creeping in
   /// sensor noise has no stopping point. On a 9.4 Hz tracker with 3 mm of noise (slow
-  /// teleoperation) this and stop_velocity_tau took goal switches per trial from 4.6 to 3.1.
+  /// teleoperation, 4 objects) this and stop_velocity_tau took goal switches per trial from 3.87
+  /// to 2.83 at the same TPR.
   bool stop_coherent{true};
 };
 
