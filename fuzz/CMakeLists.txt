@@ -12,7 +12,7 @@ endforeach()
 target_link_libraries(fuzz_trial_csv PRIVATE intentguide::core)
 target_link_libraries(fuzz_model_file PRIVATE intentguide::intent)
 target_link_libraries(fuzz_keras PRIVATE intentguide::keras)
-target_link_libraries(fuzz_config PRIVATE intentguide::session)
+target_link_libraries(fuzz_config PRIVATE intentguide::session intentguide::perception_core)
 target_link_libraries(fuzz_ros2_cdr PRIVATE intentguide::ros2)
 target_link_libraries(fuzz_console_message PRIVATE intentguide::console)
 # The ROS 2 node's transform tree, compiled in (it needs only core; the node's library needs DDS).
