@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -37,5 +38,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)intentguide::ros2node::parseNodeArgs(args, params);
   } catch (const intentguide::InputError&) {
   }
+  std::remove(file.c_str());
   return 0;
 }
