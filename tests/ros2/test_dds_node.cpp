@@ -537,8 +537,11 @@ TEST(Ros2Node, TheEePoseFromTfDrivesThePredictionAndTheMarkers) {
   ASSERT_EQ(probs.size(), objects.size()) << text;
   EXPECT_EQ(std::max_element(probs.begin(), probs.end()) - probs.begin(), goal) << text;
   EXPECT_GT(probs[goal], 0.5f) << text;
-  EXPECT_NE(text.find("EE from tf: tool0 in world (3 frames known)"), std::string::npos) << text;
-  EXPECT_EQ(text.find("stale EE pose"), std::string::npos) << "the tf stream kept the EE fresh:\n" << text;
+  const auto resolved = text.find("EE from tf: tool0 in world (3 frames known)");
+  ASSERT_NE(resolved, std::string::npos) << text;
+  // Before the first transform arrives the node may say the EE is stale (it comes up before the
+  // peer's writers match); once tf has resolved the EE, the stream must keep it fresh.
+  EXPECT_EQ(text.find("stale EE pose", resolved), std::string::npos) << "the tf stream kept the EE fresh:\n" << text;
   // ~/markers at 10 Hz: per object a cube (greener the likelier) and its probability, and the
   // force arrow from the EE toward the goal.
   EXPECT_GE(marker_arrays, 10) << "about 25 in 2.5 s";
