@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <stdexcept>
 
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/file_io.hpp"
@@ -167,7 +168,11 @@ bool parseNodeArgs(const std::vector<std::string>& args, NodeParams& out) {
   if (!(out.duration >= 0.0)) throw InputError("parameters", 0, "duration", "must be >= 0 s", "parameter");
   if (!(out.marker_rate >= 0.0 && out.marker_rate <= 1000.0))
     throw InputError("parameters", 0, "marker_rate_hz", "must be in [0, 1000] Hz", "parameter");
-  session::checkSessionConfig(out.session);
+  try {
+    session::checkSessionConfig(out.session);
+  } catch (const std::invalid_argument& e) {  // a cross-check of several parameters ("robot_rate: ... guidance_rate")
+    throw InputError("parameters", 0, "", e.what(), "parameter");
+  }
   return true;
 }
 

@@ -365,6 +365,11 @@ TEST(Ros2Params, RefusalsNameTheParameterAndDevicesAreNotRead) {
   EXPECT_NE(refusal({"--params-file", scalar.string()}).find(scalar.string() + ":2: key '/**': expected a ros__parameters: map"),
             std::string::npos)
       << refusal({"--params-file", scalar.string()});
+  // Found by fuzz_ros2_params (CI): a robot rate above the guidance rate, a cross-check of two
+  // parameters, escaped as std::invalid_argument.
+  EXPECT_NE(refusal({"-p", "robot/rate_hz:=5000"}).find("robot_rate: 5000 Hz must be in (0, guidance_rate = 1000 Hz]"),
+            std::string::npos)
+      << refusal({"-p", "robot/rate_hz:=5000"});
   EXPECT_NE(refusal({"-p", "marker_rate_hz:=fast"}).find("'marker_rate_hz': expected Hz"), std::string::npos)
       << refusal({"-p", "marker_rate_hz:=fast"});
   p2::NodeParams out;
