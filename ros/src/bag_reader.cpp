@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <fstream>
 #include <map>
 
 #include "intentguide/core/error.hpp"
@@ -15,7 +16,8 @@ namespace intentguide::rosbridge {
 namespace {
 
 constexpr std::uint8_t kMessageData = 0x02, kChunk = 0x05, kConnection = 0x07;
-constexpr std::size_t kMaxChunk = std::size_t{1} << 31;
+constexpr std::size_t kMaxChunk = (std::size_t{1} << 31) - 1;  // 2 GiB
+constexpr std::size_t kMaxHeader = std::size_t{1} << 24;       // 16 MiB: a header holds a few short fields
 
 struct Cursor {
   const std::string& path;
@@ -65,6 +67,33 @@ std::uint32_t fieldU32(const Cursor& c, const Fields& f, const char* name) {
   std::uint32_t v;
   std::memcpy(&v, it->second.data(), 4);
   return v;
+}
+
+// bz2 decompression into memory that grows with what the stream yields (doubling from 64 KiB),
+// so that a chunk's stated size alone allocates nothing; true when it yields exactly `size`.
+bool bunzip(const std::uint8_t* in, std::uint32_t in_len, std::size_t size, std::vector<std::uint8_t>& out) {
+  bz_stream s{};
+  if (BZ2_bzDecompressInit(&s, 0, 0) != BZ_OK) return false;
+  s.next_in = const_cast<char*>(reinterpret_cast<const char*>(in));
+  s.avail_in = in_len;
+  std::size_t produced = 0;
+  const std::size_t room = std::max<std::size_t>(size, 1);  // one byte more shows a stream longer than stated
+  int rc = BZ_OK;
+  while (rc == BZ_OK) {
+    if (produced == out.size()) {
+      if (out.size() >= room + 1) break;
+      out.resize(std::min(room + 1, std::max<std::size_t>(2 * out.size(), std::size_t{1} << 16)));
+    }
+    s.next_out = reinterpret_cast<char*>(out.data() + produced);
+    s.avail_out = static_cast<unsigned>(out.size() - produced);
+    rc = BZ2_bzDecompress(&s);
+    const std::size_t now = out.size() - s.avail_out;
+    if (rc == BZ_OK && now == produced && s.avail_in == 0) rc = BZ_UNEXPECTED_EOF;  // cut short
+    produced = now;
+  }
+  BZ2_bzDecompressEnd(&s);
+  out.resize(produced);
+  return rc == BZ_STREAM_END && produced == size;
 }
 
 struct Connection {
@@ -117,13 +146,12 @@ struct Walker {
         if (method == "none") {
           raw.assign(data, data + data_len);
         } else if (method == "bz2") {
-          raw.resize(size);
-          unsigned dest = size;
-          if (BZ2_bzBuffToBuffDecompress(reinterpret_cast<char*>(raw.data()), &dest,
-                                         const_cast<char*>(reinterpret_cast<const char*>(data)), data_len, 0, 0) != BZ_OK ||
-              dest != size)
-            c.fail("bz2 chunk does not decompress to its stated size");
+          if (!bunzip(data, data_len, size, raw)) c.fail("bz2 chunk does not decompress to its stated size");
         } else if (method == "lz4") {
+          // An LZ4 byte yields at most 255 (a match's length continues in 255s): a stated size
+          // beyond that is a lie, refused before it is allocated.
+          if (size > 256 * std::size_t{data_len} + 64)
+            c.fail(fmt::format("lz4 chunk of {} bytes cannot hold the {} it states", data_len, size));
           raw.resize(size);
           unsigned dest = size;
           if (roslz4_buffToBuffDecompress(const_cast<char*>(reinterpret_cast<const char*>(data)), data_len,
@@ -144,13 +172,55 @@ struct Walker {
 }  // namespace
 
 std::vector<BagMessage> readBag(const std::string& path, const std::vector<std::string>& topics) {
-  const std::string bytes = readWholeFile(path);
+  // Streamed record by record (bags of camera images run to many GiB): the memory is that of
+  // one record and the messages kept, and records of no use (index data, chunk info) are
+  // skipped unread.
+  const std::size_t size = regularFileSize(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open file");
   const std::string magic = "#ROSBAG V2.0\n";
-  if (bytes.compare(0, magic.size(), magic) != 0)
-    throw InputError(path, 0, "", "not a ROS bag 2.0 (the file does not start with '#ROSBAG V2.0')");
-  const auto* b = reinterpret_cast<const std::uint8_t*>(bytes.data());
+  std::string head(magic.size(), '\0');
+  in.read(head.data(), static_cast<std::streamsize>(magic.size()));
+  if (head != magic) throw InputError(path, 0, "", "not a ROS bag 2.0 (the file does not start with '#ROSBAG V2.0')");
   Walker w{path, topics, {}, {}, 0};
-  w.records(Cursor{path, b, b + magic.size(), b + bytes.size(), 0}, true);
+  std::vector<std::uint8_t> rec;
+  std::size_t at = magic.size();
+  while (at < size) {
+    const auto fail = [&](const std::string& msg) {
+      throw InputError(path, 0, "", fmt::format("byte {}: {} (not a ROS bag 2.0, or truncated)", at, msg));
+    };
+    const auto read = [&](std::size_t offset, std::size_t n) {  // the record's bytes [offset, offset + n)
+      rec.resize(offset + n);
+      in.read(reinterpret_cast<char*>(rec.data() + offset), static_cast<std::streamsize>(n));
+      if (static_cast<std::size_t>(in.gcount()) != n) fail("read failed (the file shrank while read?)");
+    };
+    const auto length = [&](std::size_t offset) {  // a 4-byte length at rec[offset], checked against the file
+      if (size - at - offset < 4) fail("record cut short");
+      read(offset, 4);
+      std::uint32_t n;
+      std::memcpy(&n, rec.data() + offset, 4);
+      if (n > size - at - offset - 4) fail(fmt::format("record of {} bytes runs past the end", n));
+      return std::size_t{n};
+    };
+    rec.clear();
+    const std::size_t header_len = length(0);
+    if (header_len > kMaxHeader) fail(fmt::format("record header of {} bytes (at most {})", header_len, kMaxHeader));
+    read(4, header_len);
+    const std::size_t data_len = length(4 + header_len);
+    Cursor c{path, rec.data(), rec.data() + 4, rec.data() + 4 + header_len, at};
+    const Fields h = parseHeader(c, static_cast<std::uint32_t>(header_len));
+    auto op = h.find("op");
+    if (op == h.end() || op->second.size() != 1) c.fail("record without an 'op' field");
+    const auto code = static_cast<std::uint8_t>(op->second[0]);
+    if (code == kConnection || code == kMessageData || code == kChunk) {
+      if (data_len > kMaxChunk) fail("record larger than 2 GiB");
+      read(8 + header_len, data_len);
+      w.records(Cursor{path, rec.data(), rec.data(), rec.data() + rec.size(), at}, true);
+    } else {
+      in.seekg(static_cast<std::streamoff>(data_len), std::ios::cur);
+    }
+    at += 8 + header_len + data_len;
+  }
   std::stable_sort(w.out.begin(), w.out.end(), [](const BagMessage& x, const BagMessage& y) { return x.time < y.time; });
   return std::move(w.out);
 }

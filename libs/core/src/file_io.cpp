@@ -9,7 +9,7 @@
 
 namespace intentguide {
 
-std::string readWholeFile(const std::string& path, std::size_t max_bytes) {
+std::size_t regularFileSize(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const auto status = fs::status(path, ec);
@@ -18,6 +18,11 @@ std::string readWholeFile(const std::string& path, std::size_t max_bytes) {
   if (!fs::is_regular_file(status)) throw InputError(path, 0, "", "is not a regular file (a device or a pipe?), expected a file");
   const auto size = fs::file_size(path, ec);
   if (ec) throw InputError(path, 0, "", "cannot read the file's size: " + ec.message());
+  return static_cast<std::size_t>(size);
+}
+
+std::string readWholeFile(const std::string& path, std::size_t max_bytes) {
+  const std::size_t size = regularFileSize(path);
   if (size > max_bytes)
     throw InputError(path, 0, "",
                      fmt::format("is {:.1f} MiB, more than the {:.0f} MiB this reader accepts",

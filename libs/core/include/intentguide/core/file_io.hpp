@@ -10,6 +10,11 @@ inline constexpr std::size_t kMaxFileBytes = std::size_t{2} << 30;
 /// Bytes a YAML configuration (session, perception, ROS 2 parameters) may have (16 MiB).
 inline constexpr std::size_t kMaxConfigBytes = std::size_t{16} << 20;
 
+/// The size in bytes of a regular file. Throws InputError naming it when it is missing, a
+/// directory or not a regular file (a device such as /dev/zero or a pipe, which could be read
+/// forever): for readers that stream a file too large to hold (ROS 1 bags).
+[[nodiscard]] std::size_t regularFileSize(const std::string& path);
+
 /// Reads a whole regular file (binary). Throws InputError naming it when it is missing, a
 /// directory, not a regular file (a device such as /dev/zero or a pipe, which could be read
 /// forever), larger than `max_bytes`, or unreadable: memory and time stay bounded by the size.
