@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/trial.hpp"
+#include "intentguide/core/trial_segmenter.hpp"
 #include "intentguide/ros2/bag.hpp"
 #ifdef INTENTGUIDE_HAVE_ROS
 #include "intentguide/ros/bag2trials.hpp"
@@ -18,7 +19,7 @@ void addBag2Trials(CLI::App& app, Registry& registry) {
   struct Options {
     std::string bag, out;
     bool force{false};
-    std::string ee, objects, clutch, goal;
+    std::string ee, objects, clutch, goal, ee_frame, world_frame{"world"};
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("bag2trials",
@@ -32,6 +33,10 @@ void addBag2Trials(CLI::App& app, Registry& registry) {
   cmd->add_option("--clutch-topic", o->clutch, "std_msgs/Bool clutch: one trial per press (default /intentguide/handle/clutch)");
   cmd->add_option("--goal-topic", o->goal,
                   "std_msgs/Int32 intended object (default /intentguide/sim/goal; else nearest at the end)");
+  cmd->add_option("--ee-frame", o->ee_frame,
+                  "read the EE pose from /tf and /tf_static instead of --ee-topic: this frame's pose (e.g. tool0_controller, "
+                  "as a real UR5's driver publishes it) in --world-frame");
+  cmd->add_option("--world-frame", o->world_frame, "with --ee-frame: the frame of the EE poses and the objects (default world)");
   registry["bag2trials"] = [o]() -> int {
     namespace fs = std::filesystem;
     const fs::path bag(o->bag);
@@ -43,19 +48,25 @@ void addBag2Trials(CLI::App& app, Registry& registry) {
     if (!o->goal.empty()) topics.goal = o->goal;
     std::vector<Trial> trials;
     if (ros2) {
-      trials = ros2::bagToTrials(o->bag, topics);
+      trials = ros2::bagToTrials(o->bag, topics, SegmenterOptions{}.min_duration, o->ee_frame, o->world_frame);
     } else {
 #ifndef INTENTGUIDE_HAVE_ROS
       throw std::runtime_error("this build reads ROS 2 bags only (.db3); ROS 1 bags need -DINTENTGUIDE_WITH_ROS=ON");
 #else
       rosbridge::BagOptions opt;
-      opt.topics = {topics.ee, topics.objects, topics.clutch, topics.goal};
+      opt.topics = {topics.ee, topics.objects, topics.clutch, topics.goal, topics.tf, topics.tf_static};
+      opt.ee_frame = o->ee_frame;
+      opt.world_frame = o->world_frame;
       trials = rosbridge::bagToTrials(o->bag, opt);
 #endif
     }
-    if (trials.empty())
+    if (trials.empty()) {
+      const std::string what = o->ee_frame.empty() ? topics.ee + " poses"
+                                                   : fmt::format("{} poses in {} (from {} and {})", o->ee_frame, o->world_frame,
+                                                                 topics.tf, topics.tf_static);
       throw InputError(o->bag, 0, "",
-                       fmt::format("no trial found: no {} poses while the clutch was pressed and objects were known", topics.ee));
+                       fmt::format("no trial found: no {} while the clutch was pressed and objects were known", what));
+    }
     fs::create_directories(o->out);
     const std::string stem = (fs::is_directory(bag) ? bag.filename() : bag.stem()).string();
     for (std::size_t i = 0; i < trials.size(); ++i) {

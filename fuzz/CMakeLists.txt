@@ -18,9 +18,7 @@ target_link_libraries(fuzz_keras PRIVATE intentguide::keras)
 target_link_libraries(fuzz_config PRIVATE intentguide::session intentguide::perception_core)
 target_link_libraries(fuzz_ros2_cdr PRIVATE intentguide::ros2)
 target_link_libraries(fuzz_console_message PRIVATE intentguide::console)
-# The ROS 2 node's transform tree, compiled in (it needs only core; the node's library needs DDS).
-target_sources(fuzz_tf_tree PRIVATE ${PROJECT_SOURCE_DIR}/ros2/src/tf_tree.cpp)
-target_include_directories(fuzz_tf_tree PRIVATE ${PROJECT_SOURCE_DIR}/ros2/src)
+# The transform tree of the ROS 2 node and the bag converters (core).
 target_link_libraries(fuzz_tf_tree PRIVATE intentguide::core)
 # The ROS 2 node's parameter parser, compiled in the same way (it needs the session library).
 target_sources(fuzz_ros2_params PRIVATE ${PROJECT_SOURCE_DIR}/ros2/src/params.cpp)

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <string>
 
-#include "tf_tree.hpp"
+#include "intentguide/core/tf_tree.hpp"
 
 namespace {
 
@@ -34,7 +34,7 @@ struct Reader {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using intentguide::ros2node::TfTree;
+  using intentguide::TfTree;
   TfTree tree;
   Reader r{data, size};
   int fresh = 0;

@@ -12,7 +12,7 @@ target_link_libraries(intentguide_ros2_types PRIVATE intentguide_ros2_msgs PUBLI
 target_include_directories(intentguide_ros2_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})  # where idlc writes
 set_target_properties(intentguide_ros2_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(intentguide_ros2_node_core STATIC src/dds.cpp src/params.cpp src/tf_tree.cpp)
+add_library(intentguide_ros2_node_core STATIC src/dds.cpp src/params.cpp)
 target_link_libraries(intentguide_ros2_node_core PUBLIC intentguide_ros2_types intentguide::session
                       PRIVATE intentguide::yaml yaml-cpp fmt::fmt intentguide::warnings)
 target_include_directories(intentguide_ros2_node_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

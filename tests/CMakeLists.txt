@@ -99,10 +99,12 @@ if(INTENTGUIDE_WITH_ROS)
   target_compile_definitions(test_ros_node PRIVATE INTENTGUIDE_CLI="$<TARGET_FILE:intentguide>"
                              INTENTGUIDE_NODE="$<TARGET_FILE:intentguide_node>")
   add_dependencies(test_ros_node intentguide intentguide_node)
-  # The bag reader alone, on bags written byte by byte (no master needed).
+  # The bag reader and bag2trials on bags written byte by byte (no master needed).
   intentguide_test(test_ros_bag ros/test_bag_reader.cpp)
   find_package(BZip2 REQUIRED)
-  target_link_libraries(test_ros_bag PRIVATE intentguide::rosbag BZip2::BZip2)
+  target_link_libraries(test_ros_bag PRIVATE intentguide::rosbag BZip2::BZip2 PkgConfig::ROS)
+  target_compile_options(test_ros_bag PRIVATE -Wno-conversion -Wno-shadow -Wno-old-style-cast -Wno-pedantic)
+  set_target_properties(test_ros_bag PROPERTIES CXX_STANDARD 17)  # ROS 1 message headers (roscpp serializes the test's messages)
   target_include_directories(test_ros_bag PRIVATE ${CMAKE_SOURCE_DIR}/ros/src)
   # One process for both tests: they share the master it finds or starts.
   add_test(NAME ros_node COMMAND test_ros_node)

@@ -6,6 +6,7 @@
 #include <ros/serialization.h>
 #include <std_msgs/Bool.h>
 #include <std_msgs/Int32.h>
+#include <tf2_msgs/TFMessage.h>
 
 #include <stdexcept>
 
@@ -33,7 +34,9 @@ bool decode(const BagMessage& m, const std::string& type, T& out, const std::str
 
 std::vector<Trial> bagToTrials(const std::string& bag_path, const BagOptions& options) {
   const auto& tp = options.topics;
-  const auto messages = readBag(bag_path, {tp.ee, tp.objects, tp.clutch, tp.goal});
+  const bool from_tf = !options.ee_frame.empty();
+  const auto messages =
+      readBag(bag_path, {from_tf ? tp.tf : tp.ee, from_tf ? tp.tf_static : tp.ee, tp.objects, tp.clutch, tp.goal});
   bool has_clutch = false;
   for (const auto& m : messages) has_clutch = has_clutch || m.topic == tp.clutch;
   SegmenterOptions so;  // (this file is C++17: no designated initializers)
@@ -41,6 +44,8 @@ std::vector<Trial> bagToTrials(const std::string& bag_path, const BagOptions& op
   so.has_clutch = has_clutch;
   so.source = bag_path;
   so.goal_stream = tp.goal;
+  so.ee_frame = options.ee_frame;
+  so.world_frame = options.world_frame;
   TrialSegmenter seg(so);
   for (const BagMessage& m : messages) {
     const std::string& topic = m.topic;
@@ -62,7 +67,17 @@ std::vector<Trial> bagToTrials(const std::string& bag_path, const BagOptions& op
         std::vector<Eigen::Vector3d> objects;
         for (const auto& p : a.poses) objects.emplace_back(p.position.x, p.position.y, p.position.z);
         seg.objects(objects);
-      } else if (topic == tp.ee) {
+      } else if (from_tf && (topic == tp.tf || topic == tp.tf_static)) {
+        tf2_msgs::TFMessage tf;
+        if (!decode(m, "tf2_msgs/TFMessage", tf, bag_path)) wrong("tf2_msgs/TFMessage");
+        for (const auto& t : tf.transforms) {
+          const auto& p = t.transform.translation;
+          const auto& q = t.transform.rotation;
+          seg.transform(t.header.frame_id, t.child_frame_id,
+                        Pose{Eigen::Vector3d(p.x, p.y, p.z), Eigen::Quaterniond(q.w, q.x, q.y, q.z)},
+                        t.header.stamp.isZero() ? m.time : t.header.stamp.toSec(), topic == tp.tf_static);
+        }
+      } else if (topic == tp.ee && !from_tf) {
         geometry_msgs::PoseStamped ps;
         if (!decode(m, "geometry_msgs/PoseStamped", ps, bag_path)) wrong("geometry_msgs/PoseStamped");
         const auto& q = ps.pose.orientation;

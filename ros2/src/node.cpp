@@ -16,6 +16,7 @@
 #include "dds.hpp"
 #include "geometry_msgs.h"
 #include "intentguide/core/error.hpp"
+#include "intentguide/core/tf_tree.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/intent/methods.hpp"
 #include "intentguide/session/parameters.hpp"
@@ -26,7 +27,6 @@
 #include "sensor_msgs.h"
 #include "std_msgs.h"
 #include "tf2_msgs.h"
-#include "tf_tree.hpp"
 #include "visualization_msgs.h"
 #ifdef INTENTGUIDE_HAVE_PCL
 #include "intentguide/perception/config.hpp"
@@ -258,7 +258,7 @@ void runLive(ig::dds::Participant& part, const ig::ros2node::NodeParams& p, std:
     tf.emplace(part, tf2_msgs_msg_dds__TFMessage__desc, "/tf", Qos{true, 100, false});
     tf_static.emplace(part, tf2_msgs_msg_dds__TFMessage__desc, "/tf_static", Qos{true, 100, true}, true);
   }
-  ig::ros2node::TfTree tree;
+  ig::TfTree tree;
   bool tf_refused[8] = {}, tf_found = false, tf_warned = false;
   const auto takeTf = [&](Reader<TFMessage>& r, bool is_static) {
     r.takeAll([&](const TFMessage& m) {
@@ -270,9 +270,9 @@ void runLive(ig::dds::Participant& part, const ig::ros2node::NodeParams& p, std:
         const auto parent = t.header.frame_id ? std::string_view(t.header.frame_id) : std::string_view();
         const auto child = t.child_frame_id ? std::string_view(t.child_frame_id) : std::string_view();
         const auto result = tree.set(parent, child, pose, seconds(t.header.stamp), is_static);
-        if (result != ig::ros2node::TfTree::Set::Ok && !std::exchange(tf_refused[static_cast<int>(result)], true))
+        if (result != ig::TfTree::Set::Ok && !std::exchange(tf_refused[static_cast<int>(result)], true))
           log("WARN", fmt::format("{}: refused the transform {} -> {} ({}); further ones refused so are not logged",
-                                  is_static ? "/tf_static" : "/tf", parent, child, ig::ros2node::toString(result)));
+                                  is_static ? "/tf_static" : "/tf", parent, child, ig::toString(result)));
       }
     });
   };

@@ -3,8 +3,13 @@
 // inside an uncompressed chunk, a topic filter, truncation, and bags larger than 2 GiB (camera
 // images), which are streamed record by record instead of read whole.
 #include <bzlib.h>
+#include <geometry_msgs/PoseArray.h>
 #include <gtest/gtest.h>
+#include <ros/serialization.h>
+#include <tf2_msgs/TFMessage.h>
 #include <unistd.h>
+
+#include <cmath>
 
 #include <cstdint>
 #include <filesystem>
@@ -13,6 +18,7 @@
 
 #include "bag_reader.hpp"
 #include "intentguide/core/error.hpp"
+#include "intentguide/ros/bag2trials.hpp"
 
 namespace {
 
@@ -154,6 +160,75 @@ TEST(Ros1Bag, BagsLargerThanTwoGibAreStreamedAndHugeChunksRefused) {
   EXPECT_EQ(std::string(ee[2].data.begin(), ee[2].data.end()), "ee-3");
   sparse(0x05, message(0, 3, 0, "ee-3"));  // a chunk of 2.2 GB: it would have to be held whole
   EXPECT_NE(refusal(p).find("record larger than 2 GiB"), std::string::npos) << refusal(p);
+  fs::remove_all(kTmp);
+}
+
+// bag2trials with --ee-frame on a ROS 1 bag: the EE is tool0's pose in the world frame,
+// composed from /tf_static (world -> base, yawed 90° and offset) and /tf (base -> tool0, with
+// ROS 1's leading '/' on the parent), messages serialized by roscpp; no clutch topic, so the
+// whole bag is one trial.
+template <class M>
+std::string serialized(const M& m) {
+  std::string bytes(ros::serialization::serializationLength(m), '\0');
+  ros::serialization::OStream s(reinterpret_cast<std::uint8_t*>(bytes.data()), static_cast<std::uint32_t>(bytes.size()));
+  ros::serialization::serialize(s, m);
+  return bytes;
+}
+geometry_msgs::TransformStamped edge(double t, const std::string& parent, const std::string& child, double x, double yaw) {
+  geometry_msgs::TransformStamped e;
+  e.header.stamp = ros::Time(t);
+  e.header.frame_id = parent;
+  e.child_frame_id = child;
+  e.transform.translation.x = x;
+  e.transform.translation.z = 0.4;
+  e.transform.rotation.z = std::sin(yaw / 2);
+  e.transform.rotation.w = std::cos(yaw / 2);
+  return e;
+}
+
+TEST(Ros1Bag2Trials, TheEeFrameIsReadFromTfThroughTheStaticBase) {
+  std::string bag = "#ROSBAG V2.0\n" + connection(0, "/tf_static", "tf2_msgs/TFMessage") +
+                    connection(1, "/tf", "tf2_msgs/TFMessage") + connection(2, "/intentguide/objects", "geometry_msgs/PoseArray");
+  geometry_msgs::PoseArray objects;
+  objects.poses.resize(2);
+  objects.poses[0].position.x = 0.6;
+  objects.poses[1].position.y = 0.6;
+  objects.poses[0].orientation.w = objects.poses[1].orientation.w = 1.0;
+  bag += message(2, 10, 0, serialized(objects));
+  tf2_msgs::TFMessage base;
+  base.transforms.push_back(edge(0.0, "world", "base", 0.3, M_PI / 2));
+  base.transforms.back().transform.translation.z = 0.0;
+  bag += message(0, 10, 0, serialized(base));
+  for (std::uint32_t i = 0; i < 60; ++i) {
+    tf2_msgs::TFMessage tf;
+    tf.transforms.push_back(edge(10.0 + 0.01 * i, "/base", "tool0", 0.002 * i, 0.0));
+    bag += message(1, 10, 10'000'000 * i, serialized(tf));
+  }
+  const fs::path p = kTmp / "tf.bag";
+  write(p, bag);
+  intentguide::rosbridge::BagOptions o;
+  o.ee_frame = "tool0";
+  const auto trials = intentguide::rosbridge::bagToTrials(p.string(), o);
+  ASSERT_EQ(trials.size(), 1u);
+  const auto& t = trials[0];
+  ASSERT_EQ(t.rows(), 60u);
+  EXPECT_NEAR(t.t.back(), 0.59, 1e-6);
+  // base is yawed 90°: its (x, 0) is the world's (0, x), plus the base's 0.3 in x.
+  for (std::size_t i : {std::size_t{0}, std::size_t{59}})
+    EXPECT_NEAR((t.ee_position[i] - Eigen::Vector3d(0.3, 0.002 * static_cast<double>(i), 0.4)).norm(), 0.0, 1e-9) << i;
+  // A frame under two parents is refused, naming the bag, the message and the topic.
+  tf2_msgs::TFMessage second;
+  second.transforms.push_back(edge(11.0, "world", "tool0", 0.0, 0.0));
+  write(p, bag + message(1, 11, 0, serialized(second)));
+  try {
+    (void)intentguide::rosbridge::bagToTrials(p.string(), o);
+    FAIL() << "a second parent was accepted";
+  } catch (const intentguide::InputError& e) {
+    EXPECT_EQ(e.column(), "/tf");
+    EXPECT_NE(std::string(e.what()).find("the transform world -> tool0 is refused: the child frame already has another parent"),
+              std::string::npos)
+        << e.what();
+  }
   fs::remove_all(kTmp);
 }
 

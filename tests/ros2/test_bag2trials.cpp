@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "intentguide/core/error.hpp"
@@ -148,5 +149,73 @@ TEST(Ros2Bag2Trials, ATruncatedMessageIsAnInputError) {
     w.message(1, 1.0, r2::String{"not a bool at all, far too long"});
   }
   EXPECT_THROW((void)r2::bagToTrials(file.string()), intentguide::InputError);
+  fs::remove(file);
+}
+
+namespace {
+r2::TransformStamped edge(double t, const std::string& parent, const std::string& child, double x, double y, double z,
+                          double yaw) {
+  r2::TransformStamped s;
+  s.header.stamp = r2::toTime(t);
+  s.header.frame_id = parent;
+  s.child_frame_id = child;
+  s.transform.translation = {x, y, z};
+  s.transform.rotation = {0.0, 0.0, std::sin(yaw / 2), std::cos(yaw / 2)};
+  return s;
+}
+}  // namespace
+
+// A real arm's driver publishes the EE in /tf, not as a pose topic: with --ee-frame the EE is
+// the frame's pose in the world frame, composed from /tf_static (world -> base, yawed 90° and
+// offset) and /tf (base -> wrist -> tool0, both moving, one message per period). Without a
+// clutch stream the whole bag is one trial.
+TEST(Ros2Bag2Trials, TheEeFrameIsReadFromTfThroughTheStaticBase) {
+  const fs::path file = fs::temp_directory_path() / "intentguide_run_tf.db3";
+  {
+    BagWriter w(file);
+    w.topic(1, "/tf_static", "tf2_msgs/msg/TFMessage");
+    w.topic(2, "/tf", "tf2_msgs/msg/TFMessage");
+    w.topic(3, "/intentguide/objects", "geometry_msgs/msg/PoseArray");
+    r2::PoseArray objects;
+    objects.poses.resize(2);
+    objects.poses[0].position = {0.6, -0.2, 0.05};
+    objects.poses[1].position = {0.6, 0.2, 0.05};
+    w.message(3, 10.0, objects);
+    w.message(1, 10.0, r2::TFMessage{{edge(0.0, "world", "base", 0.3, 0.0, 0.0, M_PI / 2)}});
+    for (int i = 0; i < 60; ++i) {
+      const double t = 10.0 + 0.01 * i;
+      w.message(
+          2, t,
+          r2::TFMessage{{edge(t, "base", "wrist", 0.002 * i, 0.0, 0.4, 0.0), edge(t, "wrist", "tool0", 0.0, 0.1, 0.0, 0.0)}});
+    }
+  }
+  const auto trials = r2::bagToTrials(file.string(), {}, 0.5, "tool0", "world");
+  ASSERT_EQ(trials.size(), 1u);
+  const auto& t = trials[0];
+  ASSERT_EQ(t.rows(), 60u);
+  EXPECT_NEAR(t.t.back(), 0.59, 1e-6);
+  // base is yawed 90°: its (x, 0.1) is the world's (-0.1, x), plus the base's 0.3 in x.
+  for (std::size_t i : {std::size_t{0}, std::size_t{59}}) {
+    const double x = 0.002 * static_cast<double>(i);
+    EXPECT_NEAR((t.ee_position[i] - Eigen::Vector3d(0.3 - 0.1, x, 0.4)).norm(), 0.0, 1e-9) << i;
+  }
+  EXPECT_NEAR(t.ee_orientation.back().angularDistance(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()))),
+              0.0, 1e-9);
+  // Without --ee-frame the same bag has no EE topic: no trial.
+  EXPECT_TRUE(r2::bagToTrials(file.string()).empty());
+  // A transform that closes a loop is refused, naming the file, the message and the topic.
+  {
+    BagWriter w(file);
+    w.topic(2, "/tf", "tf2_msgs/msg/TFMessage");
+    w.message(2, 1.0, r2::TFMessage{{edge(1.0, "base", "tool0", 0, 0, 0, 0), edge(1.0, "tool0", "base", 0, 0, 0, 0)}});
+  }
+  try {
+    (void)r2::bagToTrials(file.string(), {}, 0.5, "tool0", "world");
+    FAIL() << "a loop was accepted";
+  } catch (const intentguide::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.column(), "/tf");
+    EXPECT_NE(what.find("the transform tool0 -> base is refused: the transform would close a loop"), std::string::npos) << what;
+  }
   fs::remove(file);
 }

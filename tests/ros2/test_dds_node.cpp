@@ -26,13 +26,13 @@
 #include "dds.hpp"
 #include "geometry_msgs.h"
 #include "intentguide/core/error.hpp"
+#include "intentguide/core/tf_tree.hpp"
 #include "intentguide/ros2/cdr.hpp"
 #include "intentguide/ros2/messages.hpp"
 #include "params.hpp"
 #include "sensor_msgs.h"
 #include "std_msgs.h"
 #include "tf2_msgs.h"
-#include "tf_tree.hpp"
 #include "visualization_msgs.h"
 
 namespace fs = std::filesystem;
@@ -408,8 +408,8 @@ TEST(Ros2Node, TheShippedParameterFileRuns) {
 // numbers and a flood of new frame names are refused, by kind.
 TEST(TfTree, ComposesTheChainAndRefusesWhatTf2WouldNot) {
   using intentguide::Pose;
-  using Set = intentguide::ros2node::TfTree::Set;
-  intentguide::ros2node::TfTree tree;
+  using Set = intentguide::TfTree::Set;
+  intentguide::TfTree tree;
   const Eigen::Quaterniond yaw90(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));
   ASSERT_EQ(tree.set("world", "base_link", {{0.3, 0.0, 0.0}, yaw90}, 0.0, true), Set::Ok);
   ASSERT_EQ(tree.set("base_link", "tool0", {{0.1, 0.2, 0.3}, Eigen::Quaterniond::Identity()}, 12.5, false), Set::Ok);
@@ -428,7 +428,7 @@ TEST(TfTree, ComposesTheChainAndRefusesWhatTf2WouldNot) {
   EXPECT_FALSE(tree.lookup("world", "gripper").has_value());
   EXPECT_EQ(tree.describe(12), "base_link <- world, tool0 <- base_link, camera <- world");
   EXPECT_EQ(tree.describe(1), "base_link <- world, ... (2 more)");
-  EXPECT_EQ(intentguide::ros2node::TfTree{}.describe(12), "none");
+  EXPECT_EQ(intentguide::TfTree{}.describe(12), "none");
   ASSERT_EQ(tree.set("map", "odom", Pose{}, 1.0, false), Set::Ok);
   EXPECT_FALSE(tree.lookup("world", "odom").has_value()) << "two trees are not connected";
   // The latest transform of an edge wins.
@@ -443,7 +443,7 @@ TEST(TfTree, ComposesTheChainAndRefusesWhatTf2WouldNot) {
   EXPECT_EQ(tree.set("world", "x", {{2e6, 0, 0}, Eigen::Quaterniond::Identity()}, 1.0, false), Set::NotFinite);
   std::size_t refused = 0;
   for (int i = 0; i < 1000; ++i) refused += tree.set("world", "flood_" + std::to_string(i), Pose{}, 1.0, false) == Set::Full;
-  EXPECT_EQ(tree.frames(), intentguide::ros2node::TfTree::kMaxFrames);
+  EXPECT_EQ(tree.frames(), intentguide::TfTree::kMaxFrames);
   EXPECT_GT(refused, 700u);
   EXPECT_TRUE(tree.lookup("world", "tool0").has_value()) << "the frames known before the flood still resolve";
 }

@@ -50,6 +50,22 @@ void TrialSegmenter::ee(double stamp, const Eigen::Vector3d& position, const Eig
   for (const auto& c : objects_) t.object_position.push_back(c);
 }
 
+void TrialSegmenter::transform(std::string_view parent, std::string_view child, const Pose& parent_T_child, double stamp,
+                               bool is_static) {
+  const auto bare = [](std::string_view f) { return f.empty() || f.front() != '/' ? f : f.substr(1); };
+  parent = bare(parent);
+  child = bare(child);
+  const TfTree::Set r = tree_.set(parent, child, parent_T_child, stamp, is_static);
+  if (r != TfTree::Set::Ok)
+    throw std::invalid_argument(fmt::format("the transform {} -> {} is refused: {}", parent, child, toString(r)));
+  if (o_.ee_frame.empty()) return;
+  const auto l = tree_.lookup(o_.world_frame, o_.ee_frame);
+  if (!l || l->stamp <= tf_stamp_ || l->stamp == 0.0) return;  // unknown yet, not newer, or all static
+  tf_stamp_ = l->stamp;
+  ++tf_poses_;
+  ee(l->stamp, l->target_T_source.position, l->target_T_source.orientation);
+}
+
 void TrialSegmenter::close() {
   Trial& t = seg_;
   if (t.rows() >= 2 && t.t.back() - t.t.front() >= o_.min_duration) {

@@ -154,13 +154,18 @@ bool sameRosType(const std::string& a, const std::string& b) {
   return norm(a) == norm(b);
 }
 
-std::vector<Trial> bagToTrials(const std::string& path, const Bag2TrialsTopics& tp, double min_duration) {
-  const auto messages = readBagMessages(path, {tp.ee, tp.objects, tp.clutch, tp.goal});
+std::vector<Trial> bagToTrials(const std::string& path, const Bag2TrialsTopics& tp, double min_duration,
+                               const std::string& ee_frame, const std::string& world_frame) {
+  const bool from_tf = !ee_frame.empty();
+  const auto messages =
+      readBagMessages(path, {from_tf ? tp.tf : tp.ee, from_tf ? tp.tf_static : tp.ee, tp.objects, tp.clutch, tp.goal});
   SegmenterOptions so;
   so.min_duration = min_duration;
   so.has_clutch = std::any_of(messages.begin(), messages.end(), [&](const BagMessage& m) { return m.topic == tp.clutch; });
   so.source = path;
   so.goal_stream = tp.goal;
+  so.ee_frame = ee_frame;
+  so.world_frame = world_frame;
   TrialSegmenter seg(so);
   for (const BagMessage& m : messages) {
     const auto where = [&](const std::string& msg) {
@@ -189,7 +194,18 @@ std::vector<Trial> bagToTrials(const std::string& path, const Bag2TrialsTopics& 
         std::vector<Eigen::Vector3d> objects;
         for (const auto& p : a.poses) objects.emplace_back(p.position.x, p.position.y, p.position.z);
         seg.objects(objects);
-      } else if (m.topic == tp.ee) {
+      } else if (from_tf && (m.topic == tp.tf || m.topic == tp.tf_static)) {
+        TFMessage tf;
+        as(tf);
+        for (const auto& t : tf.transforms) {
+          const auto& p = t.transform.translation;
+          const auto& q = t.transform.rotation;
+          const bool unstamped = t.header.stamp.sec == 0 && t.header.stamp.nanosec == 0;
+          seg.transform(t.header.frame_id, t.child_frame_id,
+                        intentguide::Pose{Eigen::Vector3d(p.x, p.y, p.z), Eigen::Quaterniond(q.w, q.x, q.y, q.z)},
+                        unstamped ? 1e-9 * static_cast<double>(m.time_ns) : toSeconds(t.header.stamp), m.topic == tp.tf_static);
+        }
+      } else if (m.topic == tp.ee && !from_tf) {
         PoseStamped ps;
         as(ps);
         const auto& q = ps.pose.orientation;

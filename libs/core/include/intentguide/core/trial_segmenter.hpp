@@ -5,8 +5,11 @@
 // a row at each EE pose and the latest object list.
 #include <Eigen/Geometry>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "intentguide/core/geometry.hpp"
+#include "intentguide/core/tf_tree.hpp"
 #include "intentguide/core/trial.hpp"
 
 namespace intentguide {
@@ -16,6 +19,10 @@ struct SegmenterOptions {
   bool has_clutch{true};     ///< false: the recording has no clutch stream, it is one trial
   std::string source;        ///< the recording (metadata `source`)
   std::string goal_stream;   ///< the goal stream's name (metadata `goal_source`)
+  /// Non-empty: the EE pose is read from the transforms (transform()), the pose of this frame
+  /// (a real arm's tool0 or tool0_controller) in `world_frame`, instead of fed by ee().
+  std::string ee_frame;
+  std::string world_frame{"world"};  ///< the frame of the EE poses and the objects
 };
 
 /// Throws std::invalid_argument (the caller adds file, message and stream) on a non-finite
@@ -31,6 +38,14 @@ class TrialSegmenter {
   void objects(const std::vector<Eigen::Vector3d>& centres);
   /// An EE pose (world frame) at `stamp` (s). A repeated stamp is the same sample (skipped).
   void ee(double stamp, const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation);
+  /// One transform of /tf (`is_static` false) or /tf_static: the pose of `child`'s frame in
+  /// `parent`'s at `stamp` (s); ROS 1's leading '/' is dropped, as tf2 does. With ee_frame set,
+  /// a transform that brings the chain from world_frame to ee_frame a newer stamp (the oldest of
+  /// its moving edges) adds an EE pose at that stamp. Refused transforms (loops, second parents,
+  /// non-finite) throw std::invalid_argument naming the frames.
+  void transform(std::string_view parent, std::string_view child, const Pose& parent_T_child, double stamp, bool is_static);
+  /// EE poses read from the transforms so far (0 without ee_frame).
+  [[nodiscard]] std::size_t transformPoses() const noexcept { return tf_poses_; }
 
   /// Closes an open segment; trials with times relative to each trial's start.
   [[nodiscard]] std::vector<Trial> finish();
@@ -43,6 +58,9 @@ class TrialSegmenter {
   bool pressed_;
   int goal_{-1};
   Trial seg_;
+  TfTree tree_;
+  double tf_stamp_{-1e300};  ///< the stamp of the last EE pose read from the transforms
+  std::size_t tf_poses_{0};
 };
 
 }  // namespace intentguide

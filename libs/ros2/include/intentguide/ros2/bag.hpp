@@ -46,8 +46,13 @@ struct Bag2TrialsTopics {
   std::string objects{"/intentguide/objects"};       ///< geometry_msgs/msg/PoseArray, world frame
   std::string clutch{"/intentguide/handle/clutch"};  ///< std_msgs/msg/Bool
   std::string goal{"/intentguide/sim/goal"};         ///< std_msgs/msg/Int32 (optional)
+  std::string tf{"/tf"};                             ///< tf2_msgs/msg/TFMessage (read with ee_frame)
+  std::string tf_static{"/tf_static"};               ///< tf2_msgs/msg/TFMessage, transient local
 };
+/// `ee_frame` non-empty: the EE pose is that frame's in `world_frame`, from the transforms
+/// (topics.ee is not read), as the ROS 1 reader's BagOptions::ee_frame.
 [[nodiscard]] std::vector<Trial> bagToTrials(const std::string& path, const Bag2TrialsTopics& topics = {},
-                                             double min_duration = 0.5);
+                                             double min_duration = 0.5, const std::string& ee_frame = "",
+                                             const std::string& world_frame = "world");
 
 }  // namespace intentguide::ros2

@@ -1,9 +1,9 @@
-#include "tf_tree.hpp"
+#include "intentguide/core/tf_tree.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace intentguide::ros2node {
+namespace intentguide {
 
 int TfTree::find(std::string_view name) const noexcept {
   for (std::size_t i = 0; i < frames_.size(); ++i)
@@ -104,4 +104,4 @@ const char* toString(TfTree::Set s) noexcept {
   return "?";
 }
 
-}  // namespace intentguide::ros2node
+}  // namespace intentguide

@@ -1,8 +1,8 @@
 #pragma once
-// The transform tree the node builds from /tf and /tf_static (tf2_msgs/TFMessage), to read the
-// EE pose as tf2's lookupTransform(frame_id, ee_frame, time 0) does: the latest transform of
-// each edge, composed along the chain through the common ancestor. No DDS here: the node feeds
-// it decoded messages; the tests feed it directly.
+// A transform tree built from /tf and /tf_static (tf2_msgs/TFMessage), to read the EE pose as
+// tf2's lookupTransform(frame_id, ee_frame, time 0) does: the latest transform of each edge,
+// composed along the chain through the common ancestor. No ROS here: the ROS 2 node and the bag
+// converters (bag2trials --ee-frame) feed it decoded messages; the tests feed it directly.
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -11,7 +11,7 @@
 
 #include "intentguide/core/geometry.hpp"
 
-namespace intentguide::ros2node {
+namespace intentguide {
 
 class TfTree {
  public:
@@ -53,4 +53,4 @@ class TfTree {
 
 [[nodiscard]] const char* toString(TfTree::Set s) noexcept;
 
-}  // namespace intentguide::ros2node
+}  // namespace intentguide
