@@ -1,7 +1,7 @@
-// The ROS 1 bag reader (ros/src/bag_reader.cpp) on bags written here byte by byte from the
-// format's documentation (http://wiki.ros.org/Bags/Format/2.0): records at the top level and
-// inside an uncompressed chunk, a topic filter, truncation, and bags larger than 2 GiB (camera
-// images), which are streamed record by record instead of read whole.
+// The ROS 1 bag reader (ros/src/bag_reader.cpp) and bag2trials, on bags written here byte by
+// byte from the format's documentation (http://wiki.ros.org/Bags/Format/2.0): records at the
+// top level and inside chunks (none, bz2), a topic filter, truncation, bags larger than 2 GiB
+// (camera images), streamed record by record instead of read whole, and the EE from /tf.
 #include <bzlib.h>
 #include <geometry_msgs/PoseArray.h>
 #include <gtest/gtest.h>
