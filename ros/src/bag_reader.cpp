@@ -109,6 +109,7 @@ struct Walker {
 
   void records(Cursor c, bool top_level) {
     while (c.p < c.end) {
+      Cursor record = c;  // errors about the record's contents name where it starts
       const Fields h = parseHeader(c, c.u32());
       const std::uint32_t data_len = c.u32();
       const auto* data = c.take(data_len);
@@ -140,26 +141,26 @@ struct Walker {
       } else if (code == kChunk && top_level) {
         auto comp = h.find("compression");
         const std::uint32_t size = fieldU32(c, h, "size");
-        if (size > kMaxChunk) c.fail("chunk larger than 2 GiB");
+        if (size > kMaxChunk) record.fail("chunk larger than 2 GiB");
         std::vector<std::uint8_t> raw;
         const std::string method = comp == h.end() ? "none" : comp->second;
         if (method == "none") {
           raw.assign(data, data + data_len);
         } else if (method == "bz2") {
-          if (!bunzip(data, data_len, size, raw)) c.fail("bz2 chunk does not decompress to its stated size");
+          if (!bunzip(data, data_len, size, raw)) record.fail("bz2 chunk does not decompress to its stated size");
         } else if (method == "lz4") {
           // An LZ4 byte yields at most 255 (a match's length continues in 255s): a stated size
           // beyond that is a lie, refused before it is allocated.
           if (size > 256 * std::size_t{data_len} + 64)
-            c.fail(fmt::format("lz4 chunk of {} bytes cannot hold the {} it states", data_len, size));
+            record.fail(fmt::format("lz4 chunk of {} bytes cannot hold the {} it states", data_len, size));
           raw.resize(size);
           unsigned dest = size;
           if (roslz4_buffToBuffDecompress(const_cast<char*>(reinterpret_cast<const char*>(data)), data_len,
                                           reinterpret_cast<char*>(raw.data()), &dest) != ROSLZ4_OK ||
               dest != size)
-            c.fail("lz4 chunk does not decompress to its stated size");
+            record.fail("lz4 chunk does not decompress to its stated size");
         } else {
-          c.fail("unknown chunk compression '" + method + "'");
+          record.fail("unknown chunk compression '" + method + "'");
         }
         records(Cursor{path, raw.data(), raw.data(), raw.data() + raw.size(), c.base + static_cast<std::size_t>(data - c.begin)},
                 false);

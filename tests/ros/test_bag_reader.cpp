@@ -122,12 +122,9 @@ TEST(Ros1Bag, CompressedChunksAreReadAndTheirStatedSizesChecked) {
   ASSERT_EQ(ee.size(), 1u);
   EXPECT_EQ(ee[0].data.size(), payload.size());
   EXPECT_DOUBLE_EQ(ee[0].time, 4.0);
-  const std::size_t end = 13 + chunkOf("bz2", packed, n).size();  // errors name the offset the record ends at
   for (std::uint32_t lie : {n - 1, n + 1, 2'000'000'000u}) {
     write(p, "#ROSBAG V2.0\n" + chunkOf("bz2", packed, lie));
-    EXPECT_NE(refusal(p).find(": byte " + std::to_string(end) + ": bz2 chunk does not decompress to its stated size"),
-              std::string::npos)
-        << refusal(p);
+    EXPECT_NE(refusal(p).find(": byte 13: bz2 chunk does not decompress to its stated size"), std::string::npos) << refusal(p);
   }
   write(p, "#ROSBAG V2.0\n" + chunkOf("bz2", packed.substr(0, packed.size() / 2), n));  // the stream cut short
   EXPECT_NE(refusal(p).find("bz2 chunk does not decompress to its stated size"), std::string::npos) << refusal(p);
