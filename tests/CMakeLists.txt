@@ -139,6 +139,8 @@ add_test(NAME version_consistent COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packag
 
 intentguide_test(test_ros2_wire ros2/test_cdr.cpp ros2/test_bag2trials.cpp)
 target_link_libraries(test_ros2_wire PRIVATE intentguide::ros2 PkgConfig::SQLITE3)
+target_compile_definitions(test_ros2_wire PRIVATE INTENTGUIDE_CLI="$<TARGET_FILE:intentguide>")
+add_dependencies(test_ros2_wire intentguide)
 
 if(INTENTGUIDE_WITH_DDS)
   intentguide_test(test_ros2_dds ros2/test_dds_node.cpp SERIAL)

@@ -3,7 +3,11 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <sys/wait.h>
+
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "intentguide/core/error.hpp"
@@ -203,6 +207,25 @@ TEST(Ros2Bag2Trials, TheEeFrameIsReadFromTfThroughTheStaticBase) {
               0.0, 1e-9);
   // Without --ee-frame the same bag has no EE topic: no trial.
   EXPECT_TRUE(r2::bagToTrials(file.string()).empty());
+  // The command line passes the frames on, and says what it looked for when it finds nothing.
+  const fs::path out = fs::temp_directory_path() / "intentguide_run_tf_trials";
+  fs::remove_all(out);
+  auto cli = [](const std::string& args) {
+    FILE* pipe = popen((std::string(INTENTGUIDE_CLI) + " bag2trials " + args + " 2>&1").c_str(), "r");
+    std::string text;
+    std::array<char, 4096> buf{};
+    while (pipe && fgets(buf.data(), buf.size(), pipe)) text += buf.data();
+    const int status = pipe ? pclose(pipe) : -1;
+    return std::make_pair(WIFEXITED(status) ? WEXITSTATUS(status) : -1, text);
+  };
+  const auto [ok, ok_text] = cli(file.string() + " --out " + out.string() + " --ee-frame tool0 --world-frame world");
+  EXPECT_EQ(ok, 0) << ok_text;
+  EXPECT_NE(ok_text.find("intentguide_run_tf_trial000.csv: 60 rows, 0.59 s, 2 objects"), std::string::npos) << ok_text;
+  const auto [none, none_text] = cli(file.string() + " --out " + out.string() + " --ee-frame tool0 --world-frame base_link");
+  EXPECT_NE(none, 0);
+  EXPECT_NE(none_text.find("no trial found: no tool0 poses in base_link (from /tf and /tf_static)"), std::string::npos)
+      << none_text;
+  fs::remove_all(out);
   // A transform that closes a loop is refused, naming the file, the message and the topic.
   {
     BagWriter w(file);
