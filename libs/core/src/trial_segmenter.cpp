@@ -62,7 +62,6 @@ void TrialSegmenter::transform(std::string_view parent, std::string_view child, 
   const auto l = tree_.lookup(o_.world_frame, o_.ee_frame);
   if (!l || l->stamp <= tf_stamp_ || l->stamp == 0.0) return;  // unknown yet, not newer, or all static
   tf_stamp_ = l->stamp;
-  ++tf_poses_;
   ee(l->stamp, l->target_T_source.position, l->target_T_source.orientation);
 }
 

@@ -44,8 +44,6 @@ class TrialSegmenter {
   /// its moving edges) adds an EE pose at that stamp. Refused transforms (loops, second parents,
   /// non-finite) throw std::invalid_argument naming the frames.
   void transform(std::string_view parent, std::string_view child, const Pose& parent_T_child, double stamp, bool is_static);
-  /// EE poses read from the transforms so far (0 without ee_frame).
-  [[nodiscard]] std::size_t transformPoses() const noexcept { return tf_poses_; }
 
   /// Closes an open segment; trials with times relative to each trial's start.
   [[nodiscard]] std::vector<Trial> finish();
@@ -60,7 +58,6 @@ class TrialSegmenter {
   Trial seg_;
   TfTree tree_;
   double tf_stamp_{-1e300};  ///< the stamp of the last EE pose read from the transforms
-  std::size_t tf_poses_{0};
 };
 
 }  // namespace intentguide
