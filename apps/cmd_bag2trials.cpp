@@ -20,6 +20,7 @@ void addBag2Trials(CLI::App& app, Registry& registry) {
     std::string bag, out;
     bool force{false};
     std::string ee, objects, clutch, goal, ee_frame, world_frame{"world"};
+    std::vector<double> object_at;  ///< x y z per --object
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("bag2trials",
@@ -37,26 +38,38 @@ void addBag2Trials(CLI::App& app, Registry& registry) {
                   "read the EE pose from /tf and /tf_static instead of --ee-topic: this frame's pose (e.g. tool0_controller, "
                   "as a real UR5's driver publishes it) in --world-frame");
   cmd->add_option("--world-frame", o->world_frame, "with --ee-frame: the frame of the EE poses and the objects (default world)");
+  cmd->add_option("--object", o->object_at,
+                  "X Y Z (m, world frame; repeat per object): objects that stand still for the whole recording, instead of "
+                  "--objects-topic (a recording without perception)")
+      ->expected(3)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   registry["bag2trials"] = [o]() -> int {
     namespace fs = std::filesystem;
     const fs::path bag(o->bag);
     const bool ros2 = fs::is_directory(bag) || bag.extension() == ".db3" || bag.extension() == ".mcap";
-    ros2::Bag2TrialsTopics topics;  // the same defaults as the ROS 1 reader's
+    RecordingOptions opt;  // ROS 1 and ROS 2 bags alike
+    auto& topics = opt.topics;
     if (!o->ee.empty()) topics.ee = o->ee;
     if (!o->objects.empty()) topics.objects = o->objects;
     if (!o->clutch.empty()) topics.clutch = o->clutch;
     if (!o->goal.empty()) topics.goal = o->goal;
+    opt.ee_frame = o->ee_frame;
+    opt.world_frame = o->world_frame;
+    if (o->object_at.size() % 3 != 0)
+      throw InputError("", 0, "--object", fmt::format("takes X Y Z (m) per object; found {} numbers", o->object_at.size()),
+                       "option");
+    for (std::size_t i = 0; i + 2 < o->object_at.size(); i += 3) {
+      const Eigen::Vector3d c(o->object_at[i], o->object_at[i + 1], o->object_at[i + 2]);
+      if (!c.allFinite()) throw InputError("", 0, "--object", "must be three finite numbers (m)", "option");
+      opt.objects.push_back(c);
+    }
     std::vector<Trial> trials;
     if (ros2) {
-      trials = ros2::bagToTrials(o->bag, topics, SegmenterOptions{}.min_duration, o->ee_frame, o->world_frame);
+      trials = ros2::bagToTrials(o->bag, opt);
     } else {
 #ifndef INTENTGUIDE_HAVE_ROS
       throw std::runtime_error("this build reads ROS 2 bags only (.db3); ROS 1 bags need -DINTENTGUIDE_WITH_ROS=ON");
 #else
-      rosbridge::BagOptions opt;
-      opt.topics = {topics.ee, topics.objects, topics.clutch, topics.goal, topics.tf, topics.tf_static};
-      opt.ee_frame = o->ee_frame;
-      opt.world_frame = o->world_frame;
       trials = rosbridge::bagToTrials(o->bag, opt);
 #endif
     }
@@ -65,7 +78,8 @@ void addBag2Trials(CLI::App& app, Registry& registry) {
                                                    : fmt::format("{} poses in {} (from {} and {})", o->ee_frame, o->world_frame,
                                                                  topics.tf, topics.tf_static);
       throw InputError(o->bag, 0, "",
-                       fmt::format("no trial found: no {} while the clutch was pressed and objects were known", what));
+                       fmt::format("no trial found: no {} while the clutch was pressed and objects were known{}", what,
+                                   opt.objects.empty() ? fmt::format(" (from {}, or --object)", topics.objects) : ""));
     }
     fs::create_directories(o->out);
     const std::string stem = (fs::is_directory(bag) ? bag.filename() : bag.stem()).string();

@@ -35,8 +35,7 @@ bool decode(const BagMessage& m, const std::string& type, T& out, const std::str
 std::vector<Trial> bagToTrials(const std::string& bag_path, const BagOptions& options) {
   const auto& tp = options.topics;
   const bool from_tf = !options.ee_frame.empty();
-  const auto messages =
-      readBag(bag_path, {from_tf ? tp.tf : tp.ee, from_tf ? tp.tf_static : tp.ee, tp.objects, tp.clutch, tp.goal});
+  const auto messages = readBag(bag_path, recordingStreams(options));
   bool has_clutch = false;
   for (const auto& m : messages) has_clutch = has_clutch || m.topic == tp.clutch;
   SegmenterOptions so;  // (this file is C++17: no designated initializers)
@@ -47,6 +46,7 @@ std::vector<Trial> bagToTrials(const std::string& bag_path, const BagOptions& op
   so.ee_frame = options.ee_frame;
   so.world_frame = options.world_frame;
   TrialSegmenter seg(so);
+  if (!options.objects.empty()) seg.objects(options.objects);
   for (const BagMessage& m : messages) {
     const std::string& topic = m.topic;
     auto wrong = [&](const char* want) {
@@ -61,7 +61,7 @@ std::vector<Trial> bagToTrials(const std::string& bag_path, const BagOptions& op
         std_msgs::Int32 g;
         if (!decode(m, "std_msgs/Int32", g, bag_path)) wrong("std_msgs/Int32");
         seg.goal(g.data);
-      } else if (topic == tp.objects) {
+      } else if (topic == tp.objects && options.objects.empty()) {
         geometry_msgs::PoseArray a;
         if (!decode(m, "geometry_msgs/PoseArray", a, bag_path)) wrong("geometry_msgs/PoseArray");
         std::vector<Eigen::Vector3d> objects;

@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "intentguide/core/error.hpp"
@@ -193,7 +194,9 @@ TEST(Ros2Bag2Trials, TheEeFrameIsReadFromTfThroughTheStaticBase) {
           r2::TFMessage{{edge(t, "base", "wrist", 0.002 * i, 0.0, 0.4, 0.0), edge(t, "wrist", "tool0", 0.0, 0.1, 0.0, 0.0)}});
     }
   }
-  const auto trials = r2::bagToTrials(file.string(), {}, 0.5, "tool0", "world");
+  intentguide::RecordingOptions from_tf;
+  from_tf.ee_frame = "tool0";
+  const auto trials = r2::bagToTrials(file.string(), from_tf);
   ASSERT_EQ(trials.size(), 1u);
   const auto& t = trials[0];
   ASSERT_EQ(t.rows(), 60u);
@@ -233,12 +236,37 @@ TEST(Ros2Bag2Trials, TheEeFrameIsReadFromTfThroughTheStaticBase) {
     w.message(2, 1.0, r2::TFMessage{{edge(1.0, "base", "tool0", 0, 0, 0, 0), edge(1.0, "tool0", "base", 0, 0, 0, 0)}});
   }
   try {
-    (void)r2::bagToTrials(file.string(), {}, 0.5, "tool0", "world");
+    (void)r2::bagToTrials(file.string(), from_tf);
     FAIL() << "a loop was accepted";
   } catch (const intentguide::InputError& e) {
     const std::string what = e.what();
     EXPECT_EQ(e.column(), "/tf");
     EXPECT_NE(what.find("the transform tool0 -> base is refused: the transform would close a loop"), std::string::npos) << what;
   }
+  fs::remove(file);
+}
+
+// Objects that stand still for the whole recording (no perception recorded): given instead of
+// the objects topic, which is then not read.
+TEST(Ros2Bag2Trials, StaticObjectsReplaceTheObjectsTopic) {
+  const auto file = writeRun("intentguide_run_static.db3", false);
+  intentguide::RecordingOptions o;
+  o.objects = {{0.6, -0.2, 0.05}, {0.6, 0.25, 0.05}};
+  const auto trials = r2::bagToTrials(file.string(), o);
+  ASSERT_EQ(trials.size(), 2u);
+  EXPECT_EQ(trials[0].num_objects, 2);
+  EXPECT_NEAR(trials[0].object(0, 1).y(), 0.25, 1e-12);
+  EXPECT_EQ(trials[0].goal.front(), 1);  // the nearest of the two at the end (the hand went to y 0.2)
+  EXPECT_EQ(trials[1].goal.front(), 0);
+  const fs::path out = fs::temp_directory_path() / "intentguide_run_static_trials";
+  fs::remove_all(out);
+  const std::string cmd = std::string(INTENTGUIDE_CLI) + " bag2trials " + file.string() + " --out " + out.string() +
+                          " --object 0.6 -0.2 0.05 --object 0.6 0.25 0.05 > /dev/null 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  EXPECT_TRUE(fs::exists(out / "intentguide_run_static_trial001.csv"));
+  const std::string odd = std::string(INTENTGUIDE_CLI) + " bag2trials " + file.string() + " --out " + out.string() +
+                          " --force --object 0.6 -0.2 > /dev/null 2>&1";
+  EXPECT_NE(std::system(odd.c_str()), 0) << "two numbers for an object were accepted";
+  fs::remove_all(out);
   fs::remove(file);
 }

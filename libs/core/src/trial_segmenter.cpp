@@ -50,6 +50,21 @@ void TrialSegmenter::ee(double stamp, const Eigen::Vector3d& position, const Eig
   for (const auto& c : objects_) t.object_position.push_back(c);
 }
 
+std::vector<std::string> recordingStreams(const RecordingOptions& o) {
+  const auto& tp = o.topics;
+  std::vector<std::string> out;
+  if (o.ee_frame.empty()) {
+    out.push_back(tp.ee);
+  } else {
+    out.push_back(tp.tf);
+    out.push_back(tp.tf_static);
+  }
+  if (o.objects.empty()) out.push_back(tp.objects);
+  out.push_back(tp.clutch);
+  out.push_back(tp.goal);
+  return out;
+}
+
 void TrialSegmenter::transform(std::string_view parent, std::string_view child, const Pose& parent_T_child, double stamp,
                                bool is_static) {
   const auto bare = [](std::string_view f) { return f.empty() || f.front() != '/' ? f : f.substr(1); };

@@ -154,19 +154,19 @@ bool sameRosType(const std::string& a, const std::string& b) {
   return norm(a) == norm(b);
 }
 
-std::vector<Trial> bagToTrials(const std::string& path, const Bag2TrialsTopics& tp, double min_duration,
-                               const std::string& ee_frame, const std::string& world_frame) {
-  const bool from_tf = !ee_frame.empty();
-  const auto messages =
-      readBagMessages(path, {from_tf ? tp.tf : tp.ee, from_tf ? tp.tf_static : tp.ee, tp.objects, tp.clutch, tp.goal});
+std::vector<Trial> bagToTrials(const std::string& path, const RecordingOptions& options) {
+  const auto& tp = options.topics;
+  const bool from_tf = !options.ee_frame.empty();
+  const auto messages = readBagMessages(path, recordingStreams(options));
   SegmenterOptions so;
-  so.min_duration = min_duration;
+  so.min_duration = options.min_duration;
   so.has_clutch = std::any_of(messages.begin(), messages.end(), [&](const BagMessage& m) { return m.topic == tp.clutch; });
   so.source = path;
   so.goal_stream = tp.goal;
-  so.ee_frame = ee_frame;
-  so.world_frame = world_frame;
+  so.ee_frame = options.ee_frame;
+  so.world_frame = options.world_frame;
   TrialSegmenter seg(so);
+  if (!options.objects.empty()) seg.objects(options.objects);
   for (const BagMessage& m : messages) {
     const auto where = [&](const std::string& msg) {
       return InputError(m.file, static_cast<std::size_t>(m.id), m.topic, msg, "topic");
@@ -188,7 +188,7 @@ std::vector<Trial> bagToTrials(const std::string& path, const Bag2TrialsTopics& 
         Int32 g;
         as(g);
         seg.goal(g.data);
-      } else if (m.topic == tp.objects) {
+      } else if (m.topic == tp.objects && options.objects.empty()) {
         PoseArray a;
         as(a);
         std::vector<Eigen::Vector3d> objects;

@@ -5,26 +5,12 @@
 #include <vector>
 
 #include "intentguide/core/trial.hpp"
+#include "intentguide/core/trial_segmenter.hpp"
 
 namespace intentguide::rosbridge {
 
-struct BagTopics {
-  std::string ee{"/intentguide/ee/pose"};            ///< geometry_msgs/PoseStamped, world frame
-  std::string objects{"/intentguide/objects"};       ///< geometry_msgs/PoseArray, world frame
-  std::string clutch{"/intentguide/handle/clutch"};  ///< std_msgs/Bool: each press..release is one trial
-  std::string goal{"/intentguide/sim/goal"};         ///< std_msgs/Int32 (optional): the intended object
-  std::string tf{"/tf"};                             ///< tf2_msgs/TFMessage (read with BagOptions::ee_frame)
-  std::string tf_static{"/tf_static"};               ///< tf2_msgs/TFMessage, latched
-};
-
-struct BagOptions {
-  BagTopics topics{};
-  double min_duration{0.5};  ///< s: shorter segments are not trials
-  /// Non-empty: the EE pose is this frame's in world_frame, from the transforms (a real UR5's
-  /// driver publishes tool0_controller in /tf, not a pose topic); topics.ee is not read.
-  std::string ee_frame;
-  std::string world_frame{"world"};  ///< the frame of the EE poses and the objects (ee_frame set)
-};
+using BagTopics = RecordingTopics;
+using BagOptions = RecordingOptions;
 
 /// One trial per clutch press (the whole bag when it has no clutch messages). Rows at each EE
 /// pose, with the latest object list; the goal is the goal topic's latest value when the bag

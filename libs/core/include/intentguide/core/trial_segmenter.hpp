@@ -25,6 +25,31 @@ struct SegmenterOptions {
   std::string world_frame{"world"};  ///< the frame of the EE poses and the objects
 };
 
+/// What `intentguide bag2trials` reads from a recording, ROS 1 or ROS 2 bag alike (ROS 2 type
+/// names carry "/msg/": geometry_msgs/msg/PoseStamped).
+struct RecordingTopics {
+  std::string ee{"/intentguide/ee/pose"};            ///< geometry_msgs/PoseStamped, world frame
+  std::string objects{"/intentguide/objects"};       ///< geometry_msgs/PoseArray, world frame
+  std::string clutch{"/intentguide/handle/clutch"};  ///< std_msgs/Bool: each press..release is one trial
+  std::string goal{"/intentguide/sim/goal"};         ///< std_msgs/Int32 (optional): the intended object
+  std::string tf{"/tf"};                             ///< tf2_msgs/TFMessage (read with RecordingOptions::ee_frame)
+  std::string tf_static{"/tf_static"};               ///< tf2_msgs/TFMessage, latched / transient local
+};
+struct RecordingOptions {
+  RecordingTopics topics{};
+  double min_duration{0.5};  ///< s: shorter segments are not trials
+  /// Non-empty: the EE pose is this frame's in world_frame, from the transforms (a real UR5's
+  /// driver publishes tool0_controller in /tf, not a pose topic); topics.ee is not read.
+  std::string ee_frame;
+  std::string world_frame{"world"};  ///< the frame of the EE poses and the objects (ee_frame set)
+  /// Non-empty: the objects stand here (world frame, m) for the whole recording, and
+  /// topics.objects is not read (a recording without perception).
+  std::vector<Eigen::Vector3d> objects;
+};
+/// The topics a converter reads under `options` (tf or the EE topic, the objects topic unless
+/// static objects are given, the clutch and the goal).
+[[nodiscard]] std::vector<std::string> recordingStreams(const RecordingOptions& options);
+
 /// Throws std::invalid_argument (the caller adds file, message and stream) on a non-finite
 /// pose or object, a stamp going back in time or an object list changing within a press.
 class TrialSegmenter {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "intentguide/core/trial.hpp"
+#include "intentguide/core/trial_segmenter.hpp"
 
 namespace intentguide::ros2 {
 
@@ -39,20 +40,8 @@ struct BagMessage {
 /// True when `a` and `b` name the same message type, old style ("pkg/T") or new ("pkg/msg/T").
 [[nodiscard]] bool sameRosType(const std::string& a, const std::string& b);
 
-/// ROS 2 bag -> trials, exactly as `bag2trials` does for ROS 1 bags (same topics, one trial
+/// ROS 2 bag -> trials, exactly as `bag2trials` does for ROS 1 bags (same options, one trial
 /// per clutch press). Throws InputError naming the file, the message id and the topic.
-struct Bag2TrialsTopics {
-  std::string ee{"/intentguide/ee/pose"};            ///< geometry_msgs/msg/PoseStamped, world frame
-  std::string objects{"/intentguide/objects"};       ///< geometry_msgs/msg/PoseArray, world frame
-  std::string clutch{"/intentguide/handle/clutch"};  ///< std_msgs/msg/Bool
-  std::string goal{"/intentguide/sim/goal"};         ///< std_msgs/msg/Int32 (optional)
-  std::string tf{"/tf"};                             ///< tf2_msgs/msg/TFMessage (read with ee_frame)
-  std::string tf_static{"/tf_static"};               ///< tf2_msgs/msg/TFMessage, transient local
-};
-/// `ee_frame` non-empty: the EE pose is that frame's in `world_frame`, from the transforms
-/// (topics.ee is not read), as the ROS 1 reader's BagOptions::ee_frame.
-[[nodiscard]] std::vector<Trial> bagToTrials(const std::string& path, const Bag2TrialsTopics& topics = {},
-                                             double min_duration = 0.5, const std::string& ee_frame = "",
-                                             const std::string& world_frame = "world");
+[[nodiscard]] std::vector<Trial> bagToTrials(const std::string& path, const RecordingOptions& options = {});
 
 }  // namespace intentguide::ros2
