@@ -5,6 +5,7 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <ros/serialization.h>
 #include <std_msgs/Bool.h>
+#include <std_msgs/Header.h>
 #include <std_msgs/Int32.h>
 #include <tf2_msgs/TFMessage.h>
 
@@ -38,17 +39,10 @@ std::vector<Trial> bagToTrials(const std::string& bag_path, const BagOptions& op
   const auto messages = readBag(bag_path, recordingStreams(options));
   bool has_clutch = false;
   for (const auto& m : messages) has_clutch = has_clutch || m.topic == tp.clutch;
-  SegmenterOptions so;  // (this file is C++17: no designated initializers)
-  so.min_duration = options.min_duration;
-  so.has_clutch = has_clutch;
-  so.source = bag_path;
-  so.goal_stream = tp.goal;
-  so.ee_frame = options.ee_frame;
-  so.world_frame = options.world_frame;
-  TrialSegmenter seg(so);
-  if (!options.objects.empty()) seg.objects(options.objects);
+  TrialSegmenter seg(options, bag_path, has_clutch);
   for (const BagMessage& m : messages) {
     const std::string& topic = m.topic;
+    const auto seconds = [&](const std_msgs::Header& h) { return h.stamp.isZero() ? m.time : h.stamp.toSec(); };
     auto wrong = [&](const char* want) {
       throw InputError(bag_path, m.index, topic, std::string("expected ") + want + ", found " + m.type, "topic");
     };
@@ -64,26 +58,15 @@ std::vector<Trial> bagToTrials(const std::string& bag_path, const BagOptions& op
       } else if (topic == tp.objects && options.objects.empty()) {
         geometry_msgs::PoseArray a;
         if (!decode(m, "geometry_msgs/PoseArray", a, bag_path)) wrong("geometry_msgs/PoseArray");
-        std::vector<Eigen::Vector3d> objects;
-        for (const auto& p : a.poses) objects.emplace_back(p.position.x, p.position.y, p.position.z);
-        seg.objects(objects);
+        feedObjects(seg, a);
       } else if (from_tf && (topic == tp.tf || topic == tp.tf_static)) {
         tf2_msgs::TFMessage tf;
         if (!decode(m, "tf2_msgs/TFMessage", tf, bag_path)) wrong("tf2_msgs/TFMessage");
-        for (const auto& t : tf.transforms) {
-          const auto& p = t.transform.translation;
-          const auto& q = t.transform.rotation;
-          seg.transform(t.header.frame_id, t.child_frame_id,
-                        Pose{Eigen::Vector3d(p.x, p.y, p.z), Eigen::Quaterniond(q.w, q.x, q.y, q.z)},
-                        t.header.stamp.isZero() ? m.time : t.header.stamp.toSec(), topic == tp.tf_static);
-        }
+        feedTransforms(seg, tf, seconds, topic == tp.tf_static);
       } else if (topic == tp.ee && !from_tf) {
         geometry_msgs::PoseStamped ps;
         if (!decode(m, "geometry_msgs/PoseStamped", ps, bag_path)) wrong("geometry_msgs/PoseStamped");
-        const auto& q = ps.pose.orientation;
-        seg.ee(ps.header.stamp.isZero() ? m.time : ps.header.stamp.toSec(),
-               Eigen::Vector3d(ps.pose.position.x, ps.pose.position.y, ps.pose.position.z),
-               Eigen::Quaterniond(q.w, q.x, q.y, q.z));
+        feedEePose(seg, ps, seconds);
       }
     } catch (const std::invalid_argument& e) {
       throw InputError(bag_path, m.index, topic, e.what(), "topic");

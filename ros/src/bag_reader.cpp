@@ -107,66 +107,73 @@ struct Walker {
   std::vector<BagMessage> out;
   std::size_t count{0};
 
+  // The records in [c.p, c.end): a chunk's contents (top_level false) or one top-level record.
   void records(Cursor c, bool top_level) {
     while (c.p < c.end) {
-      Cursor record = c;  // errors about the record's contents name where it starts
+      const Cursor start = c;  // errors about the record's contents name where it starts
       const Fields h = parseHeader(c, c.u32());
       const std::uint32_t data_len = c.u32();
       const auto* data = c.take(data_len);
-      auto op = h.find("op");
-      if (op == h.end() || op->second.size() != 1) c.fail("record without an 'op' field");
-      const auto code = static_cast<std::uint8_t>(op->second[0]);
-      if (code == kConnection) {
-        Cursor d{path, data, data, data + data_len, c.base + static_cast<std::size_t>(data - c.begin)};
-        const Fields def = parseHeader(d, data_len);
-        Connection conn;
-        auto t = h.find("topic");
-        if (t == h.end()) c.fail("connection record without a topic");
-        conn.topic = t->second;
-        auto ty = def.find("type");
-        conn.type = ty == def.end() ? "" : ty->second;
-        connections[fieldU32(c, h, "conn")] = conn;
-      } else if (code == kMessageData) {
-        ++count;
-        const std::uint32_t id = fieldU32(c, h, "conn");
-        auto it = connections.find(id);
-        if (it == connections.end()) c.fail(fmt::format("message on unknown connection {}", id));
-        if (!topics.empty() && std::find(topics.begin(), topics.end(), it->second.topic) == topics.end()) continue;
-        auto tf = h.find("time");
-        if (tf == h.end() || tf->second.size() != 8) c.fail("message record without an 8-byte time");
-        std::uint32_t sec, nsec;
-        std::memcpy(&sec, tf->second.data(), 4);
-        std::memcpy(&nsec, tf->second.data() + 4, 4);
-        out.push_back({it->second.topic, it->second.type, sec + 1e-9 * nsec, count, {data, data + data_len}});
-      } else if (code == kChunk && top_level) {
-        auto comp = h.find("compression");
-        const std::uint32_t size = fieldU32(c, h, "size");
-        if (size > kMaxChunk) record.fail("chunk larger than 2 GiB");
-        std::vector<std::uint8_t> raw;
-        const std::string method = comp == h.end() ? "none" : comp->second;
-        if (method == "none") {
-          raw.assign(data, data + data_len);
-        } else if (method == "bz2") {
-          if (!bunzip(data, data_len, size, raw)) record.fail("bz2 chunk does not decompress to its stated size");
-        } else if (method == "lz4") {
-          // An LZ4 byte yields at most 255 (a match's length continues in 255s): a stated size
-          // beyond that is a lie, refused before it is allocated.
-          if (size > 256 * std::size_t{data_len} + 64)
-            record.fail(fmt::format("lz4 chunk of {} bytes cannot hold the {} it states", data_len, size));
-          raw.resize(size);
-          unsigned dest = size;
-          if (roslz4_buffToBuffDecompress(const_cast<char*>(reinterpret_cast<const char*>(data)), data_len,
-                                          reinterpret_cast<char*>(raw.data()), &dest) != ROSLZ4_OK ||
-              dest != size)
-            record.fail("lz4 chunk does not decompress to its stated size");
-        } else {
-          record.fail("unknown chunk compression '" + method + "'");
-        }
-        records(Cursor{path, raw.data(), raw.data(), raw.data() + raw.size(), c.base + static_cast<std::size_t>(data - c.begin)},
-                false);
-      }
-      // Bag header (0x03), index data (0x04) and chunk info (0x06) carry nothing we need.
+      record(h, c, start, data, data_len, top_level);
     }
+  }
+  // One record: its header's fields `h`, its data [data, data + data_len); `c` is just past it,
+  // `start` at its start (for the errors).
+  void record(const Fields& h, const Cursor& c, const Cursor& start, const std::uint8_t* data, std::uint32_t data_len,
+              bool top_level) {
+    auto op = h.find("op");
+    if (op == h.end() || op->second.size() != 1) c.fail("record without an 'op' field");
+    const auto code = static_cast<std::uint8_t>(op->second[0]);
+    if (code == kConnection) {
+      Cursor d{path, data, data, data + data_len, c.base + static_cast<std::size_t>(data - c.begin)};
+      const Fields def = parseHeader(d, data_len);
+      Connection conn;
+      auto t = h.find("topic");
+      if (t == h.end()) c.fail("connection record without a topic");
+      conn.topic = t->second;
+      auto ty = def.find("type");
+      conn.type = ty == def.end() ? "" : ty->second;
+      connections[fieldU32(c, h, "conn")] = conn;
+    } else if (code == kMessageData) {
+      ++count;
+      const std::uint32_t id = fieldU32(c, h, "conn");
+      auto it = connections.find(id);
+      if (it == connections.end()) c.fail(fmt::format("message on unknown connection {}", id));
+      if (!topics.empty() && std::find(topics.begin(), topics.end(), it->second.topic) == topics.end()) return;
+      auto tf = h.find("time");
+      if (tf == h.end() || tf->second.size() != 8) c.fail("message record without an 8-byte time");
+      std::uint32_t sec, nsec;
+      std::memcpy(&sec, tf->second.data(), 4);
+      std::memcpy(&nsec, tf->second.data() + 4, 4);
+      out.push_back({it->second.topic, it->second.type, sec + 1e-9 * nsec, count, {data, data + data_len}});
+    } else if (code == kChunk && top_level) {
+      auto comp = h.find("compression");
+      const std::uint32_t size = fieldU32(c, h, "size");
+      if (size > kMaxChunk) start.fail("chunk larger than 2 GiB");
+      std::vector<std::uint8_t> raw;
+      const std::string method = comp == h.end() ? "none" : comp->second;
+      if (method == "none") {
+        raw.assign(data, data + data_len);
+      } else if (method == "bz2") {
+        if (!bunzip(data, data_len, size, raw)) start.fail("bz2 chunk does not decompress to its stated size");
+      } else if (method == "lz4") {
+        // An LZ4 byte yields at most 255 (a match's length continues in 255s): a stated size
+        // beyond that is a lie, refused before it is allocated.
+        if (size > 256 * std::size_t{data_len} + 64)
+          start.fail(fmt::format("lz4 chunk of {} bytes cannot hold the {} it states", data_len, size));
+        raw.resize(size);
+        unsigned dest = size;
+        if (roslz4_buffToBuffDecompress(const_cast<char*>(reinterpret_cast<const char*>(data)), data_len,
+                                        reinterpret_cast<char*>(raw.data()), &dest) != ROSLZ4_OK ||
+            dest != size)
+          start.fail("lz4 chunk does not decompress to its stated size");
+      } else {
+        start.fail("unknown chunk compression '" + method + "'");
+      }
+      records(Cursor{path, raw.data(), raw.data(), raw.data() + raw.size(), c.base + static_cast<std::size_t>(data - c.begin)},
+              false);
+    }
+    // Bag header (0x03), index data (0x04) and chunk info (0x06) carry nothing we need.
   }
 };
 
@@ -215,8 +222,10 @@ std::vector<BagMessage> readBag(const std::string& path, const std::vector<std::
     const auto code = static_cast<std::uint8_t>(op->second[0]);
     if (code == kConnection || code == kMessageData || code == kChunk) {
       if (data_len > kMaxChunk) fail("record larger than 2 GiB");
-      read(8 + header_len, data_len);
-      w.records(Cursor{path, rec.data(), rec.data(), rec.data() + rec.size(), at}, true);
+      read(8 + header_len, data_len);  // (rec may move: cursors from here on)
+      const Cursor start{path, rec.data(), rec.data(), rec.data() + rec.size(), at};
+      const Cursor past{path, rec.data(), rec.data() + rec.size(), rec.data() + rec.size(), at};
+      w.record(h, past, start, rec.data() + 8 + header_len, static_cast<std::uint32_t>(data_len), true);
     } else {
       in.seekg(static_cast<std::streamoff>(data_len), std::ios::cur);
     }

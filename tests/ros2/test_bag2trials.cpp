@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include "intentguide/core/error.hpp"
 #include "intentguide/ros2/bag.hpp"
@@ -265,8 +266,11 @@ TEST(Ros2Bag2Trials, StaticObjectsReplaceTheObjectsTopic) {
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   EXPECT_TRUE(fs::exists(out / "intentguide_run_static_trial001.csv"));
   const std::string odd = std::string(INTENTGUIDE_CLI) + " bag2trials " + file.string() + " --out " + out.string() +
-                          " --force --object 0.6 -0.2 > /dev/null 2>&1";
+                          " --force --object 0.6 -0.2 > /dev/null 2> " + (out / "stderr.txt").string();
   EXPECT_NE(std::system(odd.c_str()), 0) << "two numbers for an object were accepted";
+  std::ifstream err(out / "stderr.txt");
+  const std::string said((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  EXPECT_NE(said.find("command line: option '--object': takes X Y Z (m) per object; found 2 numbers"), std::string::npos) << said;
   fs::remove_all(out);
   fs::remove(file);
 }

@@ -8,7 +8,10 @@ namespace intentguide {
 namespace {
 std::string compose(const std::string& file, std::size_t line, const std::string& column, const std::string& message,
                     const std::string& label) {
-  return fmt::format("{}{}: {}{}", file.empty() ? std::string("<input>") : file, line > 0 ? fmt::format(":{}", line) : "",
+  // No file: a command-line option or command, or an input without a name.
+  const bool command_line = label == "option" || label == "command";
+  const std::string where = !file.empty() ? file : command_line ? std::string("command line") : std::string("<input>");
+  return fmt::format("{}{}: {}{}", where, line > 0 ? fmt::format(":{}", line) : "",
                      column.empty() ? std::string() : fmt::format("{} '{}': ", label, column), message);
 }
 }  // namespace

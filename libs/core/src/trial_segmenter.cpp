@@ -12,6 +12,24 @@ namespace intentguide {
 
 TrialSegmenter::TrialSegmenter(SegmenterOptions options) : o_(std::move(options)), pressed_(!o_.has_clutch) {}
 
+namespace {
+SegmenterOptions segmenterOptions(const RecordingOptions& r, std::string source, bool has_clutch) {
+  SegmenterOptions o;
+  o.min_duration = r.min_duration;
+  o.has_clutch = has_clutch;
+  o.source = std::move(source);
+  o.goal_stream = r.topics.goal;
+  o.ee_frame = r.ee_frame;
+  o.world_frame = r.world_frame;
+  return o;
+}
+}  // namespace
+
+TrialSegmenter::TrialSegmenter(const RecordingOptions& recording, std::string source, bool has_clutch)
+    : TrialSegmenter(segmenterOptions(recording, std::move(source), has_clutch)) {
+  if (!recording.objects.empty()) objects(recording.objects);
+}
+
 void TrialSegmenter::clutch(bool pressed) {
   if (pressed && !pressed_) seg_ = Trial{};
   if (!pressed && pressed_) close();

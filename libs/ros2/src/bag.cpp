@@ -158,18 +158,14 @@ std::vector<Trial> bagToTrials(const std::string& path, const RecordingOptions& 
   const auto& tp = options.topics;
   const bool from_tf = !options.ee_frame.empty();
   const auto messages = readBagMessages(path, recordingStreams(options));
-  SegmenterOptions so;
-  so.min_duration = options.min_duration;
-  so.has_clutch = std::any_of(messages.begin(), messages.end(), [&](const BagMessage& m) { return m.topic == tp.clutch; });
-  so.source = path;
-  so.goal_stream = tp.goal;
-  so.ee_frame = options.ee_frame;
-  so.world_frame = options.world_frame;
-  TrialSegmenter seg(so);
-  if (!options.objects.empty()) seg.objects(options.objects);
+  TrialSegmenter seg(options, path,
+                     std::any_of(messages.begin(), messages.end(), [&](const BagMessage& m) { return m.topic == tp.clutch; }));
   for (const BagMessage& m : messages) {
     const auto where = [&](const std::string& msg) {
       return InputError(m.file, static_cast<std::size_t>(m.id), m.topic, msg, "topic");
+    };
+    const auto seconds = [&](const Header& h) {
+      return h.stamp.sec == 0 && h.stamp.nanosec == 0 ? 1e-9 * static_cast<double>(m.time_ns) : toSeconds(h.stamp);
     };
     const auto as = [&]<class M>(M& out) {
       if (!sameRosType(m.type, RosType<M>::ros)) throw where(fmt::format("expected {}, found {}", RosType<M>::ros, m.type));
@@ -191,28 +187,15 @@ std::vector<Trial> bagToTrials(const std::string& path, const RecordingOptions& 
       } else if (m.topic == tp.objects && options.objects.empty()) {
         PoseArray a;
         as(a);
-        std::vector<Eigen::Vector3d> objects;
-        for (const auto& p : a.poses) objects.emplace_back(p.position.x, p.position.y, p.position.z);
-        seg.objects(objects);
+        feedObjects(seg, a);
       } else if (from_tf && (m.topic == tp.tf || m.topic == tp.tf_static)) {
         TFMessage tf;
         as(tf);
-        for (const auto& t : tf.transforms) {
-          const auto& p = t.transform.translation;
-          const auto& q = t.transform.rotation;
-          const bool unstamped = t.header.stamp.sec == 0 && t.header.stamp.nanosec == 0;
-          seg.transform(t.header.frame_id, t.child_frame_id,
-                        intentguide::Pose{Eigen::Vector3d(p.x, p.y, p.z), Eigen::Quaterniond(q.w, q.x, q.y, q.z)},
-                        unstamped ? 1e-9 * static_cast<double>(m.time_ns) : toSeconds(t.header.stamp), m.topic == tp.tf_static);
-        }
+        feedTransforms(seg, tf, seconds, m.topic == tp.tf_static);
       } else if (m.topic == tp.ee && !from_tf) {
         PoseStamped ps;
         as(ps);
-        const auto& q = ps.pose.orientation;
-        const bool unstamped = ps.header.stamp.sec == 0 && ps.header.stamp.nanosec == 0;
-        seg.ee(unstamped ? 1e-9 * static_cast<double>(m.time_ns) : toSeconds(ps.header.stamp),
-               Eigen::Vector3d(ps.pose.position.x, ps.pose.position.y, ps.pose.position.z),
-               Eigen::Quaterniond(q.w, q.x, q.y, q.z));
+        feedEePose(seg, ps, seconds);
       }
     } catch (const std::invalid_argument& e) {
       throw where(e.what());

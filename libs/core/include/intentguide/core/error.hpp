@@ -8,7 +8,8 @@ namespace intentguide {
 
 /// Thrown when user input (a trial file, a config, a command-line value) is malformed.
 /// `what()` reads "FILE:LINE: column 'COL': MESSAGE" with the parts that are known
-/// (`label` is "column" for tables, "key" for configs, "option" for the command line).
+/// (`label` is "column" for tables, "key" for configs, "option" or "command" for the command
+/// line; without a file, FILE reads "command line" for those, else "<input>").
 class InputError : public std::runtime_error {
  public:
   InputError(std::string file, std::size_t line, std::string column, const std::string& message,

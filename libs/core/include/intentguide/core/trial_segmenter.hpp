@@ -55,6 +55,9 @@ struct RecordingOptions {
 class TrialSegmenter {
  public:
   explicit TrialSegmenter(SegmenterOptions options);
+  /// The segmenter of a recording (`source`) read under `recording`: its minimum duration, goal
+  /// stream and frames, and its static objects when it gives them.
+  TrialSegmenter(const RecordingOptions& recording, std::string source, bool has_clutch);
 
   void clutch(bool pressed);
   /// The intended object (a goal stream); when none was seen the goal is the object nearest
@@ -84,5 +87,35 @@ class TrialSegmenter {
   TfTree tree_;
   double tf_stamp_{-1e300};  ///< the stamp of the last EE pose read from the transforms
 };
+
+// Messages of ROS 1 and ROS 2 alike (their geometry_msgs and tf2_msgs have the same fields):
+// what the bag converters feed a TrialSegmenter. `seconds(header)` is the header's stamp in s,
+// or the message's recording time when the stamp is zero (unstamped).
+
+/// geometry_msgs/PoseArray: the object centres.
+template <class PoseArray>
+void feedObjects(TrialSegmenter& seg, const PoseArray& a) {
+  std::vector<Eigen::Vector3d> centres;
+  centres.reserve(a.poses.size());
+  for (const auto& p : a.poses) centres.emplace_back(p.position.x, p.position.y, p.position.z);
+  seg.objects(centres);
+}
+/// geometry_msgs/PoseStamped: an EE pose.
+template <class PoseStamped, class Seconds>
+void feedEePose(TrialSegmenter& seg, const PoseStamped& ps, const Seconds& seconds) {
+  const auto& p = ps.pose.position;
+  const auto& q = ps.pose.orientation;
+  seg.ee(seconds(ps.header), Eigen::Vector3d(p.x, p.y, p.z), Eigen::Quaterniond(q.w, q.x, q.y, q.z));
+}
+/// tf2_msgs/TFMessage of /tf (`is_static` false) or /tf_static: each transform.
+template <class TFMessage, class Seconds>
+void feedTransforms(TrialSegmenter& seg, const TFMessage& tf, const Seconds& seconds, bool is_static) {
+  for (const auto& t : tf.transforms) {
+    const auto& p = t.transform.translation;
+    const auto& q = t.transform.rotation;
+    seg.transform(t.header.frame_id, t.child_frame_id,
+                  Pose{Eigen::Vector3d(p.x, p.y, p.z), Eigen::Quaterniond(q.w, q.x, q.y, q.z)}, seconds(t.header), is_static);
+  }
+}
 
 }  // namespace intentguide
