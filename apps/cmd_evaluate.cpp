@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "intentguide/core/error.hpp"
+#include "intentguide/core/file_io.hpp"
 #include "intentguide/core/progress.hpp"
 #include "intentguide/experiments/score_json.hpp"
 #include "intentguide/experiments/trial_inputs.hpp"
@@ -23,7 +24,8 @@ void addEvaluate(CLI::App& app, Registry& registry) {
     std::string method{"all"};
     std::string model;
     std::string session_config;
-    bool json{false};
+    std::string per_trial;
+    bool json{false}, force{false};
     intent::EvaluationConfig config;
   };
   auto opt = std::make_shared<Options>();
@@ -43,6 +45,9 @@ void addEvaluate(CLI::App& app, Registry& registry) {
                   "runtime runs them")
       ->excludes(hysteresis);
   cmd->add_flag("--json", opt->json, "Print one JSON object");
+  cmd->add_option("--per-trial", opt->per_trial,
+                  "Also write one CSV row per method and trial (TPR, earliness, switches, changes followed) to this file");
+  cmd->add_flag("--force", opt->force, "Replace an existing --per-trial file");
   registry["evaluate"] = [opt] {
     runtime::IntentSettings intent_settings;
     if (!opt->session_config.empty()) {
@@ -96,6 +101,9 @@ void addEvaluate(CLI::App& app, Registry& registry) {
       }
       methods.push_back(std::move(m));
     }
+    if (!opt->per_trial.empty() && !opt->force && fs::exists(opt->per_trial))  // before the work, not after
+      throw InputError(opt->per_trial, 0, "--per-trial", "exists; pass --force to replace it", "option");
+    std::vector<intent::MethodScore> scores;
     nlohmann::ordered_json out;
     out["results"] = nlohmann::ordered_json::array();
     if (!opt->json)
@@ -120,7 +128,9 @@ void addEvaluate(CLI::App& app, Registry& registry) {
                    fmt::format("{}/{}", s.goal_changes_followed, s.goal_changes),
                    s.goal_changes_followed ? fmt::format("{:.2f}", s.switch_latency_median_s) : "-");
       }
+      if (!opt->per_trial.empty()) scores.push_back(s);
     }
+    if (!opt->per_trial.empty()) writeFileAtomically(opt->per_trial, experiments::perTrialCsv(scores), opt->force);
     if (opt->json) fmt::print("{}\n", out.dump());
     return 0;
   };

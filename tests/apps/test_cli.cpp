@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <vector>
 
 using ::testing::HasSubstr;
 using ::testing::Not;
@@ -339,6 +340,47 @@ TEST_F(Cli, SimulateFixesTheSensorConditionsOfAFamilyWhenAsked) {
   ASSERT_GT(t.size(), 20u);
   for (std::size_t r = 1; r < t.size(); ++r) ASSERT_NEAR(t[r] - t[r - 1], 1.0 / 9.4, 1e-5) << r;
   EXPECT_NE(run("simulate --family teleop --trials 1 --position-noise 0.003 --out " + trials + "2").code, 0);
+}
+
+// --per-trial: one row per method and trial, whose means are the pooled report's; an existing
+// file is kept unless --force.
+TEST_F(Cli, EvaluatePerTrialRowsAddUpToTheReport) {
+  const std::string trials = (dir_ / "fam").string(), csv = (dir_ / "per_trial.csv").string();
+  ASSERT_EQ(run("simulate --family minjerk --trials 4 --seed 5 --out " + trials).code, 0);
+  const CliRun r = run("evaluate --json --method fusion --per-trial " + csv + " --trials " + trials);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output)["results"][0];
+  std::istringstream lines(slurp(csv));
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "method,trial,scored_rows,tpr,earliness_s,settled,switches,goal_changes,changes_followed,duration_s");
+  int rows = 0, switches = 0, scored = 0;
+  double tpr_sum = 0, correct = 0;
+  for (; std::getline(lines, line); ++rows) {
+    std::vector<std::string> f;
+    std::istringstream fields(line);
+    for (std::string v; std::getline(fields, v, ',');) f.push_back(v);
+    ASSERT_EQ(f.size(), 10u) << line;
+    EXPECT_EQ(f[0], "fusion");
+    EXPECT_THAT(f[1], HasSubstr("trial_00"));
+    const double tpr = std::stod(f[3]);
+    tpr_sum += tpr;
+    scored += std::stoi(f[2]);
+    correct += tpr * std::stoi(f[2]);
+    switches += std::stoi(f[6]);
+  }
+  ASSERT_EQ(rows, 4);
+  EXPECT_NEAR(tpr_sum / rows, j["tpr_mean"].get<double>(), 1e-5);
+  EXPECT_NEAR(correct / scored, j["tpr_pooled"].get<double>(), 1e-5);
+  EXPECT_NEAR(switches / 4.0, j["switches_per_trial"].get<double>(), 1e-12);
+  std::ofstream(csv) << "mine\n";
+  const CliRun kept = run("evaluate --method fusion --per-trial " + csv + " --trials " + trials);
+  EXPECT_NE(kept.code, 0);
+  EXPECT_THAT(kept.output, HasSubstr("per_trial.csv: option '--per-trial': exists; pass --force"));
+  EXPECT_EQ(slurp(csv), "mine\n");
+  const CliRun forced = run("evaluate --method nearest --force --per-trial " + csv + " --trials " + trials);
+  ASSERT_EQ(forced.code, 0) << forced.output;
+  EXPECT_THAT(slurp(csv), HasSubstr("\nnearest,"));
 }
 
 TEST_F(Cli, EvaluateScoresFusionFirstWithTheRuntimeEstimatorAndReadsAByteOrderMark) {
