@@ -35,8 +35,8 @@ void addSimulate(CLI::App& app, Registry& registry) {
   cmd->add_flag("!--no-progress", opt->progress, "Do not draw a progress bar");
   cmd->add_option("--family", *family,
                   "Instead of the UR5 simulator: an operator family of sim/families.hpp (minjerk, ofc, viapoint, hesitant, "
-                  "teleop) under randomised sensor conditions")
-      ->check(CLI::IsMember({"minjerk", "ofc", "viapoint", "hesitant", "teleop"}));
+                  "teleop, joystick) under randomised sensor conditions")
+      ->check(CLI::IsMember({"minjerk", "ofc", "viapoint", "hesitant", "teleop", "joystick"}));
   cmd->add_option("--family-objects", *family_objects, "--family: least and most objects per trial")
       ->expected(2)
       ->check(CLI::Range(2, 16));

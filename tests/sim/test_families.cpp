@@ -128,6 +128,34 @@ TEST(Families, ViaPointDetoursAndHesitantHovers) {
   EXPECT_LE(plain, 2);
 }
 
+// Joystick teleoperation moves in one mode at a time: while the hand moves, its velocity is
+// level (the x-y mode) or vertical (z), seldom anything between; it stands still at first, and
+// the tool never turns (its modes are left out). A minimum-jerk reach moves every way at once.
+TEST(Families, JoystickMovesInOneModeAtATime) {
+  const auto share_in_one_mode = [](const std::vector<Trial>& suite) {
+    int moving = 0, in_mode = 0;
+    for (const auto& t : suite)
+      for (std::size_t r = 1; r < t.rows(); ++r) {
+        const Eigen::Vector3d v = (t.ee_position[r] - t.ee_position[r - 1]) / (t.t[r] - t.t[r - 1]);
+        if (v.norm() < 0.01) continue;
+        ++moving;
+        in_mode += std::abs(v.z()) < 0.15 * v.norm() || v.head<2>().norm() < 0.15 * v.norm() ? 1 : 0;
+      }
+    return static_cast<double>(in_mode) / std::max(moving, 1);
+  };
+  const auto joystick = generateFamilySuite(clean(Family::Joystick), 12, 6);
+  EXPECT_GT(share_in_one_mode(joystick), 0.9);
+  EXPECT_LT(share_in_one_mode(generateFamilySuite(clean(Family::MinJerk), 12, 6)), 0.6);
+  for (const auto& t : joystick) {
+    EXPECT_EQ(t.meta("wrist").value_or(""), "fixed") << t.source;
+    for (std::size_t r = 1; r < t.rows(); ++r) ASSERT_LT(t.ee_orientation[r].angularDistance(t.ee_orientation[0]), 1e-9);
+    std::size_t still = 0;
+    while (still + 1 < t.rows() && (t.ee_position[still + 1] - t.ee_position[0]).norm() < 1e-6) ++still;
+    EXPECT_GE(t.t[still] - t.t[0], 0.9) << t.source;
+    EXPECT_LE(t.t.back() - t.t.front(), 100.0) << t.source;
+  }
+}
+
 TEST(Families, ChangesOfMindAreLabelledAndFollowed) {
   FamilyTrialOptions o = clean(Family::Ofc);
   o.change_of_mind_probability = 1.0;

@@ -271,7 +271,7 @@ int runGeneralization(const ExperimentOptions& o) {
   std::vector<Family> families;
   ProgressBar gen("generate", sim::allFamilies().size() + 1, "families", o.progress);
   std::uint64_t seed = o.seed * 7777 + 1;
-  for (sim::Family f : sim::allFamilies()) {
+  const auto generateFamily = [&](sim::Family f) {
     Family fam{sim::toString(f), {}, {}, {}, {}};
     sim::FamilyTrialOptions mixed;
     mixed.family = f;
@@ -284,7 +284,11 @@ int runGeneralization(const ExperimentOptions& o) {
     fam.static4 = sim::generateFamilySuite(s4, n_test, seed++);
     families.push_back(std::move(fam));
     gen.tick();
-  }
+  };
+  // The joystick family came last: generated after our UR5 simulator, so every other suite keeps
+  // the trials (seeds) it had before it.
+  for (sim::Family f : sim::allFamilies())
+    if (f != sim::Family::Joystick) generateFamily(f);
   {
     Family ours{"ur5sim", {}, {}, {}, {}};
     for (const std::string profile : {"expert", "novice"}) {
@@ -300,6 +304,7 @@ int runGeneralization(const ExperimentOptions& o) {
     families.push_back(std::move(ours));
     gen.tick();
   }
+  generateFamily(sim::Family::Joystick);
   gen.finish();
   if (o.train_lstm) {
 #ifndef INTENTGUIDE_HAVE_TORCH

@@ -326,6 +326,75 @@ void teleop(const SceneLayout& scene, int goal, double change_frac, Rng& rng, Tr
   }
 }
 
+// Joystick teleoperation with mode switching (Herlant, Holladay & Srinivasa 2016; Newman et al.
+// 2018, HARMONIC): a 2-axis stick commands the EE velocity in one mode at a time, x-y or z
+// (the wrist's modes are left out: the tool never turns); the arm follows the command through a
+// first-order lag. A long pause, then per mode: deflections toward the goal's coordinates in
+// that mode (both axes with a direction error, or one axis at a time), each released when the
+// remaining distance looks covered (the arm coasts on: over- and undershoot), corrected until
+// within 1-2 cm; a pause for each mode switch. x-y first in most trials, z first in the rest,
+// then often one more x-y pass. Constant-speed segments along axes, not strokes at the goal.
+void joystick(const SceneLayout& scene, int goal, double change_frac, Rng& rng, Truth& out) {
+  const double v_max = rng.uniform(0.03, 0.09);      // m/s per deflection
+  const double lag = rng.uniform(0.08, 0.3);         // s, the arm's velocity response
+  const double heading_sd = rng.uniform(0.1, 0.35);  // rad, direction error of a two-axis deflection
+  const bool one_axis = rng.bernoulli(0.4);          // x, then y, instead of both at once
+  const double tol = rng.uniform(0.01, 0.02);        // m, what the operator accepts per mode
+  int g = goal;
+  Vector3d x = scene.start, v = Vector3d::Zero(), cmd = Vector3d::Zero();
+  out.push(x, g);
+  const auto tick = [&] {
+    v += kDt / (lag + kDt) * (cmd - v);
+    x += v * kDt;
+    out.push(x, g);
+  };
+  const auto hold = [&](double seconds) {
+    cmd.setZero();
+    for (int i = static_cast<int>(seconds / kDt); i > 0; --i) tick();
+  };
+  hold(rng.uniform(1.0, 6.0));
+  const double total_guess = (scene.approach(g, 0) - scene.start).norm() / v_max * 1.5 + 4.0;
+  const double switch_t = change_frac > 0 ? out.time() + change_frac * total_guess : 1e9;
+  const auto drive = [&](bool z_mode) {
+    for (int tries = 0; tries < 8 && out.time() < 60.0; ++tries) {
+      if (out.time() >= switch_t && g == goal && change_frac > 0) g = otherGoal(rng, scene.count(), goal);
+      Vector3d err = scene.approach(g, out.time() + 1.0) - x;
+      if (z_mode)
+        err.head<2>().setZero();
+      else
+        err.z() = 0;
+      if (err.norm() < tol) return;
+      Vector3d dir;
+      if (z_mode) {
+        dir = Vector3d(0, 0, err.z() > 0 ? 1.0 : -1.0);
+      } else if (one_axis) {
+        dir = std::abs(err.x()) > std::abs(err.y()) ? Vector3d(err.x() > 0 ? 1.0 : -1.0, 0, 0)
+                                                    : Vector3d(0, err.y() > 0 ? 1.0 : -1.0, 0);
+      } else {
+        dir = Eigen::AngleAxisd(rng.normal(0.0, heading_sd), Vector3d::UnitZ()) * err.normalized();
+      }
+      const double speed = v_max * rng.uniform(0.6, 1.0);
+      const double lead = rng.uniform(-0.1, 0.3);  // s: released this long before the target looks reached
+      cmd = speed * dir;
+      for (int i = 0; i < static_cast<int>(30.0 / kDt) && out.time() < 60.0; ++i) {
+        tick();
+        if (out.time() >= switch_t && g == goal && change_frac > 0) break;  // a change of mind: release, re-aim
+        if ((scene.approach(g, out.time()) - x).dot(dir) <= speed * lead) break;
+      }
+      hold(rng.uniform(0.2, 0.8));  // release, look, deflect again
+    }
+  };
+  const bool z_first = rng.bernoulli(0.25);
+  drive(z_first);
+  hold(rng.uniform(0.5, 2.0));  // mode switch
+  drive(!z_first);
+  if (rng.bernoulli(0.6)) {  // one more x-y pass (z moved the arm, or x-y was left rough)
+    hold(rng.uniform(0.5, 2.0));
+    drive(false);
+  }
+  hold(rng.uniform(0.3, 1.0));
+}
+
 Eigen::Quaterniond axisToQuaternion(const Vector3d& axis, double roll) {
   return Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), axis) *
          Eigen::Quaterniond(Eigen::AngleAxisd(roll, Vector3d::UnitZ()));
@@ -340,6 +409,7 @@ const char* toString(Family f) noexcept {
     case Family::ViaPoint: return "viapoint";
     case Family::Hesitant: return "hesitant";
     case Family::Teleop: return "teleop";
+    case Family::Joystick: return "joystick";
   }
   return "?";
 }
@@ -354,9 +424,11 @@ const char* toString(Wrist w) noexcept {
 Family familyFromString(const std::string& name) {
   for (Family f : allFamilies())
     if (name == toString(f)) return f;
-  throw std::invalid_argument("unknown operator family '" + name + "' (minjerk, ofc, viapoint, hesitant, teleop)");
+  throw std::invalid_argument("unknown operator family '" + name + "' (minjerk, ofc, viapoint, hesitant, teleop, joystick)");
 }
-std::vector<Family> allFamilies() { return {Family::MinJerk, Family::Ofc, Family::ViaPoint, Family::Hesitant, Family::Teleop}; }
+std::vector<Family> allFamilies() {
+  return {Family::MinJerk, Family::Ofc, Family::ViaPoint, Family::Hesitant, Family::Teleop, Family::Joystick};
+}
 
 SensorConditions randomSensorConditions(Rng& rng) {
   SensorConditions s;
@@ -386,9 +458,10 @@ Trial generateFamilyTrial(const FamilyTrialOptions& o, std::uint64_t seed) {
   switch (o.family) {
     case Family::Ofc: ofc(scene, goal, change_frac, rng, op, truth); break;
     case Family::Teleop: teleop(scene, goal, change_frac, rng, truth); break;
+    case Family::Joystick: joystick(scene, goal, change_frac, rng, truth); break;
     default: planned(o.family, scene, goal, change_frac, rng, op, truth); break;
   }
-  if (o.family != Family::Teleop) {  // hold still a moment at the goal
+  if (o.family != Family::Teleop && o.family != Family::Joystick) {  // hold still a moment at the goal
     const int dwell = static_cast<int>(rng.uniform(0.1, 0.5) / kDt);
     for (int i = 0; i < dwell; ++i) truth.push(truth.p.back(), truth.goal.back());
   }
@@ -396,7 +469,10 @@ Trial generateFamilyTrial(const FamilyTrialOptions& o, std::uint64_t seed) {
   // Half the operators aim the tool at the goal (people orient a grasp toward the object while
   // reaching); a quarter lag behind the motion, a quarter never turn the wrist.
   const double wrist_draw = rng.uniform();
-  const Wrist wrist = wrist_draw < 0.5 ? Wrist::Lead : (wrist_draw < 0.75 ? Wrist::Lag : Wrist::Fixed);
+  const Wrist wrist = o.family == Family::Joystick ? Wrist::Fixed  // its wrist modes are left out
+                      : wrist_draw < 0.5           ? Wrist::Lead
+                      : wrist_draw < 0.75          ? Wrist::Lag
+                                                   : Wrist::Fixed;
   const double el = rng.uniform(0.5, 1.5), az = rng.uniform(-0.7, 0.7);
   const Vector3d a0 = Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), -std::sin(el)).normalized();
   const double roll = rng.uniform(-kPi, kPi);

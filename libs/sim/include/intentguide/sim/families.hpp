@@ -22,7 +22,14 @@
 //               before moving, then strokes of 20–55 % of the remaining distance with a
 //               heading error, separated by clutch pauses in which the arm stands still;
 //               trials of 4–60 s (a last stroke when 60 s pass).
-// Wrist (EE axis = tool z), drawn per trial: Lead, half the trials (turns to the goal within
+//  - Joystick  (Herlant, Holladay & Srinivasa 2016; Newman et al. 2018, HARMONIC): a 2-axis
+//               stick in one mode at a time (x-y or z) commands the EE velocity through the
+//               arm's first-order lag: a long pause, then constant-speed segments along the
+//               mode's axes toward the goal's coordinates (both axes with a direction error, or
+//               one axis at a time), each released when the rest looks covered, corrected to
+//               1-2 cm, a pause at each mode switch; x-y first in 3 of 4 trials, often a last
+//               x-y pass; the tool never turns (its modes are left out); trials of 10-60 s.
+// Wrist (EE axis = tool z), drawn per trial (Joystick: Fixed): Lead, half the trials (turns to the goal within
 // 0.2–0.5 s of onset), Lag, a quarter (turns part-way toward the motion direction with a 1–3 s
 // time constant), Fixed, a quarter (never turns).
 // Changes of mind: the goal switches at 25–60 % of the reach; the new reach is superposed
@@ -36,12 +43,12 @@
 
 namespace intentguide::sim {
 
-enum class Family { MinJerk, Ofc, ViaPoint, Hesitant, Teleop };
+enum class Family { MinJerk, Ofc, ViaPoint, Hesitant, Teleop, Joystick };
 enum class Wrist { Lead, Lag, Fixed };
 
 [[nodiscard]] const char* toString(Family f) noexcept;
 [[nodiscard]] const char* toString(Wrist w) noexcept;
-/// Parses "minjerk", "ofc", "viapoint", "hesitant", "teleop"; throws std::invalid_argument.
+/// Parses "minjerk", "ofc", "viapoint", "hesitant", "teleop", "joystick"; throws std::invalid_argument.
 [[nodiscard]] Family familyFromString(const std::string& name);
 /// Every family, in declaration order.
 [[nodiscard]] std::vector<Family> allFamilies();
