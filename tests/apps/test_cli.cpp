@@ -239,7 +239,7 @@ TEST_F(Cli, GeneralizationHoldsOutEveryFamilyAndScoresEveryMethod) {
   const CliRun r = run("experiment generalization --trials 2 --seed 3 --out " + out);
   ASSERT_EQ(r.code, 0) << r.output;
   const auto js = nlohmann::json::parse(slurp(fs::path(out) / "summary.json"));
-  ASSERT_EQ(js["folds"].size(), 6u);  // five generated families and our UR5 simulator
+  ASSERT_EQ(js["folds"].size(), 7u);  // six generated families and our UR5 simulator
   std::set<std::string> held;
   for (const auto& fold : js["folds"]) {
     held.insert(fold["held_out"].get<std::string>());
@@ -258,20 +258,23 @@ TEST_F(Cli, GeneralizationHoldsOutEveryFamilyAndScoresEveryMethod) {
         trials[m["method"].get<std::string>()] = m["trials"].get<int>();
       }
       // `angle` needs orientation: it meets fusion on the same trials; the shipped LSTMs have
-      // seen every family, so they do not count against fusion.
+      // seen every family but joystick, so they count against fusion there only.
       EXPECT_EQ(trials["fusion/oriented"], trials["angle"]);
+      const bool seen = fold["held_out"] != "joystick";
       bool first = true;
       for (const auto& [m, v] : tpr) {
-        if (m == "fusion" || m == "fusion/oriented" || m == "lstm" || m == "lstm+filter") continue;
+        if (m == "fusion" || m == "fusion/oriented" || (seen && (m == "lstm" || m == "lstm+filter"))) continue;
         const double f = tpr[m == "angle" ? "fusion/oriented" : "fusion"];
         first = first && f >= v;
         EXPECT_EQ(suite["beaten_by"].contains(m), v > f) << m;
       }
       EXPECT_EQ(suite["fusion_first"].get<bool>(), first);
-      EXPECT_FALSE(suite["beaten_by"].contains("lstm"));
+      if (seen) {
+        EXPECT_FALSE(suite["beaten_by"].contains("lstm"));
+      }
     }
   }
-  EXPECT_EQ(held, (std::set<std::string>{"minjerk", "ofc", "viapoint", "hesitant", "teleop", "ur5sim"}));
+  EXPECT_EQ(held, (std::set<std::string>{"minjerk", "ofc", "viapoint", "hesitant", "teleop", "ur5sim", "joystick"}));
   EXPECT_TRUE(fs::exists(fs::path(out) / "generalization.svg"));
   EXPECT_THAT(slurp(fs::path(out) / "summary.md"), HasSubstr("## Overview: pooled TPR"));
   const CliRun again = run("experiment generalization --trials 2 --seed 3 --out " + out);
@@ -279,7 +282,8 @@ TEST_F(Cli, GeneralizationHoldsOutEveryFamilyAndScoresEveryMethod) {
   EXPECT_THAT(again.output, HasSubstr("refusing to overwrite"));
   const CliRun unknown = run("experiment generalization --trials 2 --hold-out minjerk,kinect --out " + out + "2");
   EXPECT_NE(unknown.code, 0);
-  EXPECT_THAT(unknown.output, HasSubstr("unknown family 'kinect' (families: minjerk, ofc, viapoint, hesitant, teleop, ur5sim)"));
+  EXPECT_THAT(unknown.output,
+              HasSubstr("unknown family 'kinect' (families: minjerk, ofc, viapoint, hesitant, teleop, joystick, ur5sim)"));
   EXPECT_FALSE(fs::exists(out + "2"));
   // --no-shipped-lstm, one fold: the same trials and figures as that fold above, without the LSTM's rows.
   const CliRun quick =

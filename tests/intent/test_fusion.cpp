@@ -104,7 +104,8 @@ TEST(Fusion, ReducesToMaxEntInferenceWithTheCuesOff) {
   c.step = 1e-12;
   c.hazard_per_m = c.hazard_per_s = 0.0;
   c.w_heading = c.w_axis = c.w_near = c.w_stop = 0.0;
-  c.approach_m = 0.0;  // distances to the centres, as bayes measures them
+  c.approach_m = 0.0;   // distances to the centres, as bayes measures them
+  c.above_prior = 0.0;  // and no hypothesis of a hand coming from above
   c.kappa_axis = 0.0;
   c.coherence_gain = 0.0;  // every step counts fully
   c.beta = 25.0;
@@ -647,6 +648,8 @@ TEST(Fusion, WhereTheHandWouldStopTellsApartObjectsAlongTheLine) {
 // stroke makes more progress toward a farther object ahead than toward the one it ends above
 // (whose distance stops falling at 21 cm); measured to approach segments of the console's
 // height (20 cm), not. Passing 8 cm above another object at speed does not take the goal.
+// The default (centres, and the from-above hypothesis inferred from the path, `above_prior`)
+// keeps the goal too, and a reach straight at an object makes it fade again.
 TEST(Fusion, AHandThatComesOverItsGoalThenDescendsKeepsIt) {
   const std::vector<Eigen::Vector3d> objects{{0.55, -0.3, 0.05}, {0.68, -0.05, 0.06}, {0.62, 0.25, 0.04}, {0.42, 0.45, 0.07}};
   auto path = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to, double seconds, double hold, int goal) {
@@ -662,15 +665,25 @@ TEST(Fusion, AHandThatComesOverItsGoalThenDescendsKeepsIt) {
     return t;
   };
   const Eigen::Vector3d start(0.40, -0.37, 0.25), above(0.62, 0.25, 0.25);
-  FusionConfig segment, centre;  // centre: the default
+  FusionConfig segment, centre;
   segment.approach_m = 0.2;
-  auto with = makeFusion(segment), without = makeFusion(centre);
+  segment.above_prior = centre.above_prior = 0.0;
+  auto with = makeFusion(segment), without = makeFusion(centre), inferred = makeFusion();
   const Trial over = path(start, above, 1.2, 1.0, 2);
   const auto p = finalProbabilities(*with, over), q = finalProbabilities(*without, over);
-  std::printf("held 21 cm above the goal: P(goal) %.3f to the approach segments, %.3f to the centres (P(ahead) %.3f)\n", p[2],
-              q[2], q[3]);
+  const auto d = finalProbabilities(*inferred, over);
+  std::printf(
+      "held 21 cm above the goal: P(goal) %.3f to the approach segments, %.3f to the centres (P(ahead) %.3f), "
+      "%.3f inferring the approach\n",
+      p[2], q[2], q[3], d[2]);
   EXPECT_GT(p[2], 0.9);
   EXPECT_LT(q[2], 0.5);  // what the segments mend
+  EXPECT_GT(d[2], 0.8);  // and the inference, without being told
+  // Straight at object 0 (4 cm above it) from 25 cm up, passing near over object 1's side: the
+  // inferred approach keeps object 0 as the centres do.
+  const Trial direct = path(Eigen::Vector3d(0.30, 0.20, 0.30), objects[0] + Eigen::Vector3d(0, 0, 0.04), 1.2, 0.3, 0);
+  EXPECT_GT(finalProbabilities(*inferred, direct)[0], 0.9);
+  EXPECT_GT(finalProbabilities(*without, direct)[0], 0.9);
   Trial down = path(above, objects[2] + Eigen::Vector3d(0, 0, 0.02), 0.8, 0.3, 2);
   Trial whole = over;
   for (std::size_t r = 1; r < down.rows(); ++r) {

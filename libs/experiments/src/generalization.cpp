@@ -142,16 +142,21 @@ std::vector<intent::TrialScore> withOrientation(const std::vector<intent::TrialS
 // Fusion scored on the trials with orientation only: what `angle` (which needs it) is compared with.
 constexpr const char* kFusionOriented = "fusion/oriented";
 
+// Whether the shipped LSTMs were trained on this family (other seeds): every family of
+// scripts/train_default_models.sh and our UR5 simulator; joystick came after them.
+bool shippedModelsHaveSeen(const std::string& family) { return family != "joystick"; }
 // The methods fusion must beat on a held-out family: everything but fusion itself and the
-// shipped LSTMs, which were trained on every family (other seeds).
-bool rivals(const std::string& m) { return m != "fusion" && m != kFusionOriented && m != "lstm" && m != "lstm+filter"; }
+// shipped LSTMs where they have seen the family.
+bool rivals(const std::string& m, const std::string& family) {
+  return m != "fusion" && m != kFusionOriented && (!shippedModelsHaveSeen(family) || (m != "lstm" && m != "lstm+filter"));
+}
 // Fusion's TPR on the trials method m was scored on.
 double fusionLikeFor(const std::string& m, const std::map<std::string, double>& tpr) {
   return tpr.at(m == "angle" ? kFusionOriented : "fusion");
 }
-bool fusionFirst(const std::map<std::string, double>& tpr) {
+bool fusionFirst(const std::map<std::string, double>& tpr, const std::string& family) {
   return std::all_of(tpr.begin(), tpr.end(),
-                     [&](const auto& mt) { return !rivals(mt.first) || fusionLikeFor(mt.first, tpr) >= mt.second; });
+                     [&](const auto& mt) { return !rivals(mt.first, family) || fusionLikeFor(mt.first, tpr) >= mt.second; });
 }
 
 // Selection objective: pooled TPR less a cost for goal switches (guidance follows every one).
@@ -357,7 +362,8 @@ int runGeneralization(const ExperimentOptions& o) {
       "Seed {}. Each fold holds one family out: `fusion`'s parameters are selected (grid of {} points, objective pooled "
       "TPR − 0.01 · switches/trial) on the other families' training trials only, then every method is scored on the "
       "held-out family's trials. `lstm` and `lstm+filter` are the shipped models (EE-axis model for trials with "
-      "orientation, heading model without), trained on every family with other seeds: not held out here, shown for "
+      "orientation, heading model without), trained on every family but joystick with other seeds: not held out here but for "
+      "joystick, shown for "
       "reference.{} Sensor conditions are randomised per trial "
       "(`randomSensorConditions`: 20–200 Hz, 0.5–3 mm noise with drift, 1–5° orientation noise, jitter, drops, "
       "perception noise and flicker, 30 % position only). `mixed`: 3–7 objects, 20 % changes of mind, 20 % moving "
@@ -459,10 +465,11 @@ int runGeneralization(const ExperimentOptions& o) {
         tpr_table[key][m] = pooled.back().tpr_pooled;
       }
       const auto& tprs = tpr_table[key];
-      const bool fusion_first = fusionFirst(tprs);
+      const std::string& family = families[held].name;
+      const bool fusion_first = fusionFirst(tprs, family);
       nlohmann::ordered_json beaten_by = nlohmann::ordered_json::object();
       for (const auto& [m, v] : tprs)
-        if (rivals(m) && v > fusionLikeFor(m, tprs)) beaten_by[m] = v - fusionLikeFor(m, tprs);
+        if (rivals(m, family) && v > fusionLikeFor(m, tprs)) beaten_by[m] = v - fusionLikeFor(m, tprs);
       suite["fusion_first"] = fusion_first;
       suite["beaten_by"] = beaten_by;
       for (const auto& p : pooled) {
@@ -503,12 +510,13 @@ int runGeneralization(const ExperimentOptions& o) {
   int fusion_first = 0;
   for (const auto& key : suite_order) {
     const auto& tprs = tpr_table[key];
-    const bool first = fusionFirst(tprs);
+    const std::string family = key.substr(0, key.find('/'));
+    const bool first = fusionFirst(tprs, family);
     fusion_first += first ? 1 : 0;
     table += "| " + key + " |";
     for (const auto& m : method_order) {
       const double v = tprs.count(m) ? tprs.at(m) : 0.0;
-      const bool bold = m == "fusion" ? first : rivals(m) && v > fusionLikeFor(m, tprs);
+      const bool bold = m == "fusion" ? first : rivals(m, family) && v > fusionLikeFor(m, tprs);
       table += bold ? fmt::format(" **{:.1f}** |", 100 * v) : fmt::format(" {:.1f} |", 100 * v);
     }
     table += "\n";
@@ -518,7 +526,8 @@ int runGeneralization(const ExperimentOptions& o) {
   const std::string head = fmt::format(
       "## Overview: pooled TPR [%] on each held-out family\n\n{}\n`fusion` is first (or tied) on {} of {} held-out "
       "suites, like for like: against every method trained or tuned without the held-out family (not the shipped "
-      "`lstm`, `lstm+filter`, which have seen it), and against `angle` on the same trials (`{}`: fusion on the trials "
+      "`lstm`, `lstm+filter`, which have seen it, but for joystick), and against `angle` on the same trials (`{}`: fusion on the "
+      "trials "
       "with orientation). Bold: a method that beats fusion so; fusion where none does. Selected on all families (the "
       "shipped defaults should match): {}.\n\n![TPR per held-out suite](generalization.svg)\n\n",
       table, fusion_first, suite_order.size(), kFusionOriented, describe(on_all));

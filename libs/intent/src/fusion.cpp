@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <type_traits>
@@ -99,12 +100,17 @@ class Fusion final : public Predictor {
     const double prior = std::clamp(c_.axis_prior, 1e-6, 1.0 - 1e-6);
     const double aimed = wrists_ == 3 ? std::clamp(c_.aimed_prior, 1e-6, 1.0 - 1e-6) : 0.0;
     const double ln_n = std::log(static_cast<double>(std::max(n, 1)));
-    belief_.assign(static_cast<std::size_t>(wrists_) * static_cast<std::size_t>(std::max(n, 0)), 0.0);
+    approaches_ = c_.above_prior > 0 ? 2 : 1;
+    const double above = std::clamp(c_.above_prior, 1e-6, 1.0 - 1e-6);
+    belief_.assign(static_cast<std::size_t>(approaches_ * wrists_) * static_cast<std::size_t>(std::max(n, 0)), 0.0);
     axis_cos_.assign(static_cast<std::size_t>(std::max(n, 0)), 0.0);
-    for (int k = 0; k < n; ++k) {
-      at(kUninformative, k) = std::log(1.0 - prior) - ln_n;
-      at(kRelative, k) = std::log(prior * (1.0 - aimed)) - ln_n;
-      if (wrists_ == 3) at(kAimed, k) = std::log(prior * aimed) - ln_n;
+    for (int a = 0; a < approaches_; ++a) {
+      const double ln_a = approaches_ == 1 ? 0.0 : std::log(a == kAbove ? above : 1.0 - above);
+      for (int k = 0; k < n; ++k) {
+        at(a, kUninformative, k) = ln_a + std::log(1.0 - prior) - ln_n;
+        at(a, kRelative, k) = ln_a + std::log(prior * (1.0 - aimed)) - ln_n;
+        if (wrists_ == 3) at(a, kAimed, k) = ln_a + std::log(prior * aimed) - ln_n;
+      }
     }
     last_t_ = -1e18;
     started_ = false;
@@ -162,10 +168,12 @@ class Fusion final : public Predictor {
       step_weight_ = w;
       leak(w * c_.hazard_per_m * (c_.hazard_tau > 0 ? (path_ - path_anchor_).norm() : len));
       path_anchor_ = path_;
-      for (int k = 0; k < n_; ++k) {
-        const double progress = w * c_.beta * (toGoal(s.objects[k], anchor_).norm() - toGoal(s.objects[k], filtered_).norm());
-        for (int m = 0; m < wrists_; ++m) at(m, k) += progress;
-      }
+      for (int a = 0; a < approaches_; ++a)
+        for (int k = 0; k < n_; ++k) {
+          const double progress =
+              w * c_.beta * (toGoal(s.objects[k], anchor_, a).norm() - toGoal(s.objects[k], filtered_, a).norm());
+          for (int m = 0; m < wrists_; ++m) at(a, m, k) += progress;
+        }
       if (s.has_rotation && c_.kappa_axis > 0)
         axisEvidence(axis, s, c_.kappa_axis * len);  // per metre travelled
       else
@@ -180,18 +188,31 @@ class Fusion final : public Predictor {
                                                         : 0.0;
     // p[k] holds P(goal k) first; the score is built on it.
     double informative = 0, total = 0;
+    std::array<double, 2> mass{0.0, 0.0};  // P(approach a), unnormalised
     for (int k = 0; k < n_; ++k) {
-      double b1 = 0;
-      for (int m = kRelative; m < wrists_; ++m) b1 += std::exp(at(m, k));
-      informative += b1;
-      total += (p[k] = std::exp(at(kUninformative, k)) + b1);
+      p[k] = 0;
+      for (int a = 0; a < approaches_; ++a) {
+        double b1 = 0;
+        for (int m = kRelative; m < wrists_; ++m) b1 += std::exp(at(a, m, k));
+        informative += b1;
+        const double pk = std::exp(at(a, kUninformative, k)) + b1;
+        mass[static_cast<std::size_t>(a)] += pk;
+        p[k] += pk;
+      }
+      total += p[k];
     }
     informative = s.has_rotation && c_.w_axis != 0 && total > 0 ? c_.w_axis * std::pow(informative / total, 3.0) : 0.0;
     for (int k = 0; k < n_; ++k) {
-      const Eigen::Vector3d rel = s.objects[k] - filtered_, to = toGoal(s.objects[k], filtered_);
-      double score = std::log(std::max(p[k], 1e-300)) - c_.w_near * std::log(to.norm() + c_.near_m);
-      if (heading_w > 0) score += heading_w * cosTo(heading_, to);
-      if (stop_weight_ > 0) score -= stop_weight_ * std::log(toGoal(s.objects[k], stop_).norm() + c_.near_m);
+      const Eigen::Vector3d rel = s.objects[k] - filtered_;
+      double score = std::log(std::max(p[k], 1e-300));
+      for (int a = 0; a < approaches_; ++a) {  // the cues under each approach, by its posterior
+        const double pa = approaches_ == 1 || !(total > 0) ? 1.0 : mass[static_cast<std::size_t>(a)] / total;
+        const Eigen::Vector3d to = toGoal(s.objects[k], filtered_, a);
+        double cue = -c_.w_near * std::log(to.norm() + c_.near_m);
+        if (heading_w > 0) cue += heading_w * cosTo(heading_, to);
+        if (stop_weight_ > 0) cue -= stop_weight_ * std::log(toGoal(s.objects[k], stop_, a).norm() + c_.near_m);
+        score += pa * cue;
+      }
       if (informative > 0) score += informative * axisCue(axis, rel);
       p[k] = score;
     }
@@ -222,16 +243,18 @@ class Fusion final : public Predictor {
     double sum = 0;
     for (int k = 0; k < n_; ++k) sum += std::exp(kappa * axis_cos_[static_cast<std::size_t>(k)] - mx);
     const double ln_z = mx + std::log(sum), ln_n = std::log(static_cast<double>(n_));
-    for (int k = 0; k < n_; ++k) {
-      at(kUninformative, k) -= ln_n;
-      for (int m = kRelative; m < wrists_; ++m) at(m, k) += kappa * axis_cos_[static_cast<std::size_t>(k)] - ln_z;
-    }
+    for (int a = 0; a < approaches_; ++a)
+      for (int k = 0; k < n_; ++k) {
+        at(a, kUninformative, k) -= ln_n;
+        for (int m = kRelative; m < wrists_; ++m) at(a, m, k) += kappa * axis_cos_[static_cast<std::size_t>(k)] - ln_z;
+      }
     normalise();
   }
-  // From x to the nearest point of object o's approach segment (o up to approach_m above it).
-  [[nodiscard]] Eigen::Vector3d toGoal(const Eigen::Vector3d& o, const Eigen::Vector3d& x) const noexcept {
+  // From x to the nearest point of object o's approach segment under approach hypothesis a (o
+  // up to approach_m above it; from above: up to above_m).
+  [[nodiscard]] Eigen::Vector3d toGoal(const Eigen::Vector3d& o, const Eigen::Vector3d& x, int a) const noexcept {
     Eigen::Vector3d g = o;
-    g.z() += std::clamp(x.z() - o.z(), 0.0, c_.approach_m);
+    g.z() += std::clamp(x.z() - o.z(), 0.0, a == kAbove ? std::max(c_.above_m, c_.approach_m) : c_.approach_m);
     return g - x;
   }
   // The point where the hand would stop at its present deceleration, and the weight of its cue.
@@ -287,7 +310,8 @@ class Fusion final : public Predictor {
     for (int k = 0; k < n_; ++k) {
       const Eigen::Vector3d rel = s.objects[k] - filtered_;
       const double toward = angleBetween(turn_anchor_, rel) - angleBetween(axis, rel);
-      for (int m = kRelative; m < wrists_; ++m) at(m, k) += beta * toward - ln_i0;
+      for (int a = 0; a < approaches_; ++a)
+        for (int m = kRelative; m < wrists_; ++m) at(a, m, k) += beta * toward - ln_i0;
     }
     normalise();
     turn_anchor_ = axis;
@@ -298,14 +322,16 @@ class Fusion final : public Predictor {
     const double kappa = c_.wrist_kappa, eps = std::clamp(c_.wrist_outlier, 0.0, 1.0);
     for (int k = 0; k < n_; ++k) {
       const double vmf = kappa * std::exp(kappa * (cosTo(axis, s.objects[k] - filtered_) - 1.0));
-      at(kAimed, k) += weight * std::log((1.0 - eps) * vmf + eps + 1e-300);
+      const double e = weight * std::log((1.0 - eps) * vmf + eps + 1e-300);
+      for (int a = 0; a < approaches_; ++a) at(a, kAimed, k) += e;
     }
     normalise();
   }
   static constexpr int kUninformative = 0, kRelative = 1, kAimed = 2;
-  // log P(goal k, wrist m).
-  double& at(int m, int k) noexcept {
-    return belief_[static_cast<std::size_t>(m) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(k)];
+  static constexpr int kAbove = 1;  ///< approach hypothesis: over the goal at a height, then down
+  // log P(approach a, wrist m, goal k).
+  double& at(int a, int m, int k) noexcept {
+    return belief_[static_cast<std::size_t>(a * wrists_ + m) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(k)];
   }
   static double cosTo(const Eigen::Vector3d& unit, const Eigen::Vector3d& rel) noexcept {
     const double d = rel.norm();
@@ -320,7 +346,7 @@ class Fusion final : public Predictor {
   void leak(double hazard) noexcept {
     if (hazard <= 0 || n_ < 2) return;
     const double stay = std::exp(-hazard);
-    for (int m = 0; m < wrists_; ++m) {
+    for (int m = 0; m < approaches_ * wrists_; ++m) {  // each (approach, wrist) block
       double* b = belief_.data() + static_cast<std::ptrdiff_t>(m) * n_;
       double mass = 0;
       for (int k = 0; k < n_; ++k) mass += std::exp(b[k]);
@@ -339,7 +365,8 @@ class Fusion final : public Predictor {
 
   FusionConfig c_;
   int n_{0};
-  int wrists_{2};  ///< wrist hypotheses: uninformative, informative (, aimed)
+  int wrists_{2};      ///< wrist hypotheses: uninformative, informative (, aimed)
+  int approaches_{1};  ///< approach hypotheses: direct (, from above: above_prior > 0)
   std::vector<double> belief_;
   std::vector<double> axis_cos_;  ///< axisCue(EE axis → k) of the current step
   double last_t_{-1e18};

@@ -155,6 +155,11 @@ std::vector<Parameter> makeTable() {
       number("intent.fusion.approach_m", "m", 0.0, 1.0,
              "each object's goal: the vertical segment from it up to this height above it (a hand comes over, then descends)",
              fusion(&intent::FusionConfig::approach_m)));
+  t.push_back(number("intent.fusion.above_prior", "", 0.0, 0.99,
+                     "prior that the hand comes over its goal at a height, then descends (a joystick's modes; 0: off)",
+                     fusion(&intent::FusionConfig::above_prior)));
+  t.push_back(number("intent.fusion.above_m", "m", 0.0, 1.0, "the goal segments' height under that hypothesis",
+                     fusion(&intent::FusionConfig::above_m)));
   t.push_back(number("intent.fusion.near_m", "m", 1e-4, 1.0, "proximity softening", fusion(&intent::FusionConfig::near_m)));
   t.push_back(number("intent.fusion.w_stop", "", 0.0, 100.0,
                      "where the hand would stop at its deceleration, -w ln(|o - stop| + near_m) (0: off)",

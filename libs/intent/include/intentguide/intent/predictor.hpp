@@ -95,6 +95,10 @@ struct HeadingConfig {
 ///    points elsewhere so loses its weight, one that turns part-way keeps the informative one,
 ///    and one aimed at an object gains the aimed one while the hand moves or hovers
 ///    (position-only input: no axis evidence);
+///  - how the hand approaches: the filter also runs over (approach, goal) with approach ∈
+///    {direct, from above} (`above_prior`): from above, the goals are vertical segments over
+///    the objects, so a level stroke to a point over the goal (a joystick's x-y mode, then z)
+///    is progress toward it; a reach straight at an object makes this hypothesis fade;
 ///  - the reported score adds cues that are not accumulated: the heading of the last step
 ///    (w_heading·cos θ_k, fading over `heading_fade` s once the hand stops), the EE axis as the
 ///    angle rule reads it, weighted by the posterior that the wrist is informative
@@ -181,6 +185,17 @@ struct FusionConfig {
   /// the centre — 0.1 cost 1.7 points in the leave-one-family-out harness, whose operators
   /// reach for the objects directly.
   double approach_m{0.0};
+  /// Prior probability that this operator brings the hand over the goal at a height first and
+  /// then descends (a joystick's x-y mode, then z; a pointer in a plane): the filter also runs
+  /// over that hypothesis, whose goals are the vertical segments up to `above_m` above each
+  /// object (as approach_m), and infers it from the path's progress as it infers the wrist;
+  /// proximity, heading and the stopping point are each hypothesis's cue weighted by its
+  /// posterior. A reach straight at an object makes more progress toward its centre than
+  /// toward the point level with the hand above it, so the hypothesis fades there. 0.1 took
+  /// the held-out joystick family from 61.9 / 57.7 to 68.5 / 66.9 % (seed 1; +4.0 / +8.9 over
+  /// seeds 1–4) for −0.2 points on the other families' suites; 0: off (one hypothesis).
+  double above_prior{0.1};
+  double above_m{0.3};  ///< m, the segments' height under the from-above hypothesis (at least approach_m)
   double near_m{0.02};  ///< m
   /// Weight of −ln(|o_k − e| + near_m) in the reported score, e the point where the hand would
   /// stop: a reach decelerates into its goal (minimum jerk: a bell-shaped speed), so while the
