@@ -2,9 +2,10 @@
 # Reproduces the shipped models in models/ (seeded):
 #   bash scripts/train_default_models.sh [BUILD_DIR]
 # Training data (domain randomisation): simulated trials of every UR5-simulator scene and both
-# operator profiles, seeds 1000-1009, and every operator family of sim/families.hpp under
-# randomised sensor conditions (20-200 Hz, noise, drift, jitter, drops, perception flicker,
-# 30 % position only), seeds 1100-1104; evaluation suites use other seeds. Objective: softmax
+# operator profiles, seeds 1000-1009, and the first five operator families of sim/families.hpp
+# (not joystick, added later) under randomised sensor conditions (20-200 Hz, noise, drift,
+# jitter, drops, perception flicker, 30 % position only), seeds 1100-1104; evaluation suites use
+# other seeds. Objective: softmax
 # across the candidates (it beat independent sigmoids on held-out families: docs/results/generalization).
 # Position-only trials go to the heading model only.
 set -euo pipefail
