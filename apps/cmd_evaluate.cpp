@@ -101,8 +101,15 @@ void addEvaluate(CLI::App& app, Registry& registry) {
       }
       methods.push_back(std::move(m));
     }
-    if (!opt->per_trial.empty() && !opt->force && fs::exists(opt->per_trial))  // before the work, not after
-      throw InputError(opt->per_trial, 0, "--per-trial", "exists; pass --force to replace it", "option");
+    if (!opt->per_trial.empty()) {  // before the work, not after
+      const fs::path parent = fs::path(opt->per_trial).parent_path();
+      if (fs::is_directory(opt->per_trial))
+        throw InputError(opt->per_trial, 0, "--per-trial", "is a directory, not a file", "option");
+      if (!opt->force && fs::exists(opt->per_trial))
+        throw InputError(opt->per_trial, 0, "--per-trial", "exists; pass --force to replace it", "option");
+      if (!parent.empty() && !fs::is_directory(parent))
+        throw InputError(opt->per_trial, 0, "--per-trial", fmt::format("no directory '{}'", parent.string()), "option");
+    }
     std::vector<intent::MethodScore> scores;
     nlohmann::ordered_json out;
     out["results"] = nlohmann::ordered_json::array();

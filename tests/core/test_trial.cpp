@@ -184,6 +184,32 @@ TEST(FileIo, DevicesPipesAndOversizedFilesAreRefusedByName) {
   std::filesystem::remove_all(dir);
 }
 
+// Writes that cannot happen say why, naming the path: a folder, a missing folder, an existing
+// file without overwrite (kept as it was).
+TEST(FileIo, AtomicWritesRefuseFoldersAndMissingFoldersByName) {
+  auto message = [](const std::string& path, bool overwrite) {
+    try {
+      writeFileAtomically(path, "new\n", overwrite);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("written");
+  };
+  const auto dir = std::filesystem::temp_directory_path() / ("intentguide_atomic_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  EXPECT_THAT(message(dir.string(), true), AllOf(HasSubstr(dir.string()), HasSubstr("is a directory")));
+  EXPECT_THAT(message((dir / "no" / "x.csv").string(), false), HasSubstr("cannot create file: no directory"));
+  const std::string kept = (dir / "kept.csv").string();
+  std::ofstream(kept) << "mine\n";
+  EXPECT_THAT(message(kept, false), HasSubstr("file exists"));
+  EXPECT_EQ(readWholeFile(kept), "mine\n");
+  EXPECT_EQ(message(kept, true), "written");
+  EXPECT_EQ(readWholeFile(kept), "new\n");
+  EXPECT_FALSE(std::filesystem::exists(kept + ".tmp"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(TrialCsv, RoundTripIsExactAtWrittenPrecisionAndByteStable) {
   Trial t = parseTrialCsv(goodCsv(), "good.csv");
   t.extra_names = {"force_x"};

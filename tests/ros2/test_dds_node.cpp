@@ -205,9 +205,10 @@ TEST(Ros2Node, ForceTowardTheGoalOverDdsAndZeroWhenThePeerStops) {
   clutch.write(std_msgs_msg_dds__Bool_{true});
   Eigen::Vector3d ee = start;
   {
-    const std::lock_guard<std::mutex> lock(mutex);
+    const std::lock_guard<std::mutex> lock(mutex);  // counted from here on, as the forces are
     forces.clear();
     transit_ms.clear();
+    encapsulation_ok = frames_ok = 0;
   }
   auto next = Clock::now();
   const auto t_start = Clock::now();

@@ -39,11 +39,15 @@ std::string readWholeFile(const std::string& path, std::size_t max_bytes) {
 void writeFileAtomically(const std::string& path, const std::string& bytes, bool overwrite) {
   namespace fs = std::filesystem;
   std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(path, 0, "", "is a directory, not a file");
   if (!overwrite && fs::exists(path, ec)) throw InputError(path, 0, "", "file exists; refusing to overwrite it (use --force)");
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent, ec))
+    throw InputError(path, 0, "", fmt::format("cannot create file: no directory '{}'", parent.string()));
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path, 0, "", "cannot create file");
+    if (!out) throw InputError(path, 0, "", "cannot create file (permissions?)");
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     if (!out) {
       out.close();
@@ -53,8 +57,9 @@ void writeFileAtomically(const std::string& path, const std::string& bytes, bool
   }
   fs::rename(tmp, path, ec);
   if (ec) {
+    const std::string why = ec.message();  // (remove() below resets ec)
     fs::remove(tmp, ec);
-    throw InputError(path, 0, "", "cannot move the temporary file into place: " + ec.message());
+    throw InputError(path, 0, "", "cannot move the temporary file into place: " + why);
   }
 }
 
