@@ -137,6 +137,11 @@ add_test(NAME version_consistent COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packag
                                         ${PROJECT_VERSION} ${CMAKE_SOURCE_DIR}/CHANGELOG.md $<TARGET_FILE:intentguide>
                                         ${CMAKE_BINARY_DIR}/ros/intentguide/package.xml)
 
+# scripts/generalization_seeds.sh (the README's table over seeds): rows and means from the seeds' reports.
+add_test(NAME generalization_seeds COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_generalization_seeds.sh
+                                          $<TARGET_FILE:intentguide> ${CMAKE_SOURCE_DIR})
+set_tests_properties(generalization_seeds PROPERTIES LABELS long TIMEOUT 300)
+
 intentguide_test(test_ros2_wire ros2/test_cdr.cpp ros2/test_bag2trials.cpp)
 target_link_libraries(test_ros2_wire PRIVATE intentguide::ros2 PkgConfig::SQLITE3)
 target_compile_definitions(test_ros2_wire PRIVATE INTENTGUIDE_CLI="$<TARGET_FILE:intentguide>")

@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# The leave-one-family-out harness over several seeds, and one table of what holds across them:
+#   bash scripts/generalization_seeds.sh [--force] [--trials N] OUT [SEED ...]   (seeds 1 2 3 4)
+# Each seed's report goes to OUT/seed_K/ (`intentguide experiment generalization --seed K
+# --trials N --no-shipped-lstm`, N 60 unless given); OUT/seeds.md (also printed) has, per
+# held-out suite, fusion's pooled TPR averaged over the seeds, the simple baseline with the
+# highest such mean (nearest, closing speed, MaxEnt, HMM, heading), fusion on the oriented
+# trials against the angle rule, and fusion's goal switches per trial without a change of mind.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bin=${BIN:-build/bin/intentguide}
+force=() trials=60
+while [[ ${1:-} == --* ]]; do
+  case $1 in
+    --force) force=(--force); shift ;;
+    --trials) trials=$2; shift 2 ;;
+    *) echo "$0: unknown option $1" >&2; exit 2 ;;
+  esac
+done
+(($# > 0)) || { echo "usage: $0 [--force] [--trials N] OUT [SEED ...]" >&2; exit 2; }
+out=$1
+shift
+seeds=("$@")
+((${#seeds[@]})) || seeds=(1 2 3 4)
+if [[ -e $out/seeds.md && ${#force[@]} == 0 ]]; then
+  echo "$out/seeds.md: already there; refusing to overwrite (use --force)" >&2
+  exit 1
+fi
+mkdir -p "$out"
+for s in "${seeds[@]}"; do
+  echo "seed $s: $bin experiment generalization --seed $s --trials $trials --out $out/seed_$s" >&2
+  "$bin" experiment generalization --seed "$s" --trials "$trials" --no-shipped-lstm --out "$out/seed_$s" "${force[@]}" > /dev/null
+done
+python3 - "$out" "$trials" "${seeds[@]}" > "$out/seeds.md.tmp" << 'PY'
+import json, sys
+
+out, trials, seeds = sys.argv[1], sys.argv[2], sys.argv[3:]
+baselines = ("bayes", "hmm", "closing", "nearest", "heading")
+names = {"bayes": "MaxEnt", "hmm": "HMM", "closing": "closing", "nearest": "nearest", "heading": "heading"}
+suites = {}  # suite -> method -> [TPR per seed]
+for s in seeds:
+    summary = json.load(open(f"{out}/seed_{s}/summary.json"))
+    for fold in summary["folds"]:
+        for suite in fold["suites"]:
+            key = f"{fold['held_out']}/{suite['suite']}"
+            cell = suites.setdefault(key, {})
+            for r in suite["results"]:
+                cell.setdefault(r["method"], []).append(r["tpr_pooled"])
+                if r["method"] == "fusion":
+                    cell.setdefault("steady", []).append(r["switches_per_steady_trial"])
+mean = lambda v: sum(v) / len(v)
+print(f"Seeds {' '.join(seeds)}, {trials} trials per suite (`scripts/generalization_seeds.sh`): pooled TPR [%] on each "
+      "held-out family, averaged over the seeds.\n")
+print("| held-out suite | fusion | best simple baseline | fusion − it | fusion/oriented − angle | steady switches |")
+print("|---|---|---|---|---|---|")
+ahead = 0
+for key, cell in suites.items():
+    best = max(baselines, key=lambda m: mean(cell[m]))
+    gap = 100 * (mean(cell["fusion"]) - mean(cell[best]))
+    ahead += gap >= 0
+    print(f"| {key} | {100 * mean(cell['fusion']):.1f} | {names[best]} {100 * mean(cell[best]):.1f} | {gap:+.1f} | "
+          f"{100 * (mean(cell['fusion/oriented']) - mean(cell['angle'])):+.1f} | {mean(cell['steady']):.2f} |")
+print(f"\nfusion at or above every simple baseline on {ahead} of {len(suites)} suites; mean fusion TPR "
+      f"{100 * mean([mean(c['fusion']) for c in suites.values()]):.2f} %.")
+PY
+mv "$out/seeds.md.tmp" "$out/seeds.md"
+cat "$out/seeds.md"
