@@ -190,6 +190,7 @@ TEST(Fusion, NoisySensorsFlipTheGoalLessWithTheLowPasses) {
   };
   FusionConfig filtered_config;
   filtered_config.rotation_beta = 0.0;  // the low-passes alone (the turn evidence: below)
+  filtered_config.w_axis = 5.0;         // the EE axis read each sample in the score, which orientation noise sways
   FusionConfig raw = filtered_config;
   raw.object_tau = raw.axis_tau = 0.0;
   const double filtered = switches(filtered_config);
@@ -496,11 +497,14 @@ TEST(Fusion, AnAimedWristOutweighsADetourAndAWristAimedAtNothingIsIgnored) {
   }
   FusionConfig on;
   on.rotation_beta = 0.0;  // the density evidence alone (the turns also follow object 1 here)
+  on.w_axis = 5.0;         // with the axis cue in the score, which the aimed states weight
   FusionConfig off = on;
   off.wrist_kappa = 0.0;
   auto with = makeFusion(on), without = makeFusion(off);
   const double tpr_with = evaluateTrial(*with, aimed).tpr, tpr_without = evaluateTrial(*without, aimed).tpr;
   EXPECT_GT(tpr_with, tpr_without + 0.15) << "with " << tpr_with << ", without " << tpr_without;
+  auto shipped = makeFusion(FusionConfig{});  // the density, the turns, no axis cue in the score
+  EXPECT_GT(evaluateTrial(*shipped, aimed).tpr, 0.95);
   EXPECT_LT(evaluateTrial(*without, t).tpr, 0.7) << "the detour does mislead the motion cues";
   const auto p_up = finalProbabilities(*with, up), p_plain = finalProbabilities(*with, t);
   const auto mid = [&](const Trial& trial) {  // probabilities half-way through the reach

@@ -73,13 +73,13 @@ TEST(SessionConfigFile, IntentSectionSelectsTheMethodAndFusionParameters) {
   const RuntimeConfig d = parseSessionConfig("", "empty.yaml").runtime;
   EXPECT_EQ(d.intent.method, IntentMethod::Fusion);  // the shipped default
   const RuntimeConfig c =
-      parseSessionConfig("intent:\n  method: lstm\n  fusion:\n    beta_per_m: 12.5\n    hazard_per_m: 0\n    w_axis: 0\n",
+      parseSessionConfig("intent:\n  method: lstm\n  fusion:\n    beta_per_m: 12.5\n    hazard_per_m: 0\n    w_axis: 2.5\n",
                          "cfg.yaml")
           .runtime;
   EXPECT_EQ(c.intent.method, IntentMethod::Lstm);
   EXPECT_DOUBLE_EQ(c.intent.fusion.beta, 12.5);
   EXPECT_DOUBLE_EQ(c.intent.fusion.hazard_per_m, 0.0);
-  EXPECT_DOUBLE_EQ(c.intent.fusion.w_axis, 0.0);
+  EXPECT_DOUBLE_EQ(c.intent.fusion.w_axis, 2.5);
   SessionConfig with_c;
   with_c.runtime = c;
   const RuntimeConfig back = parseSessionConfig(formatSessionConfig(with_c), "back.yaml").runtime;

@@ -16,7 +16,7 @@ intent:
     heading_fade_s: 0.5                  # the heading cue fades after the hand stops
     kappa_axis_per_m: 50                 # EE axis concentration of an informative wrist
     axis_prior: 0.5                      # prior that the wrist points at the goal
-    w_axis: 5                            # EE axis in the score, times P(informative)^3
+    w_axis: 0                            # EE axis in the score, times P(informative)^3
     w_near: 2                            # proximity, -w ln(d + near_m)
     near_m: 0.02                         # proximity softening
 estimate:

@@ -31,7 +31,7 @@ intent:
     rotation_step_rad: 0.05              # the turn evidence every this much turn
     axis_angle: true                     # the EE axis cue is minus the angle to each object (else its cosine)
     axis_prior: 0.5                      # prior that the wrist points at the goal
-    w_axis: 5                            # EE axis in the score, times P(informative)^3
+    w_axis: 0                            # EE axis in the score, times P(informative)^3
     w_near: 2                            # proximity, -w ln(d + near_m)
     approach_m: 0                        # each object's goal: the vertical segment from it up to this height above it (a hand comes over, then descends)
     above_prior: 0.1                     # prior that the hand comes over its goal at a height, then descends (a joystick's modes; 0: off)

@@ -174,8 +174,14 @@ struct FusionConfig {
   double rotation_step{0.05};  ///< rad of the low-passed axis's turn per piece of turn evidence
   bool axis_angle{true};       ///< the axis cue is −∠(axis, object k) in rad (sharper near the goal) instead of its cosine
   double axis_prior{0.5};      ///< prior probability that the wrist points at the goal
-  double w_axis{5.0};          ///< weight of cos(EE axis → k) in the reported score, times P(informative wrist)³
-  double w_near{2.0};          ///< weight of −ln(d_k + near_m)
+  /// Weight of the EE axis cue in the reported score, times P(informative wrist)³. 0 (the
+  /// default): the axis is evidence through the wrist hypotheses only. The harness selects 0 on
+  /// every fold and on all families; over seeds 1–4 (60 trials per suite) 5 cost 0.27 points on
+  /// average and was below 0 on the oriented trials of 11 of 14 held-out suites; on the tuning
+  /// suites' oriented trials it cost 3.3 points on lagging wrists and 1.6 on fixed ones and
+  /// gained 0.1 on wrists that lead (`scripts/generalization_seeds.sh`).
+  double w_axis{0.0};
+  double w_near{2.0};  ///< weight of −ln(d_k + near_m)
   /// m: each object's goal is the vertical segment from its centre up to approach_m above it
   /// (+z of the world frame up: a table-mounted arm), for operators who bring the hand over an
   /// object at a height and then descend: progress, heading, proximity and the stopping point
