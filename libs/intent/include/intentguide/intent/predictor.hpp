@@ -101,7 +101,7 @@ struct HeadingConfig {
 ///    is progress toward it; a reach straight at an object makes this hypothesis fade;
 ///  - the reported score adds cues that are not accumulated: the heading of the last step
 ///    (w_heading·cos θ_k, fading over `heading_fade` s once the hand stops), the EE axis as the
-///    angle rule reads it, weighted by the posterior that the wrist is informative
+///    angle rule reads it (off by default), weighted by the posterior that the wrist is informative
 ///    (w_axis·P(informative)³·cos θ_k: a wrist that merely follows the motion is not trusted), proximity (−w_near·ln(d_k +
 ///    near_m)), and proximity to where the decelerating hand would stop (`w_stop`).
 /// Inputs are low-passed causally first: the EE position (`position_tau`), each object's
