@@ -2,6 +2,8 @@
 
 #include <filesystem>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "intentguide/core/error.hpp"
@@ -36,7 +38,11 @@ void addSimulate(CLI::App& app, Registry& registry) {
   cmd->add_option("--family", *family,
                   "Instead of the UR5 simulator: an operator family of sim/families.hpp (minjerk, ofc, viapoint, hesitant, "
                   "teleop, joystick) under randomised sensor conditions")
-      ->check(CLI::IsMember({"minjerk", "ofc", "viapoint", "hesitant", "teleop", "joystick"}));
+      ->check(CLI::IsMember([] {
+        std::vector<std::string> names;
+        for (const sim::Family f : sim::allFamilies()) names.emplace_back(sim::toString(f));
+        return names;
+      }()));
   cmd->add_option("--family-objects", *family_objects, "--family: least and most objects per trial")
       ->expected(2)
       ->check(CLI::Range(2, 16));

@@ -355,9 +355,10 @@ void joystick(const SceneLayout& scene, int goal, double change_frac, Rng& rng, 
   hold(rng.uniform(1.0, 6.0));
   const double total_guess = (scene.approach(g, 0) - scene.start).norm() / v_max * 1.5 + 4.0;
   const double switch_t = change_frac > 0 ? out.time() + change_frac * total_guess : 1e9;
+  const auto changing = [&] { return out.time() >= switch_t && g == goal; };  // the change of mind is due
   const auto drive = [&](bool z_mode) {
     for (int tries = 0; tries < 8 && out.time() < 60.0; ++tries) {
-      if (out.time() >= switch_t && g == goal && change_frac > 0) g = otherGoal(rng, scene.count(), goal);
+      if (changing()) g = otherGoal(rng, scene.count(), goal);
       Vector3d err = scene.approach(g, out.time() + 1.0) - x;
       if (z_mode)
         err.head<2>().setZero();
@@ -378,7 +379,7 @@ void joystick(const SceneLayout& scene, int goal, double change_frac, Rng& rng, 
       cmd = speed * dir;
       for (int i = 0; i < static_cast<int>(30.0 / kDt) && out.time() < 60.0; ++i) {
         tick();
-        if (out.time() >= switch_t && g == goal && change_frac > 0) break;  // a change of mind: release, re-aim
+        if (changing()) break;  // a change of mind: release, re-aim
         if ((scene.approach(g, out.time()) - x).dot(dir) <= speed * lead) break;
       }
       hold(rng.uniform(0.2, 0.8));  // release, look, deflect again
