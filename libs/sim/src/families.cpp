@@ -264,7 +264,7 @@ void ofc(const SceneLayout& scene, int goal, double change_frac, Rng& rng, const
   const double dwell = rng.uniform(0.2, 0.6);
   out.push(scene.start, g);
   for (double t = kDt;; t += kDt) {
-    if (t >= switch_t && g == goal && change_frac > 0) {
+    if (t >= switch_t && g == goal) {
       g = otherGoal(rng, scene.count(), goal);
       const Vector3d here = state.row(0).transpose();
       horizon = fittsDuration((scene.approach(g, t) - here).norm(), op.fitts_b, op.speed);
@@ -304,7 +304,7 @@ void teleop(const SceneLayout& scene, int goal, double change_frac, Rng& rng, Tr
   const double total_guess = (scene.approach(g, 0) - scene.start).norm() / v * 2.0 + 5.0;
   const double switch_t = change_frac > 0 ? out.time() + change_frac * total_guess : 1e9;
   for (int stroke = 0; stroke < 40 && out.time() < 60.0; ++stroke) {
-    if (out.time() >= switch_t && g == goal && change_frac > 0) g = otherGoal(rng, scene.count(), goal);
+    if (out.time() >= switch_t && g == goal) g = otherGoal(rng, scene.count(), goal);
     const Vector3d here = out.p.back();
     const Vector3d rem = scene.approach(g, out.time() + 1.0) - here;
     const double d = rem.norm();
