@@ -29,7 +29,8 @@ void addEvaluate(CLI::App& app, Registry& registry) {
     intent::EvaluationConfig config;
   };
   auto opt = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("evaluate", "Score intent methods causally on trial files (TPR, earliness, switches)");
+  auto* cmd = app.add_subcommand(
+      "evaluate", "Score intent methods causally on trial files (TPR, earliness, switches, TPR over normalised time)");
   cmd->add_option("--trials", opt->trials, "Trial files or directories")->required();
   cmd->add_option("--method", opt->method, "Method")->check(CLI::IsMember(withAll(intent::methodNames())))->capture_default_str();
   cmd->add_option("--model", opt->model, "Intent model file (lstm)");
@@ -111,6 +112,7 @@ void addEvaluate(CLI::App& app, Registry& registry) {
         throw InputError(opt->per_trial, 0, "--per-trial", fmt::format("no directory '{}'", parent.string()), "option");
     }
     std::vector<intent::MethodScore> scores;
+    std::string tenths;  // the second table, one row per method
     nlohmann::ordered_json out;
     out["results"] = nlohmann::ordered_json::array();
     if (!opt->json)
@@ -135,7 +137,15 @@ void addEvaluate(CLI::App& app, Registry& registry) {
                    fmt::format("{}/{}", s.goal_changes_followed, s.goal_changes),
                    s.goal_changes_followed ? fmt::format("{:.2f}", s.switch_latency_median_s) : "-");
       }
+      tenths += fmt::format("{:<12}", s.method);
+      for (const double v : s.tpr_by_span) tenths += fmt::format(" {:>5.1f}", 100 * v);
+      tenths += '\n';
       if (!opt->per_trial.empty()) scores.push_back(s);
+    }
+    if (!opt->json && !tenths.empty()) {
+      fmt::print("\nTPR [%] by tenth of each trial's time from its first scored row\n{:<12}", "method");
+      for (std::size_t b = 0; b < intent::kTimeSpans; ++b) fmt::print(" {:>5}", fmt::format("{}", b + 1));
+      fmt::print("\n{}", tenths);
     }
     if (!opt->per_trial.empty()) writeFileAtomically(opt->per_trial, experiments::perTrialCsv(scores), opt->force);
     if (opt->json) fmt::print("{}\n", out.dump());

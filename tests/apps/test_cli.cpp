@@ -413,6 +413,18 @@ TEST_F(Cli, EvaluateScoresFusionFirstWithTheRuntimeEstimatorAndReadsAByteOrderMa
     EXPECT_TRUE(methods.count(m)) << m;
   EXPECT_TRUE(j["results"][0].contains("switches_per_steady_trial"));
   EXPECT_TRUE(j["results"][0].contains("follow_latency_median_s"));
+  // TPR over normalised time: ten shares per method, in the text as a second table; on reaches
+  // fusion is right more often in the last tenth, near the goal, than in the first.
+  for (const auto& m : j["results"]) {
+    ASSERT_EQ(m["tpr_by_tenth_of_time"].size(), 10u) << m["method"];
+    for (const double v : m["tpr_by_tenth_of_time"]) {
+      EXPECT_GE(v, 0.0) << m["method"];
+      EXPECT_LE(v, 1.0) << m["method"];
+    }
+  }
+  const auto& fusion_tenths = j["results"][0]["tpr_by_tenth_of_time"];
+  EXPECT_GT(fusion_tenths[9].get<double>(), fusion_tenths[0].get<double>() + 0.2) << fusion_tenths.dump();
+  EXPECT_THAT(all.output, HasSubstr("TPR [%] by tenth of each trial's time"));
 
   // A folder with and without orientation: each trial is scored with the shipped model for its
   // input (the per-trial switches of the mix are those of the two halves scored apart).

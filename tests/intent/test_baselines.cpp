@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -61,6 +62,44 @@ TEST(Evaluation, PerfectOracleScoresOneAndEarlinessIsTheFirstScoredSample) {
   EXPECT_DOUBLE_EQ(s.tpr, 1.0);
   EXPECT_TRUE(s.settled);
   EXPECT_NEAR(s.earliness, 0.39, 1e-9);
+}
+
+// TPR over normalised time: a straight reach to object 0 whose label names object 1 for the
+// first half of its scored rows (and no goal for a few rows): bayes, right about the motion from
+// the start, is wrong in the first five tenths and right in the last five.
+TEST(Evaluation, TprOverNormalisedTimeSplitsEachTrialIntoTenths) {
+  Trial t;
+  t.num_objects = 2;
+  const int rows = 239, first = 39;  // 200 scored rows: 20 per tenth
+  for (int i = 0; i < rows; ++i) {
+    t.t.push_back(i * 0.01);
+    t.ee_position.emplace_back(0.002 * i, 0, 0.3);
+    t.goal.push_back(i < first + 100 ? 1 : 0);
+    t.object_position.emplace_back(1.0, 0, 0.3);
+    t.object_position.emplace_back(-1.0, 0, 0.3);
+  }
+  for (int i = 200; i < 205; ++i) t.goal[static_cast<std::size_t>(i)] = -1;  // tenth index 8 (rows 199-218): 15 scored
+  auto bayes = makeBayes();
+  const TrialScore s = evaluateTrial(*bayes, t);
+  for (std::size_t b = 0; b < kTimeSpans; ++b) {
+    EXPECT_EQ(s.span_rows[b], b == 8 ? 15 : 20) << "tenth " << b;
+    EXPECT_EQ(s.span_correct[b], b < 5 ? 0 : s.span_rows[b]) << "tenth " << b;
+  }
+  EXPECT_EQ(s.scored_rows, 195);
+  // Pooled over a second trial that is right throughout: each tenth is the mean of the two.
+  Trial right = t;
+  std::fill(right.goal.begin(), right.goal.end(), 0);
+  const MethodScore m = evaluateMethod(*bayes, {t, right});
+  for (std::size_t b = 0; b < kTimeSpans; ++b) EXPECT_DOUBLE_EQ(m.tpr_by_span[b], b < 5 ? 0.5 : 1.0) << "tenth " << b;
+  // Too short to split (no row past the first scored one): no tenth counts.
+  Trial short_trial = t;
+  short_trial.t.resize(40);
+  short_trial.ee_position.resize(40);
+  short_trial.goal.resize(40);
+  short_trial.object_position.resize(80);
+  const TrialScore none = evaluateTrial(*bayes, short_trial);
+  EXPECT_EQ(none.scored_rows, 1);
+  for (std::size_t b = 0; b < kTimeSpans; ++b) EXPECT_EQ(none.span_rows[b], 0);
 }
 
 // A reach toward object 0 that turns to object 1 at 1.5 s: the switch latency is the time from

@@ -100,30 +100,18 @@ void scoreOnline(const Trial& tr, const std::vector<std::pair<double, int>>& pre
   }
 }
 
-// TPR over normalised time: each trial's scored rows split into `bins` equal spans of its
-// duration, the share of right rows per span, averaged over spans and trials. A faster
-// (guided) trial has fewer of the easy rows near the goal; this does not weigh them by count.
-double normalisedTpr(intent::Predictor& p, const std::vector<Trial>& trials, int bins = 10) {
+// TPR over normalised time: each trial's scored rows split into tenths of its duration
+// (intent::TrialScore::span_rows), the share of right rows per tenth, averaged over tenths and
+// trials. A faster (guided) trial has fewer of the easy rows near the goal; this does not weigh
+// them by count.
+double normalisedTpr(intent::Predictor& p, const std::vector<Trial>& trials) {
   double sum = 0;
   int counted = 0;
   for (const auto& raw : trials) {
-    const Trial t = resampleTrial(raw, 100.0);
-    const int n = t.num_objects;
-    intent::GoalEstimator estimator(intent::kRuntimeGoalEstimate);
-    std::vector<int> right(static_cast<std::size_t>(bins)), rows(static_cast<std::size_t>(bins));
-    const std::size_t first = 39;
-    if (t.rows() <= first + 1) continue;
-    intent::replayTrial(p, t, [&](std::size_t r, double* probs) {
-      const int g = estimator.update(probs, n);
-      if (r < first || t.goal[r] < 0) return;
-      const auto bin = std::min<std::size_t>(static_cast<std::size_t>(bins) - 1,
-                                             (r - first) * static_cast<std::size_t>(bins) / (t.rows() - first));
-      ++rows[bin];
-      right[bin] += g == t.goal[r] ? 1 : 0;
-    });
-    for (int b = 0; b < bins; ++b)
-      if (rows[static_cast<std::size_t>(b)] > 0) {
-        sum += static_cast<double>(right[static_cast<std::size_t>(b)]) / rows[static_cast<std::size_t>(b)];
+    const intent::TrialScore s = intent::evaluateTrial(p, resampleTrial(raw, 100.0));
+    for (std::size_t b = 0; b < intent::kTimeSpans; ++b)
+      if (s.span_rows[b] > 0) {
+        sum += static_cast<double>(s.span_correct[b]) / s.span_rows[b];
         ++counted;
       }
   }

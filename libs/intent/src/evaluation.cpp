@@ -49,8 +49,12 @@ TrialScore evaluateTrial(Predictor& predictor, const Trial& raw, const Evaluatio
     if (static_cast<int>(r) < config.window - 1 || trial.goal[r] < 0) return;
     any_scored = true;
     ++score.scored_rows;
+    const std::size_t first = static_cast<std::size_t>(std::max(config.window - 1, 0));
+    const std::size_t span = std::min(kTimeSpans - 1, (r - first) * kTimeSpans / (trial.rows() - first));
+    if (trial.rows() > first + 1) ++score.span_rows[span];
     if (predicted == trial.goal[r]) {
       ++score.correct_rows;
+      if (trial.rows() > first + 1) ++score.span_correct[span];
     } else {
       last_wrong = trial.t[r];
     }
@@ -87,6 +91,15 @@ MethodScore poolScores(std::string method, std::vector<TrialScore> per_trial) {
     m.goal_changes_followed += static_cast<int>(s.switch_latencies.size());
     latencies.insert(latencies.end(), s.switch_latencies.begin(), s.switch_latencies.end());
   }
+  std::array<int, kTimeSpans> span_trials{};
+  for (const auto& s : per_trial)
+    for (std::size_t b = 0; b < kTimeSpans; ++b)
+      if (s.span_rows[b] > 0) {
+        m.tpr_by_span[b] += static_cast<double>(s.span_correct[b]) / s.span_rows[b];
+        ++span_trials[b];
+      }
+  for (std::size_t b = 0; b < kTimeSpans; ++b)
+    if (span_trials[b] > 0) m.tpr_by_span[b] /= span_trials[b];
   m.per_trial = std::move(per_trial);
   m.trials = static_cast<int>(m.per_trial.size());
   if (m.trials > 0) {

@@ -2,7 +2,8 @@
 // One method's score as JSON, the same keys in every report (evaluate --json, the demo, the
 // experiments, the sweep): method, trials, tpr_pooled, tpr_mean, earliness_s,
 // switches_per_trial, switches_per_steady_trial (trials without a change of mind),
-// goal_changes, goal_changes_followed, follow_latency_median_s.
+// goal_changes, goal_changes_followed, follow_latency_median_s, tpr_by_tenth_of_time (the TPR
+// in each tenth of the trials' time from the first scored row).
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
@@ -31,7 +32,8 @@ namespace intentguide::experiments {
           {"switches_per_steady_trial", steadySwitches(s)},
           {"goal_changes", s.goal_changes},
           {"goal_changes_followed", s.goal_changes_followed},
-          {"follow_latency_median_s", s.switch_latency_median_s}};
+          {"follow_latency_median_s", s.switch_latency_median_s},
+          {"tpr_by_tenth_of_time", s.tpr_by_span}};
 }
 
 /// One CSV row per method and trial (`evaluate --per-trial`): method, trial (its file), rows

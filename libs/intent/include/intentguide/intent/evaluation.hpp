@@ -1,5 +1,6 @@
 #pragma once
 // Causal evaluation of a predictor on trial files (issue: intent recognition, "Evaluation").
+#include <array>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,10 @@ struct EvaluationConfig {
   GoalEstimateConfig estimate{kRuntimeGoalEstimate};  ///< the runtime's settings, so scores are what guidance sees
 };
 
+/// Spans over which the TPR over normalised time is reported: each trial's time from its first
+/// scored row to its end, in tenths.
+inline constexpr std::size_t kTimeSpans = 10;
+
 struct TrialScore {
   std::string source;
   int scored_rows{0};  ///< rows from the first full window on with a known goal
@@ -25,6 +30,10 @@ struct TrialScore {
   double duration{0.0};                  ///< s
   int goal_changes{0};                   ///< changes of the labelled goal within the trial (the operator changed their mind)
   std::vector<double> switch_latencies;  ///< s from each followed goal change until the prediction is right and stays right
+  /// Rows scored in each tenth of the trial's time from its first scored row on (row r of R,
+  /// first scored f: tenth ⌊(r − f)·10 / (R − f)⌋); all 0 for a trial of R ≤ f + 1.
+  std::array<int, kTimeSpans> span_rows{};
+  std::array<int, kTimeSpans> span_correct{};  ///< of those, the rows predicted right
 };
 
 struct MethodScore {
@@ -37,6 +46,10 @@ struct MethodScore {
   int goal_changes{0};                  ///< over all trials
   int goal_changes_followed{0};         ///< the prediction reached the new goal before the next change or the end
   double switch_latency_median_s{0.0};  ///< median over the followed changes (0 when none)
+  /// TPR over normalised time: per tenth of each trial's time from its first scored row, the
+  /// share of right rows averaged over the trials with rows there (trials of any length weigh
+  /// the same); where a method is right early or only once the hand is near.
+  std::array<double, kTimeSpans> tpr_by_span{};
   std::vector<TrialScore> per_trial;
 };
 
