@@ -33,6 +33,8 @@ TrialScore evaluateTrial(Predictor& predictor, const Trial& raw, const Evaluatio
     if (change_at >= 0.0 && right_since >= 0.0) score.switch_latencies.push_back(right_since - change_at);
     change_at = right_since = -1.0;
   };
+  const std::size_t first = static_cast<std::size_t>(std::max(config.window - 1, 0));  // the first scored row
+  const bool split = trial.rows() > first + 1;                                         // into tenths of its time (kTimeSpans)
   replayTrial(predictor, trial, [&](std::size_t r, double* probs) {
     const int predicted = estimator.update(probs, n);
     if (r > 0 && trial.goal[r] >= 0 && trial.goal[r - 1] >= 0 && trial.goal[r] != trial.goal[r - 1]) {
@@ -49,12 +51,11 @@ TrialScore evaluateTrial(Predictor& predictor, const Trial& raw, const Evaluatio
     if (static_cast<int>(r) < config.window - 1 || trial.goal[r] < 0) return;
     any_scored = true;
     ++score.scored_rows;
-    const std::size_t first = static_cast<std::size_t>(std::max(config.window - 1, 0));
-    const std::size_t span = std::min(kTimeSpans - 1, (r - first) * kTimeSpans / (trial.rows() - first));
-    if (trial.rows() > first + 1) ++score.span_rows[span];
+    const std::size_t span = split ? std::min(kTimeSpans - 1, (r - first) * kTimeSpans / (trial.rows() - first)) : 0;
+    if (split) ++score.span_rows[span];
     if (predicted == trial.goal[r]) {
       ++score.correct_rows;
-      if (trial.rows() > first + 1) ++score.span_correct[span];
+      if (split) ++score.span_correct[span];
     } else {
       last_wrong = trial.t[r];
     }
