@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -140,12 +141,28 @@ void addEvaluate(CLI::App& app, Registry& registry) {
       tenths += fmt::format("{:<12}", s.method);
       for (const double v : s.tpr_by_span) tenths += fmt::format(" {:>5.1f}", 100 * v);
       tenths += '\n';
-      if (!opt->per_trial.empty()) scores.push_back(s);
+      scores.push_back(s);
     }
     if (!opt->json && !tenths.empty()) {
       fmt::print("\nTPR [%] by tenth of each trial's time from its first scored row\n{:<12}", "method");
       for (std::size_t b = 0; b < intent::kTimeSpans; ++b) fmt::print(" {:>5}", fmt::format("{}", b + 1));
       fmt::print("\n{}", tenths);
+    }
+    // Fusion (the shipped method) against each other one, paired over the same trials.
+    const auto fusion = std::find_if(scores.begin(), scores.end(), [](const auto& s) { return s.method == "fusion"; });
+    if (fusion != scores.end() && scores.size() > 1) {
+      nlohmann::ordered_json diffs = nlohmann::ordered_json::object();
+      if (!opt->json)
+        fmt::print("\nfusion − method, pooled TPR [points], 95 % interval of a paired bootstrap over the trials (2000 draws)\n");
+      for (const auto& s : scores) {
+        if (&s == &*fusion) continue;
+        const intent::TprDifference d = intent::pairedBootstrap(*fusion, s);
+        diffs[s.method] = {{"diff", d.diff}, {"ci95", {d.lo, d.hi}}};
+        if (!opt->json)
+          fmt::print("{:<12} {:>+6.1f} [{:+.1f}, {:+.1f}]{}\n", s.method, 100 * d.diff, 100 * d.lo, 100 * d.hi,
+                     d.sign() > 0 ? "  fusion ahead" : d.sign() < 0 ? "  fusion behind" : "");
+      }
+      out["fusion_minus"] = diffs;
     }
     if (!opt->per_trial.empty()) writeFileAtomically(opt->per_trial, experiments::perTrialCsv(scores), opt->force);
     if (opt->json) fmt::print("{}\n", out.dump());

@@ -6,6 +6,8 @@
 # held-out suite, fusion's pooled TPR averaged over the seeds, the simple baseline with the
 # highest such mean (nearest, closing speed, MaxEnt, HMM, heading), fusion on the oriented
 # trials against the angle rule, and fusion's goal switches per trial without a change of mind.
+# The differences come with a 95 % interval: each seed's paired bootstrap over its trials
+# (summary.json, `fusion_minus`), combined over the seeds as independent normal errors.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${BIN:-build/bin/intentguide}
@@ -46,21 +48,40 @@ for s in seeds:
             cell = suites.setdefault(key, {})
             for r in suite["results"]:
                 cell.setdefault(r["method"], []).append(r["tpr_pooled"])
+                if "fusion_minus" in r:  # (reports written before the intervals have none)
+                    lo, hi = r["fusion_minus"]["ci95"]
+                    cell.setdefault(r["method"] + " se", []).append((hi - lo) / (2 * 1.96))
                 if r["method"] == "fusion":
                     cell.setdefault("steady", []).append(r["switches_per_steady_trial"])
 mean = lambda v: sum(v) / len(v)
+
+
+def interval(cell, m, gap):
+    # 95 % interval of the mean over seeds of fusion − m (points), or "" without per-seed intervals
+    se = cell.get(m + " se", [])
+    if len(se) != len(seeds):
+        return "", 0
+    half = 100 * 1.96 * sum(x * x for x in se) ** 0.5 / len(se)
+    return f" [{gap - half:+.1f}, {gap + half:+.1f}]", (1 if gap - half > 0 else -1 if gap + half < 0 else 0)
+
+
 print(f"Seeds {' '.join(seeds)}, {trials} trials per suite (`scripts/generalization_seeds.sh`): pooled TPR [%] on each "
       "held-out family, averaged over the seeds.\n")
-print("| held-out suite | fusion | best simple baseline | fusion − it | fusion/oriented − angle | steady switches |")
+print("| held-out suite | fusion | best simple baseline | fusion − it [95 % CI] | fusion/oriented − angle [95 % CI] | steady switches |")
 print("|---|---|---|---|---|---|")
-ahead = 0
+ahead = beyond = behind = 0
 for key, cell in suites.items():
     best = max(baselines, key=lambda m: mean(cell[m]))
     gap = 100 * (mean(cell["fusion"]) - mean(cell[best]))
+    ci, sign = interval(cell, best, gap)
+    angle_gap = 100 * (mean(cell["fusion/oriented"]) - mean(cell["angle"]))
     ahead += gap >= 0
-    print(f"| {key} | {100 * mean(cell['fusion']):.1f} | {names[best]} {100 * mean(cell[best]):.1f} | {gap:+.1f} | "
-          f"{100 * (mean(cell['fusion/oriented']) - mean(cell['angle'])):+.1f} | {mean(cell['steady']):.2f} |")
-print(f"\nfusion at or above every simple baseline on {ahead} of {len(suites)} suites; mean fusion TPR "
+    beyond += sign > 0
+    behind += sign < 0
+    print(f"| {key} | {100 * mean(cell['fusion']):.1f} | {names[best]} {100 * mean(cell[best]):.1f} | {gap:+.1f}{ci} | "
+          f"{angle_gap:+.1f}{interval(cell, 'angle', angle_gap)[0]} | {mean(cell['steady']):.2f} |")
+print(f"\nfusion at or above every simple baseline on {ahead} of {len(suites)} suites (ahead of the best one beyond its "
+      f"95 % interval on {beyond}, behind it beyond the interval on {behind}); mean fusion TPR "
       f"{100 * mean([mean(c['fusion']) for c in suites.values()]):.2f} %.")
 PY
 mv "$out/seeds.md.tmp" "$out/seeds.md"

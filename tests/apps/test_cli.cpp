@@ -425,6 +425,22 @@ TEST_F(Cli, EvaluateScoresFusionFirstWithTheRuntimeEstimatorAndReadsAByteOrderMa
   const auto& fusion_tenths = j["results"][0]["tpr_by_tenth_of_time"];
   EXPECT_GT(fusion_tenths[9].get<double>(), fusion_tenths[0].get<double>() + 0.2) << fusion_tenths.dump();
   EXPECT_THAT(all.output, HasSubstr("TPR [%] by tenth of each trial's time"));
+  // Fusion against each other method on the same trials: the difference of the pooled TPRs
+  // above, inside its paired-bootstrap interval; none with fusion alone.
+  ASSERT_TRUE(j.contains("fusion_minus")) << js.output;
+  const double fusion_tpr = j["results"][0]["tpr_pooled"].get<double>();
+  for (const auto& m : j["results"]) {
+    const std::string name = m["method"].get<std::string>();
+    if (name == "fusion") continue;
+    ASSERT_TRUE(j["fusion_minus"].contains(name)) << name;
+    const auto& d = j["fusion_minus"][name];
+    EXPECT_NEAR(d["diff"].get<double>(), fusion_tpr - m["tpr_pooled"].get<double>(), 1e-12) << name;
+    EXPECT_LE(d["ci95"][0].get<double>(), d["diff"].get<double>()) << name;
+    EXPECT_GE(d["ci95"][1].get<double>(), d["diff"].get<double>()) << name;
+  }
+  EXPECT_EQ(j["fusion_minus"].size(), j["results"].size() - 1);
+  EXPECT_THAT(all.output, HasSubstr("fusion − method, pooled TPR [points], 95 % interval"));
+  EXPECT_FALSE(nlohmann::json::parse(plain.output).contains("fusion_minus"));
 
   // A folder with and without orientation: each trial is scored with the shipped model for its
   // input (the per-trial switches of the mix are those of the two halves scored apart).

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "../support/sim_trials.hpp"
 #include "intentguide/intent/evaluation.hpp"
@@ -100,6 +103,56 @@ TEST(Evaluation, TprOverNormalisedTimeSplitsEachTrialIntoTenths) {
   const TrialScore none = evaluateTrial(*bayes, short_trial);
   EXPECT_EQ(none.scored_rows, 1);
   for (std::size_t b = 0; b < kTimeSpans; ++b) EXPECT_EQ(none.span_rows[b], 0);
+}
+
+// Paired bootstrap of the pooled-TPR difference over trials, against the binomial law of the
+// resampled trials (a method wrong on k of n trials that another gets right).
+TEST(Evaluation, PairedBootstrapIntervalFollowsTheTrialsThatDiffer) {
+  auto trials = [](const std::vector<int>& correct) {
+    std::vector<TrialScore> out;
+    for (std::size_t i = 0; i < correct.size(); ++i) {
+      TrialScore s;
+      s.source = "trial_" + std::to_string(i);
+      s.scored_rows = 100;
+      s.correct_rows = correct[i];
+      out.push_back(s);
+    }
+    return out;
+  };
+  const std::vector<int> all(40, 100);
+  std::vector<int> ten_wrong = all, one_better = all;
+  for (int i = 0; i < 10; ++i) ten_wrong[static_cast<std::size_t>(4 * i)] = 0;
+  one_better[7] = 0;
+  const MethodScore a = poolScores("a", trials(all));
+  // The same scores: no difference, whatever is drawn.
+  const TprDifference same = pairedBootstrap(a, poolScores("b", trials(all)));
+  EXPECT_EQ(same.diff, 0.0);
+  EXPECT_EQ(same.lo, 0.0);
+  EXPECT_EQ(same.hi, 0.0);
+  EXPECT_EQ(same.sign(), 0);
+  // Wrong on 10 of 40 trials: diff 0.25; each draw is Binomial(40, 1/4)/40, whose 2.5 / 97.5 %
+  // quantiles are 5/40 and 16/40 (2000 draws: within one trial of them).
+  const TprDifference ten = pairedBootstrap(a, poolScores("b", trials(ten_wrong)));
+  EXPECT_DOUBLE_EQ(ten.diff, 0.25);
+  EXPECT_NEAR(ten.lo, 5.0 / 40, 1.01 / 40);
+  EXPECT_NEAR(ten.hi, 16.0 / 40, 1.01 / 40);
+  EXPECT_EQ(ten.sign(), 1);
+  EXPECT_EQ(pairedBootstrap(poolScores("b", trials(ten_wrong)), a).sign(), -1);
+  // One trial makes the whole difference: draws without it (36 % of them) give 0, so the
+  // interval holds 0.
+  const TprDifference one = pairedBootstrap(a, poolScores("b", trials(one_better)));
+  EXPECT_NEAR(one.diff, 0.025, 1e-12);
+  EXPECT_EQ(one.lo, 0.0);
+  EXPECT_GT(one.hi, 0.025);
+  EXPECT_EQ(one.sign(), 0);
+  // Deterministic for a seed; other trials are refused.
+  const TprDifference again = pairedBootstrap(a, poolScores("b", trials(ten_wrong)));
+  EXPECT_EQ(again.lo, ten.lo);
+  EXPECT_EQ(again.hi, ten.hi);
+  EXPECT_THROW((void)pairedBootstrap(a, poolScores("b", trials(std::vector<int>(39, 100)))), std::invalid_argument);
+  auto renamed = trials(all);
+  renamed[3].source = "elsewhere";
+  EXPECT_THROW((void)pairedBootstrap(a, poolScores("b", renamed)), std::invalid_argument);
 }
 
 // A reach toward object 0 that turns to object 1 at 1.5 s: the switch latency is the time from

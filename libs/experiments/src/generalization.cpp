@@ -369,7 +369,10 @@ int runGeneralization(const ExperimentOptions& o) {
       "perception noise and flicker, 30 % position only). `mixed`: 3–7 objects, 20 % changes of mind, 20 % moving "
       "objects; `static4`: 4 static objects, no change of mind. Scored with the runtime's goal estimator (cap {:g}, "
       "hysteresis {:g}), from the first full 40-sample window on. `angle` is scored on trials with orientation only. "
-      "steady switches = switches per trial on trials without a change of mind.\n\n",
+      "steady switches = switches per trial on trials without a change of mind. `fusion − it`: fusion's pooled TPR minus "
+      "the method's on the same trials (fusion/oriented's for `angle`), in points, with a 95 % interval from a paired "
+      "bootstrap over the suite's trials (2000 draws): an interval that holds 0 is a difference the choice of trials "
+      "can explain.\n\n",
       o.seed, fusionGrid().size(),
       o.train_lstm
           ? fmt::format(" `lstm-dr` (independent sigmoids, binary cross-entropy) and `lstm-softmax` (one logit per object, "
@@ -410,9 +413,9 @@ int runGeneralization(const ExperimentOptions& o) {
     fold["suites"] = nlohmann::ordered_json::array();
     md += fmt::format("## held out: {}\n\nfusion selected on the others: {}\n\n", families[held].name, describe(chosen));
     md +=
-        "| suite | method | TPR pooled | earliness [s] | switches/trial | steady switches | changes followed | follow latency "
-        "[s] |\n"
-        "|---|---|---|---|---|---|---|---|\n";
+        "| suite | method | TPR pooled | fusion − it [95 % CI] | earliness [s] | switches/trial | steady switches | changes "
+        "followed | follow latency [s] |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& [suite_name, trials] :
          {std::pair{std::string("mixed"), &families[held].mixed}, std::pair{std::string("static4"), &families[held].static4}}) {
       std::vector<std::pair<std::string, std::vector<intent::TrialScore>>> rows;
@@ -472,9 +475,16 @@ int runGeneralization(const ExperimentOptions& o) {
         if (rivals(m, family) && v > fusionLikeFor(m, tprs)) beaten_by[m] = v - fusionLikeFor(m, tprs);
       suite["fusion_first"] = fusion_first;
       suite["beaten_by"] = beaten_by;
+      const auto pooledOf = [&](const std::string& m) -> const intent::MethodScore& {
+        return *std::find_if(pooled.begin(), pooled.end(), [&](const auto& p) { return p.method == m; });
+      };
       for (const auto& p : pooled) {
         const std::string& m = p.method;
         const double steady = steadySwitches(p);
+        // Fusion (on the same trials) minus this method, with its paired-bootstrap interval.
+        const std::string like = m == "angle" ? kFusionOriented : "fusion";
+        const bool compared = m != "fusion" && m != kFusionOriented;
+        const intent::TprDifference d = compared ? intent::pairedBootstrap(pooledOf(like), p, 2000, o.seed) : intent::TprDifference{};
         if (std::find(method_order.begin(), method_order.end(), m) == method_order.end()) method_order.push_back(m);
         suite["results"].push_back({{"method", m},
                                     {"trials", p.trials},
@@ -485,9 +495,13 @@ int runGeneralization(const ExperimentOptions& o) {
                                     {"goal_changes", p.goal_changes},
                                     {"goal_changes_followed", p.goal_changes_followed},
                                     {"follow_latency_median_s", p.switch_latency_median_s}});
+        if (compared)
+          suite["results"].back()["fusion_minus"] = {{"against", like}, {"diff", d.diff}, {"ci95", {d.lo, d.hi}}};
         const bool bold = m == "fusion" ? fusion_first : beaten_by.contains(m);
-        md += fmt::format("| {} | {} | {}{:.1f}%{} | {:.2f} | {:.2f} | {:.2f} | {} / {} | {} |\n", suite_name, m,
-                          bold ? "**" : "", 100 * p.tpr_pooled, bold ? "**" : "", p.earliness_s, p.switches_per_trial, steady,
+        md += fmt::format("| {} | {} | {}{:.1f}%{} | {} | {:.2f} | {:.2f} | {:.2f} | {} / {} | {} |\n", suite_name, m,
+                          bold ? "**" : "", 100 * p.tpr_pooled, bold ? "**" : "",
+                          compared ? fmt::format("{:+.1f} [{:+.1f}, {:+.1f}]", 100 * d.diff, 100 * d.lo, 100 * d.hi) : "",
+                          p.earliness_s, p.switches_per_trial, steady,
                           p.goal_changes_followed, p.goal_changes,
                           p.goal_changes_followed ? fmt::format("{:.2f}", p.switch_latency_median_s) : "-");
       }

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <utility>
+
+#include "intentguide/core/rng.hpp"
 
 namespace intentguide::intent {
 
@@ -114,6 +117,39 @@ MethodScore poolScores(std::string method, std::vector<TrialScore> per_trial) {
   }
   m.tpr_pooled = scored > 0 ? static_cast<double>(correct) / static_cast<double>(scored) : 0.0;
   return m;
+}
+
+TprDifference pairedBootstrap(const MethodScore& a, const MethodScore& b, int resamples, std::uint64_t seed) {
+  const auto n = a.per_trial.size();
+  if (b.per_trial.size() != n) throw std::invalid_argument("pairedBootstrap: " + a.method + " and " + b.method + " scored different trials");
+  for (std::size_t i = 0; i < n; ++i)
+    if (a.per_trial[i].source != b.per_trial[i].source)
+      throw std::invalid_argument("pairedBootstrap: trial " + std::to_string(i) + " is " + a.per_trial[i].source + " for " +
+                                  a.method + ", " + b.per_trial[i].source + " for " + b.method);
+  auto pooled = [](long correct, long scored) { return scored > 0 ? static_cast<double>(correct) / static_cast<double>(scored) : 0.0; };
+  auto difference = [&](auto&& pick) {
+    long ca = 0, sa = 0, cb = 0, sb = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t j = pick(i);
+      ca += a.per_trial[j].correct_rows, sa += a.per_trial[j].scored_rows;
+      cb += b.per_trial[j].correct_rows, sb += b.per_trial[j].scored_rows;
+    }
+    return pooled(ca, sa) - pooled(cb, sb);
+  };
+  TprDifference d;
+  d.diff = difference([](std::size_t i) { return i; });
+  if (n == 0 || resamples < 1) {
+    d.lo = d.hi = d.diff;
+    return d;
+  }
+  Rng rng(seed);
+  std::vector<double> draws(static_cast<std::size_t>(resamples));
+  for (auto& x : draws) x = difference([&](std::size_t) { return static_cast<std::size_t>(rng.index(static_cast<int>(n))); });
+  std::sort(draws.begin(), draws.end());
+  const auto at = [&](double q) { return draws[static_cast<std::size_t>(std::lround(q * static_cast<double>(resamples - 1)))]; };
+  d.lo = at(0.025);
+  d.hi = at(0.975);
+  return d;
 }
 
 }  // namespace intentguide::intent
