@@ -160,7 +160,9 @@ void addEvaluate(CLI::App& app, Registry& registry) {
         diffs[s.method] = {{"diff", d.diff}, {"ci95", {d.lo, d.hi}}};
         if (!opt->json)
           fmt::print("{:<12} {:>+6.1f} [{:+.1f}, {:+.1f}]{}\n", s.method, 100 * d.diff, 100 * d.lo, 100 * d.hi,
-                     d.sign() > 0 ? "  fusion ahead" : d.sign() < 0 ? "  fusion behind" : "");
+                     d.sign() > 0   ? "  fusion ahead"
+                     : d.sign() < 0 ? "  fusion behind"
+                                    : "");
       }
       out["fusion_minus"] = diffs;
     }

@@ -121,12 +121,15 @@ MethodScore poolScores(std::string method, std::vector<TrialScore> per_trial) {
 
 TprDifference pairedBootstrap(const MethodScore& a, const MethodScore& b, int resamples, std::uint64_t seed) {
   const auto n = a.per_trial.size();
-  if (b.per_trial.size() != n) throw std::invalid_argument("pairedBootstrap: " + a.method + " and " + b.method + " scored different trials");
+  if (b.per_trial.size() != n)
+    throw std::invalid_argument("pairedBootstrap: " + a.method + " and " + b.method + " scored different trials");
   for (std::size_t i = 0; i < n; ++i)
     if (a.per_trial[i].source != b.per_trial[i].source)
       throw std::invalid_argument("pairedBootstrap: trial " + std::to_string(i) + " is " + a.per_trial[i].source + " for " +
                                   a.method + ", " + b.per_trial[i].source + " for " + b.method);
-  auto pooled = [](long correct, long scored) { return scored > 0 ? static_cast<double>(correct) / static_cast<double>(scored) : 0.0; };
+  auto pooled = [](long correct, long scored) {
+    return scored > 0 ? static_cast<double>(correct) / static_cast<double>(scored) : 0.0;
+  };
   auto difference = [&](auto&& pick) {
     long ca = 0, sa = 0, cb = 0, sb = 0;
     for (std::size_t i = 0; i < n; ++i) {
