@@ -156,10 +156,10 @@ void addEvaluate(CLI::App& app, Registry& registry) {
         fmt::print("\nfusion − method, pooled TPR [points], 95 % interval of a paired bootstrap over the trials (2000 draws)\n");
       for (const auto& s : scores) {
         if (&s == &*fusion) continue;
-        const intent::TprDifference d = intent::pairedBootstrap(*fusion, s);
-        diffs[s.method] = {{"diff", d.diff}, {"ci95", {d.lo, d.hi}}};
+        const Interval d = intent::pairedBootstrap(*fusion, s);
+        diffs[s.method] = {{"diff", d.value}, {"ci95", {d.lo, d.hi}}};
         if (!opt->json)
-          fmt::print("{:<12} {:>+6.1f} [{:+.1f}, {:+.1f}]{}\n", s.method, 100 * d.diff, 100 * d.lo, 100 * d.hi,
+          fmt::print("{:<12} {:>+6.1f} [{:+.1f}, {:+.1f}]{}\n", s.method, 100 * d.value, 100 * d.lo, 100 * d.hi,
                      d.sign() > 0   ? "  fusion ahead"
                      : d.sign() < 0 ? "  fusion behind"
                                     : "");

@@ -22,7 +22,7 @@ function(intentguide_test name)
   endif()
 endfunction()
 
-intentguide_test(test_core core/test_trial.cpp core/test_geometry.cpp)
+intentguide_test(test_core core/test_trial.cpp core/test_geometry.cpp core/test_statistics.cpp)
 target_link_libraries(test_core PRIVATE intentguide::core)
 
 intentguide_test(test_robot robot/test_ur5.cpp)

@@ -125,28 +125,28 @@ TEST(Evaluation, PairedBootstrapIntervalFollowsTheTrialsThatDiffer) {
   one_better[7] = 0;
   const MethodScore a = poolScores("a", trials(all));
   // The same scores: no difference, whatever is drawn.
-  const TprDifference same = pairedBootstrap(a, poolScores("b", trials(all)));
-  EXPECT_EQ(same.diff, 0.0);
+  const Interval same = pairedBootstrap(a, poolScores("b", trials(all)));
+  EXPECT_EQ(same.value, 0.0);
   EXPECT_EQ(same.lo, 0.0);
   EXPECT_EQ(same.hi, 0.0);
   EXPECT_EQ(same.sign(), 0);
   // Wrong on 10 of 40 trials: diff 0.25; each draw is Binomial(40, 1/4)/40, whose 2.5 / 97.5 %
   // quantiles are 5/40 and 16/40 (2000 draws: within one trial of them).
-  const TprDifference ten = pairedBootstrap(a, poolScores("b", trials(ten_wrong)));
-  EXPECT_DOUBLE_EQ(ten.diff, 0.25);
+  const Interval ten = pairedBootstrap(a, poolScores("b", trials(ten_wrong)));
+  EXPECT_DOUBLE_EQ(ten.value, 0.25);
   EXPECT_NEAR(ten.lo, 5.0 / 40, 1.01 / 40);
   EXPECT_NEAR(ten.hi, 16.0 / 40, 1.01 / 40);
   EXPECT_EQ(ten.sign(), 1);
   EXPECT_EQ(pairedBootstrap(poolScores("b", trials(ten_wrong)), a).sign(), -1);
   // One trial makes the whole difference: draws without it (36 % of them) give 0, so the
   // interval holds 0.
-  const TprDifference one = pairedBootstrap(a, poolScores("b", trials(one_better)));
-  EXPECT_NEAR(one.diff, 0.025, 1e-12);
+  const Interval one = pairedBootstrap(a, poolScores("b", trials(one_better)));
+  EXPECT_NEAR(one.value, 0.025, 1e-12);
   EXPECT_EQ(one.lo, 0.0);
   EXPECT_GT(one.hi, 0.025);
   EXPECT_EQ(one.sign(), 0);
   // Deterministic for a seed; other trials are refused.
-  const TprDifference again = pairedBootstrap(a, poolScores("b", trials(ten_wrong)));
+  const Interval again = pairedBootstrap(a, poolScores("b", trials(ten_wrong)));
   EXPECT_EQ(again.lo, ten.lo);
   EXPECT_EQ(again.hi, ten.hi);
   EXPECT_THROW((void)pairedBootstrap(a, poolScores("b", trials(std::vector<int>(39, 100)))), std::invalid_argument);

@@ -156,6 +156,49 @@ TEST(VelocityController, BigStepIsVelocityLimitedAndSingularityIsSlowedDown) {
   EXPECT_LT(s.manipulability, ctl.config().singularity_slowdown);
 }
 
+// A target whose IK solution turns the base 1 rad (more than max_joint_jump 0.6): the arm used
+// to hold still there for good (a fast guided reach left the target 8 cm ahead and the
+// simulated operator stuck for the rest of the trial); it now steps toward it and gets there.
+TEST(VelocityController, FollowsATargetTooFarForOneStepThroughPosesPartWay) {
+  Ur5Kinematics kin;
+  VelocityController ctl(kin);
+  KinematicArm arm;
+  arm.q = J(0, -kPi / 2, kPi / 2, -kPi / 2, -kPi / 2, 0);
+  Joints far_q = arm.q;
+  far_q[0] += 1.0;
+  const Pose target = kin.fk(far_q);
+  Joints direct;
+  ASSERT_EQ(kin.ik(target, arm.q, direct, 0), IkResult::Success);
+  ASSERT_GT((direct - arm.q).cwiseAbs().maxCoeff(), ctl.config().max_joint_jump);
+  const ControlOutput first = ctl.compute(target, arm.q);
+  EXPECT_EQ(first.status, ControlStatus::TargetFar);
+  EXPECT_GT(first.velocity.norm(), 0.0);
+  EXPECT_STREQ(toString(first.status), "target far: stepping toward it");
+  const double dt = 1.0 / 125.0;
+  for (int i = 0; i < 375; ++i) {
+    const ControlOutput u = ctl.compute(target, arm.q);
+    ASSERT_NE(u.status, ControlStatus::IkFailed) << "step " << i;
+    EXPECT_LE(u.velocity.cwiseAbs().maxCoeff(), kin.params().max_velocity.maxCoeff() + 1e-12);
+    arm.step(u.velocity, dt, kin.params());
+  }
+  const Pose reached = kin.fk(arm.q);
+  EXPECT_LT((reached.position - target.position).norm(), 1e-4);
+  EXPECT_LT(rotationDistance(reached.orientation, target.orientation), 1e-3);
+  EXPECT_EQ(ctl.compute(target, arm.q).status, ControlStatus::Ok);
+  // Out of reach (2 m away): the arm goes as far toward it as it can, then holds still.
+  Pose beyond = target;
+  beyond.position = {2.0, 0.0, 0.4};
+  const double start = (kin.fk(arm.q).position - beyond.position).norm();
+  ControlOutput last;
+  for (int i = 0; i < 1000; ++i) {
+    last = ctl.compute(beyond, arm.q);
+    arm.step(last.velocity, dt, kin.params());
+  }
+  EXPECT_EQ(last.status, ControlStatus::IkFailed);
+  EXPECT_EQ(last.velocity.norm(), 0.0);
+  EXPECT_LT((kin.fk(arm.q).position - beyond.position).norm(), start - 0.1);
+}
+
 TEST(Ur5Frames, LastJointFrameIsTool0AndFirstIsTheDhBase) {
   Ur5Kinematics kin;
   Rng rng(11);

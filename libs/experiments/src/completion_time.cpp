@@ -9,9 +9,11 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/progress.hpp"
+#include "intentguide/core/statistics.hpp"
 #include "intentguide/experiments/experiments.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
@@ -130,8 +132,9 @@ int runCompletionTime(const ExperimentOptions& o) {
   std::string md = fmt::format(
       "# Completion time with and without guidance\n\nScene `{}`, {} trials per operator, seed {}, field `{}`. Same seeded "
       "operators in both conditions; only the handle force differs.\n\n"
-      "| operator | no guidance [s] | guidance [s] | change | trials reached (no / with) | TPR (no / with) | TPR over "
-      "normalised time (no / with) | online TPR (no / with) | online TPR at equal progress (no / with) | time on a wrong goal "
+      "| operator | no guidance [s] | guidance [s] | change [95 % CI] | trials reached (no / with) | TPR (no / with) | TPR over "
+      "normalised time (no / with) | online TPR (no / with) | online TPR at equal progress (no / with, with − no [95 % CI]) | "
+      "time on a wrong goal "
       "[s/trial] (no / "
       "with) |\n|---|---|---|---|---|---|---|---|---|---|\n",
       o.scene, o.trials, o.seed, o.field);
@@ -143,6 +146,8 @@ int runCompletionTime(const ExperimentOptions& o) {
     std::vector<Trial> trials_without, trials_with;
     int reached_without = 0, reached_with = 0;
     OnlineScore online_without, online_with;
+    // Per trial pair: the online progress samples and the right ones (without, with guidance).
+    std::vector<double> samples_without, right_without, samples_with, right_with;
     for (int i = 0; i < o.trials; ++i) {
       const std::uint64_t seed = sim::trialSeed(o.seed, i);
       Rng rng(seed);
@@ -168,11 +173,17 @@ int runCompletionTime(const ExperimentOptions& o) {
           return true;
         };
         auto result = sim::runTrial(scene, profile, goal, seed, guided, makePredictor(o, n_objects, used), observe);
+        const long samples = online.progress_samples, right = online.progress_right;
         scoreOnline(result.trial, predicted, 1.0 / guided.session.runtime.guidance_rate, online);
-        return result;
+        return std::tuple{result, static_cast<double>(online.progress_samples - samples),
+                          static_cast<double>(online.progress_right - right)};
       };
-      const auto a = runWith(0.0, online_without);
-      const auto b = runWith(o.gain, online_with);
+      const auto [a, a_samples, a_right] = runWith(0.0, online_without);
+      const auto [b, b_samples, b_right] = runWith(o.gain, online_with);
+      samples_without.push_back(a_samples);
+      right_without.push_back(a_right);
+      samples_with.push_back(b_samples);
+      right_with.push_back(b_right);
       without.push_back(a.duration);
       with.push_back(b.duration);
       trials_without.push_back(a.trial);
@@ -181,6 +192,21 @@ int runCompletionTime(const ExperimentOptions& o) {
       reached_with += b.outcome == sim::TrialOutcome::Reached;
       bar.tick();
     }
+    // Paired bootstrap over the trial pairs: the time change and the change of the online TPR
+    // at equal progress, with their 95 % intervals.
+    const std::vector<double> ones(with.size(), 1.0);
+    const Interval time_change = bootstrapInterval(
+        with.size(), [&](const std::vector<int>& k) { return pooledRatio(k, with, ones) / pooledRatio(k, without, ones) - 1.0; },
+        2000, o.seed);
+    const Interval progress_change = bootstrapInterval(
+        with.size(),
+        [&](const std::vector<int>& k) {
+          return pooledRatio(k, right_with, samples_with) - pooledRatio(k, right_without, samples_without);
+        },
+        2000, o.seed);
+    const auto json = [](const Interval& i) { return nlohmann::ordered_json{{"value", i.value}, {"ci95", {i.lo, i.hi}}}; };
+    summary["paired_intervals"][profile_name] = {{"time_change", json(time_change)},
+                                                 {"online_progress_tpr_change", json(progress_change)}};
     summary["completion_time_s"][profile_name] = {{"guidance", mean(with)},
                                                   {"no_guidance", mean(without)},
                                                   {"guidance_sd", sd(with)},
@@ -203,13 +229,16 @@ int runCompletionTime(const ExperimentOptions& o) {
     }
     const auto& tpr = summary["tpr"][profile_name];
     md += fmt::format(
-        "| {} | {:.2f} ± {:.2f} | {:.2f} ± {:.2f} | {:+.1f}% | {} / {} | {:.1f}% / {:.1f}% | {:.1f}% / {:.1f}% | {:.1f}% / "
-        "{:.1f}% | {:.1f}% / {:.1f}% | {:.2f} / {:.2f} |\n",
-        profile_name, mean(without), sd(without), mean(with), sd(with), 100.0 * (mean(with) / mean(without) - 1.0),
-        reached_without, reached_with, 100 * tpr["no_guidance"].get<double>(), 100 * tpr["guidance"].get<double>(),
-        100 * tpr["no_guidance_normalised_time"].get<double>(), 100 * tpr["guidance_normalised_time"].get<double>(),
-        100 * online_without.tpr(), 100 * online_with.tpr(), 100 * online_without.progressTpr(), 100 * online_with.progressTpr(),
-        online_without.wrongPerTrial(), online_with.wrongPerTrial());
+        "| {} | {:.2f} ± {:.2f} | {:.2f} ± {:.2f} | {:+.1f}% [{:+.1f}, {:+.1f}] | {} / {} | {:.1f}% / {:.1f}% | {:.1f}% / "
+        "{:.1f}% | "
+        "{:.1f}% / "
+        "{:.1f}% | {:.1f}% / {:.1f}% ({:+.1f} [{:+.1f}, {:+.1f}]) | {:.2f} / {:.2f} |\n",
+        profile_name, mean(without), sd(without), mean(with), sd(with), 100.0 * time_change.value, 100.0 * time_change.lo,
+        100.0 * time_change.hi, reached_without, reached_with, 100 * tpr["no_guidance"].get<double>(),
+        100 * tpr["guidance"].get<double>(), 100 * tpr["no_guidance_normalised_time"].get<double>(),
+        100 * tpr["guidance_normalised_time"].get<double>(), 100 * online_without.tpr(), 100 * online_with.tpr(),
+        100 * online_without.progressTpr(), 100 * online_with.progressTpr(), 100 * progress_change.value,
+        100 * progress_change.lo, 100 * progress_change.hi, online_without.wrongPerTrial(), online_with.wrongPerTrial());
     report::Panel p(fmt::format("{}: completion time per trial", profile_name), "without guidance [s]", "with guidance [s]");
     report::Series pts;
     pts.markers = true;
@@ -237,7 +266,9 @@ int runCompletionTime(const ExperimentOptions& o) {
   summary["gain"] = o.gain;
   std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
   md += fmt::format(
-      "\nPredictor: `{}`; guidance: thesis dual-phase law, confidence-scaled, 12 N saturation.\n\n![per "
+      "\nPredictor: `{}`; guidance: thesis dual-phase law, confidence-scaled, 12 N saturation. [95 % CI]: paired "
+      "bootstrap over the trial pairs (2000 draws): an interval that holds 0 is a change the choice of trials can "
+      "explain.\n\n![per "
       "trial](completion_time.svg)\n",
       used);
   std::ofstream(out / "summary.md") << md;

@@ -484,8 +484,7 @@ int runGeneralization(const ExperimentOptions& o) {
         // Fusion (on the same trials) minus this method, with its paired-bootstrap interval.
         const std::string like = m == "angle" ? kFusionOriented : "fusion";
         const bool compared = m != "fusion" && m != kFusionOriented;
-        const intent::TprDifference d =
-            compared ? intent::pairedBootstrap(pooledOf(like), p, 2000, o.seed) : intent::TprDifference{};
+        const Interval d = compared ? intent::pairedBootstrap(pooledOf(like), p, 2000, o.seed) : Interval{};
         if (std::find(method_order.begin(), method_order.end(), m) == method_order.end()) method_order.push_back(m);
         suite["results"].push_back({{"method", m},
                                     {"trials", p.trials},
@@ -496,11 +495,11 @@ int runGeneralization(const ExperimentOptions& o) {
                                     {"goal_changes", p.goal_changes},
                                     {"goal_changes_followed", p.goal_changes_followed},
                                     {"follow_latency_median_s", p.switch_latency_median_s}});
-        if (compared) suite["results"].back()["fusion_minus"] = {{"against", like}, {"diff", d.diff}, {"ci95", {d.lo, d.hi}}};
+        if (compared) suite["results"].back()["fusion_minus"] = {{"against", like}, {"diff", d.value}, {"ci95", {d.lo, d.hi}}};
         const bool bold = m == "fusion" ? fusion_first : beaten_by.contains(m);
         md += fmt::format("| {} | {} | {}{:.1f}%{} | {} | {:.2f} | {:.2f} | {:.2f} | {} / {} | {} |\n", suite_name, m,
                           bold ? "**" : "", 100 * p.tpr_pooled, bold ? "**" : "",
-                          compared ? fmt::format("{:+.1f} [{:+.1f}, {:+.1f}]", 100 * d.diff, 100 * d.lo, 100 * d.hi) : "",
+                          compared ? fmt::format("{:+.1f} [{:+.1f}, {:+.1f}]", 100 * d.value, 100 * d.lo, 100 * d.hi) : "",
                           p.earliness_s, p.switches_per_trial, steady, p.goal_changes_followed, p.goal_changes,
                           p.goal_changes_followed ? fmt::format("{:.2f}", p.switch_latency_median_s) : "-");
       }

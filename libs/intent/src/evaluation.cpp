@@ -6,8 +6,6 @@
 #include <string>
 #include <utility>
 
-#include "intentguide/core/rng.hpp"
-
 namespace intentguide::intent {
 
 namespace {
@@ -119,40 +117,20 @@ MethodScore poolScores(std::string method, std::vector<TrialScore> per_trial) {
   return m;
 }
 
-TprDifference pairedBootstrap(const MethodScore& a, const MethodScore& b, int resamples, std::uint64_t seed) {
+Interval pairedBootstrap(const MethodScore& a, const MethodScore& b, int resamples, std::uint64_t seed) {
   const auto n = a.per_trial.size();
   if (b.per_trial.size() != n)
     throw std::invalid_argument("pairedBootstrap: " + a.method + " and " + b.method + " scored different trials");
-  for (std::size_t i = 0; i < n; ++i)
+  std::vector<double> ca(n), sa(n), cb(n), sb(n);
+  for (std::size_t i = 0; i < n; ++i) {
     if (a.per_trial[i].source != b.per_trial[i].source)
       throw std::invalid_argument("pairedBootstrap: trial " + std::to_string(i) + " is " + a.per_trial[i].source + " for " +
                                   a.method + ", " + b.per_trial[i].source + " for " + b.method);
-  auto pooled = [](long correct, long scored) {
-    return scored > 0 ? static_cast<double>(correct) / static_cast<double>(scored) : 0.0;
-  };
-  auto difference = [&](auto&& pick) {
-    long ca = 0, sa = 0, cb = 0, sb = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t j = pick(i);
-      ca += a.per_trial[j].correct_rows, sa += a.per_trial[j].scored_rows;
-      cb += b.per_trial[j].correct_rows, sb += b.per_trial[j].scored_rows;
-    }
-    return pooled(ca, sa) - pooled(cb, sb);
-  };
-  TprDifference d;
-  d.diff = difference([](std::size_t i) { return i; });
-  if (n == 0 || resamples < 1) {
-    d.lo = d.hi = d.diff;
-    return d;
+    ca[i] = a.per_trial[i].correct_rows, sa[i] = a.per_trial[i].scored_rows;
+    cb[i] = b.per_trial[i].correct_rows, sb[i] = b.per_trial[i].scored_rows;
   }
-  Rng rng(seed);
-  std::vector<double> draws(static_cast<std::size_t>(resamples));
-  for (auto& x : draws) x = difference([&](std::size_t) { return static_cast<std::size_t>(rng.index(static_cast<int>(n))); });
-  std::sort(draws.begin(), draws.end());
-  const auto at = [&](double q) { return draws[static_cast<std::size_t>(std::lround(q * static_cast<double>(resamples - 1)))]; };
-  d.lo = at(0.025);
-  d.hi = at(0.975);
-  return d;
+  return bootstrapInterval(
+      n, [&](const std::vector<int>& k) { return pooledRatio(k, ca, sa) - pooledRatio(k, cb, sb); }, resamples, seed);
 }
 
 }  // namespace intentguide::intent

@@ -10,6 +10,7 @@ const char* toString(ControlStatus s) noexcept {
     case ControlStatus::NearSingularity: return "near singularity";
     case ControlStatus::IkFailed: return "ik failed";
     case ControlStatus::VelocityLimited: return "velocity limited";
+    case ControlStatus::TargetFar: return "target far: stepping toward it";
   }
   return "unknown";
 }
@@ -21,9 +22,21 @@ ControlOutput VelocityController::compute(const Pose& target, const Joints& q) {
   ControlOutput out;
   out.manipulability = kin_.manipulability(q);
   Joints goal;
-  if (kin_.ik(target, q, goal, 0) != IkResult::Success || (goal - q).cwiseAbs().maxCoeff() > config_.max_joint_jump) {
-    out.status = ControlStatus::IkFailed;
-    return out;
+  const auto solves = [&](const Pose& aim) {
+    return kin_.ik(aim, q, goal, 0) == IkResult::Success && (goal - q).cwiseAbs().maxCoeff() <= config_.max_joint_jump;
+  };
+  bool stepped = false;
+  if (!solves(target)) {
+    const Pose now = kin_.fk(q);
+    double f = 1.0;
+    for (int h = 0; h < kTargetHalvings && !stepped; ++h) {
+      f *= 0.5;
+      stepped = solves({now.position + f * (target.position - now.position), now.orientation.slerp(f, target.orientation)});
+    }
+    if (!stepped) {
+      out.status = ControlStatus::IkFailed;
+      return out;
+    }
   }
   Joints v = config_.gain * (goal - q);
   const Joints& vmax = kin_.params().max_velocity;
@@ -37,6 +50,7 @@ ControlOutput VelocityController::compute(const Pose& target, const Joints& q) {
     scale *= s;
     out.status = ControlStatus::NearSingularity;
   }
+  if (stepped && out.status != ControlStatus::NearSingularity) out.status = ControlStatus::TargetFar;
   out.speed_scale = scale;
   out.velocity = scale * v;
   return out;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "intentguide/core/statistics.hpp"
 #include "intentguide/core/trial.hpp"
 #include "intentguide/intent/predictor.hpp"
 
@@ -85,19 +86,10 @@ void replayTrial(Predictor& predictor, const Trial& trial, Visit&& visit) {
 /// one method, e.g. one LSTM model for trials with orientation, another without).
 [[nodiscard]] MethodScore poolScores(std::string method, std::vector<TrialScore> per_trial);
 
-/// Pooled TPR of one method minus another's on the same trials, with a 95 % interval.
-struct TprDifference {
-  double diff{0.0};  ///< pooled TPR a − b (fraction)
-  double lo{0.0};    ///< 2.5 % percentile of the bootstrap differences
-  double hi{0.0};    ///< 97.5 % percentile
-  /// The interval excludes 0: a is ahead (> 0) or behind (< 0) beyond what the choice of trials explains.
-  [[nodiscard]] int sign() const noexcept { return lo > 0 ? 1 : hi < 0 ? -1 : 0; }
-};
-/// Paired bootstrap over trials: `a` and `b` scored the same trials (per_trial in the same
-/// order, same sources); each of `resamples` draws takes that many trials with replacement and
-/// pools both methods' rows on them. Deterministic for a seed (core/rng.hpp). Throws
-/// std::invalid_argument if the trials differ.
-[[nodiscard]] TprDifference pairedBootstrap(const MethodScore& a, const MethodScore& b, int resamples = 2000,
-                                            std::uint64_t seed = 1);
+/// Pooled TPR of `a` minus `b`'s (fractions) with its 95 % interval, from a paired bootstrap
+/// over trials (core/statistics.hpp): `a` and `b` scored the same trials (per_trial in the same
+/// order, same sources); each draw pools both methods' rows on the same trials drawn with
+/// replacement. Throws std::invalid_argument if the trials differ.
+[[nodiscard]] Interval pairedBootstrap(const MethodScore& a, const MethodScore& b, int resamples = 2000, std::uint64_t seed = 1);
 
 }  // namespace intentguide::intent
