@@ -2,6 +2,7 @@
 
 #include <numbers>
 
+#include "../support/counting_allocator.hpp"
 #include "intentguide/core/rng.hpp"
 #include "intentguide/robot/ur5.hpp"
 #include "intentguide/robot/velocity_controller.hpp"
@@ -170,7 +171,9 @@ TEST(VelocityController, FollowsATargetTooFarForOneStepThroughPosesPartWay) {
   Joints direct;
   ASSERT_EQ(kin.ik(target, arm.q, direct, 0), IkResult::Success);
   ASSERT_GT((direct - arm.q).cwiseAbs().maxCoeff(), ctl.config().max_joint_jump);
+  const long before = testing_support::allocations();
   const ControlOutput first = ctl.compute(target, arm.q);
+  EXPECT_EQ(testing_support::allocations() - before, 0) << "the controller runs in the robot loop";
   EXPECT_EQ(first.status, ControlStatus::TargetFar);
   EXPECT_GT(first.velocity.norm(), 0.0);
   EXPECT_STREQ(toString(first.status), "target far: stepping toward it");
