@@ -194,10 +194,8 @@ int runCompletionTime(const ExperimentOptions& o) {
     }
     // Paired bootstrap over the trial pairs: the time change and the change of the online TPR
     // at equal progress, with their 95 % intervals.
-    const std::vector<double> ones(with.size(), 1.0);
     const Interval time_change = bootstrapInterval(
-        with.size(), [&](const std::vector<int>& k) { return pooledRatio(k, with, ones) / pooledRatio(k, without, ones) - 1.0; },
-        2000, o.seed);
+        with.size(), [&](const std::vector<int>& k) { return pooledRatio(k, with, without) - 1.0; }, 2000, o.seed);
     const Interval progress_change = bootstrapInterval(
         with.size(),
         [&](const std::vector<int>& k) {
