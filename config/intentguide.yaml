@@ -22,6 +22,8 @@ intent:
     object_tau_s: 0.2                    # causal low-pass of the object positions
     axis_tau_s: 0.1                      # causal low-pass of the EE axis
     score_tau_s: 0                       # causal low-pass of the reported scores
+    cue_path_m: 0.06                     # the score's proximity, heading and stopping-point cues low-passed over this much path (0: off)
+    cue_rest_speed_m_per_s: 0.01         # that path counts at least this speed (cues follow a scene while the hand stands)
     kappa_axis_per_m: 25                 # EE axis concentration of an informative wrist
     kappa_axis_per_s: 0                  # the same EE axis evidence accrued with time
     wrist_kappa: 150                     # aimed wrist: axis density about the goal (0: off)

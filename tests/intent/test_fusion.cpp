@@ -162,6 +162,7 @@ TEST(Fusion, ASlowerStepTriggerKeepsTheBeliefThroughNoiseAtALowRate) {
   FusionConfig trigger_only;  // the trigger alone: every step counts fully, the hazard on the step's path
   trigger_only.coherence_gain = 0.0;
   trigger_only.hazard_tau = 0.0;
+  trigger_only.cue_path = 0.0;  // the cues read each sample
   FusionConfig plain_trigger = trigger_only;
   plain_trigger.trigger_tau = 0.0;
   const double plain = drift(plain_trigger), triggered = drift(trigger_only), defaults = drift(FusionConfig{});
@@ -191,6 +192,7 @@ TEST(Fusion, NoisySensorsFlipTheGoalLessWithTheLowPasses) {
   FusionConfig filtered_config;
   filtered_config.rotation_beta = 0.0;  // the low-passes alone (the turn evidence: below)
   filtered_config.w_axis = 5.0;         // the EE axis read each sample in the score, which orientation noise sways
+  filtered_config.cue_path = 0.0;       // (not low-passed over the path: that test is below)
   FusionConfig raw = filtered_config;
   raw.object_tau = raw.axis_tau = 0.0;
   const double filtered = switches(filtered_config);
@@ -247,14 +249,70 @@ TEST(Fusion, TheStoppingPointIsNotReadFromSensorNoise) {
     auto fusion = makeFusion(c);
     return evaluateMethod(*fusion, suite, e);
   };
-  FusionConfig before;
+  FusionConfig now;  // the cues read each sample (their low-pass over the path: below)
+  now.cue_path = 0.0;
+  FusionConfig before = now;
   before.stop_velocity_tau = before.position_tau;
   before.stop_coherent = false;
-  const auto old_way = score(before), shipped = score(FusionConfig{});
+  const auto old_way = score(before), shipped = score(now);
   std::printf("9.4 Hz, 3 mm: switches per trial %.2f -> %.2f, TPR %.3f -> %.3f\n", old_way.switches_per_trial,
               shipped.switches_per_trial, old_way.tpr_pooled, shipped.tpr_pooled);
   EXPECT_LT(shipped.switches_per_trial, 0.8 * old_way.switches_per_trial);
   EXPECT_GT(shipped.tpr_pooled, old_way.tpr_pooled - 0.01);
+}
+
+// Slow joystick teleoperation (axis by axis, long pauses, 1–2 cm corrections over the goal) on a
+// slow tracker: read each sample, the proximity, heading and stopping-point cues flip a near tie
+// between the accumulated evidence and proximity; low-passed over 6 cm of path (cue_path, the
+// default) far less, at no cost in TPR, and a fast minimum-jerk reach is read as before.
+TEST(Fusion, CuesLowPassedOverThePathFlipTheGoalLessInSlowCorrections) {
+  sim::FamilyTrialOptions o = fixedSensorTrials(sim::Family::Joystick);
+  o.sensors.rate_hz = 9.4;
+  o.sensors.position_noise_m = 0.002;
+  o.sensors.position_only = true;
+  const auto joystick = sim::generateFamilySuite(o, 16, 91);
+  sim::FamilyTrialOptions m = fixedSensorTrials(sim::Family::MinJerk);
+  const auto minjerk = sim::generateFamilySuite(m, 16, 92);
+  FusionConfig each_sample;
+  each_sample.cue_path = 0.0;
+  const auto score = [](const FusionConfig& c, const std::vector<Trial>& suite) {
+    auto fusion = makeFusion(c);
+    return evaluateMethod(*fusion, suite, EvaluationConfig{});  // the runtime's goal estimator
+  };
+  const auto before = score(each_sample, joystick), after = score(FusionConfig{}, joystick);
+  const auto fast_before = score(each_sample, minjerk), fast_after = score(FusionConfig{}, minjerk);
+  std::printf("joystick at 9.4 Hz: switches per trial %.2f -> %.2f, TPR %.3f -> %.3f; minjerk TPR %.3f -> %.3f, earliness "
+              "%.2f s -> %.2f s\n",
+              before.switches_per_trial, after.switches_per_trial, before.tpr_pooled, after.tpr_pooled, fast_before.tpr_pooled,
+              fast_after.tpr_pooled, fast_before.earliness_s, fast_after.earliness_s);
+  EXPECT_LT(after.switches_per_trial, 0.8 * before.switches_per_trial);
+  EXPECT_GT(after.tpr_pooled, before.tpr_pooled - 0.01);
+  EXPECT_GT(fast_after.tpr_pooled, fast_before.tpr_pooled - 0.01);
+}
+
+// The path's low-pass counts cue_rest_speed while the hand stands: the cues still follow a scene
+// that changes under a still hand (here the object beside it leaves, another comes), within a
+// few cue_path / cue_rest_speed; with no rest speed they would not move at all.
+TEST(Fusion, CuesFollowObjectsThatMoveWhileTheHandStands) {
+  Trial t;
+  t.num_objects = 2;
+  const Eigen::Vector3d hand(0.4, 0.0, 0.1);
+  for (int i = 0; i <= 3000; ++i) {  // 30 s at 100 Hz; the objects swap places over the first second
+    const double s = std::min(i / 100.0, 1.0);
+    t.t.push_back(i / 100.0);
+    t.ee_position.push_back(hand);
+    t.goal.push_back(1);
+    t.object_position.push_back(hand + Eigen::Vector3d(0.05 + 0.3 * s, 0.0, -0.05));
+    t.object_position.push_back(hand + Eigen::Vector3d(0.35 - 0.3 * s, 0.0, -0.05));
+  }
+  auto shipped = makeFusion(FusionConfig{});
+  FusionConfig frozen;
+  frozen.cue_rest_speed = 0.0;
+  auto still = makeFusion(frozen);
+  const double p = finalProbabilities(*shipped, t)[1], q = finalProbabilities(*still, t)[1];
+  std::printf("the object now beside a still hand after 30 s: P %.3f (no rest speed: %.3f)\n", p, q);
+  EXPECT_GT(p, 0.8);
+  EXPECT_LT(q, 0.5);
 }
 
 // position_tau_s may be 0 (no low-pass); two samples on the same timestamp then must not
@@ -498,6 +556,7 @@ TEST(Fusion, AnAimedWristOutweighsADetourAndAWristAimedAtNothingIsIgnored) {
   FusionConfig on;
   on.rotation_beta = 0.0;  // the density evidence alone (the turns also follow object 1 here)
   on.w_axis = 5.0;         // with the axis cue in the score, which the aimed states weight
+  on.cue_path = 0.0;       // read each sample
   FusionConfig off = on;
   off.wrist_kappa = 0.0;
   auto with = makeFusion(on), without = makeFusion(off);
@@ -617,6 +676,7 @@ TEST(Fusion, WhereTheHandWouldStopTellsApartObjectsAlongTheLine) {
     return t;
   };
   FusionConfig on, off, fast;
+  on.cue_path = off.cue_path = fast.cue_path = 0.0;  // the cue as it is each sample (the shipped low-pass: below)
   on.w_stop = 3.0;
   off.w_stop = 0.0;
   fast.stop_velocity_tau = fast.position_tau;  // the velocity of the evidence: the cue from 70 % of the stroke
@@ -633,6 +693,12 @@ TEST(Fusion, WhereTheHandWouldStopTellsApartObjectsAlongTheLine) {
       EXPECT_GT(p[0], q[0] + 0.05) << until;
     }
   }
+  // Shipped, the cues are low-passed over 6 cm of path (cue_path): the stopping point counts a
+  // few centimetres later, by the stroke's end.
+  auto shipped = makeFusion(FusionConfig{});
+  for (double until : {0.8, 0.9, 1.0})
+    std::printf("%.0f %% of the stroke: shipped P(near) %.3f\n", 100 * until, finalProbabilities(*shipped, reach(until))[0]);
+  EXPECT_GT(finalProbabilities(*shipped, reach(0.9))[0], 0.9);
   // Passing the near object at speed to stop short of the far one: no stopping point near it.
   Trial past;
   past.num_objects = 3;
@@ -718,12 +784,14 @@ TEST(Fusion, CoherentStepsShrinkWithMinStepSoACleanReachIsReadEarlier) {
     part.object_position.resize((r + 1) * kObjects.size());
     return finalProbabilities(*f, part)[1];
   };
-  FusionConfig shrinking;
+  FusionConfig fixed;  // the cues read each sample, so that the steps alone differ
+  fixed.cue_path = 0.0;
+  FusionConfig shrinking = fixed;
   shrinking.min_step = 0.001;
   for (double d : {0.005, 0.01, 0.02})
     std::printf("P(goal) after %.0f mm: min_step 1 mm %.3f, fixed step %.3f\n", 1e3 * d, goalAfter(shrinking, d),
-                goalAfter(FusionConfig{}, d));
-  EXPECT_GT(goalAfter(shrinking, 0.01), goalAfter(FusionConfig{}, 0.01) + 0.04);  // measured 0.322 against 0.268
+                goalAfter(fixed, d));
+  EXPECT_GT(goalAfter(shrinking, 0.01), goalAfter(fixed, 0.01) + 0.04);  // measured 0.322 against 0.268
   EXPECT_GT(goalAfter(shrinking, 0.01), 0.3);
   // 40 s of 3 mm noise at 9.4 Hz after a reach: the belief drifts about as little as with the
   // fixed step (the drift test above: 0.015 with the defaults, 0.09 with neither trigger nor coherence).

@@ -115,6 +115,9 @@ class Fusion final : public Predictor {
     last_t_ = -1e18;
     started_ = false;
     scored_ = false;
+    cued_ = false;
+    moved_ = 0.0;
+    cues_.assign(static_cast<std::size_t>(std::max(n, 0)), 0.0);
     since_step_ = 1e9;
     heading_.setZero();
     coherence_ = step_weight_ = 1.0;
@@ -148,7 +151,9 @@ class Fusion final : public Predictor {
       filtered_ = lowPass(filtered_, s.ee, c_.position_tau, dt);
       if (c_.w_stop > 0 && dt > 0) stopPoint(before, dt);
       slow_ = c_.trigger_tau > 0 ? lowPass(slow_, s.ee, c_.trigger_tau, dt) : filtered_;
+      const Eigen::Vector3d path_before = path_;
       path_ = c_.hazard_tau > 0 ? lowPass(path_, s.ee, c_.hazard_tau, dt) : filtered_;
+      moved_ = (path_ - path_before).norm();
     }
     since_step_ += dt;
     leak(c_.hazard_per_s * dt);
@@ -201,21 +206,29 @@ class Fusion final : public Predictor {
       }
       total += p[k];
     }
+    const double u = moved_ + std::max(c_.cue_rest_speed, 0.0) * dt;  // the cues' low-pass over path
+    const double cue_gain = u > 0 ? u / (c_.cue_path + u) : 0.0;
     informative = s.has_rotation && c_.w_axis != 0 && total > 0 ? c_.w_axis * std::pow(informative / total, 3.0) : 0.0;
     for (int k = 0; k < n_; ++k) {
       const Eigen::Vector3d rel = s.objects[k] - filtered_;
-      double score = std::log(std::max(p[k], 1e-300));
+      double cues = 0;
       for (int a = 0; a < approaches_; ++a) {  // the cues under each approach, by its posterior
         const double pa = approaches_ == 1 || !(total > 0) ? 1.0 : mass[static_cast<std::size_t>(a)] / total;
         const Eigen::Vector3d to = toGoal(s.objects[k], filtered_, a);
         double cue = -c_.w_near * std::log(to.norm() + c_.near_m);
         if (heading_w > 0) cue += heading_w * cosTo(heading_, to);
         if (stop_weight_ > 0) cue -= stop_weight_ * std::log(toGoal(s.objects[k], stop_, a).norm() + c_.near_m);
-        score += pa * cue;
+        cues += pa * cue;
       }
-      if (informative > 0) score += informative * axisCue(axis, rel);
-      p[k] = score;
+      if (informative > 0) cues += informative * axisCue(axis, rel);
+      if (c_.cue_path > 0) {
+        auto& lp = cues_[static_cast<std::size_t>(k)];
+        lp = cued_ ? lp + cue_gain * (cues - lp) : cues;
+        cues = lp;
+      }
+      p[k] = std::log(std::max(p[k], 1e-300)) + cues;
     }
+    cued_ = true;
     if (c_.score_tau > 0) {  // log-scores relative to their maximum, low-passed (the first sample sets them)
       double mx = p[0];
       for (int k = 1; k < n_; ++k) mx = std::max(mx, p[k]);
@@ -384,6 +397,9 @@ class Fusion final : public Predictor {
   double turn_coherence_{1.0};                            ///< low-passed cos between consecutive turns
   std::vector<double> scores_;                            ///< low-passed log-scores (max 0)
   bool scored_{false};
+  std::vector<double> cues_;  ///< the score's cues per object, low-passed over path (cue_path)
+  bool cued_{false};
+  double moved_{0.0};  ///< m, the hazard_tau low-pass's path since the last sample
   Eigen::Vector3d velocity_{Eigen::Vector3d::Zero()};  ///< low-passed EE velocity (m/s)
   Eigen::Vector3d stop_{Eigen::Vector3d::Zero()};      ///< low-passed stopping point
   Eigen::Vector3d origin_{Eigen::Vector3d::Zero()};    ///< where the hand last stood (the stroke's start)

@@ -126,6 +126,12 @@ std::vector<Parameter> makeTable() {
                      fusion(&intent::FusionConfig::axis_tau)));
   t.push_back(number("intent.fusion.score_tau_s", "s", 0.0, 5.0, "causal low-pass of the reported scores",
                      fusion(&intent::FusionConfig::score_tau)));
+  t.push_back(number("intent.fusion.cue_path_m", "m", 0.0, 10.0,
+                     "the score's proximity, heading and stopping-point cues low-passed over this much path (0: off)",
+                     fusion(&intent::FusionConfig::cue_path)));
+  t.push_back(number("intent.fusion.cue_rest_speed_m_per_s", "m/s", 0.0, 10.0,
+                     "that path counts at least this speed (cues follow a scene while the hand stands)",
+                     fusion(&intent::FusionConfig::cue_rest_speed)));
   t.push_back(number("intent.fusion.kappa_axis_per_m", "1/m", 0.0, 1e4, "EE axis concentration of an informative wrist",
                      fusion(&intent::FusionConfig::kappa_axis)));
   t.push_back(number("intent.fusion.kappa_axis_per_s", "1/s", 0.0, 1e4, "the same EE axis evidence accrued with time",

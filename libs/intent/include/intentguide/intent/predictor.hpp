@@ -103,7 +103,8 @@ struct HeadingConfig {
 ///    (w_heading·cos θ_k, fading over `heading_fade` s once the hand stops), the EE axis as the
 ///    angle rule reads it (off by default), weighted by the posterior that the wrist is informative
 ///    (w_axis·P(informative)³·cos θ_k: a wrist that merely follows the motion is not trusted), proximity (−w_near·ln(d_k +
-///    near_m)), and proximity to where the decelerating hand would stop (`w_stop`).
+///    near_m)), and proximity to where the decelerating hand would stop (`w_stop`); these cues
+///    are low-passed over the hand's path (`cue_path`), not time;
 /// Inputs are low-passed causally first: the EE position (`position_tau`), each object's
 /// position (`object_tau`: perception noise and 1–3 cm flicker otherwise move the cues every
 /// sample) and the EE axis (`axis_tau`: orientation noise); `score_tau` optionally smooths the
@@ -149,6 +150,20 @@ struct FusionConfig {
   double object_tau{0.2};        ///< s, causal low-pass of each object's position (perception noise, flicker)
   double axis_tau{0.1};          ///< s, causal low-pass of the EE axis (orientation noise)
   double score_tau{0.0};         ///< s, causal low-pass of the reported log-scores (steadier, later)
+  /// m of path: the cues of the reported score that are not accumulated (proximity, heading,
+  /// stopping point, EE axis) are low-passed over the hand's path instead of time: each sample
+  /// moves them toward their present value by u/(cue_path + u), u = the path the hazard_tau
+  /// low-pass of the EE position made since the last sample + cue_rest_speed·dt. A reach at
+  /// 0.3 m/s reads them within 0.2 s; a hand making 1–2 cm corrections over its goal (slow
+  /// joystick teleoperation), or standing in sensor noise, sways them a fraction as much, so a
+  /// near tie between accumulated evidence and proximity no longer flips the goal each sample.
+  /// Over seeds 1–4 and 5–8 of the leave-one-family-out harness (60 trials per suite): mean TPR
+  /// +0.07 / +0.22 points, goal switches per steady trial joystick 4.34 / 3.05 → 3.07 / 2.12,
+  /// hesitant 2.62 / 2.36 → 1.96 / 1.82. 0: the cues as they are each sample.
+  double cue_path{0.06};
+  /// m/s: the path u counts at least this speed, so cues still follow objects that move (or a
+  /// new scene) while the hand stands: a time constant of cue_path/cue_rest_speed (6 s).
+  double cue_rest_speed{0.01};
   double kappa_axis{25.0};       ///< 1/m of path: concentration of an informative wrist's axis on the goal
   double kappa_axis_per_s{0.0};  ///< 1/s: the same evidence accrued with time (a wrist aimed while the hand hovers)
   /// Concentration κ_w of an aimed wrist's axis about the direction to the goal, as a density
