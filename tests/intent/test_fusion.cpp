@@ -281,10 +281,11 @@ TEST(Fusion, CuesLowPassedOverThePathFlipTheGoalLessInSlowCorrections) {
   };
   const auto before = score(each_sample, joystick), after = score(FusionConfig{}, joystick);
   const auto fast_before = score(each_sample, minjerk), fast_after = score(FusionConfig{}, minjerk);
-  std::printf("joystick at 9.4 Hz: switches per trial %.2f -> %.2f, TPR %.3f -> %.3f; minjerk TPR %.3f -> %.3f, earliness "
-              "%.2f s -> %.2f s\n",
-              before.switches_per_trial, after.switches_per_trial, before.tpr_pooled, after.tpr_pooled, fast_before.tpr_pooled,
-              fast_after.tpr_pooled, fast_before.earliness_s, fast_after.earliness_s);
+  std::printf(
+      "joystick at 9.4 Hz: switches per trial %.2f -> %.2f, TPR %.3f -> %.3f; minjerk TPR %.3f -> %.3f, earliness "
+      "%.2f s -> %.2f s\n",
+      before.switches_per_trial, after.switches_per_trial, before.tpr_pooled, after.tpr_pooled, fast_before.tpr_pooled,
+      fast_after.tpr_pooled, fast_before.earliness_s, fast_after.earliness_s);
   EXPECT_LT(after.switches_per_trial, 0.8 * before.switches_per_trial);
   EXPECT_GT(after.tpr_pooled, before.tpr_pooled - 0.01);
   EXPECT_GT(fast_after.tpr_pooled, fast_before.tpr_pooled - 0.01);

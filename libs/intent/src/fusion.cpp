@@ -399,7 +399,7 @@ class Fusion final : public Predictor {
   bool scored_{false};
   std::vector<double> cues_;  ///< the score's cues per object, low-passed over path (cue_path)
   bool cued_{false};
-  double moved_{0.0};  ///< m, the hazard_tau low-pass's path since the last sample
+  double moved_{0.0};                                  ///< m, the hazard_tau low-pass's path since the last sample
   Eigen::Vector3d velocity_{Eigen::Vector3d::Zero()};  ///< low-passed EE velocity (m/s)
   Eigen::Vector3d stop_{Eigen::Vector3d::Zero()};      ///< low-passed stopping point
   Eigen::Vector3d origin_{Eigen::Vector3d::Zero()};    ///< where the hand last stood (the stroke's start)

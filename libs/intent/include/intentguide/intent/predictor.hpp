@@ -145,11 +145,11 @@ struct FusionConfig {
   /// time constant: a hand standing in sensor noise then travels (and forgets) little, a
   /// reach the same distance as before, a little later. 0: the position_tau low-pass.
   double hazard_tau{0.3};
-  double w_heading{1.0};         ///< weight of cos(last step's heading → k)
-  double heading_fade{0.5};      ///< s, the heading cue fades linearly to 0 this long after the last step
-  double object_tau{0.2};        ///< s, causal low-pass of each object's position (perception noise, flicker)
-  double axis_tau{0.1};          ///< s, causal low-pass of the EE axis (orientation noise)
-  double score_tau{0.0};         ///< s, causal low-pass of the reported log-scores (steadier, later)
+  double w_heading{1.0};     ///< weight of cos(last step's heading → k)
+  double heading_fade{0.5};  ///< s, the heading cue fades linearly to 0 this long after the last step
+  double object_tau{0.2};    ///< s, causal low-pass of each object's position (perception noise, flicker)
+  double axis_tau{0.1};      ///< s, causal low-pass of the EE axis (orientation noise)
+  double score_tau{0.0};     ///< s, causal low-pass of the reported log-scores (steadier, later)
   /// m of path: the cues of the reported score that are not accumulated (proximity, heading,
   /// stopping point, EE axis) are low-passed over the hand's path instead of time: each sample
   /// moves them toward their present value by u/(cue_path + u), u = the path the hazard_tau
