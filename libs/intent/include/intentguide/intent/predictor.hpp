@@ -104,7 +104,7 @@ struct HeadingConfig {
 ///    angle rule reads it (off by default), weighted by the posterior that the wrist is informative
 ///    (w_axis·P(informative)³·cos θ_k: a wrist that merely follows the motion is not trusted), proximity (−w_near·ln(d_k +
 ///    near_m)), and proximity to where the decelerating hand would stop (`w_stop`); these cues
-///    are low-passed over the hand's path (`cue_path`), not time;
+///    are low-passed over the hand's path (`cue_path`), not time.
 /// Inputs are low-passed causally first: the EE position (`position_tau`), each object's
 /// position (`object_tau`: perception noise and 1–3 cm flicker otherwise move the cues every
 /// sample) and the EE axis (`axis_tau`: orientation noise); `score_tau` optionally smooths the
