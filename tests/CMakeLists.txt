@@ -142,6 +142,11 @@ add_test(NAME generalization_seeds COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scri
                                           $<TARGET_FILE:intentguide> ${CMAKE_SOURCE_DIR})
 set_tests_properties(generalization_seeds PROPERTIES LABELS long TIMEOUT 300)
 
+# scripts/robustness.py (docs/results/robustness): the transforms as documented, the table from evaluate.
+add_test(NAME robustness_script COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_robustness.py
+                                        $<TARGET_FILE:intentguide> ${CMAKE_SOURCE_DIR})
+set_tests_properties(robustness_script PROPERTIES LABELS long TIMEOUT 300)
+
 intentguide_test(test_ros2_wire ros2/test_cdr.cpp ros2/test_bag2trials.cpp)
 target_link_libraries(test_ros2_wire PRIVATE intentguide::ros2 PkgConfig::SQLITE3)
 target_compile_definitions(test_ros2_wire PRIVATE INTENTGUIDE_CLI="$<TARGET_FILE:intentguide>")
