@@ -20,7 +20,6 @@ baseline, and their difference) and OUT/robustness.json every method's TPR per s
 import argparse
 import csv
 import json
-import math
 import os
 import shutil
 import subprocess
@@ -110,7 +109,7 @@ def main():
     ap.add_argument("--trials", type=int, default=60)
     ap.add_argument("--families", nargs="+", default=FAMILIES, choices=FAMILIES)
     ap.add_argument("--bin", default=os.environ.get("BIN", "build/bin/intentguide"))
-    ap.add_argument("--force", action="store_true", help="replace OUT/robustness.md")
+    ap.add_argument("--force", action="store_true", help="replace OUT/robustness.md and simulate the suites again")
     a = ap.parse_args()
     if os.path.exists(os.path.join(a.out, "robustness.md")) and not a.force:
         sys.exit(f"{a.out}/robustness.md: already there; refusing to overwrite (use --force)")
@@ -123,7 +122,7 @@ def main():
         for fam in a.families:
             for rate in (50, 10, 200):
                 d = os.path.join(trials_dir, f"{fam}_s{seed}_{rate}hz")
-                if not os.path.isdir(d) or len(os.listdir(d)) != a.trials:
+                if a.force or not os.path.isdir(d) or len(os.listdir(d)) != a.trials:
                     run([a.bin, "simulate", "--family", fam, "--family-objects", "4", "4", "--change-of-mind", "0", "--moving",
                          "0", "--sensor-rate", str(rate), "--position-noise", "0.001", "--trials", str(a.trials), "--seed",
                          str(seed), "--out", d, "--force", "--no-progress"])
