@@ -27,6 +27,7 @@ void addEvaluate(CLI::App& app, Registry& registry) {
     std::string session_config;
     std::string per_trial;
     bool json{false}, force{false};
+    double tcp_offset{0.0};
     intent::EvaluationConfig config;
   };
   auto opt = std::make_shared<Options>();
@@ -46,6 +47,10 @@ void addEvaluate(CLI::App& app, Registry& registry) {
                   "Session YAML (config/intentguide.yaml): fusion's and fusion-lstm's parameters and the goal estimator as the "
                   "runtime runs them")
       ->excludes(hysteresis);
+  cmd->add_option("--tcp-offset", opt->tcp_offset,
+                  "m: score the point this far along the EE's tool axis (+z) from the recorded EE position, the same for every "
+                  "method (a flange logged instead of the fingertips: the fingertips' distance from it); needs orientation")
+      ->check(CLI::Range(-1.0, 1.0));
   cmd->add_flag("--json", opt->json, "Print one JSON object");
   cmd->add_option("--per-trial", opt->per_trial,
                   "Also write one CSV row per method and trial (TPR, earliness, switches, changes followed) to this file");
@@ -57,7 +62,8 @@ void addEvaluate(CLI::App& app, Registry& registry) {
       intent_settings = sc.runtime.intent;
       opt->config.estimate = sc.runtime.control.estimate;
     }
-    const std::vector<Trial> trials = experiments::loadTrialInputs(opt->trials, "--trials");
+    std::vector<Trial> trials = experiments::loadTrialInputs(opt->trials, "--trials");
+    for (auto& t : trials) offsetAlongToolAxis(t, opt->tcp_offset, "--tcp-offset");
     const bool all = opt->method == "all";
     int max_objects = 1;
     for (const auto& t : trials) max_objects = std::max(max_objects, t.num_objects);

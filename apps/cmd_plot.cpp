@@ -20,6 +20,7 @@ void addPlot(CLI::App& app, Registry& registry) {
     std::string file, out, model, session_config;
     std::vector<std::string> methods;
     bool force{false};
+    double tcp_offset{0.0};
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("plot", "Draw a trial file as an SVG figure (top view, speed, distances, angles)");
@@ -34,8 +35,12 @@ void addPlot(CLI::App& app, Registry& registry) {
   cmd->add_option("--model", opt->model, "Intent model for lstm (default: the shipped one for the trial's input)");
   cmd->add_option("--config", opt->session_config,
                   "Session YAML (config/intentguide.yaml): fusion's and fusion-lstm's parameters as the runtime runs them");
+  cmd->add_option("--tcp-offset", opt->tcp_offset,
+                  "m: the hand is this far along the EE's tool axis (+z) from the recorded EE position (as evaluate)")
+      ->check(CLI::Range(-1.0, 1.0));
   registry["plot"] = [opt] {
-    const Trial t = readTrialCsv(opt->file);
+    Trial t = readTrialCsv(opt->file);
+    offsetAlongToolAxis(t, opt->tcp_offset, "--tcp-offset");
     if (!opt->model.empty() && opt->methods.empty()) opt->methods = {"lstm"};
     std::string out = opt->out.empty() ? std::filesystem::path(opt->file).replace_extension(".svg").string() : opt->out;
     if (!opt->force && std::filesystem::exists(out))

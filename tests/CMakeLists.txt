@@ -38,7 +38,7 @@ intentguide_test(test_cli apps/test_cli.cpp LONG "Cli.IntentExperimentsWriteThei
 target_compile_definitions(test_cli PRIVATE INTENTGUIDE_CLI="$<TARGET_FILE:intentguide>" INTENTGUIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                           $<$<BOOL:${INTENTGUIDE_WITH_PCL}>:INTENTGUIDE_HAVE_PCL=1>
                           $<$<BOOL:${INTENTGUIDE_WITH_TORCH}>:INTENTGUIDE_HAVE_TORCH=1>)
-target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json intentguide::core)
 add_dependencies(test_cli intentguide)
 
 intentguide_test(test_intent intent/test_engine.cpp)

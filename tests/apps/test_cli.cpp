@@ -13,6 +13,8 @@
 #include <sstream>
 #include <vector>
 
+#include "intentguide/core/trial.hpp"
+
 using ::testing::HasSubstr;
 using ::testing::Not;
 namespace fs = std::filesystem;
@@ -385,6 +387,47 @@ TEST_F(Cli, EvaluatePerTrialRowsAddUpToTheReport) {
   const CliRun forced = run("evaluate --method nearest --force --per-trial " + csv + " --trials " + trials);
   ASSERT_EQ(forced.code, 0) << forced.output;
   EXPECT_THAT(slurp(csv), HasSubstr("\nnearest,"));
+}
+
+TEST_F(Cli, EvaluateWithATcpOffsetScoresAFlangeRecordingAsTheFingertipsOne) {
+  // The same trials recorded 0.2 m back along the tool axis (a flange, not the fingertips):
+  // --tcp-offset 0.2 scores them as the originals, to the files' precision; without it they
+  // score differently, and a position-only trial is refused by name.
+  const std::string trials = (dir_ / "tips").string();
+  const CliRun sim = run("simulate --family hesitant --trials 3 --seed 8 --out " + trials);
+  ASSERT_EQ(sim.code, 0) << sim.output;
+  fs::create_directories(dir_ / "flange");
+  for (const char* f : {"trial_000.csv", "trial_001.csv", "trial_002.csv"}) {
+    intentguide::Trial t = intentguide::readTrialCsv((fs::path(trials) / f).string());
+    if (!t.has_orientation) continue;
+    intentguide::offsetAlongToolAxis(t, -0.2, "test");
+    intentguide::writeTrialCsv((dir_ / "flange" / f).string(), t);
+  }
+  ASSERT_FALSE(fs::is_empty(dir_ / "flange"));
+  const auto tpr = [&](const std::string& args) {
+    const CliRun r = run("evaluate --json --method all --trials " + args);
+    EXPECT_EQ(r.code, 0) << r.output;
+    const auto j = nlohmann::json::parse(r.output);
+    std::map<std::string, double> out;
+    for (const auto& m : j["results"]) out[m["method"].get<std::string>()] = m["tpr_pooled"].get<double>();
+    return out;
+  };
+  std::string tips;
+  for (const auto& e : fs::directory_iterator(dir_ / "flange")) tips += " " + (fs::path(trials) / e.path().filename()).string();
+  const auto want = tpr(tips.substr(1));
+  const auto got = tpr((dir_ / "flange").string() + " --tcp-offset 0.2");
+  const auto raw = tpr((dir_ / "flange").string());
+  for (const char* m : {"fusion", "hmm", "bayes", "closing", "angle"}) {
+    EXPECT_NEAR(got.at(m), want.at(m), 0.005) << m;
+  }
+  EXPECT_GT(std::abs(raw.at("fusion") - want.at("fusion")) + std::abs(raw.at("bayes") - want.at("bayes")), 0.01);
+  const std::string po = (dir_ / "po.csv").string();
+  std::ofstream(po) << "t,ee_x,ee_y,ee_z,goal,obj0_x,obj0_y,obj0_z,obj1_x,obj1_y,obj1_z\n"
+                       "0,0,0,0.3,0,0.5,0,0,0.5,0.3,0\n0.01,0.01,0,0.3,0,0.5,0,0,0.5,0.3,0\n";
+  const CliRun refused = run("evaluate --method fusion --tcp-offset 0.1 --trials " + po);
+  EXPECT_NE(refused.code, 0);
+  EXPECT_THAT(refused.output, HasSubstr("po.csv"));
+  EXPECT_THAT(refused.output, HasSubstr("--tcp-offset"));
 }
 
 TEST_F(Cli, EvaluateScoresFusionFirstWithTheRuntimeEstimatorAndReadsAByteOrderMark) {

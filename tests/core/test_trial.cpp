@@ -282,3 +282,29 @@ TEST(Resample, AbsurdTimeSpanIsAClearErrorNotACrash) {
     EXPECT_THAT(e.what(), AllOf(HasSubstr("fuzz-crash-4247183.csv"), HasSubstr("'t'"), HasSubstr("samples")));
   }
 }
+
+TEST(ToolOffset, MovesTheEePointAlongEachRowsToolAxisAndNamesTheFileWithoutOrientation) {
+  Trial t = parseTrialCsv(goodCsv(), "flange.csv");
+  // Row 1 turned 180° about x (tool z points down), row 2 90° about y (tool z along +x).
+  t.ee_orientation[1] = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+  t.ee_orientation[2] = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()));
+  offsetAlongToolAxis(t, 0.15, "--tcp-offset");
+  EXPECT_TRUE(t.ee_position[0].isApprox(Eigen::Vector3d(0.1, 0.2, 0.45), 1e-12));
+  EXPECT_TRUE(t.ee_position[1].isApprox(Eigen::Vector3d(0.2, 0.2, 0.15), 1e-12));
+  EXPECT_TRUE(t.ee_position[2].isApprox(Eigen::Vector3d(0.45, 0.2, 0.3), 1e-12));
+  EXPECT_TRUE(t.object(2, 1).isApprox(Eigen::Vector3d(0.5, 0.3, 0.05)));  // objects stay
+  offsetAlongToolAxis(t, -0.15, "--tcp-offset");                          // and back
+  EXPECT_TRUE(t.ee_position[2].isApprox(Eigen::Vector3d(0.3, 0.2, 0.3), 1e-12));
+
+  Trial p = parseTrialCsv(std::string("t,ee_x,ee_y,ee_z,goal,obj0_x,obj0_y,obj0_z\n0,0,0,0.3,0,0.5,0,0\n"), "kinect.csv");
+  offsetAlongToolAxis(p, 0.0, "--tcp-offset");  // 0: nothing to do, no orientation needed
+  try {
+    offsetAlongToolAxis(p, 0.1, "--tcp-offset");
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("kinect.csv"));
+    EXPECT_THAT(e.what(), HasSubstr("--tcp-offset"));
+    EXPECT_THAT(e.what(), HasSubstr("orientation"));
+  }
+  EXPECT_THROW(offsetAlongToolAxis(t, std::nan(""), "--tcp-offset"), InputError);
+}

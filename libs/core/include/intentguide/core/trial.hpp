@@ -47,6 +47,12 @@ struct Trial {
 /// Reads a trial file. Throws InputError (unreadable file, or any bad row).
 [[nodiscard]] Trial readTrialCsv(const std::string& path);
 
+/// Moves the EE position `offset_m` metres along the EE's tool axis (+z of its orientation) on
+/// every row: the hand's point when the file records one behind it on the tool, e.g. the flange
+/// (`tool0`) logged instead of the fingertips (offset > 0; < 0 moves it back). Throws InputError
+/// (the trial's file, `option`) when the trial has no orientation or the offset is not finite.
+void offsetAlongToolAxis(Trial& trial, double offset_m, const std::string& option);
+
 /// Serialises a trial in the contract format (fixed precision: same trial, same bytes).
 [[nodiscard]] std::string formatTrialCsv(const Trial& trial);
 
