@@ -48,6 +48,10 @@ intent:
     stop_min_decel_m_per_s2: 0.05        # nor below this deceleration
     stop_velocity_tau_s: 0.1             # causal low-pass of the velocity the stopping point reads (sensor noise differentiated)
     stop_coherent: true                  # the stopping point's weight times the steps' coherence (none in sensor noise)
+    tcp_hypotheses: 3                    # points along the EE axis, 0 to tcp_max_m, that the hand may aim (a flange logged for the fingertips; 1: the recorded one)
+    tcp_max_m: 0.2                       # the farthest of those points from the recorded one
+    tcp_prior: 0.8                       # prior that the hand aims the recorded point
+    tcp_turn_rad: 0.3                    # the wrist's coherent turn before those points' evidence counts fully (0: from the start)
   fusion_lstm:
     weight: 0.5                          # exponent of the LSTM in fusion-lstm's product
     tau_s: 0.3                           # causal low-pass of the LSTM's log-probabilities

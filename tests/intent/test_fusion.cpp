@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "intentguide/core/rng.hpp"
+#include "intentguide/core/trial.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/predictor.hpp"
 #include "intentguide/sim/families.hpp"
@@ -803,4 +804,41 @@ TEST(Fusion, CoherentStepsShrinkWithMinStepSoACleanReachIsReadEarlier) {
   const double drift = std::abs(finalProbabilities(*f, still)[0] - before);
   std::printf("belief drift over 40 s of 3 mm noise at 9.4 Hz with min_step 1 mm: %.3f\n", drift);
   EXPECT_LT(drift, 0.04);
+}
+
+// A file that logs the flange 0.2 m behind the fingertips: the wrist's turns swing the recorded
+// point, and plain fusion reads that swing as progress. With the hypotheses over where on the
+// tool the hand aims (0, 0.1, 0.2 m along its axis), the fingertips' straight path explains the
+// poses best and most of the loss comes back; on the fingertips' own file they change nothing
+// that matters; position only, they are plain fusion to the bit.
+TEST(Fusion, HypothesesOverTheToolPointRecoverAFlangeRecording) {
+  sim::FamilyTrialOptions o = fixedSensorTrials(sim::Family::Hesitant);
+  o.min_objects = o.max_objects = 4;
+  o.sensors.rate_hz = 50.0;
+  o.sensors.position_noise_m = 0.001;
+  const auto tips = sim::generateFamilySuite(o, 40, 19);
+  auto flange = tips;
+  for (auto& t : flange) offsetAlongToolAxis(t, -0.2, "test");
+  const FusionConfig tcp;  // the shipped hypotheses: 0, 0.1, 0.2 m
+  ASSERT_EQ(tcp.tcp_hypotheses, 3);
+  const auto tpr = [](const FusionConfig& c, const std::vector<Trial>& suite) {
+    auto p = makeFusion(c);
+    return evaluateMethod(*p, suite, EvaluationConfig{}).tpr_pooled;
+  };
+  FusionConfig one;
+  one.tcp_hypotheses = 1;
+  const double plain_tips = tpr(one, tips), plain_flange = tpr(one, flange);
+  const double tcp_tips = tpr(tcp, tips), tcp_flange = tpr(tcp, flange);
+  std::printf("hesitant reaches, fingertips / flange file: plain fusion %.3f / %.3f, over the tool point %.3f / %.3f\n",
+              plain_tips, plain_flange, tcp_tips, tcp_flange);
+  EXPECT_LT(plain_flange, plain_tips - 0.04) << "the flange's swing misleads plain fusion";
+  EXPECT_GT(tcp_flange, plain_flange + 0.04) << "most of the loss comes back";
+  EXPECT_GT(tcp_flange, plain_tips - 0.04);
+  EXPECT_GT(tcp_tips, plain_tips - 0.005) << "on the fingertips' own file the recorded point wins";
+  // Position only: every hypothesis reads the same point, so the scores are plain fusion's.
+  auto no_axis = tips.front();
+  no_axis.has_orientation = false;
+  auto a = makeFusion(one), b = makeFusion(tcp);
+  const auto pa = finalProbabilities(*a, no_axis), pb = finalProbabilities(*b, no_axis);
+  for (std::size_t k = 0; k < pa.size(); ++k) EXPECT_NEAR(pa[k], pb[k], 1e-12) << k;
 }

@@ -91,6 +91,14 @@ class Fusion final : public Predictor {
  public:
   explicit Fusion(const FusionConfig& c) : c_(c) {}
   std::string name() const override { return "fusion"; }
+  /// ln p(observations so far): the normalisers of every evidence update, with each step's
+  /// path length as MaxEnt's cost (−β·w·|step|), so filters fed the same poses through different
+  /// points of the hand can be compared.
+  /// This filter's state becomes `other`'s (same object count): no allocation.
+  void copyState(const Fusion& other) noexcept { *this = other; }
+  /// rad: how far the wrist has turned so far, each turn times its coherence with the last.
+  [[nodiscard]] double turned() const noexcept { return turned_; }
+  [[nodiscard]] double logEvidence() const noexcept { return log_evidence_; }
   // belief_[m·n + k]: log P(goal k, wrist m), m = 0 uninformative, 1 informative (the axis
   // closer to the goal than to the others), 2 aimed (also within a few degrees of it; only
   // with wrist_kappa > 0).
@@ -113,6 +121,8 @@ class Fusion final : public Predictor {
       }
     }
     last_t_ = -1e18;
+    log_evidence_ = 0.0;
+    turned_ = 0.0;
     started_ = false;
     scored_ = false;
     cued_ = false;
@@ -171,6 +181,7 @@ class Fusion final : public Predictor {
     if ((slow_ - slow_anchor_).norm() >= stepLength() && len > 0) {
       const double w = coherenceWeight(coherence_, heading_, moved / len);
       step_weight_ = w;
+      log_evidence_ -= w * c_.beta * len;
       leak(w * c_.hazard_per_m * (c_.hazard_tau > 0 ? (path_ - path_anchor_).norm() : len));
       path_anchor_ = path_;
       for (int a = 0; a < approaches_; ++a)
@@ -317,6 +328,7 @@ class Fusion final : public Predictor {
     const Eigen::Vector3d turn = (axis - turn_anchor_).normalized();  // the turn's direction (≈ tangent)
     const double beta = c_.rotation_beta * coherenceWeight(turn_coherence_, last_turn_, turn);
     last_turn_ = turn;
+    turned_ += turned * std::clamp(turn_coherence_, 0.0, 1.0);
     const double kappa = beta * turned;
     const double ln_i0 =
         kappa > 50 ? kappa - 0.5 * std::log(2.0 * std::numbers::pi * kappa) : std::log(std::cyl_bessel_i(0.0, kappa));
@@ -373,6 +385,7 @@ class Fusion final : public Predictor {
     double sum = 0;
     for (double l : belief_) sum += std::exp(l - mx);
     const double log_z = mx + std::log(sum);
+    log_evidence_ += log_z;
     for (auto& l : belief_) l = std::max(l - log_z, -700.0);
   }
 
@@ -383,6 +396,8 @@ class Fusion final : public Predictor {
   std::vector<double> belief_;
   std::vector<double> axis_cos_;  ///< axisCue(EE axis → k) of the current step
   double last_t_{-1e18};
+  double log_evidence_{0.0};  ///< ln p(observations) (logEvidence)
+  double turned_{0.0};        ///< rad, the low-passed axis's coherent turns so far (turned)
   bool started_{false};
   double since_step_{1e9};
   Eigen::Vector3d filtered_{Eigen::Vector3d::Zero()}, anchor_{Eigen::Vector3d::Zero()}, heading_{Eigen::Vector3d::Zero()};
@@ -406,6 +421,74 @@ class Fusion final : public Predictor {
   double speed_{0.0}, decel_{0.0};                     ///< |velocity_|, low-passed −d|v|/dt (m/s²)
   double stop_weight_{0.0};                            ///< low-passed weight of the stopping-point cue
   bool moving_{false};                                 ///< velocity_ has a previous value
+};
+
+// Fusion over where on the tool the hand aims: hypothesis h reads the point offset_h along the
+// EE axis from the recorded one; each has its own filter, and the scores are their mixture by
+// P(h) ∝ prior_h·p(poses | h), blended with the recorded point alone until the wrist has turned
+// tcp_turn_rad (a wrist that never turns moves every point alike: nothing tells them apart).
+class TcpMixture final : public Predictor {
+ public:
+  explicit TcpMixture(const FusionConfig& c) : c_(c) {
+    FusionConfig one = c;
+    one.tcp_hypotheses = 1;
+    const int count = std::clamp(c.tcp_hypotheses, 1, kMaxHypotheses);
+    filters_.reserve(static_cast<std::size_t>(count));
+    for (int h = 0; h < count; ++h) filters_.emplace_back(one);
+  }
+  std::string name() const override { return "fusion"; }
+  void reset(int n) override {
+    n_ = n;
+    for (auto& f : filters_) f.reset(n);
+    scratch_.assign(filters_.size() * static_cast<std::size_t>(std::max(n, 1)), 0.0);
+    split_ = false;
+  }
+  bool update(const Sample& in, double* p) noexcept override {
+    if (!split_) {  // every hypothesis reads the same point until the first orientation
+      if (!in.has_rotation) return filters_[0].update(in, p);
+      for (std::size_t h = 1; h < filters_.size(); ++h) filters_[h].copyState(filters_[0]);
+      split_ = true;
+    }
+    const int count = static_cast<int>(filters_.size());
+    const Eigen::Vector3d axis = in.rotation * Eigen::Vector3d::UnitZ();
+    std::array<double, kMaxHypotheses> w{};
+    bool ok = false;
+    double mx = -1e300;
+    for (int h = 0; h < count; ++h) {
+      auto& f = filters_[static_cast<std::size_t>(h)];
+      Sample s = in;
+      if (in.has_rotation) s.ee = in.ee + offset(h) * axis;
+      const bool ok_h = f.update(s, row(h));
+      ok = h == 0 ? ok_h : ok;
+      const double prior = h == 0 ? c_.tcp_prior : (1.0 - c_.tcp_prior) / (count - 1);
+      w[static_cast<std::size_t>(h)] = std::log(std::clamp(prior, 1e-9, 1.0)) + f.logEvidence();
+      mx = std::max(mx, w[static_cast<std::size_t>(h)]);
+    }
+    double total = 0;
+    for (int h = 0; h < count; ++h) total += (w[static_cast<std::size_t>(h)] = std::exp(w[static_cast<std::size_t>(h)] - mx));
+    const double gate = c_.tcp_turn_rad > 0 ? std::clamp(filters_[0].turned() / c_.tcp_turn_rad, 0.0, 1.0) : 1.0;
+    for (int h = 0; h < count; ++h) w[static_cast<std::size_t>(h)] *= gate / total;
+    w[0] += 1.0 - gate;
+    for (int k = 0; k < n_; ++k) {
+      double pk = 0;
+      for (int h = 0; h < count; ++h) pk += w[static_cast<std::size_t>(h)] * row(h)[k];
+      p[k] = pk;
+    }
+    return ok;
+  }
+
+ private:
+  static constexpr int kMaxHypotheses = 8;
+  [[nodiscard]] double offset(int h) const noexcept {
+    return filters_.size() > 1 ? c_.tcp_max_m * h / static_cast<double>(filters_.size() - 1) : 0.0;
+  }
+  double* row(int h) noexcept { return scratch_.data() + static_cast<std::ptrdiff_t>(h) * std::max(n_, 1); }
+
+  FusionConfig c_;
+  std::vector<Fusion> filters_;  ///< one per offset 0, …, tcp_max_m
+  int n_{0};
+  std::vector<double> scratch_;  ///< each hypothesis's scores, n_ apart
+  bool split_{false};            ///< an orientation came: the hypotheses read different points
 };
 
 class GoalFilter final : public Predictor {
@@ -505,7 +588,10 @@ std::unique_ptr<Predictor> makeProduct(std::unique_ptr<Predictor> a, std::unique
 
 std::unique_ptr<Predictor> makeAngle(const AngleConfig& c) { return std::make_unique<Angle>(c); }
 std::unique_ptr<Predictor> makeHeading(const HeadingConfig& c) { return std::make_unique<Heading>(c); }
-std::unique_ptr<Predictor> makeFusion(const FusionConfig& c) { return std::make_unique<Fusion>(c); }
+std::unique_ptr<Predictor> makeFusion(const FusionConfig& c) {
+  if (c.tcp_hypotheses > 1) return std::make_unique<TcpMixture>(c);
+  return std::make_unique<Fusion>(c);
+}
 std::unique_ptr<Predictor> makeGoalFilter(std::unique_ptr<Predictor> inner, const GoalFilterConfig& c, int max_objects) {
   return std::make_unique<GoalFilter>(std::move(inner), c, max_objects);
 }

@@ -186,6 +186,17 @@ std::vector<Parameter> makeTable() {
   t.push_back(boolean("intent.fusion.stop_coherent",
                       "the stopping point's weight times the steps' coherence (none in sensor noise)",
                       [](C& c) -> bool& { return c.runtime.intent.fusion.stop_coherent; }));
+  t.push_back(integer(
+      "intent.fusion.tcp_hypotheses", 1, 8,
+      "points along the EE axis, 0 to tcp_max_m, that the hand may aim (a flange logged for the fingertips; 1: the recorded one)",
+      [](C& c) -> int& { return c.runtime.intent.fusion.tcp_hypotheses; }));
+  t.push_back(number("intent.fusion.tcp_max_m", "m", 0.0, 1.0, "the farthest of those points from the recorded one",
+                     fusion(&intent::FusionConfig::tcp_max_m)));
+  t.push_back(number("intent.fusion.tcp_prior", "", 0.01, 0.99, "prior that the hand aims the recorded point",
+                     fusion(&intent::FusionConfig::tcp_prior)));
+  t.push_back(number("intent.fusion.tcp_turn_rad", "rad", 0.0, 10.0,
+                     "the wrist's coherent turn before those points' evidence counts fully (0: from the start)",
+                     fusion(&intent::FusionConfig::tcp_turn_rad)));
   t.push_back(number("intent.fusion_lstm.weight", "", 0.0, 10.0, "exponent of the LSTM in fusion-lstm's product",
                      [](C& c) -> double& { return c.runtime.intent.fusion_lstm.weight; }));
   t.push_back(number("intent.fusion_lstm.tau_s", "s", 0.0, 5.0, "causal low-pass of the LSTM's log-probabilities",

@@ -245,6 +245,22 @@ struct FusionConfig {
   /// teleoperation, 4 objects) this and stop_velocity_tau took goal switches per trial from 3.87
   /// to 2.83 at the same TPR.
   bool stop_coherent{true};
+  /// Where on the tool the hand aims, when a file records another point of it (the flange,
+  /// `tool0`, not the fingertips): with orientation present, one filter per point 0, …,
+  /// tcp_max_m along the EE axis (tool +z) from the recorded one, and the scores their mixture
+  /// by each point's evidence ln p(poses | point): MaxEnt's path cost (β per metre of each
+  /// step, beside its progress) makes a point that the wrist's turns swing explain the poses
+  /// worse than the one the hand carries straight. Until the wrist has turned `tcp_turn_rad`
+  /// (coherent turns; orientation noise does not count), the mixture leans toward the recorded
+  /// point in proportion: a wrist that never turns moves every point alike. With the
+  /// fingertips 0.2 m ahead of the recorded point (`scripts/robustness.py`, static 4-object
+  /// trials of six families, seeds 19 and 23 × 60): 76.8 → 80.1 %, 0.1 m 81.1 → 82.0, the
+  /// fingertips' own files 83.5 → 83.5; the leave-one-family-out harness (seeds 1–4 × 60)
+  /// 77.69 → 77.74. 1: the recorded point only.
+  int tcp_hypotheses{3};
+  double tcp_max_m{0.2};     ///< m, the farthest point from the recorded one
+  double tcp_prior{0.8};     ///< prior probability of the recorded point (the others share the rest)
+  double tcp_turn_rad{0.3};  ///< rad of coherent wrist turn before the mixture trusts the points' evidence fully
 };
 
 /// A temporal filter on top of any scorer (an HMM whose observation likelihood is the
