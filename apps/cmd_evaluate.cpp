@@ -47,9 +47,11 @@ void addEvaluate(CLI::App& app, Registry& registry) {
                   "Session YAML (config/intentguide.yaml): fusion's and fusion-lstm's parameters and the goal estimator as the "
                   "runtime runs them")
       ->excludes(hysteresis);
-  cmd->add_option("--tcp-offset", opt->tcp_offset,
-                  "m: score the point this far along the EE's tool axis (+z) from the recorded EE position, the same for every "
-                  "method (a flange logged instead of the fingertips: the fingertips' distance from it); needs orientation")
+  cmd->add_option(
+         "--tcp-offset", opt->tcp_offset,
+         "m: score the point this far along the EE's tool axis (+z) from the recorded EE position, the same for every "
+         "method (a flange logged instead of the fingertips: the fingertips' distance from it); needs orientation. --config's "
+         "tcp_m does the same for any point of the EE frame")
       ->check(CLI::Range(-1.0, 1.0));
   cmd->add_flag("--json", opt->json, "Print one JSON object");
   cmd->add_option("--per-trial", opt->per_trial,
@@ -57,13 +59,20 @@ void addEvaluate(CLI::App& app, Registry& registry) {
   cmd->add_flag("--force", opt->force, "Replace an existing --per-trial file");
   registry["evaluate"] = [opt] {
     runtime::IntentSettings intent_settings;
+    Eigen::Vector3d tcp = Eigen::Vector3d::Zero();  // the config's tool point, as the runtime reads it
     if (!opt->session_config.empty()) {
       const session::SessionConfig sc = session::loadSessionConfig(opt->session_config);
       intent_settings = sc.runtime.intent;
       opt->config.estimate = sc.runtime.control.estimate;
+      tcp = sc.runtime.control.tcp;
+      if (!tcp.isZero(0.0) && opt->tcp_offset != 0.0)
+        throw InputError(opt->session_config, 0, "tcp_m", "is set and so is --tcp-offset: give the tool point once", "key");
     }
     std::vector<Trial> trials = experiments::loadTrialInputs(opt->trials, "--trials");
-    for (auto& t : trials) offsetAlongToolAxis(t, opt->tcp_offset, "--tcp-offset");
+    for (auto& t : trials) {
+      offsetAlongToolAxis(t, opt->tcp_offset, "--tcp-offset");
+      offsetInToolFrame(t, tcp, "tcp_m (" + opt->session_config + ")");
+    }
     const bool all = opt->method == "all";
     int max_objects = 1;
     for (const auto& t : trials) max_objects = std::max(max_objects, t.num_objects);

@@ -4,6 +4,7 @@ prediction_period_s: 0.01                # prediction every ... (thesis: 0.06)
 ee_timeout_s: 0.05                       # no EE pose for longer: the force ramps to zero
 prediction_timeout_s: 0.05               # prediction older than this: the force ramps to zero
 prediction_mode: inline                  # inline: in the device loop (deterministic) | thread: on its own thread (live)
+tcp_m: [0, 0, 0]                         # the tool point the operator steers, EE (tool0) frame: what prediction and guidance read (fingertips: 0 0 0.15)
 intent:
   method: fusion                         # fusion (shipped) | lstm | fusion-lstm (fusion x the low-passed LSTM); the last two need a model
   fusion:

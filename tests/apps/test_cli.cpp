@@ -421,6 +421,16 @@ TEST_F(Cli, EvaluateWithATcpOffsetScoresAFlangeRecordingAsTheFingertipsOne) {
     EXPECT_NEAR(got.at(m), want.at(m), 0.005) << m;
   }
   EXPECT_GT(std::abs(raw.at("fusion") - want.at("fusion")) + std::abs(raw.at("bayes") - want.at("bayes")), 0.01);
+  // The session config's tool point, as the runtime reads it, does the same; with both, refused.
+  const std::string cfg = (dir_ / "tcp.yaml").string();
+  std::ofstream(cfg) << "tcp_m: [0, 0, 0.2]\n";
+  const auto from_config = tpr((dir_ / "flange").string() + " --config " + cfg);
+  for (const char* m : {"fusion", "hmm", "bayes"}) EXPECT_NEAR(from_config.at(m), want.at(m), 0.005) << m;
+  const CliRun twice =
+      run("evaluate --method fusion --tcp-offset 0.2 --config " + cfg + " --trials " + (dir_ / "flange").string());
+  EXPECT_NE(twice.code, 0);
+  EXPECT_THAT(twice.output, HasSubstr("tcp.yaml"));
+  EXPECT_THAT(twice.output, HasSubstr("tcp_m"));
   const std::string po = (dir_ / "po.csv").string();
   std::ofstream(po) << "t,ee_x,ee_y,ee_z,goal,obj0_x,obj0_y,obj0_z,obj1_x,obj1_y,obj1_z\n"
                        "0,0,0,0.3,0,0.5,0,0,0.5,0.3,0\n0.01,0.01,0,0.3,0,0.5,0,0,0.5,0.3,0\n";

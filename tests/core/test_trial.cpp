@@ -295,6 +295,11 @@ TEST(ToolOffset, MovesTheEePointAlongEachRowsToolAxisAndNamesTheFileWithoutOrien
   EXPECT_TRUE(t.object(2, 1).isApprox(Eigen::Vector3d(0.5, 0.3, 0.05)));  // objects stay
   offsetAlongToolAxis(t, -0.15, "--tcp-offset");                          // and back
   EXPECT_TRUE(t.ee_position[2].isApprox(Eigen::Vector3d(0.3, 0.2, 0.3), 1e-12));
+  // Any point of the EE frame (tcp_m): tool x of row 2 (90° about y) is world −z.
+  offsetInToolFrame(t, Eigen::Vector3d(0.1, 0.0, 0.15), "tcp_m");
+  EXPECT_TRUE(t.ee_position[2].isApprox(Eigen::Vector3d(0.45, 0.2, 0.2), 1e-12));
+  EXPECT_TRUE(t.ee_position[0].isApprox(Eigen::Vector3d(0.2, 0.2, 0.45), 1e-12));
+  EXPECT_THROW(offsetInToolFrame(t, Eigen::Vector3d(0.0, std::nan(""), 0.0), "tcp_m"), InputError);
 
   Trial p = parseTrialCsv(std::string("t,ee_x,ee_y,ee_z,goal,obj0_x,obj0_y,obj0_z\n0,0,0,0.3,0,0.5,0,0\n"), "kinect.csv");
   offsetAlongToolAxis(p, 0.0, "--tcp-offset");  // 0: nothing to do, no orientation needed

@@ -3,6 +3,8 @@
 #include "../support/oracle.hpp"
 
 #include <cmath>
+#include <numbers>
+#include <vector>
 
 #include "intentguide/runtime/shared_control.hpp"
 #include "intentguide/sim/trial_runner.hpp"
@@ -163,4 +165,50 @@ TEST(SharedControl, AgreementGatingPullsOnlyAnOperatorHeadingToTheGoal) {
   SharedControlConfig off = f.config();
   off.agreement_gating = false;
   EXPECT_GT(drive(off, start, 0.1 * (f.objects[1] - start).normalized(), 0.3), 0.5);
+}
+
+namespace {
+// Records the EE point each prediction reads; scores uniform.
+class Recorder final : public intent::Predictor {
+ public:
+  explicit Recorder(Eigen::Vector3d* last) : last_(last) {}
+  std::string name() const override { return "recorder"; }
+  void reset(int n) override { n_ = n; }
+  bool update(const intent::Sample& s, double* p) noexcept override {
+    *last_ = s.ee;
+    for (int k = 0; k < n_; ++k) p[k] = 1.0 / n_;
+    return true;
+  }
+
+ private:
+  Eigen::Vector3d* last_;
+  int n_{0};
+};
+}  // namespace
+
+// The tool point: with `tcp` 0.15 m along tool z and the tool turned 90° about world x (its z
+// along world −y), the predictor reads the EE position 0.15 m toward −y, and the goal's pull
+// starts from that point (an object 0.2 m along +x of the fingertips pulls along +x; from the
+// flange it would pull 37° off it).
+TEST(SharedControl, PredictionAndGuidanceReadTheToolPoint) {
+  Eigen::Vector3d seen = Eigen::Vector3d::Constant(std::nan(""));
+  SharedControlConfig config;
+  config.shaping.confidence_scaling = false;
+  config.agreement_gating = false;
+  config.tcp = Eigen::Vector3d(0, 0, 0.15);
+  SharedControl c(std::make_unique<Recorder>(&seen), config, 4);
+  c.reset(1);
+  const Eigen::Vector3d flange(0.4, 0.1, 0.3);
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX()));
+  const Eigen::Vector3d tip = flange + Eigen::Vector3d(0, -0.15, 0);
+  const std::vector<Eigen::Vector3d> object{tip + Eigen::Vector3d(0.2, 0, 0)};
+  ControlOutput out;
+  for (int i = 0; i < 200; ++i) {
+    c.setEePose(i * 1e-3, flange, q);
+    out = c.step(i * 1e-3, 1e-3, object.data(), 1, true);
+  }
+  EXPECT_NEAR((seen - tip).norm(), 0.0, 1e-12) << seen.transpose();
+  EXPECT_EQ(out.goal, 0);
+  ASSERT_GT(out.force.norm(), 0.1);
+  EXPECT_GT(out.force.normalized().dot(Eigen::Vector3d::UnitX()), 0.999) << out.force.transpose();
 }

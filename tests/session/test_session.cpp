@@ -5,6 +5,7 @@
 #include "../support/oracle.hpp"
 
 #include <chrono>
+#include <numbers>
 #include <thread>
 
 #include "intentguide/session/closed_loop.hpp"
@@ -46,6 +47,29 @@ TEST(Session, PullsTowardTheGoalAndProbabilitiesSumToOne) {
   double sum = 0;
   for (int i = 0; i < out.count; ++i) sum += out.probabilities[i];
   EXPECT_NEAR(sum, 1.0, 1e-9);
+}
+
+// `tcp_m`: the force pulls the tool point, not the flange, toward the goal (tool z along
+// world −y, the fingertips 0.15 m out; an object 0.2 m along +x of them: a pull along +x).
+TEST(Session, TheForcePullsTheToolPoint) {
+  SessionConfig c = quiet();
+  c.runtime.control.agreement_gating = false;
+  c.runtime.control.tcp = Eigen::Vector3d(0, 0, 0.15);
+  Session b(intent::makeBayes(), c);
+  b.setClutch(true);
+  Pose ee;
+  ee.position = Eigen::Vector3d(0.4, 0.1, 0.3);
+  ee.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX()));
+  const std::vector<Eigen::Vector3d> object{ee.position + Eigen::Vector3d(0.2, -0.15, 0)};
+  double t = 0;
+  for (; t < 0.5; t += 1e-3) {
+    b.setEePose(t, ee);
+    if (std::fmod(t, 0.1) < 1e-3) b.setObjects(t, object);
+    b.tick(t);
+  }
+  const auto& out = b.tick(t);
+  ASSERT_GT(out.control.force.norm(), 0.1);
+  EXPECT_GT(out.control.force.normalized().dot(Eigen::Vector3d::UnitX()), 0.999) << out.control.force.transpose();
 }
 
 TEST(Session, StaleObjectsRampTheForceToZero) {

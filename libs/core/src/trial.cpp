@@ -141,13 +141,16 @@ void Trial::setMeta(const std::string& key, const std::string& value) {
   metadata.emplace_back(key, value);
 }
 
-void offsetAlongToolAxis(Trial& trial, double offset_m, const std::string& option) {
-  if (!std::isfinite(offset_m)) throw InputError("", 0, option, "not a finite number", "option");
-  if (offset_m == 0.0) return;
+void offsetInToolFrame(Trial& trial, const Eigen::Vector3d& offset_m, const std::string& option) {
+  if (!offset_m.allFinite()) throw InputError("", 0, option, "not a finite number", "option");
+  if (offset_m.isZero(0.0)) return;
   if (!trial.has_orientation)
     throw InputError(trial.source, 0, option, "needs the EE orientation (ee_qx..ee_qw columns); this trial has none", "option");
-  for (std::size_t i = 0; i < trial.rows(); ++i)
-    trial.ee_position[i] += offset_m * (trial.ee_orientation[i] * Eigen::Vector3d::UnitZ());
+  for (std::size_t i = 0; i < trial.rows(); ++i) trial.ee_position[i] += trial.ee_orientation[i] * offset_m;
+}
+
+void offsetAlongToolAxis(Trial& trial, double offset_m, const std::string& option) {
+  offsetInToolFrame(trial, Eigen::Vector3d(0.0, 0.0, offset_m), option);
 }
 
 void Trial::checkConsistent() const {

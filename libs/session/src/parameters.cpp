@@ -81,6 +81,10 @@ std::vector<Parameter> makeTable() {
       "prediction_mode", {"inline", "thread"}, "inline: in the device loop (deterministic) | thread: on its own thread (live)",
       [](const C& c) { return c.prediction_mode == PredictionMode::Thread ? "thread" : "inline"; },
       [](C& c, const std::string& v) { c.prediction_mode = v == "thread" ? PredictionMode::Thread : PredictionMode::Inline; }));
+  t.push_back(
+      vector3("tcp_m", "m", -1, 1,
+              "the tool point the operator steers, EE (tool0) frame: what prediction and guidance read (fingertips: 0 0 0.15)",
+              [](C& c) -> Eigen::Vector3d& { return c.runtime.control.tcp; }));
   // Intent.
   t.push_back(choice(
       "intent.method", {"fusion", "lstm", "fusion-lstm"},

@@ -52,6 +52,9 @@ struct Trial {
 /// (`tool0`) logged instead of the fingertips (offset > 0; < 0 moves it back). Throws InputError
 /// (the trial's file, `option`) when the trial has no orientation or the offset is not finite.
 void offsetAlongToolAxis(Trial& trial, double offset_m, const std::string& option);
+/// The same for a point anywhere in the EE frame: every row's position += R_row · offset_m
+/// (`tcp_m` of the session config).
+void offsetInToolFrame(Trial& trial, const Eigen::Vector3d& offset_m, const std::string& option);
 
 /// Serialises a trial in the contract format (fixed precision: same trial, same bytes).
 [[nodiscard]] std::string formatTrialCsv(const Trial& trial);

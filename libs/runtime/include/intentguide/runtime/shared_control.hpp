@@ -22,6 +22,10 @@ enum class Field { Potential, Harmonic };
 [[nodiscard]] const char* toString(Field f) noexcept;
 
 struct SharedControlConfig {
+  /// m, in the EE frame (`tool0`, z out of the flange): the point of the tool the operator
+  /// steers (a gripper's fingertips: 0, 0, ~0.15). The predictor, the goal's pull and the
+  /// agreement gating read this point, EE position + R·tcp; the arm is still commanded at tool0.
+  Eigen::Vector3d tcp{Eigen::Vector3d::Zero()};
   double prediction_period{0.01};   ///< s (thesis: 0.06)
   double ee_timeout{0.05};          ///< s without a new EE pose → fault
   double prediction_timeout{0.05};  ///< s without a new prediction → fault
@@ -135,7 +139,7 @@ class SharedControl {
   /// 0.1-1 s per object, so call it when a scene is set up, not on the loop). Otherwise a no-op.
   void setScene(const std::vector<Object>& objects);
 
-  /// Records the newest EE pose (world) with its stamp (s).
+  /// Records the newest EE pose (world, tool0) with its stamp (s); the loops read its `tcp` point.
   void setEePose(double stamp, const Eigen::Vector3d& position, const Eigen::Quaterniond& rotation) noexcept;
 
   /// One guidance period at time t (s): runs the prediction when due, then the force.
