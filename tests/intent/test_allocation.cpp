@@ -85,7 +85,7 @@ TEST(Allocation, BaselineUpdatesAllocateNothingAfterReset) {
 }
 
 // The shipped method, the goal filter and the low-passed product of experts (fusion-lstm's
-// combiner), 7 objects, with orientation: nothing allocated after reset.
+// combiner), 7 objects, position only then with orientation: nothing allocated after reset.
 TEST(Allocation, FusionGoalFilterAndProductAllocateNothing) {
   auto fusion = makeFusion();
   auto filtered = makeGoalFilter(makeHeading(), {}, 7);
@@ -101,7 +101,7 @@ TEST(Allocation, FusionGoalFilterAndProductAllocateNothing) {
     Sample s;
     s.t = 0.01 * i;
     s.ee = Eigen::Vector3d(0.2 + 3e-5 * i, 0.1 * std::sin(1e-3 * i), 0.3);
-    s.has_rotation = true;
+    s.has_rotation = i >= 100;  // position only first: fusion's tool-point hypotheses split at the first orientation
     s.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(1e-4 * i, Eigen::Vector3d::UnitY()));
     s.objects = objects.data();
     s.count = 7;
