@@ -94,11 +94,11 @@ class Fusion final : public Predictor {
   /// ln p(observations so far): the normalisers of every evidence update, with each step's
   /// path length as MaxEnt's cost (−β·w·|step|), so filters fed the same poses through different
   /// points of the hand can be compared.
-  /// This filter's state becomes `other`'s (same object count): no allocation.
-  void copyState(const Fusion& other) noexcept { *this = other; }
+  [[nodiscard]] double logEvidence() const noexcept { return log_evidence_; }
   /// rad: how far the wrist has turned so far, each turn times its coherence with the last.
   [[nodiscard]] double turned() const noexcept { return turned_; }
-  [[nodiscard]] double logEvidence() const noexcept { return log_evidence_; }
+  /// This filter's state becomes `other`'s (same object count): no allocation.
+  void copyState(const Fusion& other) noexcept { *this = other; }
   // belief_[m·n + k]: log P(goal k, wrist m), m = 0 uninformative, 1 informative (the axis
   // closer to the goal than to the others), 2 aimed (also within a few degrees of it; only
   // with wrist_kappa > 0).
@@ -457,7 +457,7 @@ class TcpMixture final : public Predictor {
     for (int h = 0; h < count; ++h) {
       auto& f = filters_[static_cast<std::size_t>(h)];
       Sample s = in;
-      if (in.has_rotation) s.ee = in.ee + offset(h) * axis;
+      if (in.has_rotation && h > 0) s.ee = in.ee + offset(h) * axis;
       const bool ok_h = f.update(s, row(h));
       ok = h == 0 ? ok_h : ok;
       const double prior = h == 0 ? c_.tcp_prior : (1.0 - c_.tcp_prior) / (count - 1);

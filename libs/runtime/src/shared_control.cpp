@@ -173,7 +173,7 @@ void SharedControl::restartPrediction(int num_objects) {
 
 void SharedControl::setEePose(double stamp, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) noexcept {
   input_.ee_stamp = stamp;
-  input_.ee_position = p + q * config_.tcp;
+  input_.ee_position = config_.tcp.isZero(0.0) ? p : Eigen::Vector3d(p + q * config_.tcp);
   input_.ee_rotation = q;
 }
 

@@ -96,7 +96,8 @@ void Session::setEePose(double stamp, const Pose& ee) noexcept {
   ee_ = ee;
   ee_stamp_ = stamp;
   input_.ee_stamp = stamp;
-  input_.ee_position = ee.position + ee.orientation * config_.runtime.control.tcp;  // the mapping keeps tool0
+  const Eigen::Vector3d& tcp = config_.runtime.control.tcp;  // the tool point; the mapping keeps tool0
+  input_.ee_position = tcp.isZero(0.0) ? ee.position : Eigen::Vector3d(ee.position + ee.orientation * tcp);
   input_.ee_rotation = ee.orientation;
   if (!mapping_ready_) {
     mapping_.reset(ee);
