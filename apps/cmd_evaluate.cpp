@@ -19,6 +19,13 @@
 namespace intentguide::apps {
 namespace fs = std::filesystem;
 
+void moveToToolPoint(Trial& trial, double tcp_offset, const Eigen::Vector3d& config_tcp, const std::string& config_file) {
+  if (!config_tcp.isZero(0.0) && tcp_offset != 0.0)
+    throw InputError(config_file, 0, "tcp_m", "is set and so is --tcp-offset: give the tool point once", "key");
+  offsetAlongToolAxis(trial, tcp_offset, "--tcp-offset");
+  offsetInToolFrame(trial, config_tcp, "tcp_m (" + config_file + ")");
+}
+
 void addEvaluate(CLI::App& app, Registry& registry) {
   struct Options {
     std::vector<std::string> trials;
@@ -65,14 +72,9 @@ void addEvaluate(CLI::App& app, Registry& registry) {
       intent_settings = sc.runtime.intent;
       opt->config.estimate = sc.runtime.control.estimate;
       tcp = sc.runtime.control.tcp;
-      if (!tcp.isZero(0.0) && opt->tcp_offset != 0.0)
-        throw InputError(opt->session_config, 0, "tcp_m", "is set and so is --tcp-offset: give the tool point once", "key");
     }
     std::vector<Trial> trials = experiments::loadTrialInputs(opt->trials, "--trials");
-    for (auto& t : trials) {
-      offsetAlongToolAxis(t, opt->tcp_offset, "--tcp-offset");
-      offsetInToolFrame(t, tcp, "tcp_m (" + opt->session_config + ")");
-    }
+    for (auto& t : trials) moveToToolPoint(t, opt->tcp_offset, tcp, opt->session_config);
     const bool all = opt->method == "all";
     int max_objects = 1;
     for (const auto& t : trials) max_objects = std::max(max_objects, t.num_objects);

@@ -36,11 +36,14 @@ void addPlot(CLI::App& app, Registry& registry) {
   cmd->add_option("--config", opt->session_config,
                   "Session YAML (config/intentguide.yaml): fusion's and fusion-lstm's parameters as the runtime runs them");
   cmd->add_option("--tcp-offset", opt->tcp_offset,
-                  "m: the hand is this far along the EE's tool axis (+z) from the recorded EE position (as evaluate)")
+                  "m: the hand is this far along the EE's tool axis (+z) from the recorded EE position (as evaluate; "
+                  "--config's tcp_m does the same for any point of the EE frame)")
       ->check(CLI::Range(-1.0, 1.0));
   registry["plot"] = [opt] {
     Trial t = readTrialCsv(opt->file);
-    offsetAlongToolAxis(t, opt->tcp_offset, "--tcp-offset");
+    session::SessionConfig sc;
+    if (!opt->session_config.empty()) sc = session::loadSessionConfig(opt->session_config);
+    moveToToolPoint(t, opt->tcp_offset, sc.runtime.control.tcp, opt->session_config);
     if (!opt->model.empty() && opt->methods.empty()) opt->methods = {"lstm"};
     std::string out = opt->out.empty() ? std::filesystem::path(opt->file).replace_extension(".svg").string() : opt->out;
     if (!opt->force && std::filesystem::exists(out))
@@ -55,7 +58,6 @@ void addPlot(CLI::App& app, Registry& registry) {
     intent::MethodOptions mo;
     mo.max_objects = t.num_objects;
     if (!opt->session_config.empty()) {
-      const session::SessionConfig sc = session::loadSessionConfig(opt->session_config);
       mo.fusion = sc.runtime.intent.fusion;
       mo.fusion_lstm = sc.runtime.intent.fusion_lstm;
     }

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "intentguide/core/trial.hpp"
+
 namespace intentguide::apps {
 
 /// `names` with "all" in front (the --method choices of evaluate and plot).
@@ -13,6 +15,11 @@ inline std::vector<std::string> withAll(const std::vector<std::string>& names) {
   v.insert(v.end(), names.begin(), names.end());
   return v;
 }
+
+/// Moves a trial's EE point to the tool point, as the runtime reads it: `--tcp-offset` m along
+/// the tool axis, or the session config's `tcp_m` (EE frame; `config_file` names it). Both set:
+/// InputError naming the file and the key.
+void moveToToolPoint(Trial& trial, double tcp_offset, const Eigen::Vector3d& config_tcp, const std::string& config_file);
 
 /// Subcommand name -> action run after parsing (returns the exit code).
 using Registry = std::map<std::string, std::function<int()>>;

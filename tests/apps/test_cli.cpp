@@ -431,6 +431,19 @@ TEST_F(Cli, EvaluateWithATcpOffsetScoresAFlangeRecordingAsTheFingertipsOne) {
   EXPECT_NE(twice.code, 0);
   EXPECT_THAT(twice.output, HasSubstr("tcp.yaml"));
   EXPECT_THAT(twice.output, HasSubstr("tcp_m"));
+  // plot reads the same tool point: with --config's tcp_m the figure is --tcp-offset's, byte for byte.
+  const std::string one = fs::directory_iterator(dir_ / "flange")->path().string();  // one oriented trial
+  {
+    const std::string a = (dir_ / "a.svg").string(), b = (dir_ / "b.svg").string();
+    ASSERT_EQ(run("plot " + one + " --method fusion --tcp-offset 0.2 --out " + a).code, 0);
+    ASSERT_EQ(run("plot " + one + " --method fusion --config " + cfg + " --out " + b).code, 0);
+    const auto read = [](const std::string& f) {
+      return std::string(std::istreambuf_iterator<char>(std::ifstream(f).rdbuf()), {});
+    };
+    EXPECT_EQ(read(a), read(b));
+    ASSERT_EQ(run("plot " + one + " --method fusion --out " + (dir_ / "c.svg").string()).code, 0);
+    EXPECT_NE(read(a), read((dir_ / "c.svg").string())) << "the offset changes the figure";
+  }
   const std::string po = (dir_ / "po.csv").string();
   std::ofstream(po) << "t,ee_x,ee_y,ee_z,goal,obj0_x,obj0_y,obj0_z,obj1_x,obj1_y,obj1_z\n"
                        "0,0,0,0.3,0,0.5,0,0,0.5,0.3,0\n0.01,0.01,0,0.3,0,0.5,0,0,0.5,0.3,0\n";
