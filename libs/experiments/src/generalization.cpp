@@ -185,16 +185,35 @@ std::string describe(const intent::FusionConfig& c) {
                      c.w_axis, c.w_near);
 }
 
+// The selection objective of each grid point on each family's training trials, scored once:
+// every fold but one reads the same family's figure (7 folds: a seventh of the work).
+class GridObjectives {
+ public:
+  explicit GridObjectives(int threads) : threads_(threads), grid_(fusionGrid()) {}
+  [[nodiscard]] const std::vector<intent::FusionConfig>& grid() const { return grid_; }
+  double operator()(std::size_t point, const std::vector<Trial>& trials) {
+    const auto key = std::pair{point, &trials};
+    if (auto it = cache_.find(key); it != cache_.end()) return it->second;
+    const intent::FusionConfig& c = grid_[point];
+    const double v =
+        objective(intent::poolScores("fusion", score([&](bool) { return intent::makeFusion(c); }, trials, threads_)));
+    return cache_[key] = v;
+  }
+
+ private:
+  int threads_;
+  std::vector<intent::FusionConfig> grid_;
+  std::map<std::pair<std::size_t, const std::vector<Trial>*>, double> cache_;
+};
+
 // The grid point that scores best on `train` (mean objective over the families given).
-intent::FusionConfig selectFusion(const std::vector<const std::vector<Trial>*>& train, int threads) {
-  const auto grid = fusionGrid();
+intent::FusionConfig selectFusion(const std::vector<const std::vector<Trial>*>& train, GridObjectives& objectives) {
   double best = -1e9;
   intent::FusionConfig chosen;
-  for (const auto& c : grid) {
+  for (std::size_t i = 0; i < objectives.grid().size(); ++i) {
     double sum = 0;
-    for (const auto* trials : train)
-      sum += objective(intent::poolScores("fusion", score([&](bool) { return intent::makeFusion(c); }, *trials, threads)));
-    if (sum > best) best = sum, chosen = c;
+    for (const auto* trials : train) sum += objectives(i, *trials);
+    if (sum > best) best = sum, chosen = objectives.grid()[i];
   }
   return chosen;
 }
@@ -390,6 +409,7 @@ int runGeneralization(const ExperimentOptions& o) {
   std::vector<std::string> method_order;
   const auto folds =
       static_cast<std::size_t>(std::count_if(families.begin(), families.end(), [&](const Family& f) { return heldOut(f.name); }));
+  GridObjectives objectives(threads);  // shared by every fold's selection and the selection on all families
   ProgressBar bar("folds", folds, "folds", o.progress);
   for (std::size_t held = 0; held < families.size(); ++held) {
     if (!heldOut(families[held].name)) continue;
@@ -397,7 +417,7 @@ int runGeneralization(const ExperimentOptions& o) {
     train.reserve(families.size());
     for (std::size_t j = 0; j < families.size(); ++j)
       if (j != held) train.push_back(&families[j].train);
-    const intent::FusionConfig chosen = selectFusion(train, threads);
+    const intent::FusionConfig chosen = selectFusion(train, objectives);
     ModelPair dr, softmax;  // --train-lstm: trained on this fold's training families
 #ifdef INTENTGUIDE_HAVE_TORCH
     if (o.train_lstm) {
@@ -514,7 +534,7 @@ int runGeneralization(const ExperimentOptions& o) {
   std::vector<const std::vector<Trial>*> all;
   all.reserve(families.size());
   for (const auto& f : families) all.push_back(&f.train);
-  const intent::FusionConfig on_all = selectFusion(all, threads);
+  const intent::FusionConfig on_all = selectFusion(all, objectives);
   summary["fusion_selected_on_all_families"] = describe(on_all);
   std::string table = "| held-out suite | " + fmt::format("{}", fmt::join(method_order, " | ")) + " |\n|---|";
   for (std::size_t i = 0; i < method_order.size(); ++i) table += "---|";
