@@ -44,6 +44,7 @@ intent:
     w_stop: 3                            # where the hand would stop at its deceleration, -w ln(|o - stop| + near_m) (0: off)
     stop_max_m: 0.3                      # cap of the predicted stopping distance
     stop_tau_s: 0.2                      # causal low-pass of the stopping point and its weight
+    stop_hold_m: 1                       # once the hand no longer decelerates, the stopping point's weight fades by e per this much path (0: over stop_tau_s)
     decel_tau_s: 0.1                     # causal low-pass of the deceleration
     stop_min_speed_m_per_s: 0.02         # no stopping point below this speed
     stop_min_decel_m_per_s2: 0.05        # nor below this deceleration

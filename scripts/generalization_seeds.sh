@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The leave-one-family-out harness over several seeds, and one table of what holds across them:
-#   bash scripts/generalization_seeds.sh [--force] [--trials N] OUT [SEED ...]   (seeds 1 2 3 4)
+#   bash scripts/generalization_seeds.sh [--force] [--trials N] OUT [SEED ...]   (seeds 1 … 8)
 # Each seed's report goes to OUT/seed_K/ (`intentguide experiment generalization --seed K
 # --trials N --no-shipped-lstm`, N 60 unless given); OUT/seeds.md (also printed) has, per
 # held-out suite, fusion's pooled TPR averaged over the seeds, the simple baseline with the
@@ -23,7 +23,7 @@ done
 out=$1
 shift
 seeds=("$@")
-((${#seeds[@]})) || seeds=(1 2 3 4)
+((${#seeds[@]})) || seeds=(1 2 3 4 5 6 7 8)
 if [[ -e $out/seeds.md && ${#force[@]} == 0 ]]; then
   echo "$out/seeds.md: already there; refusing to overwrite (use --force)" >&2
   exit 1

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <vector>
 
 #include "intentguide/core/rng.hpp"
@@ -163,7 +164,8 @@ TEST(Fusion, ASlowerStepTriggerKeepsTheBeliefThroughNoiseAtALowRate) {
   FusionConfig trigger_only;  // the trigger alone: every step counts fully, the hazard on the step's path
   trigger_only.coherence_gain = 0.0;
   trigger_only.hazard_tau = 0.0;
-  trigger_only.cue_path = 0.0;  // the cues read each sample
+  trigger_only.cue_path = 0.0;     // the cues read each sample
+  trigger_only.stop_hold = 0.0;  // and the stopping point only while decelerating
   FusionConfig plain_trigger = trigger_only;
   plain_trigger.trigger_tau = 0.0;
   const double plain = drift(plain_trigger), triggered = drift(trigger_only), defaults = drift(FusionConfig{});
@@ -252,6 +254,7 @@ TEST(Fusion, TheStoppingPointIsNotReadFromSensorNoise) {
   };
   FusionConfig now;  // the cues read each sample (their low-pass over the path: below)
   now.cue_path = 0.0;
+  now.stop_hold = 0.0;  // the point read while decelerating only (its hold at rest: a test of its own)
   FusionConfig before = now;
   before.stop_velocity_tau = before.position_tau;
   before.stop_coherent = false;
@@ -274,14 +277,16 @@ TEST(Fusion, CuesLowPassedOverThePathFlipTheGoalLessInSlowCorrections) {
   const auto joystick = sim::generateFamilySuite(o, 16, 91);
   sim::FamilyTrialOptions m = fixedSensorTrials(sim::Family::MinJerk);
   const auto minjerk = sim::generateFamilySuite(m, 16, 92);
-  FusionConfig each_sample;
+  FusionConfig low_passed;
+  low_passed.stop_hold = 0.0;  // the stopping point while decelerating only (held at rest, it steadies the goal too)
+  FusionConfig each_sample = low_passed;
   each_sample.cue_path = 0.0;
   const auto score = [](const FusionConfig& c, const std::vector<Trial>& suite) {
     auto fusion = makeFusion(c);
     return evaluateMethod(*fusion, suite, EvaluationConfig{});  // the runtime's goal estimator
   };
-  const auto before = score(each_sample, joystick), after = score(FusionConfig{}, joystick);
-  const auto fast_before = score(each_sample, minjerk), fast_after = score(FusionConfig{}, minjerk);
+  const auto before = score(each_sample, joystick), after = score(low_passed, joystick);
+  const auto fast_before = score(each_sample, minjerk), fast_after = score(low_passed, minjerk);
   std::printf(
       "joystick at 9.4 Hz: switches per trial %.2f -> %.2f, TPR %.3f -> %.3f; minjerk TPR %.3f -> %.3f, earliness "
       "%.2f s -> %.2f s\n",
@@ -715,6 +720,64 @@ TEST(Fusion, WhereTheHandWouldStopTellsApartObjectsAlongTheLine) {
   EXPECT_GT(finalProbabilities(*with, past)[1], 0.9);
 }
 
+// Once the hand has stopped where it decelerated toward, that point stays evidence while it
+// rests (stop_hold): a reach that stops 8 cm short of the near object (the far one 20 cm on
+// along the line), then a wrist that turns slowly toward the third object, off the line, while
+// the hand rests. Without the hold the stopping point's weight fades within a fraction of a
+// second of rest and the turns take the belief; with it the goal keeps it. Moving on to the
+// third object, the held point fades.
+TEST(Fusion, TheStoppingPointStaysEvidenceWhileTheHandRests) {
+  const std::vector<Eigen::Vector3d> objects{{0.48, 0.0, 0.3}, {0.68, 0.0, 0.3}, {0.4, 0.25, 0.3}};
+  const Eigen::Vector3d start(0.2, 0.0, 0.3), end(0.4, 0.0, 0.3), third(0.4, 0.23, 0.3);
+  Trial t;
+  t.num_objects = 3;
+  t.has_orientation = true;
+  const auto add = [&](double time, const Eigen::Vector3d& x, double tilt) {  // tilt: rad from straight down toward +y
+    t.t.push_back(time);
+    t.ee_position.push_back(x);
+    t.ee_orientation.push_back(Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi + tilt, Eigen::Vector3d::UnitX())));
+    t.goal.push_back(0);
+    for (const auto& o : objects) t.object_position.push_back(o);
+  };
+  for (int i = 0; i <= 120; ++i) {  // a 1.2 s stroke at 100 Hz, the wrist straight down
+    const double s = i / 120.0, mj = s * s * s * (10 - 15 * s + 6 * s * s);
+    add(i / 100.0, start + mj * (end - start), 0.0);
+  }
+  const std::size_t stroke = t.rows();
+  for (int i = 1; i <= 300; ++i) add(1.2 + i / 100.0, end, 0.4 * i / 300.0);  // 3 s at rest, the wrist tilting 0.4 rad
+  const std::size_t rest = t.rows();
+  for (int i = 1; i <= 120; ++i) {  // then on to the third object
+    const double s = i / 120.0, mj = s * s * s * (10 - 15 * s + 6 * s * s);
+    add(4.2 + i / 100.0, end + mj * (third - end), 0.4);
+  }
+  FusionConfig held, faded;
+  held.tcp_hypotheses = faded.tcp_hypotheses = 1;  // the recorded point (the hypotheses: a test of their own)
+  faded.stop_hold = 0.0;
+  ASSERT_GT(held.stop_hold, 0.0);  // shipped
+  const auto run = [&](const FusionConfig& c, std::size_t rows) {
+    Trial part = t;
+    part.t.resize(rows);
+    part.ee_position.resize(rows);
+    part.ee_orientation.resize(rows);
+    part.goal.resize(rows);
+    part.object_position.resize(rows * 3);
+    auto f = makeFusion(c);
+    return finalProbabilities(*f, part);
+  };
+  const auto h_stop = run(held, stroke), f_stop = run(faded, stroke);
+  const auto h_rest = run(held, rest), f_rest = run(faded, rest);
+  const auto h_on = run(held, t.rows());
+  std::printf(
+      "P(near): stopped %.3f / %.3f, after 3 s at rest with the turning wrist %.3f held / %.3f faded; moved on: P(third) %.3f\n",
+      h_stop[0], f_stop[0], h_rest[0], f_rest[0], h_on[2]);
+  EXPECT_GT(h_stop[0], 0.9);
+  EXPECT_NEAR(h_stop[0], f_stop[0], 0.02);  // the same until the hand rests
+  EXPECT_GT(h_rest[0], 0.6);                // kept
+  EXPECT_LT(f_rest[0], 0.5);                // lost to the turns
+  EXPECT_GT(h_rest[0], f_rest[0] + 0.3);
+  EXPECT_GT(h_on[2], 0.9);
+}
+
 // The console's way (and a grasp's from above): a stroke at constant height to a point 21 cm
 // above the goal (the console's hover), a hold, then down. Measured to the centres, the level
 // stroke makes more progress toward a farther object ahead than toward the one it ends above
@@ -740,6 +803,7 @@ TEST(Fusion, AHandThatComesOverItsGoalThenDescendsKeepsIt) {
   FusionConfig segment, centre;
   segment.approach_m = 0.2;
   segment.above_prior = centre.above_prior = 0.0;
+  segment.stop_hold = centre.stop_hold = 0.0;  // the stopping point held where the hand rests mends it too
   auto with = makeFusion(segment), without = makeFusion(centre), inferred = makeFusion();
   const Trial over = path(start, above, 1.2, 1.0, 2);
   const auto p = finalProbabilities(*with, over), q = finalProbabilities(*without, over);

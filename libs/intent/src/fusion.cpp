@@ -141,7 +141,7 @@ class Fusion final : public Predictor {
     stop_.setZero();
     origin_.setZero();
     speed_ = decel_ = stop_weight_ = 0.0;
-    moving_ = false;
+    stopping_ = moving_ = false;
   }
   bool update(const Sample& in, double* p) noexcept override {
     if (!acceptSample(in, n_, p)) return false;
@@ -164,6 +164,7 @@ class Fusion final : public Predictor {
       const Eigen::Vector3d path_before = path_;
       path_ = c_.hazard_tau > 0 ? lowPass(path_, s.ee, c_.hazard_tau, dt) : filtered_;
       moved_ = (path_ - path_before).norm();
+      if (!stopping_ && c_.stop_hold > 0) stop_weight_ *= std::exp(-moved_ / c_.stop_hold);
     }
     since_step_ += dt;
     leak(c_.hazard_per_s * dt);
@@ -297,7 +298,9 @@ class Fusion final : public Predictor {
       stop_ = stop_weight_ > 0 ? lowPass(stop_, e, c_.stop_tau, dt) : e;
     }
     const double coherent = c_.stop_coherent && c_.coherence_gain > 0 ? std::clamp(coherence_, 0.0, 1.0) : 1.0;
-    stop_weight_ = lowPass(stop_weight_, stopping ? c_.w_stop * coherent : 0.0, c_.stop_tau, dt);
+    stopping_ = stopping;
+    if (stopping || c_.stop_hold <= 0)  // else held: it fades with the path (update)
+      stop_weight_ = lowPass(stop_weight_, stopping ? c_.w_stop * coherent : 0.0, c_.stop_tau, dt);
   }
   // The step: `step`, or with min_step > 0 from min_step (coherent motion) up to step (steps
   // that go back and forth: sensor noise).
@@ -421,6 +424,7 @@ class Fusion final : public Predictor {
   double speed_{0.0}, decel_{0.0};                     ///< |velocity_|, low-passed −d|v|/dt (m/s²)
   double stop_weight_{0.0};                            ///< low-passed weight of the stopping-point cue
   bool moving_{false};                                 ///< velocity_ has a previous value
+  bool stopping_{false};                               ///< the hand decelerates (stopPoint)
 };
 
 // Fusion over where on the tool the hand aims: hypothesis h reads the point offset_h along the
@@ -434,7 +438,11 @@ class TcpMixture final : public Predictor {
     one.tcp_hypotheses = 1;
     const int count = std::clamp(c.tcp_hypotheses, 1, kMaxHypotheses);
     filters_.reserve(static_cast<std::size_t>(count));
-    for (int h = 0; h < count; ++h) filters_.emplace_back(one);
+    for (int h = 0; h < count; ++h) {
+      filters_.emplace_back(one);
+      const double prior = h == 0 ? c.tcp_prior : (1.0 - c.tcp_prior) / (count - 1);
+      ln_prior_[static_cast<std::size_t>(h)] = std::log(std::clamp(prior, 1e-9, 1.0));
+    }
   }
   std::string name() const override { return "fusion"; }
   void reset(int n) override {
@@ -460,8 +468,7 @@ class TcpMixture final : public Predictor {
       if (in.has_rotation && h > 0) s.ee = in.ee + offset(h) * axis;
       const bool ok_h = f.update(s, row(h));
       ok = h == 0 ? ok_h : ok;
-      const double prior = h == 0 ? c_.tcp_prior : (1.0 - c_.tcp_prior) / (count - 1);
-      w[static_cast<std::size_t>(h)] = std::log(std::clamp(prior, 1e-9, 1.0)) + f.logEvidence();
+      w[static_cast<std::size_t>(h)] = ln_prior_[static_cast<std::size_t>(h)] + f.logEvidence();
       mx = std::max(mx, w[static_cast<std::size_t>(h)]);
     }
     double total = 0;
@@ -485,7 +492,8 @@ class TcpMixture final : public Predictor {
   double* row(int h) noexcept { return scratch_.data() + static_cast<std::ptrdiff_t>(h) * std::max(n_, 1); }
 
   FusionConfig c_;
-  std::vector<Fusion> filters_;  ///< one per offset 0, …, tcp_max_m
+  std::vector<Fusion> filters_;                    ///< one per offset 0, …, tcp_max_m
+  std::array<double, kMaxHypotheses> ln_prior_{};  ///< ln P(h)
   int n_{0};
   std::vector<double> scratch_;  ///< each hypothesis's scores, n_ apart
   bool split_{false};            ///< an orientation came: the hypotheses read different points

@@ -178,6 +178,10 @@ std::vector<Parameter> makeTable() {
                      fusion(&intent::FusionConfig::stop_max)));
   t.push_back(number("intent.fusion.stop_tau_s", "s", 0.0, 5.0, "causal low-pass of the stopping point and its weight",
                      fusion(&intent::FusionConfig::stop_tau)));
+  t.push_back(number(
+      "intent.fusion.stop_hold_m", "m", 0.0, 100.0,
+      "once the hand no longer decelerates, the stopping point's weight fades by e per this much path (0: over stop_tau_s)",
+      fusion(&intent::FusionConfig::stop_hold)));
   t.push_back(number("intent.fusion.decel_tau_s", "s", 1e-3, 5.0, "causal low-pass of the deceleration",
                      fusion(&intent::FusionConfig::decel_tau)));
   t.push_back(number("intent.fusion.stop_min_speed_m_per_s", "m/s", 0.0, 10.0, "no stopping point below this speed",

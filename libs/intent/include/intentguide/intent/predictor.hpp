@@ -227,11 +227,22 @@ struct FusionConfig {
   /// length of the distance left; just after the peak speed it points far beyond (a → 0), hence
   /// the cap |x − x₀|: a bell-shaped stroke has no more left after its peak than behind it. It
   /// tells apart objects along the same line, which the progress evidence cannot until the hand
-  /// has stopped. e and the term's weight (w_stop while decelerating, else 0) are low-passed over
-  /// stop_tau. 0: off.
+  /// has stopped. e and the term's weight (toward w_stop while decelerating) are low-passed over
+  /// stop_tau; after that the weight is held (stop_hold). 0: off.
   double w_stop{3.0};
-  double stop_max{0.3};         ///< m, cap of the predicted stopping distance
-  double stop_tau{0.2};         ///< s, causal low-pass of the stopping point and of its weight (on while decelerating, else 0)
+  double stop_max{0.3};  ///< m, cap of the predicted stopping distance
+  double stop_tau{0.2};  ///< s, causal low-pass of the stopping point and of its weight while decelerating
+  /// m: once the hand no longer decelerates, the stopping point keeps its weight, which fades
+  /// by e per stop_hold of the hand's path (the hazard_tau low-pass's: sensor noise at rest
+  /// travels little): the hand has arrived where it decelerated toward, and that stays
+  /// evidence while it rests there, until it moves on or decelerates toward another point. A
+  /// distractor beyond the goal on the reach's line, or a wrist that keeps turning past the
+  /// goal, otherwise takes the belief once the hand rests. Leave-one-family-out harness (seeds
+  /// 1–8 × 60): 1 m 77.46 → 77.91 %, joystick/mixed 62.0 → 64.2 % with steady switches
+  /// 3.06 → 2.82, our UR5 simulator +1.1 / +0.5, hesitant/static4 −0.8 (a hover decelerates
+  /// toward the wrong candidate too); 0.4 m and 100 m (held until the next deceleration) within
+  /// 0.1 of it on seeds 1–4. 0: the weight fades over stop_tau (before).
+  double stop_hold{1.0};
   double decel_tau{0.1};        ///< s, causal low-pass of the speed's rate of change
   double stop_min_speed{0.02};  ///< m/s: slower, no stopping point
   double stop_min_decel{0.05};  ///< m/s²: decelerating less, no stopping point
