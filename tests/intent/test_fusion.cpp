@@ -164,7 +164,7 @@ TEST(Fusion, ASlowerStepTriggerKeepsTheBeliefThroughNoiseAtALowRate) {
   FusionConfig trigger_only;  // the trigger alone: every step counts fully, the hazard on the step's path
   trigger_only.coherence_gain = 0.0;
   trigger_only.hazard_tau = 0.0;
-  trigger_only.cue_path = 0.0;     // the cues read each sample
+  trigger_only.cue_path = 0.0;   // the cues read each sample
   trigger_only.stop_hold = 0.0;  // and the stopping point only while decelerating
   FusionConfig plain_trigger = trigger_only;
   plain_trigger.trigger_tau = 0.0;
