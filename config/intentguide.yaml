@@ -72,6 +72,7 @@ agreement:
   min_cos: 0.5                           # cos of the angle at which the pull is zero
   tau_s: 0.1                             # velocity low-pass
   speed_m_per_s: 0.02                    # slower: no gating
+blend_goals: true                        # pull toward every object weighted by its probability, not the predicted goal alone
 field: potential                         # potential (straight to the goal) | harmonic (around the other objects, no local minima)
 harmonic:
   workspace_min_m: [0, -0.7, 0]          # grid box, world frame (field: harmonic)

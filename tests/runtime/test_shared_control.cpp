@@ -212,3 +212,42 @@ TEST(SharedControl, PredictionAndGuidanceReadTheToolPoint) {
   ASSERT_GT(out.force.norm(), 0.1);
   EXPECT_GT(out.force.normalized().dot(Eigen::Vector3d::UnitX()), 0.999) << out.force.transpose();
 }
+
+// blend_goals: the pull is each object's force weighted by its probability. Two equally
+// likely goals pull the hand toward their midpoint (off either one by the same angle), not
+// toward the one the estimator names; a certain goal gets exactly the plain pull.
+TEST(SharedControl, BlendedGuidancePullsAlongWhatTheLikelyGoalsShare) {
+  const std::vector<Eigen::Vector3d> objects{{0.6, -0.15, 0.05}, {0.6, 0.15, 0.05}};
+  InputSnapshot in;
+  in.count = 2;
+  std::copy(objects.begin(), objects.end(), in.objects);
+  in.clutch = true;
+  in.ee_position = Eigen::Vector3d(0.3, 0.0, 0.05);
+  PredictionResult p;
+  p.count = 2;
+  p.goal = 0;
+  auto pull = [&](bool blend, double p0) {
+    SharedControlConfig config;
+    config.shaping.confidence_scaling = false;
+    config.agreement_gating = false;
+    config.blend_goals = blend;
+    p.probabilities[0] = p0;
+    p.probabilities[1] = 1.0 - p0;
+    GuidanceStage g(config);
+    Eigen::Vector3d f = Eigen::Vector3d::Zero();
+    for (double t = 0; t < 0.1; t += 1e-3) {
+      in.ee_stamp = p.stamp = t;
+      f = g.guide(t, 1e-3, in, p).force;
+    }
+    return f;
+  };
+  const Eigen::Vector3d to0 = (objects[0] - in.ee_position).normalized();
+  const Eigen::Vector3d to_mid = (0.5 * (objects[0] + objects[1]) - in.ee_position).normalized();
+  const Eigen::Vector3d plain = pull(false, 0.5), blended = pull(true, 0.5);
+  ASSERT_GT(plain.norm(), 0.1);
+  ASSERT_GT(blended.norm(), 0.1);
+  EXPECT_GT(plain.normalized().dot(to0), 0.9999) << plain.transpose();
+  EXPECT_GT(blended.normalized().dot(to_mid), 0.9999) << blended.transpose();
+  EXPECT_LT(blended.norm(), plain.norm()) << "the two pulls partly cancel";
+  EXPECT_NEAR((pull(true, 1.0) - pull(false, 1.0)).norm(), 0.0, 1e-12);
+}

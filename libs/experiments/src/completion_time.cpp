@@ -3,6 +3,7 @@
 // in cmd_experiment_suites.cpp.
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -66,21 +67,30 @@ double sd(const std::vector<double>& v) {
 // unlike a TPR, it does not drop when guidance shortens the part of a reach that is already
 // right. `progress_*` samples the goal at equal shares of the reach (1 − distance to the goal
 // / distance at the start, levels 0.05, 0.15, …, 0.95), so a faster trial weighs the same.
+constexpr int kProgressLevels = 10;
 struct OnlineScore {
   long scored{0}, right{0};
   double wrong_s{0.0};
   int trials{0};
   long progress_samples{0}, progress_right{0};
+  std::array<long, kProgressLevels> level_samples{}, level_right{};  ///< the same, per progress level
   [[nodiscard]] double tpr() const { return scored ? static_cast<double>(right) / static_cast<double>(scored) : 0.0; }
   [[nodiscard]] double wrongPerTrial() const { return trials ? wrong_s / trials : 0.0; }
   [[nodiscard]] double progressTpr() const {
     return progress_samples ? static_cast<double>(progress_right) / static_cast<double>(progress_samples) : 0.0;
   }
+  /// Per level; null where no trial got that far before it ended.
+  [[nodiscard]] nlohmann::ordered_json levelTpr() const {
+    auto v = nlohmann::ordered_json::array();
+    for (int k = 0; k < kProgressLevels; ++k)
+      v.push_back(level_samples[k] ? nlohmann::ordered_json(static_cast<double>(level_right[k]) / static_cast<double>(level_samples[k]))
+                                   : nlohmann::ordered_json(nullptr));
+    return v;
+  }
 };
 
 void scoreOnline(const Trial& tr, const std::vector<std::pair<double, int>>& predicted, double dt, OnlineScore& online) {
   ++online.trials;
-  constexpr int kLevels = 10;
   int next_level = 0;
   double d0 = -1.0;
   for (const auto& [t, g] : predicted) {
@@ -95,9 +105,11 @@ void scoreOnline(const Trial& tr, const std::vector<std::pair<double, int>>& pre
     const double d = (tr.ee_position[row] - tr.object(row, truth)).norm();
     if (d0 < 0.0) d0 = std::max(d, 1e-6);
     const double progress = 1.0 - d / d0;
-    for (; next_level < kLevels && progress >= (next_level + 0.5) / kLevels; ++next_level) {
+    for (; next_level < kProgressLevels && progress >= (next_level + 0.5) / kProgressLevels; ++next_level) {
       ++online.progress_samples;
       online.progress_right += g == truth ? 1 : 0;
+      ++online.level_samples[next_level];
+      online.level_right[next_level] += g == truth ? 1 : 0;
     }
   }
 }
@@ -221,7 +233,9 @@ int runCompletionTime(const ExperimentOptions& o) {
                                       {"guidance_online", online_with.tpr()},
                                       {"no_guidance_online", online_without.tpr()},
                                       {"guidance_online_progress", online_with.progressTpr()},
-                                      {"no_guidance_online_progress", online_without.progressTpr()}};
+                                      {"no_guidance_online_progress", online_without.progressTpr()},
+                                      {"guidance_online_by_progress_level", online_with.levelTpr()},
+                                      {"no_guidance_online_by_progress_level", online_without.levelTpr()}};
       summary["wrong_goal_s_per_trial"][profile_name] = {{"guidance", online_with.wrongPerTrial()},
                                                          {"no_guidance", online_without.wrongPerTrial()}};
     }

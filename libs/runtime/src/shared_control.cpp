@@ -84,6 +84,17 @@ void GuidanceStage::reset() {
   velocity_.setZero();
 }
 
+Eigen::Vector3d GuidanceStage::goalForce(const InputSnapshot& in, int goal) const noexcept {
+  Eigen::Vector3d f;
+  if (config_.field == Field::Harmonic && fields_ && static_cast<int>(fields_->size()) == in.count)
+    f = (*fields_)[static_cast<std::size_t>(goal)].force(config_.potential, in.ee_position);
+  else
+    f = guidance::attractiveForce(config_.potential, in.ee_position, in.objects[goal]);
+  for (int k = 0; k < in.count; ++k)
+    if (k != goal) f += guidance::repulsiveForce(config_.repulsion, in.ee_position, in.objects[k]);
+  return f;
+}
+
 const ControlOutput& GuidanceStage::guide(double t, double dt, const InputSnapshot& in, const PredictionResult& p) noexcept {
   Fault fault = Fault::None;
   bool valid = in.count >= 1 && in.count <= kMaxObjects && in.ee_position.allFinite() && in.ee_rotation.coeffs().allFinite();
@@ -107,14 +118,29 @@ const ControlOutput& GuidanceStage::guide(double t, double dt, const InputSnapsh
   out_.goal = p.goal;
   out_.confidence = 0.0;
   if (fault == Fault::None && p.goal >= 0 && p.goal < in.count) {
-    if (config_.field == Field::Harmonic && fields_ && static_cast<int>(fields_->size()) == in.count)
-      world = (*fields_)[static_cast<std::size_t>(p.goal)].force(config_.potential, in.ee_position);
-    else
-      world = guidance::attractiveForce(config_.potential, in.ee_position, in.objects[p.goal]);
-    for (int k = 0; k < in.count; ++k)
-      if (k != p.goal) world += guidance::repulsiveForce(config_.repulsion, in.ee_position, in.objects[k]);
+    Eigen::Vector3d target = in.objects[p.goal];
+    if (config_.blend_goals) {
+      double total = 0.0;
+      target.setZero();
+      for (int g = 0; g < in.count; ++g) {
+        const double w = std::isfinite(p.probabilities[g]) ? std::max(p.probabilities[g], 0.0) : 0.0;
+        if (w <= 0.0) continue;
+        world += w * goalForce(in, g);
+        target += w * in.objects[g];
+        total += w;
+      }
+      if (total > 0.0) {
+        world /= total;
+        target /= total;
+      } else {
+        world = goalForce(in, p.goal);
+        target = in.objects[p.goal];
+      }
+    } else {
+      world = goalForce(in, p.goal);
+    }
     out_.confidence = p.probabilities[p.goal];
-    const Eigen::Vector3d to_goal = in.objects[p.goal] - in.ee_position;
+    const Eigen::Vector3d to_goal = target - in.ee_position;
     const double speed = velocity_.norm();
     if (config_.agreement_gating && speed > config_.agreement_speed && to_goal.norm() > 1e-6) {
       const double c = velocity_.dot(to_goal) / (speed * to_goal.norm());

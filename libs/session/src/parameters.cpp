@@ -240,6 +240,8 @@ std::vector<Parameter> makeTable() {
                      [](C& c) -> double& { return c.runtime.control.agreement_tau; }));
   t.push_back(number("agreement.speed_m_per_s", "m/s", 0.0, 2.0, "slower: no gating",
                      [](C& c) -> double& { return c.runtime.control.agreement_speed; }));
+  t.push_back(boolean("blend_goals", "pull toward every object weighted by its probability, not the predicted goal alone",
+                      [](C& c) -> bool& { return c.runtime.control.blend_goals; }));
   t.push_back(choice(
       "field", {"potential", "harmonic"},
       "potential (straight to the goal) | harmonic (around the other objects, no local minima)",

@@ -44,6 +44,12 @@ struct SharedControlConfig {
   double agreement_cos{0.5};     ///< cos θ at and below which the pull is zero (0.5: 60°)
   double agreement_tau{0.1};     ///< s, velocity low-pass
   double agreement_speed{0.02};  ///< m/s, below this the motion says nothing: no gating
+  /// Pull toward every object at once, each object's force (its attraction, the others'
+  /// repulsion) weighted by its probability, instead of toward the predicted goal alone
+  /// (policy blending over goals). Two likely goals then pull along what they share, so an
+  /// early wrong guess is not pushed into the motion the predictor reads; agreement gating
+  /// reads the direction to the probability-weighted goal position.
+  bool blend_goals{true};
 };
 
 /// One harmonic field per object of a scene (object k as the goal, the others as obstacles).
@@ -113,6 +119,8 @@ class GuidanceStage {
   void setFields(std::shared_ptr<const HarmonicFields> fields) noexcept { fields_ = std::move(fields); }
 
  private:
+  /// World force (N) toward object `goal`: its attraction plus the other objects' repulsion.
+  [[nodiscard]] Eigen::Vector3d goalForce(const InputSnapshot& in, int goal) const noexcept;
   SharedControlConfig config_;
   std::shared_ptr<const HarmonicFields> fields_;
   guidance::ForceShaper shaper_;
