@@ -1,7 +1,7 @@
 #pragma once
 // The shared-control core, stepped single-threaded and deterministically (simulation and
 // tests): prediction at the model rate from the latest EE pose and objects, the goal
-// estimate, the attractive force toward the predicted goal, and the force shaper with its
+// estimate, the attractive force toward the likely goals (blend_goals), and the force shaper with its
 // safety rules. The threaded runtime runs the same two halves on two threads.
 #include <Eigen/Geometry>
 #include <memory>
