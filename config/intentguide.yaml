@@ -40,6 +40,7 @@ intent:
     approach_m: 0                        # each object's goal: the vertical segment from it up to this height above it (a hand comes over, then descends)
     above_prior: 0.1                     # prior that the hand comes over its goal at a height, then descends (a joystick's modes; 0: off)
     above_m: 0.3                         # the goal segments' height under that hypothesis
+    infer_up: true                       # up from the objects' layout (the plane of 4+ objects, toward the hand); else +z
     near_m: 0.02                         # proximity softening
     w_stop: 3                            # where the hand would stop at its deceleration, -w ln(|o - stop| + near_m) (0: off)
     stop_max_m: 0.3                      # cap of the predicted stopping distance

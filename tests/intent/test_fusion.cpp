@@ -834,6 +834,40 @@ TEST(Fusion, AHandThatComesOverItsGoalThenDescendsKeepsIt) {
   EXPECT_GT(finalProbabilities(*with, past)[2], 0.9);
 }
 
+// The same from-above stroke seen in a camera's axes (x right = the table's y, y down, z forward:
+// no axis of that frame is up): the objects' plane tells the up direction (infer_up), so fusion
+// reads the stroke as in the table's axes (to 1e-3: the centres' heights differ by 3 cm, so the
+// plane's normal is a degree or two off up); with +z taken as up it does not.
+TEST(Fusion, TheObjectsPlaneTellsUpInACamerasAxes) {
+  const std::vector<Eigen::Vector3d> objects{{0.55, -0.3, 0.05}, {0.68, -0.05, 0.06}, {0.62, 0.25, 0.04}, {0.42, 0.45, 0.07}};
+  const auto camera = [](const Eigen::Vector3d& p) { return Eigen::Vector3d(p.y(), 1.0 - p.z(), p.x() + 0.5); };
+  Trial table, seen;
+  table.num_objects = seen.num_objects = 4;
+  const Eigen::Vector3d start(0.40, -0.37, 0.25), above(0.62, 0.25, 0.25);
+  for (int i = 0; i <= 220; ++i) {
+    const double s = std::min(1.0, i / 120.0), mj = s * s * s * (10 - 15 * s + 6 * s * s);
+    const Eigen::Vector3d x = start + mj * (above - start);
+    for (Trial* t : {&table, &seen}) {
+      t->t.push_back(i / 100.0);
+      t->goal.push_back(2);
+      t->ee_position.push_back(t == &table ? x : camera(x));
+      for (const auto& o : objects) t->object_position.push_back(t == &table ? o : camera(o));
+    }
+  }
+  FusionConfig plus_z;
+  plus_z.infer_up = false;
+  auto inferred = makeFusion(), fixed = makeFusion(plus_z);
+  const auto in_table = finalProbabilities(*inferred, table), in_camera = finalProbabilities(*inferred, seen);
+  const auto camera_plus_z = finalProbabilities(*fixed, seen);
+  std::printf("held 21 cm above the goal: P(goal) %.3f in the table's axes, %.3f in the camera's, %.3f there with +z up\n",
+              in_table[2], in_camera[2], camera_plus_z[2]);
+  EXPECT_GT(in_table[2], 0.8);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(in_camera[static_cast<std::size_t>(k)], in_table[static_cast<std::size_t>(k)], 1e-3);
+  EXPECT_LT(camera_plus_z[2], in_table[2] - 0.2);
+  // In the table's axes nothing changes: +z is what the plane says.
+  EXPECT_NEAR(finalProbabilities(*fixed, table)[2], in_table[2], 1e-12);
+}
+
 // A clean sensor's reach: with min_step the steps shrink to a millimetre once they run the same
 // way, so the goal leads from the reach's first centimetre; with the fixed 5 mm step (the
 // default, and the trigger's lag) less so. Standing in noise the steps stay long (coherence).

@@ -5,6 +5,8 @@
 #include <type_traits>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
+
 #include "intentguide/core/geometry.hpp"
 #include "intentguide/intent/predictor.hpp"
 #include "probability_utils.hpp"
@@ -35,6 +37,29 @@ double stepTime(double& last_t, double t) noexcept {
   const double dt = last_t > -1e17 ? std::clamp(t - last_t, 0.0, 1.0) : 0.0;
   last_t = t;
   return dt;
+}
+
+// Up for the approach segments from the objects' layout (FusionConfig::infer_up): the normal of
+// the plane their centres lie on, toward the hand; +z where the layout does not tell.
+Eigen::Vector3d upFromLayout(const Eigen::Vector3d* objects, int n, const Eigen::Vector3d& hand) noexcept {
+  constexpr double kMaxThickness = 0.02, kMinSpread = 0.03, kMinSide = 0.1;
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  if (n < 4) return z;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (int k = 0; k < n; ++k) centre += objects[k];
+  centre /= n;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int k = 0; k < n; ++k) cov += (objects[k] - centre) * (objects[k] - centre).transpose();
+  cov /= n;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // eigenvalues ascending
+  if (eig.info() != Eigen::Success || !cov.allFinite()) return z;
+  const Eigen::Vector3d l = eig.eigenvalues();
+  if (l(0) > kMaxThickness * kMaxThickness || l(1) < kMinSpread * kMinSpread) return z;
+  Eigen::Vector3d normal = eig.eigenvectors().col(0).normalized();
+  const double side = normal.dot(hand - centre);
+  if (side < 0) normal = -normal;
+  if (std::abs(side) < kMinSide || normal.z() >= std::cos(std::numbers::pi / 4)) return z;
+  return normal;
 }
 
 class Angle final : public Predictor {
@@ -120,6 +145,7 @@ class Fusion final : public Predictor {
         if (wrists_ == 3) at(a, kAimed, k) = ln_a + std::log(prior * aimed) - ln_n;
       }
     }
+    up_ = Eigen::Vector3d::UnitZ();
     last_t_ = -1e18;
     log_evidence_ = 0.0;
     turned_ = 0.0;
@@ -155,6 +181,7 @@ class Fusion final : public Predictor {
     s.objects = objects_.data();
     if (!started_) {
       filtered_ = anchor_ = slow_ = slow_anchor_ = path_ = path_anchor_ = origin_ = s.ee;
+      up_ = c_.infer_up ? upFromLayout(s.objects, n_, s.ee) : Eigen::Vector3d::UnitZ();
       started_ = true;
     } else {
       const Eigen::Vector3d before = filtered_;
@@ -278,8 +305,8 @@ class Fusion final : public Predictor {
   // From x to the nearest point of object o's approach segment under approach hypothesis a (o
   // up to approach_m above it; from above: up to above_m).
   [[nodiscard]] Eigen::Vector3d toGoal(const Eigen::Vector3d& o, const Eigen::Vector3d& x, int a) const noexcept {
-    Eigen::Vector3d g = o;
-    g.z() += std::clamp(x.z() - o.z(), 0.0, a == kAbove ? std::max(c_.above_m, c_.approach_m) : c_.approach_m);
+    const Eigen::Vector3d g =
+        o + up_ * std::clamp(up_.dot(x - o), 0.0, a == kAbove ? std::max(c_.above_m, c_.approach_m) : c_.approach_m);
     return g - x;
   }
   // The point where the hand would stop at its present deceleration, and the weight of its cue.
@@ -396,6 +423,7 @@ class Fusion final : public Predictor {
   int n_{0};
   int wrists_{2};      ///< wrist hypotheses: uninformative, informative (, aimed)
   int approaches_{1};  ///< approach hypotheses: direct (, from above: above_prior > 0)
+  Eigen::Vector3d up_{Eigen::Vector3d::UnitZ()};  ///< up for the approach segments (infer_up)
   std::vector<double> belief_;
   std::vector<double> axis_cos_;  ///< axisCue(EE axis → k) of the current step
   double last_t_{-1e18};

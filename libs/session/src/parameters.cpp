@@ -170,6 +170,8 @@ std::vector<Parameter> makeTable() {
                      fusion(&intent::FusionConfig::above_prior)));
   t.push_back(number("intent.fusion.above_m", "m", 0.0, 1.0, "the goal segments' height under that hypothesis",
                      fusion(&intent::FusionConfig::above_m)));
+  t.push_back(boolean("intent.fusion.infer_up", "up from the objects' layout (the plane of 4+ objects, toward the hand); else +z",
+                      [](C& c) -> bool& { return c.runtime.intent.fusion.infer_up; }));
   t.push_back(number("intent.fusion.near_m", "m", 1e-4, 1.0, "proximity softening", fusion(&intent::FusionConfig::near_m)));
   t.push_back(number("intent.fusion.w_stop", "", 0.0, 100.0,
                      "where the hand would stop at its deceleration, -w ln(|o - stop| + near_m) (0: off)",

@@ -217,6 +217,18 @@ struct FusionConfig {
   /// seeds 1–4) for −0.2 points on the other families' suites; 0: off (one hypothesis).
   double above_prior{0.1};
   double above_m{0.3};  ///< m, the segments' height under the from-above hypothesis (at least approach_m)
+  /// Which way is up for the approach segments (approach_m, the from-above hypothesis): +z of
+  /// the frame the poses come in, unless the objects' layout says otherwise. With this on, at
+  /// the first sample of a trial, 4 or more objects whose centres lie within 2 cm (RMS) of one
+  /// plane spread over at least 3 cm (RMS) both ways, with the hand 10 cm or more off that
+  /// plane, make it the table: up is its normal toward the hand, unless that normal is within
+  /// 45° of +z (then +z, so a table-up frame keeps it). A camera's axes (y down, z forward, or
+  /// looking straight down) so get the table's up. 3 objects, objects at several heights, a
+  /// hand near their plane: +z. false: always +z. Position-only 4-object trials of every family
+  /// seen in a camera's axes (x right, y down, z forward; seed 19 × 60, 50 Hz, 1 mm): joystick
+  /// 59.1 → 63.8 % (66.6 in the table's axes), the others within ±1.0; in the table's axes
+  /// (the leave-one-family-out harness, seeds 1–4 × 60) every suite within ±0.1.
+  bool infer_up{true};
   double near_m{0.02};  ///< m
   /// Weight of −ln(|o_k − e| + near_m) in the reported score, e the point where the hand would
   /// stop: a reach decelerates into its goal (minimum jerk: a bell-shaped speed), so while the
