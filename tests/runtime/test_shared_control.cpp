@@ -133,6 +133,10 @@ TEST(SharedControl, HarmonicFieldSteersAroundTheObjectInTheWay) {
 
 // Agreement gating: a prediction of object 0 pulls an operator heading there, not one who
 // turns away toward object 1, and a standing operator is pulled as without gating.
+// With the predicted goal's pull alone (blend_goals off), an operator heading elsewhere gets
+// none; blended (the default), each object's share is gated by its own agreement, so the
+// predicted goal's share (0.8) goes and what is left is the small pull of the objects the
+// operator heads to.
 TEST(SharedControl, AgreementGatingPullsOnlyAnOperatorHeadingToTheGoal) {
   Fixture f;
   InputSnapshot in;
@@ -147,24 +151,30 @@ TEST(SharedControl, AgreementGatingPullsOnlyAnOperatorHeadingToTheGoal) {
   auto drive = [&](const SharedControlConfig& config, const Eigen::Vector3d& from, const Eigen::Vector3d& velocity,
                    double seconds) {
     GuidanceStage g(config);
-    double force = 0;
+    Eigen::Vector3d force = Eigen::Vector3d::Zero();
     for (double t = 0; t < seconds; t += 1e-3) {
       in.ee_position = from + velocity * t;
       in.ee_stamp = p.stamp = t;
-      force = g.guide(t, 1e-3, in, p).force.norm();
+      force = g.guide(t, 1e-3, in, p).force;
     }
     return force;
   };
   const Eigen::Vector3d start(0.3, 0.05, 0.2);
-  const double toward = drive(f.config(), start, 0.1 * (f.objects[0] - start).normalized(), 0.3);
-  const double away = drive(f.config(), start, 0.1 * (f.objects[1] - start).normalized(), 0.3);
-  const double still = drive(f.config(), start, Eigen::Vector3d::Zero(), 0.3);
+  const Eigen::Vector3d to0 = 0.1 * (f.objects[0] - start).normalized(), to1 = 0.1 * (f.objects[1] - start).normalized();
+  SharedControlConfig single = f.config();
+  single.blend_goals = false;
+  const double toward = drive(single, start, to0, 0.3).norm();
   EXPECT_GT(toward, 0.5);
-  EXPECT_LT(away, 1e-9);
-  EXPECT_GT(still, 0.5);
-  SharedControlConfig off = f.config();
+  EXPECT_LT(drive(single, start, to1, 0.3).norm(), 1e-9);
+  EXPECT_GT(drive(single, start, Eigen::Vector3d::Zero(), 0.3).norm(), 0.5);
+  SharedControlConfig off = single;
   off.agreement_gating = false;
-  EXPECT_GT(drive(off, start, 0.1 * (f.objects[1] - start).normalized(), 0.3), 0.5);
+  EXPECT_GT(drive(off, start, to1, 0.3).norm(), 0.5);
+  const Eigen::Vector3d blended = drive(f.config(), start, to1, 0.3);
+  EXPECT_GT(drive(f.config(), start, to0, 0.3).norm(), 0.5);
+  ASSERT_GT(blended.norm(), 1e-3);
+  EXPECT_LT(blended.norm(), 0.25 * toward);
+  EXPECT_GT(blended.normalized().dot(to1.normalized()), blended.normalized().dot(to0.normalized()) + 0.3);
 }
 
 namespace {

@@ -217,6 +217,12 @@ int runCompletionTime(const ExperimentOptions& o) {
     const auto json = [](const Interval& i) { return nlohmann::ordered_json{{"value", i.value}, {"ci95", {i.lo, i.hi}}}; };
     summary["paired_intervals"][profile_name] = {{"time_change", json(time_change)},
                                                  {"online_progress_tpr_change", json(progress_change)}};
+    summary["per_trial"][profile_name] = {{"no_guidance_s", without},
+                                          {"guidance_s", with},
+                                          {"no_guidance_progress_levels", samples_without},
+                                          {"no_guidance_progress_right", right_without},
+                                          {"guidance_progress_levels", samples_with},
+                                          {"guidance_progress_right", right_with}};
     summary["completion_time_s"][profile_name] = {{"guidance", mean(with)},
                                                   {"no_guidance", mean(without)},
                                                   {"guidance_sd", sd(with)},

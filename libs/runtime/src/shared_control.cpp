@@ -84,6 +84,13 @@ void GuidanceStage::reset() {
   velocity_.setZero();
 }
 
+double GuidanceStage::agreement(const Eigen::Vector3d& to_goal) const noexcept {
+  const double speed = velocity_.norm(), distance = to_goal.norm();
+  if (!config_.agreement_gating || speed <= config_.agreement_speed || distance <= 1e-6) return 1.0;
+  const double c = velocity_.dot(to_goal) / (speed * distance);
+  return std::clamp((c - config_.agreement_cos) / (1.0 - config_.agreement_cos), 0.0, 1.0);
+}
+
 Eigen::Vector3d GuidanceStage::goalForce(const InputSnapshot& in, int goal) const noexcept {
   Eigen::Vector3d f;
   if (config_.field == Field::Harmonic && fields_ && static_cast<int>(fields_->size()) == in.count)
@@ -118,34 +125,20 @@ const ControlOutput& GuidanceStage::guide(double t, double dt, const InputSnapsh
   out_.goal = p.goal;
   out_.confidence = 0.0;
   if (fault == Fault::None && p.goal >= 0 && p.goal < in.count) {
-    Eigen::Vector3d target = in.objects[p.goal];
     if (config_.blend_goals) {
       double total = 0.0;
-      target.setZero();
       for (int g = 0; g < in.count; ++g) {
         const double w = std::isfinite(p.probabilities[g]) ? std::max(p.probabilities[g], 0.0) : 0.0;
         if (w <= 0.0) continue;
-        world += w * goalForce(in, g);
-        target += w * in.objects[g];
+        world += w * agreement(in.objects[g] - in.ee_position) * goalForce(in, g);
         total += w;
       }
-      if (total > 0.0) {
-        world /= total;
-        target /= total;
-      } else {
-        world = goalForce(in, p.goal);
-        target = in.objects[p.goal];
-      }
+      world = total > 0.0 ? Eigen::Vector3d(world / total)
+                          : Eigen::Vector3d(agreement(in.objects[p.goal] - in.ee_position) * goalForce(in, p.goal));
     } else {
-      world = goalForce(in, p.goal);
+      world = agreement(in.objects[p.goal] - in.ee_position) * goalForce(in, p.goal);
     }
     out_.confidence = p.probabilities[p.goal];
-    const Eigen::Vector3d to_goal = target - in.ee_position;
-    const double speed = velocity_.norm();
-    if (config_.agreement_gating && speed > config_.agreement_speed && to_goal.norm() > 1e-6) {
-      const double c = velocity_.dot(to_goal) / (speed * to_goal.norm());
-      world *= std::clamp((c - config_.agreement_cos) / (1.0 - config_.agreement_cos), 0.0, 1.0);
-    }
   }
   shaper_.step(world, in.ee_rotation, out_.confidence, std::max(in.count, 1), fault == Fault::None, dt);
   out_.force = shaper_.command();
