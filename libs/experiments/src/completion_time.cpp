@@ -83,8 +83,9 @@ struct OnlineScore {
   [[nodiscard]] nlohmann::ordered_json levelTpr() const {
     auto v = nlohmann::ordered_json::array();
     for (int k = 0; k < kProgressLevels; ++k)
-      v.push_back(level_samples[k] ? nlohmann::ordered_json(static_cast<double>(level_right[k]) / static_cast<double>(level_samples[k]))
-                                   : nlohmann::ordered_json(nullptr));
+      v.push_back(level_samples[k]
+                      ? nlohmann::ordered_json(static_cast<double>(level_right[k]) / static_cast<double>(level_samples[k]))
+                      : nlohmann::ordered_json(nullptr));
     return v;
   }
 };

@@ -43,8 +43,7 @@ double stepTime(double& last_t, double t) noexcept {
 // the plane their centres lie on, toward the hand; +z where the layout does not tell.
 Eigen::Vector3d upFromLayout(const Eigen::Vector3d* objects, int n, const Eigen::Vector3d& hand) noexcept {
   constexpr double kMaxThickness = 0.02, kMinSpread = 0.03, kMinSide = 0.1;
-  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
-  if (n < 4) return z;
+  if (n < 4) return Eigen::Vector3d::UnitZ();
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   for (int k = 0; k < n; ++k) centre += objects[k];
   centre /= n;
@@ -52,13 +51,13 @@ Eigen::Vector3d upFromLayout(const Eigen::Vector3d* objects, int n, const Eigen:
   for (int k = 0; k < n; ++k) cov += (objects[k] - centre) * (objects[k] - centre).transpose();
   cov /= n;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // eigenvalues ascending
-  if (eig.info() != Eigen::Success || !cov.allFinite()) return z;
-  const Eigen::Vector3d l = eig.eigenvalues();
-  if (l(0) > kMaxThickness * kMaxThickness || l(1) < kMinSpread * kMinSpread) return z;
+  if (eig.info() != Eigen::Success || !cov.allFinite()) return Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d& l = eig.eigenvalues();
+  if (l(0) > kMaxThickness * kMaxThickness || l(1) < kMinSpread * kMinSpread) return Eigen::Vector3d::UnitZ();
   Eigen::Vector3d normal = eig.eigenvectors().col(0).normalized();
   const double side = normal.dot(hand - centre);
   if (side < 0) normal = -normal;
-  if (std::abs(side) < kMinSide || normal.z() >= std::cos(std::numbers::pi / 4)) return z;
+  if (std::abs(side) < kMinSide || normal.z() >= std::cos(std::numbers::pi / 4)) return Eigen::Vector3d::UnitZ();
   return normal;
 }
 
@@ -421,8 +420,8 @@ class Fusion final : public Predictor {
 
   FusionConfig c_;
   int n_{0};
-  int wrists_{2};      ///< wrist hypotheses: uninformative, informative (, aimed)
-  int approaches_{1};  ///< approach hypotheses: direct (, from above: above_prior > 0)
+  int wrists_{2};                                 ///< wrist hypotheses: uninformative, informative (, aimed)
+  int approaches_{1};                             ///< approach hypotheses: direct (, from above: above_prior > 0)
   Eigen::Vector3d up_{Eigen::Vector3d::UnitZ()};  ///< up for the approach segments (infer_up)
   std::vector<double> belief_;
   std::vector<double> axis_cos_;  ///< axisCue(EE axis → k) of the current step
