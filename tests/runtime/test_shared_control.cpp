@@ -132,11 +132,10 @@ TEST(SharedControl, HarmonicFieldSteersAroundTheObjectInTheWay) {
 }
 
 // Agreement gating: a prediction of object 0 pulls an operator heading there, not one who
-// turns away toward object 1, and a standing operator is pulled as without gating.
-// With the predicted goal's pull alone (blend_goals off), an operator heading elsewhere gets
-// none; blended (the default), each object's share is gated by its own agreement, so the
-// predicted goal's share (0.8) goes and what is left is the small pull of the objects the
-// operator heads to.
+// turns away toward object 1, and a standing operator is pulled as without gating. With the
+// predicted goal's pull alone (blend_goals off) the one heading elsewhere gets none; blended
+// (the default), each object's share is gated by its own agreement, so the predicted goal's
+// share (0.8) goes and what is left is the small pull of the objects the operator heads to.
 TEST(SharedControl, AgreementGatingPullsOnlyAnOperatorHeadingToTheGoal) {
   Fixture f;
   InputSnapshot in;

@@ -1,8 +1,8 @@
 #pragma once
 // The shared-control core, stepped single-threaded and deterministically (simulation and
 // tests): prediction at the model rate from the latest EE pose and objects, the goal
-// estimate, the attractive force toward the likely goals (blend_goals), and the force shaper with its
-// safety rules. The threaded runtime runs the same two halves on two threads.
+// estimate, the attractive force toward the likely goals (blend_goals), and the force shaper
+// with its safety rules. The threaded runtime runs the same two halves on two threads.
 #include <Eigen/Geometry>
 #include <memory>
 #include <vector>
@@ -38,8 +38,9 @@ struct SharedControlConfig {
   /// Agreement gating: the pull is scaled by how far the operator's own motion heads to the
   /// goal, g = clamp((cos θ − agreement_cos)/(1 − agreement_cos), 0, 1), θ between the
   /// low-pass EE velocity (agreement_tau) and the direction to the goal (each goal's own with
-  /// blend_goals); full while slower than agreement_speed. An operator going elsewhere is not pulled toward an early wrong
-  /// guess, so the guidance cannot steer the motion that the predictor then reads as evidence.
+  /// blend_goals); full while slower than agreement_speed. An operator going elsewhere is not
+  /// pulled toward an early wrong guess, so the guidance cannot steer the motion that the
+  /// predictor then reads as evidence.
   bool agreement_gating{true};
   double agreement_cos{0.5};     ///< cos θ at and below which the pull is zero (0.5: 60°)
   double agreement_tau{0.1};     ///< s, velocity low-pass
