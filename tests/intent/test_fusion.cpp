@@ -111,6 +111,7 @@ TEST(Fusion, ReducesToMaxEntInferenceWithTheCuesOff) {
   c.kappa_axis = 0.0;
   c.coherence_gain = 0.0;  // every step counts fully
   c.beta = 25.0;
+  c.beta_hypotheses = 1;  // one rationality, as bayes has
   auto fusion = makeFusion(c);
   auto bayes = makeBayes(BayesConfig{25.0});
   const Trial t = straightReach(kObjects, 1, 100.0, 1.5, 0.0, 0.001, 3);
@@ -123,6 +124,36 @@ TEST(Fusion, ReducesToMaxEntInferenceWithTheCuesOff) {
     const auto a = finalProbabilities(*fusion, prefix);
     const auto b = finalProbabilities(*bayes, prefix);
     for (std::size_t k = 0; k < a.size(); ++k) EXPECT_NEAR(a[k], b[k], 1e-9) << "row " << upto << " object " << k;
+  }
+}
+
+// Not knowing how rational the operator is (beta_hypotheses): the score is the mean of the
+// filters with beta/spread, beta and beta·spread, each run alone, at every row of a reach.
+TEST(Fusion, TheRationalitiesScoresAreTheMeanOfTheirFilters) {
+  FusionConfig mixed;
+  ASSERT_EQ(mixed.beta_hypotheses, 3);  // the default
+  mixed.beta_spread = 4.0;
+  FusionConfig one = mixed;
+  one.beta_hypotheses = 1;
+  const Trial t = straightReach(kObjects, 1, 100.0, 1.5, 0.0, 0.001, 3);  // position only
+  std::vector<std::unique_ptr<Predictor>> alone;
+  for (double f : {0.25, 1.0, 4.0}) {
+    FusionConfig c = one;
+    c.beta = mixed.beta * f;
+    alone.push_back(makeFusion(c));
+  }
+  auto fusion = makeFusion(mixed);
+  for (std::size_t upto : {5u, 40u, 90u, 150u}) {
+    Trial prefix = t;
+    prefix.t.resize(upto);
+    prefix.ee_position.resize(upto);
+    prefix.goal.resize(upto);
+    prefix.object_position.resize(upto * kObjects.size());
+    const auto p = finalProbabilities(*fusion, prefix);
+    std::vector<std::vector<double>> q;
+    for (auto& a : alone) q.push_back(finalProbabilities(*a, prefix));
+    for (std::size_t k = 0; k < p.size(); ++k)
+      EXPECT_NEAR(p[k], (q[0][k] + q[1][k] + q[2][k]) / 3.0, 1e-12) << "row " << upto << " object " << k;
   }
 }
 
@@ -803,7 +834,8 @@ TEST(Fusion, AHandThatComesOverItsGoalThenDescendsKeepsIt) {
   FusionConfig segment, centre;
   segment.approach_m = 0.2;
   segment.above_prior = centre.above_prior = 0.0;
-  segment.stop_hold = centre.stop_hold = 0.0;  // the stopping point held where the hand rests mends it too
+  segment.stop_hold = centre.stop_hold = 0.0;            // the stopping point held where the hand rests mends it too
+  segment.beta_hypotheses = centre.beta_hypotheses = 1;  // and a low beta's filter, beside the others, halves the loss
   auto with = makeFusion(segment), without = makeFusion(centre), inferred = makeFusion();
   const Trial over = path(start, above, 1.2, 1.0, 2);
   const auto p = finalProbabilities(*with, over), q = finalProbabilities(*without, over);

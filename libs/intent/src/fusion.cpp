@@ -454,21 +454,25 @@ class Fusion final : public Predictor {
   bool stopping_{false};                               ///< the hand decelerates (stopPoint)
 };
 
-// Fusion over where on the tool the hand aims: hypothesis h reads the point offset_h along the
-// EE axis from the recorded one; each has its own filter, and the scores are their mixture by
-// P(h) ∝ prior_h·p(poses | h), blended with the recorded point alone until the wrist has turned
-// tcp_turn_rad (a wrist that never turns moves every point alike: nothing tells them apart).
-class TcpMixture final : public Predictor {
+// Fusion over where on the tool the hand aims and over how rational the operator is: one filter
+// per (point h, β_b). The points' scores are mixed by P(h) ∝ prior_h·p(poses | h) (the central
+// β's evidence), blended with the recorded point alone until the wrist has turned tcp_turn_rad
+// (a wrist that never turns moves every point alike: nothing tells them apart); each point's
+// score is the mean over its β filters (a fixed, equal prior over β: FusionConfig::beta_hypotheses).
+class Mixture final : public Predictor {
  public:
-  explicit TcpMixture(const FusionConfig& c) : c_(c) {
+  explicit Mixture(const FusionConfig& c)
+      : c_(c), points_(std::clamp(c.tcp_hypotheses, 1, kMaxPoints)), betas_(std::clamp(c.beta_hypotheses, 1, kMaxBetas)) {
     FusionConfig one = c;
-    one.tcp_hypotheses = 1;
-    const int count = std::clamp(c.tcp_hypotheses, 1, kMaxHypotheses);
-    filters_.reserve(static_cast<std::size_t>(count));
-    for (int h = 0; h < count; ++h) {
-      filters_.emplace_back(one);
-      const double prior = h == 0 ? c.tcp_prior : (1.0 - c.tcp_prior) / (count - 1);
+    one.tcp_hypotheses = one.beta_hypotheses = 1;
+    filters_.reserve(static_cast<std::size_t>(points_) * static_cast<std::size_t>(betas_));
+    for (int h = 0; h < points_; ++h) {
+      const double prior = h == 0 ? c.tcp_prior : (1.0 - c.tcp_prior) / (points_ - 1);
       ln_prior_[static_cast<std::size_t>(h)] = std::log(std::clamp(prior, 1e-9, 1.0));
+      for (int b = 0; b < betas_; ++b) {
+        one.beta = c.beta * std::pow(std::max(c.beta_spread, 1.0), b - 0.5 * (betas_ - 1));
+        filters_.emplace_back(one);
+      }
     }
   }
   std::string name() const override { return "fusion"; }
@@ -479,51 +483,60 @@ class TcpMixture final : public Predictor {
     split_ = false;
   }
   bool update(const Sample& in, double* p) noexcept override {
-    if (!split_) {  // every hypothesis reads the same point until the first orientation
-      if (!in.has_rotation) return filters_[0].update(in, p);
-      for (std::size_t h = 1; h < filters_.size(); ++h) filters_[h].copyState(filters_[0]);
+    if (!split_ && in.has_rotation) {  // every point reads the recorded one until the first orientation
+      for (int h = 1; h < points_; ++h)
+        for (int b = 0; b < betas_; ++b) filter(h, b).copyState(filter(0, b));
       split_ = true;
     }
-    const int count = static_cast<int>(filters_.size());
+    const int points = split_ ? points_ : 1;
     const Eigen::Vector3d axis = in.rotation * Eigen::Vector3d::UnitZ();
-    std::array<double, kMaxHypotheses> w{};
+    std::array<double, kMaxPoints> w{};
     bool ok = false;
     double mx = -1e300;
-    for (int h = 0; h < count; ++h) {
-      auto& f = filters_[static_cast<std::size_t>(h)];
+    for (int h = 0; h < points; ++h) {
       Sample s = in;
       if (in.has_rotation && h > 0) s.ee = in.ee + offset(h) * axis;
-      const bool ok_h = f.update(s, row(h));
-      ok = h == 0 ? ok_h : ok;
-      w[static_cast<std::size_t>(h)] = ln_prior_[static_cast<std::size_t>(h)] + f.logEvidence();
+      for (int b = 0; b < betas_; ++b) {
+        const bool ok_i = filter(h, b).update(s, row(h, b));
+        ok = h == 0 && b == 0 ? ok_i : ok;
+      }
+      w[static_cast<std::size_t>(h)] = ln_prior_[static_cast<std::size_t>(h)] + filter(h, betas_ / 2).logEvidence();
       mx = std::max(mx, w[static_cast<std::size_t>(h)]);
     }
     double total = 0;
-    for (int h = 0; h < count; ++h) total += (w[static_cast<std::size_t>(h)] = std::exp(w[static_cast<std::size_t>(h)] - mx));
-    const double gate = c_.tcp_turn_rad > 0 ? std::clamp(filters_[0].turned() / c_.tcp_turn_rad, 0.0, 1.0) : 1.0;
-    for (int h = 0; h < count; ++h) w[static_cast<std::size_t>(h)] *= gate / total;
-    w[0] += 1.0 - gate;
+    for (int h = 0; h < points; ++h) total += (w[static_cast<std::size_t>(h)] = std::exp(w[static_cast<std::size_t>(h)] - mx));
+    const double gate = points == 1           ? 1.0
+                        : c_.tcp_turn_rad > 0 ? std::clamp(filter(0, 0).turned() / c_.tcp_turn_rad, 0.0, 1.0)
+                                              : 1.0;
+    for (int h = 0; h < points; ++h) w[static_cast<std::size_t>(h)] *= gate / total / betas_;
+    w[0] += (1.0 - gate) / betas_;
     for (int k = 0; k < n_; ++k) {
       double pk = 0;
-      for (int h = 0; h < count; ++h) pk += w[static_cast<std::size_t>(h)] * row(h)[k];
+      for (int h = 0; h < points; ++h)
+        for (int b = 0; b < betas_; ++b) pk += w[static_cast<std::size_t>(h)] * row(h, b)[k];
       p[k] = pk;
     }
     return ok;
   }
 
  private:
-  static constexpr int kMaxHypotheses = 8;
-  [[nodiscard]] double offset(int h) const noexcept {
-    return filters_.size() > 1 ? c_.tcp_max_m * h / static_cast<double>(filters_.size() - 1) : 0.0;
+  static constexpr int kMaxPoints = 8, kMaxBetas = 5;
+  [[nodiscard]] std::size_t index(int h, int b) const noexcept {
+    return static_cast<std::size_t>(h) * static_cast<std::size_t>(betas_) + static_cast<std::size_t>(b);
   }
-  double* row(int h) noexcept { return scratch_.data() + static_cast<std::ptrdiff_t>(h) * std::max(n_, 1); }
+  Fusion& filter(int h, int b) noexcept { return filters_[index(h, b)]; }
+  [[nodiscard]] double offset(int h) const noexcept {
+    return points_ > 1 ? c_.tcp_max_m * h / static_cast<double>(points_ - 1) : 0.0;
+  }
+  double* row(int h, int b) noexcept { return scratch_.data() + static_cast<std::ptrdiff_t>(index(h, b)) * std::max(n_, 1); }
 
   FusionConfig c_;
-  std::vector<Fusion> filters_;                    ///< one per offset 0, …, tcp_max_m
-  std::array<double, kMaxHypotheses> ln_prior_{};  ///< ln P(h)
+  int points_, betas_;
+  std::vector<Fusion> filters_;                ///< (point h, β_b) at h·betas_ + b
+  std::array<double, kMaxPoints> ln_prior_{};  ///< ln P(h)
   int n_{0};
-  std::vector<double> scratch_;  ///< each hypothesis's scores, n_ apart
-  bool split_{false};            ///< an orientation came: the hypotheses read different points
+  std::vector<double> scratch_;  ///< each filter's scores, n_ apart
+  bool split_{false};            ///< an orientation came: the points read different places
 };
 
 class GoalFilter final : public Predictor {
@@ -624,7 +637,7 @@ std::unique_ptr<Predictor> makeProduct(std::unique_ptr<Predictor> a, std::unique
 std::unique_ptr<Predictor> makeAngle(const AngleConfig& c) { return std::make_unique<Angle>(c); }
 std::unique_ptr<Predictor> makeHeading(const HeadingConfig& c) { return std::make_unique<Heading>(c); }
 std::unique_ptr<Predictor> makeFusion(const FusionConfig& c) {
-  if (c.tcp_hypotheses > 1) return std::make_unique<TcpMixture>(c);
+  if (c.tcp_hypotheses > 1 || c.beta_hypotheses > 1) return std::make_unique<Mixture>(c);
   return std::make_unique<Fusion>(c);
 }
 std::unique_ptr<Predictor> makeGoalFilter(std::unique_ptr<Predictor> inner, const GoalFilterConfig& c, int max_objects) {

@@ -207,6 +207,11 @@ std::vector<Parameter> makeTable() {
   t.push_back(number("intent.fusion.tcp_turn_rad", "rad", 0.0, 10.0,
                      "the wrist's coherent turn before those points' evidence counts fully (0: from the start)",
                      fusion(&intent::FusionConfig::tcp_turn_rad)));
+  t.push_back(integer("intent.fusion.beta_hypotheses", 1, 5,
+                      "filters of rationality beta x beta_spread^(h - (H-1)/2) whose scores are averaged (1: beta alone)",
+                      [](C& c) -> int& { return c.runtime.intent.fusion.beta_hypotheses; }));
+  t.push_back(number("intent.fusion.beta_spread", "", 1.0, 10.0, "factor between neighbouring hypotheses' beta",
+                     fusion(&intent::FusionConfig::beta_spread)));
   t.push_back(number("intent.fusion_lstm.weight", "", 0.0, 10.0, "exponent of the LSTM in fusion-lstm's product",
                      [](C& c) -> double& { return c.runtime.intent.fusion_lstm.weight; }));
   t.push_back(number("intent.fusion_lstm.tau_s", "s", 0.0, 5.0, "causal low-pass of the LSTM's log-probabilities",

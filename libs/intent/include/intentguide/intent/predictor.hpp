@@ -284,6 +284,21 @@ struct FusionConfig {
   double tcp_max_m{0.2};     ///< m, the farthest point from the recorded one
   double tcp_prior{0.8};     ///< prior probability of the recorded point (the others share the rest)
   double tcp_turn_rad{0.3};  ///< rad of coherent wrist turn before the mixture trusts the points' evidence fully
+  /// How rational the operator is, not known in advance: the score is the mean of
+  /// `beta_hypotheses` filters (an equal, fixed prior over β), filter h with
+  /// β_h = beta·beta_spread^(h − (H − 1)/2) (3, 4: 40, 160, 640 per metre). A high β reads a
+  /// straight reach sharply; a low one leans on the cues and forgives a detour, a hesitation or
+  /// a noisy hand; their mean is sharp where they agree. β's posterior is not inferred: the
+  /// steps of one reach are far from independent, so each step's likelihood under MaxEnt
+  /// overstates what it tells about β, and the posterior settles on the highest β at once
+  /// (inferred, tempered by 0.1, β 80–320: 77.67 % in the harness against 78.04 for β alone).
+  /// Leave-one-family-out harness (`scripts/generalization_seeds.sh`, 60 trials per suite): seeds
+  /// 1–4 78.04 → 78.71 %, seeds 5–8 77.76 → 78.16, no suite below −0.9 (our UR5 simulator);
+  /// spread 2 / 3 / 6: 78.16 / 78.55 / 78.81 on seeds 1–4, 6 with more goal switches (hesitant
+  /// 1.80 → 2.23 per steady trial); 5 filters, spread 2 (40 … 640): 78.67. It costs H times one
+  /// filter's time (with tcp_hypotheses: H per point). 1: beta alone.
+  int beta_hypotheses{3};
+  double beta_spread{4.0};  ///< factor between neighbouring hypotheses' β
 };
 
 /// A temporal filter on top of any scorer (an HMM whose observation likelihood is the
