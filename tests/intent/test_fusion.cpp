@@ -39,6 +39,16 @@ Trial straightReach(const std::vector<Eigen::Vector3d>& objects, int goal, doubl
   return t;
 }
 
+// The trial's first `rows` rows.
+Trial firstRows(Trial t, std::size_t rows) {
+  t.t.resize(rows);
+  t.ee_position.resize(rows);
+  if (t.has_orientation) t.ee_orientation.resize(rows);
+  t.goal.resize(rows);
+  t.object_position.resize(rows * static_cast<std::size_t>(t.num_objects));
+  return t;
+}
+
 std::vector<double> finalProbabilities(Predictor& p, const Trial& t) {
   std::vector<double> probs(static_cast<std::size_t>(t.num_objects));
   p.reset(t.num_objects);
@@ -116,11 +126,7 @@ TEST(Fusion, ReducesToMaxEntInferenceWithTheCuesOff) {
   auto bayes = makeBayes(BayesConfig{25.0});
   const Trial t = straightReach(kObjects, 1, 100.0, 1.5, 0.0, 0.001, 3);
   for (std::size_t upto : {10u, 60u, 150u}) {
-    Trial prefix = t;
-    prefix.t.resize(upto);
-    prefix.ee_position.resize(upto);
-    prefix.goal.resize(upto);
-    prefix.object_position.resize(upto * kObjects.size());
+    const Trial prefix = firstRows(t, upto);
     const auto a = finalProbabilities(*fusion, prefix);
     const auto b = finalProbabilities(*bayes, prefix);
     for (std::size_t k = 0; k < a.size(); ++k) EXPECT_NEAR(a[k], b[k], 1e-9) << "row " << upto << " object " << k;
@@ -144,11 +150,7 @@ TEST(Fusion, TheRationalitiesScoresAreTheMeanOfTheirFilters) {
   }
   auto fusion = makeFusion(mixed);
   for (std::size_t upto : {5u, 40u, 90u, 150u}) {
-    Trial prefix = t;
-    prefix.t.resize(upto);
-    prefix.ee_position.resize(upto);
-    prefix.goal.resize(upto);
-    prefix.object_position.resize(upto * kObjects.size());
+    const Trial prefix = firstRows(t, upto);
     const auto p = finalProbabilities(*fusion, prefix);
     std::vector<std::vector<double>> q;
     for (auto& a : alone) q.push_back(finalProbabilities(*a, prefix));
@@ -679,13 +681,7 @@ TEST(Fusion, OnlyTheWristsTurnsAreTurnEvidence) {
     double sum = 0;
     int rows = 0;
     for (std::size_t upto = 10; upto <= 150; upto += 10, ++rows) {
-      Trial prefix = turning;
-      prefix.t.resize(upto);
-      prefix.ee_position.resize(upto);
-      prefix.ee_orientation.resize(upto);
-      prefix.goal.resize(upto);
-      prefix.object_position.resize(upto * kObjects.size());
-      sum += finalProbabilities(p, prefix)[1];
+      sum += finalProbabilities(p, firstRows(turning, upto))[1];
     }
     return sum / rows;
   };
