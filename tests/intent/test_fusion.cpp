@@ -831,7 +831,7 @@ TEST(Fusion, AHandThatComesOverItsGoalThenDescendsKeepsIt) {
   segment.approach_m = 0.2;
   segment.above_prior = centre.above_prior = 0.0;
   segment.stop_hold = centre.stop_hold = 0.0;            // the stopping point held where the hand rests mends it too
-  segment.beta_hypotheses = centre.beta_hypotheses = 1;  // and a low beta's filter, beside the others, halves the loss
+  segment.beta_hypotheses = centre.beta_hypotheses = 1;  // one rationality (their mean: 0.51 to the centres)
   auto with = makeFusion(segment), without = makeFusion(centre), inferred = makeFusion();
   const Trial over = path(start, above, 1.2, 1.0, 2);
   const auto p = finalProbabilities(*with, over), q = finalProbabilities(*without, over);
