@@ -546,8 +546,15 @@ TEST(Ros2Node, TheEePoseFromTfDrivesThePredictionAndTheMarkers) {
   const auto resolved = text.find("EE from tf: tool0 in world (3 frames known)");
   ASSERT_NE(resolved, std::string::npos) << text;
   // Before the first transform arrives the node may say the EE is stale (it comes up before the
-  // peer's writers match); once tf has resolved the EE, the stream must keep it fresh.
-  EXPECT_EQ(text.find("stale EE pose", resolved), std::string::npos) << "the tf stream kept the EE fresh:\n" << text;
+  // peer's writers match), and the transform that resolves it may already be older than
+  // ee_timeout (50 ms) when it is read (discovery on a loaded machine: seen once in a fresh
+  // clone's test run, 23 ms after resolving); from 0.1 s after that the stream must keep it fresh.
+  const auto stamp = [&](std::size_t pos) {  // a log line's "[LEVEL] [seconds]" stamp
+    const std::size_t line = text.rfind('\n', pos) + 1, open = text.find("] [", line);
+    return open < pos ? std::stod(text.substr(open + 3, text.find(']', open + 3) - open - 3)) : -1.0;
+  };
+  for (std::size_t at = text.find("stale EE pose", resolved); at != std::string::npos; at = text.find("stale EE pose", at + 1))
+    EXPECT_LT(stamp(at), stamp(resolved) + 0.1) << "the tf stream kept the EE fresh:\n" << text;
   // ~/markers at 10 Hz: per object a cube (greener the likelier) and its probability, and the
   // force arrow from the EE toward the goal.
   EXPECT_GE(marker_arrays, 10) << "about 25 in 2.5 s";
