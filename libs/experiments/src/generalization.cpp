@@ -181,8 +181,12 @@ std::vector<intent::FusionConfig> fusionGrid() {
 }
 
 std::string describe(const intent::FusionConfig& c) {
-  return fmt::format("beta {:g}/m, hazard {:g}/m, w_heading {:g}, w_axis {:g}, w_near {:g}", c.beta, c.hazard_per_m, c.w_heading,
-                     c.w_axis, c.w_near);
+  const std::string beta =
+      c.beta_hypotheses > 1
+          ? fmt::format("beta {:g}/m (the central of {} rationalities, spread {:g})", c.beta, c.beta_hypotheses, c.beta_spread)
+          : fmt::format("beta {:g}/m", c.beta);
+  return fmt::format("{}, hazard {:g}/m, w_heading {:g}, w_axis {:g}, w_near {:g}", beta, c.hazard_per_m, c.w_heading, c.w_axis,
+                     c.w_near);
 }
 
 // The selection objective of each grid point on each family's training trials, scored once:
