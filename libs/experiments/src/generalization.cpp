@@ -565,7 +565,7 @@ int runGeneralization(const ExperimentOptions& o) {
       "`lstm`, `lstm+filter`, which have seen it, but for joystick), and against `angle` on the same trials (`{}`: fusion on the "
       "trials "
       "with orientation). Bold: a method that beats fusion so; fusion where none does. Selected on all families (the "
-      "shipped defaults should match): {}.\n\n![TPR per held-out suite](generalization.svg)\n\n",
+      "shipped defaults follow it but for `w_near`, kept at 2 by the robustness suites: README): {}.\n\n![TPR per held-out suite](generalization.svg)\n\n",
       table, fusion_first, suite_order.size(), kFusionOriented, describe(on_all));
   md.insert(md.find("## held out"), head);
 
