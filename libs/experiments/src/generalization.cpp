@@ -181,10 +181,9 @@ std::vector<intent::FusionConfig> fusionGrid() {
 }
 
 std::string describe(const intent::FusionConfig& c) {
-  const std::string beta =
-      c.beta_hypotheses > 1
-          ? fmt::format("beta {:g}/m (the central of {} rationalities, spread {:g})", c.beta, c.beta_hypotheses, c.beta_spread)
-          : fmt::format("beta {:g}/m", c.beta);
+  const std::string beta = c.beta_hypotheses > 1 ? fmt::format("beta {:g}/m (the central of {} rationalities, spread {:g})",
+                                                               c.beta, c.beta_hypotheses, c.beta_spread)
+                                                 : fmt::format("beta {:g}/m", c.beta);
   return fmt::format("{}, hazard {:g}/m, w_heading {:g}, w_axis {:g}, w_near {:g}", beta, c.hazard_per_m, c.w_heading, c.w_axis,
                      c.w_near);
 }
@@ -565,7 +564,8 @@ int runGeneralization(const ExperimentOptions& o) {
       "`lstm`, `lstm+filter`, which have seen it, but for joystick), and against `angle` on the same trials (`{}`: fusion on the "
       "trials "
       "with orientation). Bold: a method that beats fusion so; fusion where none does. Selected on all families (the "
-      "shipped defaults follow it but for `w_near`, kept at 2 by the robustness suites: README): {}.\n\n![TPR per held-out suite](generalization.svg)\n\n",
+      "shipped defaults follow it but for `w_near`, kept at 2 by the robustness suites: README): {}.\n\n![TPR per held-out "
+      "suite](generalization.svg)\n\n",
       table, fusion_first, suite_order.size(), kFusionOriented, describe(on_all));
   md.insert(md.find("## held out"), head);
 
