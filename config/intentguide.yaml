@@ -20,6 +20,8 @@ intent:
     hazard_tau_s: 0.3                    # hazard_per_m counts the path of this slower low-pass (0: position_tau_s's)
     w_heading: 1                         # heading of the last step
     heading_fade_s: 0.5                  # the heading cue fades after the hand stops
+    w_curve: 5                           # the way the path bends (a curving reach turns toward its goal)
+    curve_gain: 0.8                      # per-step gain of the bend's low-pass
     object_tau_s: 0.2                    # causal low-pass of the object positions
     axis_tau_s: 0.1                      # causal low-pass of the EE axis
     score_tau_s: 0                       # causal low-pass of the reported scores

@@ -115,7 +115,7 @@ TEST(Fusion, ReducesToMaxEntInferenceWithTheCuesOff) {
   c.object_tau = 0.0;
   c.step = 1e-12;
   c.hazard_per_m = c.hazard_per_s = 0.0;
-  c.w_heading = c.w_axis = c.w_near = c.w_stop = 0.0;
+  c.w_heading = c.w_curve = c.w_axis = c.w_near = c.w_stop = 0.0;
   c.approach_m = 0.0;   // distances to the centres, as bayes measures them
   c.above_prior = 0.0;  // and no hypothesis of a hand coming from above
   c.kappa_axis = 0.0;
@@ -894,6 +894,48 @@ TEST(Fusion, TheObjectsPlaneTellsUpInACamerasAxes) {
   EXPECT_LT(camera_plus_z[2], in_table[2] - 0.2);
   // In the table's axes nothing changes: +z is what the plane says.
   EXPECT_NEAR(finalProbabilities(*fixed, table)[2], in_table[2], 1e-12);
+}
+
+// A curving reach (a quadratic Bézier, minimum-jerk in time) that first heads between its goal
+// and a nearer object, then bends to the goal: the bend of the path (w_curve) reads the goal
+// while the accumulated progress and proximity still favour the object passed; a straight
+// reach does not bend, and its probabilities are those without the cue to the digit.
+TEST(Fusion, TheBendOfACurvingReachTellsItsGoalBeforeTheObjectItPasses) {
+  const std::vector<Eigen::Vector3d> objects{{0.6, 0.2, 0.05}, {0.45, -0.05, 0.05}, {0.6, -0.3, 0.05}};
+  const Eigen::Vector3d start(0.2, 0.0, 0.3), control(0.5, -0.12, 0.12), end = objects[0] + Eigen::Vector3d(0, 0, 0.02);
+  Trial t;
+  t.num_objects = 3;
+  const double rate = 100.0, seconds = 2.0;
+  for (int i = 0; i <= static_cast<int>(seconds * rate); ++i) {
+    const double s = i / (seconds * rate), u = s * s * s * (10 - 15 * s + 6 * s * s);
+    t.t.push_back(i / rate);
+    t.ee_position.push_back((1 - u) * (1 - u) * start + 2 * u * (1 - u) * control + u * u * end);
+    t.goal.push_back(0);
+    for (const auto& o : objects) t.object_position.push_back(o);
+  }
+  FusionConfig with;
+  ASSERT_GT(with.w_curve, 0.0);  // the default
+  FusionConfig without = with;
+  without.w_curve = 0.0;
+  auto a = makeFusion(with), b = makeFusion(without);
+  double gained = 0;
+  int rows = 0;
+  std::size_t leads_with = 0, leads_without = 0;  // the first row (of every tenth) where the goal leads
+  for (std::size_t upto = 40; upto <= 140; upto += 10, ++rows) {
+    const Trial prefix = firstRows(t, upto);
+    const auto p = finalProbabilities(*a, prefix), q = finalProbabilities(*b, prefix);
+    std::printf("row %zu: P(goal) %.3f -> %.3f, P(passed) %.3f -> %.3f\n", upto, q[0], p[0], q[1], p[1]);
+    gained += p[0] - q[0];
+    if (leads_with == 0 && p[0] > p[1]) leads_with = upto;
+    if (leads_without == 0 && q[0] > q[1]) leads_without = upto;
+  }
+  EXPECT_GT(gained / rows, 0.1);
+  EXPECT_EQ(leads_with, 90u);  // 0.2 s earlier, at the middle of the bend
+  EXPECT_EQ(leads_without, 110u);
+  EXPECT_GT(finalProbabilities(*a, t)[0], 0.9);
+  const Trial straight = straightReach(objects, 2, 100.0, 1.5);
+  const auto p = finalProbabilities(*a, straight), q = finalProbabilities(*b, straight);
+  for (std::size_t k = 0; k < p.size(); ++k) EXPECT_DOUBLE_EQ(p[k], q[k]) << k;
 }
 
 // A clean sensor's reach: with min_step the steps shrink to a millimetre once they run the same

@@ -167,6 +167,8 @@ class Fusion final : public Predictor {
     origin_.setZero();
     speed_ = decel_ = stop_weight_ = 0.0;
     stopping_ = moving_ = false;
+    bend_.setZero();
+    bend_coherence_ = 0.0;
   }
   bool update(const Sample& in, double* p) noexcept override {
     if (!acceptSample(in, n_, p)) return false;
@@ -221,14 +223,16 @@ class Fusion final : public Predictor {
         axisEvidence(axis, s, c_.kappa_axis * len);  // per metre travelled
       else
         normalise();
+      bendStep(moved / len);
       heading_ = moved / len;
       anchor_ = filtered_;
       slow_anchor_ = slow_;
       since_step_ = 0.0;
     }
-    const double heading_w = heading_.squaredNorm() > 0 ? step_weight_ * c_.w_heading *
-                                                              std::max(0.0, 1.0 - since_step_ / std::max(c_.heading_fade, 1e-6))
-                                                        : 0.0;
+    const double step_w =
+        heading_.squaredNorm() > 0 ? step_weight_ * std::max(0.0, 1.0 - since_step_ / std::max(c_.heading_fade, 1e-6)) : 0.0;
+    const double heading_w = step_w * c_.w_heading;
+    const double bend_w = bend_.squaredNorm() > 1e-18 ? step_w * c_.w_curve * bendCoherence() : 0.0;
     // p[k] holds P(goal k) first; the score is built on it.
     double informative = 0, total = 0;
     std::array<double, 2> mass{0.0, 0.0};  // P(approach a), unnormalised
@@ -255,6 +259,7 @@ class Fusion final : public Predictor {
         const Eigen::Vector3d to = toGoal(s.objects[k], filtered_, a);
         double cue = -c_.w_near * std::log(to.norm() + c_.near_m);
         if (heading_w > 0) cue += heading_w * cosTo(heading_, to);
+        if (bend_w > 0) cue += bend_w * cosTo(bend_.normalized(), to);
         if (stop_weight_ > 0) cue -= stop_weight_ * std::log(toGoal(s.objects[k], stop_, a).norm() + c_.near_m);
         cues += pa * cue;
       }
@@ -341,6 +346,17 @@ class Fusion final : public Predictor {
     if (last.squaredNorm() > 0) c += std::clamp(c_.coherence_gain, 0.0, 1.0) * (last.dot(now) - c);
     const double fl = std::clamp(c_.coherence_floor, 0.0, 1.0);
     return fl + (1.0 - fl) * std::clamp(c, 0.0, 1.0);
+  }
+  // The path's bend from the last heading to `now` (unit), low-passed, and its coherence.
+  void bendStep(const Eigen::Vector3d& now) noexcept {
+    if (heading_.squaredNorm() == 0) return;
+    const Eigen::Vector3d d = now - heading_;
+    if (d.squaredNorm() > 1e-18 && bend_.squaredNorm() > 1e-18)
+      bend_coherence_ += std::clamp(c_.coherence_gain, 0.0, 1.0) * (d.normalized().dot(bend_.normalized()) - bend_coherence_);
+    bend_ += std::clamp(c_.curve_gain, 0.0, 1.0) * (d - bend_);
+  }
+  [[nodiscard]] double bendCoherence() const noexcept {
+    return c_.coherence_gain > 0 ? std::sqrt(std::clamp(bend_coherence_, 0.0, 1.0)) : 1.0;
   }
   // The wrist's turns: once the low-passed axis has turned rotation_step from the last turn's
   // end, an informative wrist's turn direction is a von Mises density about the way to the goal
@@ -452,6 +468,8 @@ class Fusion final : public Predictor {
   double stop_weight_{0.0};                            ///< low-passed weight of the stopping-point cue
   bool moving_{false};                                 ///< velocity_ has a previous value
   bool stopping_{false};                               ///< the hand decelerates (stopPoint)
+  Eigen::Vector3d bend_{Eigen::Vector3d::Zero()};      ///< low-passed change of heading per step
+  double bend_coherence_{0.0};                         ///< low-passed cos between consecutive bends
 };
 
 // Fusion over where on the tool the hand aims and over how rational the operator is: one filter

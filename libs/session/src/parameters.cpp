@@ -124,6 +124,10 @@ std::vector<Parameter> makeTable() {
       number("intent.fusion.w_heading", "", 0.0, 100.0, "heading of the last step", fusion(&intent::FusionConfig::w_heading)));
   t.push_back(number("intent.fusion.heading_fade_s", "s", 1e-3, 60.0, "the heading cue fades after the hand stops",
                      fusion(&intent::FusionConfig::heading_fade)));
+  t.push_back(number("intent.fusion.w_curve", "", 0.0, 100.0, "the way the path bends (a curving reach turns toward its goal)",
+                     fusion(&intent::FusionConfig::w_curve)));
+  t.push_back(number("intent.fusion.curve_gain", "", 0.0, 1.0, "per-step gain of the bend's low-pass",
+                     fusion(&intent::FusionConfig::curve_gain)));
   t.push_back(number("intent.fusion.object_tau_s", "s", 0.0, 5.0, "causal low-pass of the object positions",
                      fusion(&intent::FusionConfig::object_tau)));
   t.push_back(number("intent.fusion.axis_tau_s", "s", 0.0, 5.0, "causal low-pass of the EE axis",

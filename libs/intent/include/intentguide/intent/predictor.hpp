@@ -100,7 +100,8 @@ struct HeadingConfig {
 ///    the objects, so a level stroke to a point over the goal (a joystick's x-y mode, then z)
 ///    is progress toward it; a reach straight at an object makes this hypothesis fade;
 ///  - the reported score adds cues that are not accumulated: the heading of the last step
-///    (w_heading·cos θ_k, fading over `heading_fade` s once the hand stops), the EE axis as the
+///    (w_heading·cos θ_k, fading over `heading_fade` s once the hand stops), the way the path
+///    bends (`w_curve`: a curving reach turns toward its goal), the EE axis as the
 ///    angle rule reads it (off by default), weighted by the posterior that the wrist is informative
 ///    (w_axis·P(informative)³·cos θ_k: a wrist that merely follows the motion is not trusted), proximity (−w_near·ln(d_k +
 ///    near_m)), and proximity to where the decelerating hand would stop (`w_stop`); these cues
@@ -147,9 +148,22 @@ struct FusionConfig {
   double hazard_tau{0.3};
   double w_heading{1.0};     ///< weight of cos(last step's heading → k)
   double heading_fade{0.5};  ///< s, the heading cue fades linearly to 0 this long after the last step
-  double object_tau{0.2};    ///< s, causal low-pass of each object's position (perception noise, flicker)
-  double axis_tau{0.1};      ///< s, causal low-pass of the EE axis (orientation noise)
-  double score_tau{0.0};     ///< s, causal low-pass of the reported log-scores (steadier, later)
+  /// Weight of the path's bend: t ← t + curve_gain·(h − h_prev − t) over consecutive steps'
+  /// headings h (unit), and the score gains w_curve·w·fade·√clamp(c_t, 0, 1)·cos(t → k), w and
+  /// fade the heading cue's, c_t the bend's coherence (low-passed, gain coherence_gain, cos
+  /// between consecutive bends; 1 with coherence_gain 0). A curving reach bends toward its goal
+  /// while it still heads between it and a nearer object it passes; the accumulated progress and
+  /// proximity then favour that object until the hand decelerates. Its coherence keeps the bends
+  /// of sensor noise and of hovering between two candidates (which flip side) from counting.
+  /// Over seeds 1–4 of the leave-one-family-out harness (60 trials per suite): mean TPR 78.71 →
+  /// 78.90 %, our UR5 simulator's static4 66.9 → 68.8 (its gap to the HMM −3.0 → −1.1), steady
+  /// switches within ±0.16 (hesitant/mixed 2.06 → 2.22); every robustness condition +0.06 to
+  /// +0.26 (docs/results/log.md, session 32). 0: off.
+  double w_curve{5.0};
+  double curve_gain{0.8};  ///< per-step gain of the bend's low-pass (1: the last bend alone)
+  double object_tau{0.2};  ///< s, causal low-pass of each object's position (perception noise, flicker)
+  double axis_tau{0.1};    ///< s, causal low-pass of the EE axis (orientation noise)
+  double score_tau{0.0};   ///< s, causal low-pass of the reported log-scores (steadier, later)
   /// m of path: the cues of the reported score that are not accumulated (proximity, heading,
   /// stopping point, EE axis) are low-passed over the hand's path instead of time: each sample
   /// moves them toward their present value by u/(cue_path + u), u = the path the hazard_tau
