@@ -155,10 +155,10 @@ struct FusionConfig {
   /// while it still heads between it and a nearer object it passes; the accumulated progress and
   /// proximity then favour that object until the hand decelerates. Its coherence keeps the bends
   /// of sensor noise and of hovering between two candidates (which flip side) from counting.
-  /// Over seeds 1–4 of the leave-one-family-out harness (60 trials per suite): mean TPR 78.71 →
-  /// 78.90 %, our UR5 simulator's static4 66.9 → 68.8 (its gap to the HMM −3.0 → −1.1), steady
-  /// switches within ±0.16 (hesitant/mixed 2.06 → 2.22); every robustness condition +0.06 to
-  /// +0.26 (docs/results/log.md, session 32). 0: off.
+  /// Over seeds 1–8 of the leave-one-family-out harness (60 trials per suite): mean TPR 78.43 →
+  /// 78.61 %, our UR5 simulator's static4 66.1 → 67.3 (its gap to the HMM −2.6 → −1.3), steady
+  /// switches +0.08 at most; every robustness condition +0.06 to +0.26 (docs/results/log.md,
+  /// session 32). 0: off (the scores without it, exactly).
   double w_curve{5.0};
   double curve_gain{0.8};  ///< per-step gain of the bend's low-pass (1: the last bend alone)
   double object_tau{0.2};  ///< s, causal low-pass of each object's position (perception noise, flicker)
