@@ -29,7 +29,7 @@ void moveToToolPoint(Trial& trial, double tcp_offset, const Eigen::Vector3d& con
 void addEvaluate(CLI::App& app, Registry& registry) {
   struct Options {
     std::vector<std::string> trials;
-    std::string method{"all"};
+    std::vector<std::string> methods{"all"};
     std::string model;
     std::string session_config;
     std::string per_trial;
@@ -41,7 +41,10 @@ void addEvaluate(CLI::App& app, Registry& registry) {
   auto* cmd = app.add_subcommand(
       "evaluate", "Score intent methods causally on trial files (TPR, earliness, switches, TPR over normalised time)");
   cmd->add_option("--trials", opt->trials, "Trial files or directories")->required();
-  cmd->add_option("--method", opt->method, "Method")->check(CLI::IsMember(withAll(intent::methodNames())))->capture_default_str();
+  cmd->add_option("--method", opt->methods, "Methods to score, space- or comma-separated (as plot's), or all")
+      ->delimiter(',')
+      ->check(CLI::IsMember(withAll(intent::methodNames())))
+      ->capture_default_str();
   cmd->add_option("--model", opt->model, "Intent model file (lstm)");
   cmd->add_option("--window", opt->config.window, "Window (samples): rows are scored from the first full window")
       ->check(CLI::Range(1, 1000))
@@ -75,7 +78,10 @@ void addEvaluate(CLI::App& app, Registry& registry) {
     }
     std::vector<Trial> trials = experiments::loadTrialInputs(opt->trials, "--trials");
     for (auto& t : trials) moveToToolPoint(t, opt->tcp_offset, tcp, opt->session_config);
-    const bool all = opt->method == "all";
+    const auto chosen = [&](const std::string& name) {
+      return std::find(opt->methods.begin(), opt->methods.end(), name) != opt->methods.end();
+    };
+    const bool all = chosen("all");
     int max_objects = 1;
     for (const auto& t : trials) max_objects = std::max(max_objects, t.num_objects);
     // The LSTM methods: --model for every trial, else the shipped model for each trial's input
@@ -87,7 +93,7 @@ void addEvaluate(CLI::App& app, Registry& registry) {
     mo.fusion_lstm = intent_settings.fusion_lstm;
     bool any_oriented = false, any_position_only = false;
     for (const auto& t : trials) (t.has_orientation ? any_oriented : any_position_only) = true;
-    if (all || intent::methodNeedsModel(opt->method)) {
+    if (all || std::any_of(opt->methods.begin(), opt->methods.end(), intent::methodNeedsModel)) {
       if (!opt->model.empty()) {
         models.push_back(intent::loadModel(opt->model));
         if (models[0].feature_mode == features::FeatureMode::EeAxis && any_position_only)
@@ -110,7 +116,7 @@ void addEvaluate(CLI::App& app, Registry& registry) {
     };
     std::vector<Method> methods;
     for (const auto& name : intent::methodNames()) {
-      if (!all && opt->method != name) continue;
+      if (!all && !chosen(name)) continue;
       Method m{nullptr, nullptr};
       mo.model = models.empty() ? nullptr : &models[0];
       m.oriented = intent::makeMethod(name, mo);

@@ -348,6 +348,32 @@ TEST_F(Cli, SimulateFixesTheSensorConditionsOfAFamilyWhenAsked) {
   EXPECT_NE(run("simulate --family teleop --trials 1 --position-noise 0.003 --out " + trials + "2").code, 0);
 }
 
+// --method takes several methods, space- or comma-separated as plot's does: exactly those are
+// scored, each as it scores alone; a name that is no method is refused.
+TEST_F(Cli, EvaluateScoresTheMethodsItIsGiven) {
+  const std::string trials = (dir_ / "fam").string();
+  ASSERT_EQ(run("simulate --family minjerk --trials 3 --seed 5 --out " + trials).code, 0);
+  const auto methods = [&](const std::string& args) {
+    const CliRun r = run("evaluate --json " + args + " --trials " + trials);
+    EXPECT_EQ(r.code, 0) << r.output;
+    std::vector<std::pair<std::string, double>> m;
+    const auto j = nlohmann::json::parse(r.output);
+    for (const auto& res : j["results"]) m.emplace_back(res["method"].get<std::string>(), res["tpr_pooled"].get<double>());
+    return m;
+  };
+  const auto spaced = methods("--method fusion hmm"), commas = methods("--method hmm,fusion");
+  ASSERT_EQ(spaced.size(), 2u);
+  EXPECT_EQ(spaced, commas);  // the report's order, whatever the option's
+  EXPECT_EQ(spaced[0].first, "fusion");
+  EXPECT_EQ(spaced[1].first, "hmm");
+  const auto alone = methods("--method hmm");
+  ASSERT_EQ(alone.size(), 1u);
+  EXPECT_DOUBLE_EQ(alone[0].second, spaced[1].second);
+  const CliRun bad = run("evaluate --method fusion,oracle --trials " + trials);
+  EXPECT_NE(bad.code, 0);
+  EXPECT_THAT(bad.output, HasSubstr("oracle"));
+}
+
 // --per-trial: one row per method and trial, whose means are the pooled report's; an existing
 // file is kept unless --force.
 TEST_F(Cli, EvaluatePerTrialRowsAddUpToTheReport) {
