@@ -233,6 +233,7 @@ class Fusion final : public Predictor {
         heading_.squaredNorm() > 0 ? step_weight_ * std::max(0.0, 1.0 - since_step_ / std::max(c_.heading_fade, 1e-6)) : 0.0;
     const double heading_w = step_w * c_.w_heading;
     const double bend_w = bend_.squaredNorm() > 1e-18 ? step_w * c_.w_curve * bendCoherence() : 0.0;
+    const Eigen::Vector3d bend_dir = bend_w > 0 ? Eigen::Vector3d(bend_.normalized()) : Eigen::Vector3d::Zero();
     // p[k] holds P(goal k) first; the score is built on it.
     double informative = 0, total = 0;
     std::array<double, 2> mass{0.0, 0.0};  // P(approach a), unnormalised
@@ -259,7 +260,7 @@ class Fusion final : public Predictor {
         const Eigen::Vector3d to = toGoal(s.objects[k], filtered_, a);
         double cue = -c_.w_near * std::log(to.norm() + c_.near_m);
         if (heading_w > 0) cue += heading_w * cosTo(heading_, to);
-        if (bend_w > 0) cue += bend_w * cosTo(bend_.normalized(), to);
+        if (bend_w > 0) cue += bend_w * cosTo(bend_dir, to);
         if (stop_weight_ > 0) cue -= stop_weight_ * std::log(toGoal(s.objects[k], stop_, a).norm() + c_.near_m);
         cues += pa * cue;
       }
