@@ -938,6 +938,50 @@ TEST(Fusion, TheBendOfACurvingReachTellsItsGoalBeforeTheObjectItPasses) {
   for (std::size_t k = 0; k < p.size(); ++k) EXPECT_DOUBLE_EQ(p[k], q[k]) << k;
 }
 
+// A reach's onset (FusionConfig::onset): before the first 5 mm step is complete (the trigger's
+// 0.2 s low-pass, then 5 mm of path) the step under way counts already, so a clean reach names
+// its goal sooner; past the onset the scores are those without it. A hand standing in 2 mm of
+// noise gets none of it (the noise gate): the scores are the same to the digit, and without the
+// gate they are not.
+TEST(Fusion, AReachsOnsetCountsBeforeItsFirstStepIsComplete) {
+  FusionConfig with;
+  ASSERT_GT(with.onset, 0.0);  // the default
+  FusionConfig without = with;
+  without.onset = 0.0;
+  auto a = makeFusion(with), b = makeFusion(without);
+  const Trial reach = straightReach(kObjects, 1, 100.0, 2.0);
+  double gained = 0;
+  for (std::size_t rows = 10; rows <= 60; rows += 5) {
+    const Trial prefix = firstRows(reach, rows);
+    const auto p = finalProbabilities(*a, prefix), q = finalProbabilities(*b, prefix);
+    std::printf("%.2f s, %.1f mm: P(goal) %.3f without the onset, %.3f with it\n", reach.t[rows - 1],
+                1e3 * (reach.ee_position[rows - 1] - reach.ee_position[0]).norm(), q[1], p[1]);
+    gained = std::max(gained, p[1] - q[1]);
+  }
+  EXPECT_GT(gained, 0.04);  // measured 0.053 at 0.29 s (11 mm), before the first step (0.34 s)
+  const auto p = finalProbabilities(*a, reach), q = finalProbabilities(*b, reach);
+  EXPECT_NEAR(p[1], q[1], 1e-3);
+  Trial still;  // 3 s standing at the reach's start, 2 mm of noise at 100 Hz
+  still.num_objects = static_cast<int>(kObjects.size());
+  Rng rng(11);
+  for (int i = 0; i <= 300; ++i) {
+    still.t.push_back(i / 100.0);
+    still.ee_position.push_back(reach.ee_position[0] + 0.002 * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()));
+    still.goal.push_back(1);
+    for (const auto& o : kObjects) still.object_position.push_back(o);
+  }
+  const auto s = finalProbabilities(*a, still), u = finalProbabilities(*b, still);
+  for (std::size_t k = 0; k < s.size(); ++k) EXPECT_DOUBLE_EQ(s[k], u[k]) << k;
+  FusionConfig ungated = with;
+  ungated.onset_noise = 0.0;
+  auto c = makeFusion(ungated);
+  const auto v = finalProbabilities(*c, still);
+  double differ = 0;
+  for (std::size_t k = 0; k < v.size(); ++k) differ = std::max(differ, std::abs(v[k] - u[k]));
+  std::printf("standing in 2 mm of noise: the scores move by %.4f without the gate\n", differ);
+  EXPECT_GT(differ, 1e-3);
+}
+
 // A clean sensor's reach: with min_step the steps shrink to a millimetre once they run the same
 // way, so the goal leads from the reach's first centimetre; with the fixed 5 mm step (the
 // default, and the trigger's lag) less so. Standing in noise the steps stay long (coherence).
@@ -954,8 +998,9 @@ TEST(Fusion, CoherentStepsShrinkWithMinStepSoACleanReachIsReadEarlier) {
     part.object_position.resize((r + 1) * kObjects.size());
     return finalProbabilities(*f, part)[1];
   };
-  FusionConfig fixed;  // the cues read each sample, so that the steps alone differ
+  FusionConfig fixed;  // the cues read each sample, without the onset, so that the steps alone differ
   fixed.cue_path = 0.0;
+  fixed.onset = 0.0;
   FusionConfig shrinking = fixed;
   shrinking.min_step = 0.001;
   for (double d : {0.005, 0.01, 0.02})

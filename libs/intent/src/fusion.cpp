@@ -169,6 +169,9 @@ class Fusion final : public Predictor {
     stopping_ = moving_ = false;
     bend_.setZero();
     bend_coherence_ = 0.0;
+    start_.setZero();
+    raw_count_ = 0;
+    noise_sq_ = 0.0;
   }
   bool update(const Sample& in, double* p) noexcept override {
     if (!acceptSample(in, n_, p)) return false;
@@ -181,7 +184,7 @@ class Fusion final : public Predictor {
     Sample s = in;
     s.objects = objects_.data();
     if (!started_) {
-      filtered_ = anchor_ = slow_ = slow_anchor_ = path_ = path_anchor_ = origin_ = s.ee;
+      filtered_ = anchor_ = slow_ = slow_anchor_ = path_ = path_anchor_ = origin_ = start_ = s.ee;
       up_ = c_.infer_up ? upFromLayout(s.objects, n_, s.ee) : Eigen::Vector3d::UnitZ();
       started_ = true;
     } else {
@@ -194,6 +197,7 @@ class Fusion final : public Predictor {
       moved_ = (path_ - path_before).norm();
       if (!stopping_ && c_.stop_hold > 0) stop_weight_ *= std::exp(-moved_ / c_.stop_hold);
     }
+    if (c_.onset > 0) trackNoise(s.ee, dt);
     since_step_ += dt;
     leak(c_.hazard_per_s * dt);
     const Eigen::Vector3d moved = filtered_ - anchor_;
@@ -234,16 +238,20 @@ class Fusion final : public Predictor {
     const double heading_w = step_w * c_.w_heading;
     const double bend_w = bend_.squaredNorm() > 1e-18 ? step_w * c_.w_curve * bendCoherence() : 0.0;
     const Eigen::Vector3d bend_dir = bend_w > 0 ? Eigen::Vector3d(bend_.normalized()) : Eigen::Vector3d::Zero();
+    const double onset_w = onsetWeight(len);
     // p[k] holds P(goal k) first; the score is built on it.
     double informative = 0, total = 0;
     std::array<double, 2> mass{0.0, 0.0};  // P(approach a), unnormalised
     for (int k = 0; k < n_; ++k) {
       p[k] = 0;
       for (int a = 0; a < approaches_; ++a) {
+        const double g = onset_w > 0
+                             ? onset_w * (toGoal(s.objects[k], anchor_, a).norm() - toGoal(s.objects[k], filtered_, a).norm())
+                             : 0.0;  // the step under way (onset)
         double b1 = 0;
-        for (int m = kRelative; m < wrists_; ++m) b1 += std::exp(at(a, m, k));
+        for (int m = kRelative; m < wrists_; ++m) b1 += std::exp(at(a, m, k) + g);
         informative += b1;
-        const double pk = std::exp(at(a, kUninformative, k)) + b1;
+        const double pk = std::exp(at(a, kUninformative, k) + g) + b1;
         mass[static_cast<std::size_t>(a)] += pk;
         p[k] += pk;
       }
@@ -333,6 +341,25 @@ class Fusion final : public Predictor {
     stopping_ = stopping;
     if (stopping || c_.stop_hold <= 0)  // else held: it fades with the path (update)
       stop_weight_ = lowPass(stop_weight_, stopping ? c_.w_stop * coherent : 0.0, c_.stop_tau, dt);
+  }
+  // The position noise: the low-passed squared length of the samples' second differences
+  // (6σ² per axis for white noise; motion adds a·dt², which errs toward more noise).
+  void trackNoise(const Eigen::Vector3d& x, double dt) noexcept {
+    if (raw_count_ >= 2) {
+      const double e2 = (x - 2.0 * raw_[0] + raw_[1]).squaredNorm();
+      noise_sq_ = raw_count_ == 2 ? e2 : noise_sq_ + dt / (kNoiseTau + dt) * (e2 - noise_sq_);
+    }
+    raw_[1] = raw_[0];
+    raw_[0] = x;
+    raw_count_ = std::min(raw_count_ + 1, 3);
+  }
+  // The onset's weight on the step under way (FusionConfig::onset): β·w, fading with the
+  // distance from the start, gated by the displacement `len` against the noise.
+  [[nodiscard]] double onsetWeight(double len) const noexcept {
+    if (c_.onset <= 0 || raw_count_ < 3) return 0.0;
+    const double noise = std::sqrt(noise_sq_ / 6.0);  // the RMS length of the noise vector
+    const double gate = std::clamp(len / (c_.onset_noise * noise + 1e-9) - 1.0, 0.0, 1.0);
+    return gate * std::exp(-(filtered_ - start_).norm() / c_.onset) * step_weight_ * c_.beta;
   }
   // The step: `step`, or with min_step > 0 from min_step (coherent motion) up to step (steps
   // that go back and forth: sensor noise).
@@ -471,6 +498,11 @@ class Fusion final : public Predictor {
   bool stopping_{false};                               ///< the hand decelerates (stopPoint)
   Eigen::Vector3d bend_{Eigen::Vector3d::Zero()};      ///< low-passed change of heading per step
   double bend_coherence_{0.0};                         ///< low-passed cos between consecutive bends
+  static constexpr double kNoiseTau = 1.0;             ///< s, low-pass of the noise estimate
+  Eigen::Vector3d start_{Eigen::Vector3d::Zero()};     ///< where the hand started (onset)
+  std::array<Eigen::Vector3d, 2> raw_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  ///< the last two samples
+  int raw_count_{0};      ///< samples in raw_ (up to 3: the noise estimate is set)
+  double noise_sq_{0.0};  ///< low-passed squared second difference (m²)
 };
 
 // Fusion over where on the tool the hand aims and over how rational the operator is: one filter

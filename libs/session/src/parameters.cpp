@@ -128,6 +128,12 @@ std::vector<Parameter> makeTable() {
                      fusion(&intent::FusionConfig::w_curve)));
   t.push_back(number("intent.fusion.curve_gain", "", 0.0, 1.0, "per-step gain of the bend's low-pass",
                      fusion(&intent::FusionConfig::curve_gain)));
+  t.push_back(number("intent.fusion.onset_m", "m", 0.0, 10.0,
+                     "the step under way counts at once over this much of the reach's onset (0: off)",
+                     fusion(&intent::FusionConfig::onset)));
+  t.push_back(number("intent.fusion.onset_noise", "", 0.0, 1000.0,
+                     "once the hand has moved this many times the position noise (estimated online)",
+                     fusion(&intent::FusionConfig::onset_noise)));
   t.push_back(number("intent.fusion.object_tau_s", "s", 0.0, 5.0, "causal low-pass of the object positions",
                      fusion(&intent::FusionConfig::object_tau)));
   t.push_back(number("intent.fusion.axis_tau_s", "s", 0.0, 5.0, "causal low-pass of the EE axis",

@@ -161,9 +161,24 @@ struct FusionConfig {
   /// session 32). 0: off (the scores without it, exactly).
   double w_curve{5.0};
   double curve_gain{0.8};  ///< per-step gain of the bend's low-pass (1: the last bend alone)
-  double object_tau{0.2};  ///< s, causal low-pass of each object's position (perception noise, flicker)
-  double axis_tau{0.1};    ///< s, causal low-pass of the EE axis (orientation noise)
-  double score_tau{0.0};   ///< s, causal low-pass of the reported log-scores (steadier, later)
+  /// m: at a reach's onset the progress of the step under way counts in the reported score at
+  /// once, before its `step` is complete: each object gains w·β·(|a − o| − |x − o|), a the last
+  /// step's end, x the low-passed EE position, w the last step's weight, times
+  /// exp(−|x − start| / onset) and a gate that opens from onset_noise to 2·onset_noise times
+  /// the position noise (the RMS length of the noise vector, estimated online from the samples'
+  /// second differences, low-passed over 1 s). The first step waits for the trigger's low-pass
+  /// to move 5 mm (a third of a second and 17 mm into a clean 2 s reach), while an HMM's
+  /// per-sample evidence reads the reach at once. A hand that stands in millimetres of noise (a
+  /// teleoperator's pause before the reach) gets none of it: from the first, noisy sample its
+  /// step under way holds an offset that the highest β makes a nat or two among near-tied
+  /// objects. Over seeds 1–8 of the leave-one-family-out harness: mean TPR 78.61 → 78.80 %, our
+  /// UR5 simulator's static4 67.3 → 68.2 (its gap to the HMM −1.3 → −0.4), steady switches
+  /// +0.12 at most (docs/results/log.md, session 33). 0: off (the scores without it, exactly).
+  double onset{0.05};
+  double onset_noise{32.0};  ///< the gate of `onset` opens from this many times the position noise
+  double object_tau{0.2};    ///< s, causal low-pass of each object's position (perception noise, flicker)
+  double axis_tau{0.1};      ///< s, causal low-pass of the EE axis (orientation noise)
+  double score_tau{0.0};     ///< s, causal low-pass of the reported log-scores (steadier, later)
   /// m of path: the cues of the reported score that are not accumulated (proximity, heading,
   /// stopping point, EE axis) are low-passed over the hand's path instead of time: each sample
   /// moves them toward their present value by u/(cue_path + u), u = the path the hazard_tau
