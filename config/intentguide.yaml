@@ -23,7 +23,7 @@ intent:
     w_curve: 5                           # the way the path bends (a curving reach turns toward its goal)
     curve_gain: 0.8                      # per-step gain of the bend's low-pass
     onset_m: 0.05                        # the step under way counts at once over this much of the reach's onset (0: off)
-    onset_noise: 32                      # once the hand has moved this many times the position noise (estimated online)
+    onset_noise: 32                      # once the hand has moved this many times the position noise (estimated online; 0: no gate)
     object_tau_s: 0.2                    # causal low-pass of the object positions
     axis_tau_s: 0.1                      # causal low-pass of the EE axis
     score_tau_s: 0                       # causal low-pass of the reported scores

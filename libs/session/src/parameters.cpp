@@ -132,7 +132,7 @@ std::vector<Parameter> makeTable() {
                      "the step under way counts at once over this much of the reach's onset (0: off)",
                      fusion(&intent::FusionConfig::onset)));
   t.push_back(number("intent.fusion.onset_noise", "", 0.0, 1000.0,
-                     "once the hand has moved this many times the position noise (estimated online)",
+                     "once the hand has moved this many times the position noise (estimated online; 0: no gate)",
                      fusion(&intent::FusionConfig::onset_noise)));
   t.push_back(number("intent.fusion.object_tau_s", "s", 0.0, 5.0, "causal low-pass of the object positions",
                      fusion(&intent::FusionConfig::object_tau)));

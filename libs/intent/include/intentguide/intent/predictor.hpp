@@ -175,7 +175,7 @@ struct FusionConfig {
   /// UR5 simulator's static4 67.3 → 68.2 (its gap to the HMM −1.3 → −0.4), steady switches
   /// +0.12 at most (docs/results/log.md, session 33). 0: off (the scores without it, exactly).
   double onset{0.05};
-  double onset_noise{32.0};  ///< the gate of `onset` opens from this many times the position noise
+  double onset_noise{32.0};  ///< the gate of `onset` opens from this many times the position noise (0: no gate)
   double object_tau{0.2};    ///< s, causal low-pass of each object's position (perception noise, flicker)
   double axis_tau{0.1};      ///< s, causal low-pass of the EE axis (orientation noise)
   double score_tau{0.0};     ///< s, causal low-pass of the reported log-scores (steadier, later)
