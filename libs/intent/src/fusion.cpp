@@ -347,7 +347,7 @@ class Fusion final : public Predictor {
   void trackNoise(const Eigen::Vector3d& x, double dt) noexcept {
     if (raw_count_ >= 2) {
       const double e2 = (x - 2.0 * raw_[0] + raw_[1]).squaredNorm();
-      noise_sq_ = raw_count_ == 2 ? e2 : noise_sq_ + dt / (kNoiseTau + dt) * (e2 - noise_sq_);
+      noise_sq_ = raw_count_ == 2 ? e2 : lowPass(noise_sq_, e2, kNoiseTau, dt);
     }
     raw_[1] = raw_[0];
     raw_[0] = x;
