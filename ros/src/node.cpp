@@ -23,6 +23,7 @@
 #include <memory>
 #include <thread>
 
+#include "intentguide/core/geometry.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/intent/methods.hpp"
 #include "intentguide/session/parameters.hpp"
@@ -49,14 +50,6 @@ struct Params {
   int sim_seed{1};
 };
 
-ig::Pose fromMsg(const geometry_msgs::Pose& p) {
-  ig::Pose out;
-  out.position = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
-  out.orientation = Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z);
-  if (out.orientation.norm() < 1e-9) out.orientation = Eigen::Quaterniond(std::nan(""), 0, 0, 0);  // caught as invalid input
-  out.orientation.normalize();
-  return out;
-}
 geometry_msgs::Pose toMsg(const ig::Pose& p) {
   geometry_msgs::Pose m;
   m.position.x = p.position.x();
@@ -214,12 +207,12 @@ void runLive(ros::NodeHandle& pnh, Node& node) {
   std::vector<Eigen::Vector3d> objects;
   std::vector<ros::Subscriber> subs;
   subs.push_back(pnh.subscribe<geometry_msgs::PoseStamped>(
-      "handle/pose", 10, [&](const geometry_msgs::PoseStamped::ConstPtr& m) { session.setHandle(fromMsg(m->pose)); }));
+      "handle/pose", 10, [&](const geometry_msgs::PoseStamped::ConstPtr& m) { session.setHandle(ig::poseFromMsg(m->pose)); }));
   subs.push_back(
       pnh.subscribe<std_msgs::Bool>("handle/clutch", 10, [&](const std_msgs::Bool::ConstPtr& m) { session.setClutch(m->data); }));
   if (p.ee_source == "topic")
     subs.push_back(pnh.subscribe<geometry_msgs::PoseStamped>("ee/pose", 10, [&](const geometry_msgs::PoseStamped::ConstPtr& m) {
-      session.setEePose(rel(m->header.stamp), fromMsg(m->pose));
+      session.setEePose(rel(m->header.stamp), ig::poseFromMsg(m->pose));
     }));
   subs.push_back(pnh.subscribe<sensor_msgs::JointState>("joint_states", 10, [&](const sensor_msgs::JointState::ConstPtr& m) {
     ig::robot::Joints q;
@@ -275,7 +268,7 @@ void runLive(ros::NodeHandle& pnh, Node& node) {
         pose.position.y = tr.transform.translation.y;
         pose.position.z = tr.transform.translation.z;
         pose.orientation = tr.transform.rotation;
-        session.setEePose(rel(tr.header.stamp), fromMsg(pose));
+        session.setEePose(rel(tr.header.stamp), ig::poseFromMsg(pose));
       } catch (const tf2::TransformException&) {
       }
     }

@@ -16,6 +16,7 @@
 #include "dds.hpp"
 #include "geometry_msgs.h"
 #include "intentguide/core/error.hpp"
+#include "intentguide/core/geometry.hpp"
 #include "intentguide/core/tf_tree.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/intent/methods.hpp"
@@ -70,14 +71,6 @@ std::int64_t wallNs() {
 }
 double seconds(const builtin_interfaces_msg_dds__Time_& t) { return t.sec + 1e-9 * t.nanosec; }
 
-ig::Pose fromMsg(const geometry_msgs_msg_dds__Pose_& p) {
-  ig::Pose out;
-  out.position = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
-  out.orientation = Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z);
-  if (out.orientation.norm() < 1e-9) out.orientation = Eigen::Quaterniond(std::nan(""), 0, 0, 0);  // caught as invalid input
-  out.orientation.normalize();
-  return out;
-}
 geometry_msgs_msg_dds__Pose_ toMsg(const ig::Pose& p) {
   return {{p.position.x(), p.position.y(), p.position.z()},
           {p.orientation.x(), p.orientation.y(), p.orientation.z(), p.orientation.w()}};
@@ -301,10 +294,10 @@ void runLive(ig::dds::Participant& part, const ig::ros2node::NodeParams& p, std:
                           part.domain(), p.session.runtime.guidance_rate, p.session.robot_rate, p.ee_source));
   while (!timeUp(p, start)) {
     (void)period.wait();
-    handle.takeAll([&](const PoseStamped& m) { session.setHandle(fromMsg(m.pose)); });
+    handle.takeAll([&](const PoseStamped& m) { session.setHandle(ig::poseFromMsg(m.pose)); });
     clutch.takeAll([&](const Bool& m) { session.setClutch(m.data); });
     ee.takeAll([&](const PoseStamped& m) {
-      if (p.ee_source == "topic") session.setEePose(rel(m.header.stamp), fromMsg(m.pose));
+      if (p.ee_source == "topic") session.setEePose(rel(m.header.stamp), ig::poseFromMsg(m.pose));
     });
     if (tf) {
       takeTf(*tf, false);

@@ -31,6 +31,30 @@ TEST(Geometry, PoseCompositionAndInverse) {
   EXPECT_TRUE(a.zAxis().isApprox(a.orientation.toRotationMatrix().col(2)));
 }
 
+namespace {
+struct Xyz {
+  double x, y, z;
+};
+struct Xyzw {
+  double x, y, z, w;
+};
+struct PoseMsg {  // the field layout of geometry_msgs/Pose (ROS 1 and the DDS struct)
+  Xyz position;
+  Xyzw orientation;
+};
+}  // namespace
+
+TEST(Geometry, PoseFromMsgNormalisesAndRejectsAnUnsetQuaternion) {
+  const Pose p = poseFromMsg(PoseMsg{{0.1, -0.2, 0.3}, {0, 0, 2, 2}});  // 90° about z, not unit
+  EXPECT_TRUE(p.position.isApprox(Eigen::Vector3d(0.1, -0.2, 0.3)));
+  EXPECT_NEAR(p.orientation.norm(), 1.0, 1e-15);
+  EXPECT_TRUE(p.zAxis().isApprox(Eigen::Vector3d::UnitZ()));
+  EXPECT_TRUE((p.orientation * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY()));
+  const Pose unset = poseFromMsg(PoseMsg{{0.1, 0.2, 0.3}, {0, 0, 0, 0}});
+  EXPECT_TRUE(std::isnan(unset.orientation.w()));
+  EXPECT_FALSE(unset.orientation.coeffs().allFinite());
+}
+
 TEST(Scene, DistanceToBoxAndCylinder) {
   Object box{0, "b", Shape::Box, {0.1, 0.2, 0.3}, {1.0, 0.0, 0.15}};
   EXPECT_DOUBLE_EQ(distanceToObject(box, {1.0, 0.0, 0.15}), 0.0);
