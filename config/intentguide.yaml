@@ -59,6 +59,7 @@ intent:
     tcp_max_m: 0.2                       # the farthest of those points from the recorded one
     tcp_prior: 0.8                       # prior that the hand aims the recorded point
     tcp_turn_rad: 0.3                    # the wrist's coherent turn before those points' evidence counts fully (0: from the start)
+    tcp_turn_floor: 0.5                  # share of those points' evidence that counts before the wrist has turned (1: all of it from the start)
     beta_hypotheses: 3                   # filters of rationality beta x beta_spread^(h - (H-1)/2) whose scores are averaged (1: beta alone)
     beta_spread: 4                       # factor between neighbouring hypotheses' beta
   fusion_lstm:

@@ -1055,3 +1055,32 @@ TEST(Fusion, HypothesesOverTheToolPointRecoverAFlangeRecording) {
   const auto pa = finalProbabilities(*a, no_axis), pb = finalProbabilities(*b, no_axis);
   for (std::size_t k = 0; k < pa.size(); ++k) EXPECT_NEAR(pa[k], pb[k], 1e-12) << k;
 }
+
+// The joystick's tool never turns, so every point along it moves alike and the swing that tells
+// a flange from the fingertips never comes; where each point's reach ends still does (progress
+// toward an object). With half the points' evidence counting before any turn (the shipped
+// floor), a flange file is read better than with the recorded point alone, and the fingertips'
+// own file hardly changes.
+TEST(Fusion, AToolThatNeverTurnsStillLetsTheReachsEndTellTheToolPoint) {
+  sim::FamilyTrialOptions o = fixedSensorTrials(sim::Family::Joystick);
+  o.min_objects = o.max_objects = 4;
+  o.sensors.rate_hz = 50.0;
+  o.sensors.position_noise_m = 0.001;
+  const auto tips = sim::generateFamilySuite(o, 24, 19);
+  auto flange = tips;
+  for (auto& t : flange) offsetAlongToolAxis(t, -0.2, "test");
+  const FusionConfig floor;  // shipped
+  ASSERT_DOUBLE_EQ(floor.tcp_turn_floor, 0.5);
+  FusionConfig recorded = floor;
+  recorded.tcp_turn_floor = 0.0;
+  const auto tpr = [](const FusionConfig& c, const std::vector<Trial>& suite) {
+    auto p = makeFusion(c);
+    return evaluateMethod(*p, suite, EvaluationConfig{}).tpr_pooled;
+  };
+  const double rec_tips = tpr(recorded, tips), rec_flange = tpr(recorded, flange);
+  const double floor_tips = tpr(floor, tips), floor_flange = tpr(floor, flange);
+  std::printf("joystick, fingertips / flange file: recorded point until a turn %.3f / %.3f, floor 0.5 %.3f / %.3f\n",
+              rec_tips, rec_flange, floor_tips, floor_flange);
+  EXPECT_GT(floor_flange, rec_flange + 0.01);
+  EXPECT_GT(floor_tips, rec_tips - 0.01);
+}

@@ -508,7 +508,8 @@ class Fusion final : public Predictor {
 // Fusion over where on the tool the hand aims and over how rational the operator is: one filter
 // per (point h, β_b). The points' scores are mixed by P(h) ∝ prior_h·p(poses | h) (the central
 // β's evidence), blended with the recorded point alone until the wrist has turned tcp_turn_rad
-// (a wrist that never turns moves every point alike: nothing tells them apart); each point's
+// (a wrist that never turns moves every point alike: only the progress tells them apart), at
+// least tcp_turn_floor of the mixture the evidence's; each point's
 // score is the mean over its β filters (a fixed, equal prior over β: FusionConfig::beta_hypotheses).
 class Mixture final : public Predictor {
  public:
@@ -556,9 +557,8 @@ class Mixture final : public Predictor {
     }
     double total = 0;
     for (int h = 0; h < points; ++h) total += (w[static_cast<std::size_t>(h)] = std::exp(w[static_cast<std::size_t>(h)] - mx));
-    const double gate = points == 1           ? 1.0
-                        : c_.tcp_turn_rad > 0 ? std::clamp(filter(0, 0).turned() / c_.tcp_turn_rad, 0.0, 1.0)
-                                              : 1.0;
+    const double turned = c_.tcp_turn_rad > 0 ? filter(0, 0).turned() / c_.tcp_turn_rad : 1.0;
+    const double gate = points == 1 ? 1.0 : std::clamp(std::max(turned, c_.tcp_turn_floor), 0.0, 1.0);
     for (int h = 0; h < points; ++h) w[static_cast<std::size_t>(h)] *= gate / total / betas_;
     w[0] += (1.0 - gate) / betas_;
     for (int k = 0; k < n_; ++k) {

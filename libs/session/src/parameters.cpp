@@ -217,6 +217,9 @@ std::vector<Parameter> makeTable() {
   t.push_back(number("intent.fusion.tcp_turn_rad", "rad", 0.0, 10.0,
                      "the wrist's coherent turn before those points' evidence counts fully (0: from the start)",
                      fusion(&intent::FusionConfig::tcp_turn_rad)));
+  t.push_back(number("intent.fusion.tcp_turn_floor", "", 0.0, 1.0,
+                     "share of those points' evidence that counts before the wrist has turned (1: all of it from the start)",
+                     fusion(&intent::FusionConfig::tcp_turn_floor)));
   t.push_back(integer("intent.fusion.beta_hypotheses", 1, 5,
                       "filters of rationality beta x beta_spread^(h - (H-1)/2) whose scores are averaged (1: beta alone)",
                       [](C& c) -> int& { return c.runtime.intent.fusion.beta_hypotheses; }));

@@ -304,7 +304,8 @@ struct FusionConfig {
   /// step, beside its progress) makes a point that the wrist's turns swing explain the poses
   /// worse than the one the hand carries straight. Until the wrist has turned `tcp_turn_rad`
   /// (coherent turns; orientation noise does not count), the mixture leans toward the recorded
-  /// point in proportion: a wrist that never turns moves every point alike. With the
+  /// point in proportion, down to `tcp_turn_floor`: a wrist that never turns moves every point
+  /// alike, so only the progress tells them apart (where each point's reach ends). With the
   /// fingertips 0.2 m ahead of the recorded point (`scripts/robustness.py`, static 4-object
   /// trials of six families, seeds 19 and 23 × 60): 76.8 → 80.1 %, 0.1 m 81.1 → 82.0, the
   /// fingertips' own files 83.5 → 83.5; the leave-one-family-out harness (seeds 1–4 × 60)
@@ -313,6 +314,15 @@ struct FusionConfig {
   double tcp_max_m{0.2};     ///< m, the farthest point from the recorded one
   double tcp_prior{0.8};     ///< prior probability of the recorded point (the others share the rest)
   double tcp_turn_rad{0.3};  ///< rad of coherent wrist turn before the mixture trusts the points' evidence fully
+  /// Share of the points' evidence that counts before the wrist has turned (0: the recorded
+  /// point alone until it turns; 1: all of it from the start). Robustness suites (seeds 19 / 23
+  /// × 60, six families, fingertips 0.2 m ahead of the recorded point) 0 → 0.5: 80.35 → 80.85 %
+  /// (every family up, the joystick's never-turning tool 60.9 → 62.0; steady switches down),
+  /// 0.1 m 82.39 → 82.53, the fingertips' own files 83.96 → 84.00; harness (seeds 1–8 × 60,
+  /// where every file records the fingertips) 78.80 → 78.78, each suite within ±0.1. 1: 81.11 on
+  /// the 0.2 m files but the harness (seeds 1–4) 79.11 → 78.98 and joystick/mixed's steady
+  /// switches 2.92 → 3.27 (late in a long trial the points' evidence swings by a few nats).
+  double tcp_turn_floor{0.5};
   /// How rational the operator is, not known in advance: the score is the mean of
   /// `beta_hypotheses` filters (an equal, fixed prior over β), filter h with
   /// β_h = beta·beta_spread^(h − (H − 1)/2) (3, 4: 40, 160, 640 per metre). A high β reads a
