@@ -508,8 +508,8 @@ class Fusion final : public Predictor {
 // Fusion over where on the tool the hand aims and over how rational the operator is: one filter
 // per (point h, β_b). The points' scores are mixed by P(h) ∝ prior_h·p(poses | h) (the central
 // β's evidence), blended with the recorded point alone until the wrist has turned tcp_turn_rad
-// (a wrist that never turns moves every point alike: only the progress tells them apart), at
-// least tcp_turn_floor of the mixture the evidence's; each point's
+// (a wrist that never turns moves every point alike: only the progress tells them apart), a
+// share tcp_turn_floor of the mixture following the evidence from the start; each point's
 // score is the mean over its β filters (a fixed, equal prior over β: FusionConfig::beta_hypotheses).
 class Mixture final : public Predictor {
  public:
