@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <numbers>
 #include <vector>
@@ -1019,29 +1020,41 @@ TEST(Fusion, CoherentStepsShrinkWithMinStepSoACleanReachIsReadEarlier) {
   EXPECT_LT(drift, 0.04);
 }
 
+// Static 4-object trials of `family` at 50 Hz with 1 mm of noise (the fingertips' files), and the
+// same files with the recorded point 0.2 m back along the tool axis (a flange logged instead).
+namespace {
+struct TipsAndFlange {
+  std::vector<Trial> tips, flange;
+};
+TipsAndFlange tipsAndFlange(sim::Family family, int trials, std::uint64_t seed) {
+  sim::FamilyTrialOptions o = fixedSensorTrials(family);
+  o.min_objects = o.max_objects = 4;
+  o.sensors.rate_hz = 50.0;
+  o.sensors.position_noise_m = 0.001;
+  TipsAndFlange out{sim::generateFamilySuite(o, trials, seed), {}};
+  out.flange = out.tips;
+  for (auto& t : out.flange) offsetAlongToolAxis(t, -0.2, "test");
+  return out;
+}
+double pooledTpr(const FusionConfig& c, const std::vector<Trial>& suite) {
+  auto p = makeFusion(c);
+  return evaluateMethod(*p, suite, EvaluationConfig{}).tpr_pooled;
+}
+}  // namespace
+
 // A file that logs the flange 0.2 m behind the fingertips: the wrist's turns swing the recorded
 // point, and plain fusion reads that swing as progress. With the hypotheses over where on the
 // tool the hand aims (0, 0.1, 0.2 m along its axis), the fingertips' straight path explains the
 // poses best and most of the loss comes back; on the fingertips' own file they change nothing
 // that matters; position only, they are plain fusion to the bit.
 TEST(Fusion, HypothesesOverTheToolPointRecoverAFlangeRecording) {
-  sim::FamilyTrialOptions o = fixedSensorTrials(sim::Family::Hesitant);
-  o.min_objects = o.max_objects = 4;
-  o.sensors.rate_hz = 50.0;
-  o.sensors.position_noise_m = 0.001;
-  const auto tips = sim::generateFamilySuite(o, 40, 19);
-  auto flange = tips;
-  for (auto& t : flange) offsetAlongToolAxis(t, -0.2, "test");
+  const auto [tips, flange] = tipsAndFlange(sim::Family::Hesitant, 40, 19);
   const FusionConfig tcp;  // the shipped hypotheses: 0, 0.1, 0.2 m
   ASSERT_EQ(tcp.tcp_hypotheses, 3);
-  const auto tpr = [](const FusionConfig& c, const std::vector<Trial>& suite) {
-    auto p = makeFusion(c);
-    return evaluateMethod(*p, suite, EvaluationConfig{}).tpr_pooled;
-  };
   FusionConfig one;
   one.tcp_hypotheses = 1;
-  const double plain_tips = tpr(one, tips), plain_flange = tpr(one, flange);
-  const double tcp_tips = tpr(tcp, tips), tcp_flange = tpr(tcp, flange);
+  const double plain_tips = pooledTpr(one, tips), plain_flange = pooledTpr(one, flange);
+  const double tcp_tips = pooledTpr(tcp, tips), tcp_flange = pooledTpr(tcp, flange);
   std::printf("hesitant reaches, fingertips / flange file: plain fusion %.3f / %.3f, over the tool point %.3f / %.3f\n",
               plain_tips, plain_flange, tcp_tips, tcp_flange);
   EXPECT_LT(plain_flange, plain_tips - 0.04) << "the flange's swing misleads plain fusion";
@@ -1062,25 +1075,15 @@ TEST(Fusion, HypothesesOverTheToolPointRecoverAFlangeRecording) {
 // floor), a flange file is read better than with the recorded point alone, and the fingertips'
 // own file hardly changes.
 TEST(Fusion, AToolThatNeverTurnsStillLetsTheReachsEndTellTheToolPoint) {
-  sim::FamilyTrialOptions o = fixedSensorTrials(sim::Family::Joystick);
-  o.min_objects = o.max_objects = 4;
-  o.sensors.rate_hz = 50.0;
-  o.sensors.position_noise_m = 0.001;
-  const auto tips = sim::generateFamilySuite(o, 24, 19);
-  auto flange = tips;
-  for (auto& t : flange) offsetAlongToolAxis(t, -0.2, "test");
+  const auto [tips, flange] = tipsAndFlange(sim::Family::Joystick, 24, 19);
   const FusionConfig floor;  // shipped
   ASSERT_DOUBLE_EQ(floor.tcp_turn_floor, 0.5);
   FusionConfig recorded = floor;
   recorded.tcp_turn_floor = 0.0;
-  const auto tpr = [](const FusionConfig& c, const std::vector<Trial>& suite) {
-    auto p = makeFusion(c);
-    return evaluateMethod(*p, suite, EvaluationConfig{}).tpr_pooled;
-  };
-  const double rec_tips = tpr(recorded, tips), rec_flange = tpr(recorded, flange);
-  const double floor_tips = tpr(floor, tips), floor_flange = tpr(floor, flange);
-  std::printf("joystick, fingertips / flange file: recorded point until a turn %.3f / %.3f, floor 0.5 %.3f / %.3f\n",
-              rec_tips, rec_flange, floor_tips, floor_flange);
+  const double rec_tips = pooledTpr(recorded, tips), rec_flange = pooledTpr(recorded, flange);
+  const double floor_tips = pooledTpr(floor, tips), floor_flange = pooledTpr(floor, flange);
+  std::printf("joystick, fingertips / flange file: recorded point until a turn %.3f / %.3f, floor 0.5 %.3f / %.3f\n", rec_tips,
+              rec_flange, floor_tips, floor_flange);
   EXPECT_GT(floor_flange, rec_flange + 0.01);
   EXPECT_GT(floor_tips, rec_tips - 0.01);
 }
