@@ -598,6 +598,7 @@ TEST(Fusion, AnAimedWristOutweighsADetourAndAWristAimedAtNothingIsIgnored) {
   on.rotation_beta = 0.0;  // the density evidence alone (the turns also follow object 1 here)
   on.w_axis = 5.0;         // with the axis cue in the score, which the aimed states weight
   on.cue_path = 0.0;       // read each sample
+  on.tcp_hypotheses = 1;   // the recorded point: points ahead along an aimed axis lead too (a test of their own)
   FusionConfig off = on;
   off.wrist_kappa = 0.0;
   auto with = makeFusion(on), without = makeFusion(off);
