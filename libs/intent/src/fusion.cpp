@@ -157,6 +157,7 @@ class Fusion final : public Predictor {
     heading_.setZero();
     coherence_ = step_weight_ = 1.0;
     objects_.assign(static_cast<std::size_t>(std::max(n, 0)), Eigen::Vector3d::Zero());
+    to_goal_.assign(static_cast<std::size_t>(approaches_) * static_cast<std::size_t>(std::max(n, 0)), Eigen::Vector3d::Zero());
     axis_.setZero();
     turn_anchor_.setZero();
     last_turn_.setZero();
@@ -202,6 +203,8 @@ class Fusion final : public Predictor {
     leak(c_.hazard_per_s * dt);
     const Eigen::Vector3d moved = filtered_ - anchor_;
     const double len = moved.norm();
+    for (int a = 0; a < approaches_; ++a)
+      for (int k = 0; k < n_; ++k) to_goal_[goalIndex(a, k)] = toGoal(s.objects[k], filtered_, a);
     const Eigen::Vector3d raw_axis = s.rotation * Eigen::Vector3d::UnitZ();
     if (axis_.squaredNorm() == 0 || c_.axis_tau <= 0)
       axis_ = raw_axis;
@@ -219,8 +222,7 @@ class Fusion final : public Predictor {
       path_anchor_ = path_;
       for (int a = 0; a < approaches_; ++a)
         for (int k = 0; k < n_; ++k) {
-          const double progress =
-              w * c_.beta * (toGoal(s.objects[k], anchor_, a).norm() - toGoal(s.objects[k], filtered_, a).norm());
+          const double progress = w * c_.beta * (toGoal(s.objects[k], anchor_, a).norm() - toGoalNow(a, k).norm());
           for (int m = 0; m < wrists_; ++m) at(a, m, k) += progress;
         }
       if (s.has_rotation && c_.kappa_axis > 0)
@@ -245,9 +247,8 @@ class Fusion final : public Predictor {
     for (int k = 0; k < n_; ++k) {
       p[k] = 0;
       for (int a = 0; a < approaches_; ++a) {
-        const double g = onset_w > 0
-                             ? onset_w * (toGoal(s.objects[k], anchor_, a).norm() - toGoal(s.objects[k], filtered_, a).norm())
-                             : 0.0;  // the step under way (onset)
+        const double g = onset_w > 0 ? onset_w * (toGoal(s.objects[k], anchor_, a).norm() - toGoalNow(a, k).norm())
+                                     : 0.0;  // the step under way (onset)
         double b1 = 0;
         for (int m = kRelative; m < wrists_; ++m) b1 += std::exp(at(a, m, k) + g);
         informative += b1;
@@ -265,7 +266,7 @@ class Fusion final : public Predictor {
       double cues = 0;
       for (int a = 0; a < approaches_; ++a) {  // the cues under each approach, by its posterior
         const double pa = approaches_ == 1 || !(total > 0) ? 1.0 : mass[static_cast<std::size_t>(a)] / total;
-        const Eigen::Vector3d to = toGoal(s.objects[k], filtered_, a);
+        const Eigen::Vector3d& to = toGoalNow(a, k);
         double cue = -c_.w_near * std::log(to.norm() + c_.near_m);
         if (heading_w > 0) cue += heading_w * cosTo(heading_, to);
         if (bend_w > 0) cue += bend_w * cosTo(bend_dir, to);
@@ -321,6 +322,11 @@ class Fusion final : public Predictor {
     const Eigen::Vector3d g =
         o + up_ * std::clamp(up_.dot(x - o), 0.0, a == kAbove ? std::max(c_.above_m, c_.approach_m) : c_.approach_m);
     return g - x;
+  }
+  // toGoal(object k, filtered_, a), computed once per sample (update).
+  [[nodiscard]] const Eigen::Vector3d& toGoalNow(int a, int k) const noexcept { return to_goal_[goalIndex(a, k)]; }
+  [[nodiscard]] std::size_t goalIndex(int a, int k) const noexcept {
+    return static_cast<std::size_t>(a) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(k);
   }
   // The point where the hand would stop at its present deceleration, and the weight of its cue.
   void stopPoint(const Eigen::Vector3d& before, double dt) noexcept {
@@ -480,6 +486,7 @@ class Fusion final : public Predictor {
   double coherence_{1.0};                                 ///< low-passed cos between consecutive steps
   double step_weight_{1.0};                               ///< how much the last step counted
   std::vector<Eigen::Vector3d> objects_;                  ///< low-passed object centres
+  std::vector<Eigen::Vector3d> to_goal_;                  ///< [a·n + k]: toGoal(object k, filtered_, a), this sample
   Eigen::Vector3d axis_{Eigen::Vector3d::Zero()};         ///< low-passed EE axis (unit)
   Eigen::Vector3d turn_anchor_{Eigen::Vector3d::Zero()};  ///< the axis at the end of the last turn
   Eigen::Vector3d last_turn_{Eigen::Vector3d::Zero()};    ///< direction of the last turn
