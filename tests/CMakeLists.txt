@@ -147,6 +147,12 @@ add_test(NAME robustness_script COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scri
                                         $<TARGET_FILE:intentguide> ${CMAKE_SOURCE_DIR})
 set_tests_properties(robustness_script PROPERTIES LABELS long TIMEOUT 300)
 
+# scripts/shelf_trials.py (the README's goals at three heights): the files as documented, fusion
+# against the baselines on the README's seeds.
+add_test(NAME shelf_trials_script COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_shelf_trials.py
+                                          $<TARGET_FILE:intentguide> ${CMAKE_SOURCE_DIR})
+set_tests_properties(shelf_trials_script PROPERTIES TIMEOUT 120)
+
 intentguide_test(test_ros2_wire ros2/test_cdr.cpp ros2/test_bag2trials.cpp)
 target_link_libraries(test_ros2_wire PRIVATE intentguide::ros2 PkgConfig::SQLITE3)
 target_compile_definitions(test_ros2_wire PRIVATE INTENTGUIDE_CLI="$<TARGET_FILE:intentguide>")
