@@ -77,7 +77,7 @@ potential:
   goal_radius_m: 0.01                    # the force tapers to zero inside
 agreement:
   enabled: true                          # pull scaled by how far the operator's own motion heads to the predicted goal
-  min_cos: 0.5                           # cos of the angle at which the pull is zero
+  min_cos: 0.75                          # cos of the angle at which the pull is zero
   tau_s: 0.1                             # velocity low-pass
   speed_m_per_s: 0.02                    # slower: no gating
 blend_goals: true                        # pull toward every object weighted by its probability, not the predicted goal alone

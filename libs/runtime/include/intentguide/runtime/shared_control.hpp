@@ -42,7 +42,7 @@ struct SharedControlConfig {
   /// pulled toward an early wrong guess, so the guidance cannot steer the motion that the
   /// predictor then reads as evidence.
   bool agreement_gating{true};
-  double agreement_cos{0.5};     ///< cos θ at and below which the pull is zero (0.5: 60°)
+  double agreement_cos{0.75};    ///< cos θ at and below which the pull is zero (0.75: 41°)
   double agreement_tau{0.1};     ///< s, velocity low-pass
   double agreement_speed{0.02};  ///< m/s, below this the motion says nothing: no gating
   /// Pull toward every object at once, each object's force (its attraction, the others'
