@@ -614,10 +614,12 @@ TEST_F(Cli, PlotDrawsProbabilitiesOfTheChosenMethods) {
 
 // Guidance must not fool the predictor: with the same seeded operators, the time the runtime
 // spends on a wrong goal is no longer with the force than without (within 0.1 s per trial),
-// the TPR at equal progress not lower (within 2 points), and the guided reach is faster. 120
+// the TPR at equal progress not lower (within 0.5 points), and the guided reach is faster. 120
 // trials per operator: at 40 the novice's wrong-goal time alone moved by ±0.05 s with a
 // change of the predictor that moved its mean over six such seeds by 0.04 (+0.094 s without
-// the held stopping point, +0.151 with it; at 120: +0.050 / +0.070).
+// the held stopping point, +0.151 with it; at 120: +0.050 / +0.070). The TPR change at the
+// shipped agreement gate (41°) is −0.05 / +0.24 points here; with the gate at 60° it was
+// −0.35 / −0.64, and −0.40 / −0.67 over 18 seeds.
 TEST_F(Cli, CompletionTimeGuidanceDoesNotAddTimeOnAWrongGoal) {
   const std::string out = (dir_ / "ct").string();
   const CliRun r = run("experiment completion-time --seed 3 --trials 120 --out " + out);
@@ -629,7 +631,7 @@ TEST_F(Cli, CompletionTimeGuidanceDoesNotAddTimeOnAWrongGoal) {
     EXPECT_GT(wrong["no_guidance"].get<double>(), 0.0);
     EXPECT_LE(wrong["guidance"].get<double>(), wrong["no_guidance"].get<double>() + 0.1);
     const auto& tpr = js["tpr"][op];
-    EXPECT_GE(tpr["guidance_online_progress"].get<double>(), tpr["no_guidance_online_progress"].get<double>() - 0.02);
+    EXPECT_GE(tpr["guidance_online_progress"].get<double>(), tpr["no_guidance_online_progress"].get<double>() - 0.005);
     EXPECT_LT(js["completion_time_s"][op]["guidance"].get<double>(), js["completion_time_s"][op]["no_guidance"].get<double>());
   }
   EXPECT_THAT(slurp(fs::path(out) / "summary.md"), HasSubstr("time on a wrong goal"));
