@@ -16,11 +16,12 @@ void addExperiment(CLI::App& app, Registry& registry) {
   auto* cmd = app.add_subcommand(
       "experiment",
       "Run a thesis experiment on the simulator and write a report: completion-time (guidance vs none), "
+      "guidance-families (the predictor with and without guidance on every operator family), "
       "objects (3, 4, 7 objects), moving (moving objects, changes of mind), windows (window lengths 20..120, trains one "
       "model each), generalization (leave one operator family out, every method)");
   cmd->add_option("name", opt->name, "Experiment")
       ->required()
-      ->check(CLI::IsMember({"completion-time", "objects", "moving", "windows", "generalization"}));
+      ->check(CLI::IsMember({"completion-time", "guidance-families", "objects", "moving", "windows", "generalization"}));
   cmd->add_option("--out", opt->out, "Output directory")->required();
   cmd->add_option("--seed", opt->seed, "Seed")->capture_default_str();
   cmd->add_option("--trials", opt->trials, "Trials per operator (and scene)")->check(CLI::Range(2, 10000))->capture_default_str();
@@ -56,8 +57,13 @@ void addExperiment(CLI::App& app, Registry& registry) {
   cmd->add_flag("--no-shipped-lstm", opt->skip_shipped_lstm,
                 "generalization: leave out the shipped LSTM's rows (lstm, lstm+filter; about 3/4 of the run's time)");
   cmd->add_option("--threads", opt->threads,
-                  "generalization: threads scoring the trials (0: every hardware thread; the report does not depend on it)")
+                  "generalization, guidance-families: threads scoring the trials (0: every hardware thread; the report does not "
+                  "depend on it)")
       ->check(CLI::Range(0, 256))
+      ->capture_default_str();
+  cmd->add_option("--yield", opt->yield_s,
+                  "guidance-families: s, how fast the yielding operator takes over where the force moved the hand")
+      ->check(CLI::Range(0.01, 100.0))
       ->capture_default_str();
   cmd->add_option("--epochs", opt->epochs, "windows, generalization --train-lstm: maximum epochs per model")
       ->check(CLI::Range(1, 1000))
@@ -66,8 +72,9 @@ void addExperiment(CLI::App& app, Registry& registry) {
   cmd->add_flag("--force", opt->force, "Replace an existing report");
   auto config = std::make_shared<std::string>();
   cmd->add_option("--config", *config,
-                  "completion-time, objects, moving: session YAML (config/intentguide.yaml) whose intent parameters the "
-                  "methods run with (completion-time: and its shared control, but --gain and --field)");
+                  "completion-time, guidance-families, objects, moving: session YAML (config/intentguide.yaml) whose intent "
+                  "parameters the methods run with (completion-time: and its shared control, but --gain and --field; "
+                  "guidance-families: and its shared control, but --gain)");
   registry["experiment"] = [opt, config] {
     if (!config->empty()) {
       const session::SessionConfig sc = session::loadSessionConfig(*config);
@@ -75,6 +82,7 @@ void addExperiment(CLI::App& app, Registry& registry) {
       opt->control = sc.runtime.control;
     }
     if (opt->name == "completion-time") return experiments::runCompletionTime(*opt);
+    if (opt->name == "guidance-families") return experiments::runGuidedFamilies(*opt);
     if (opt->name == "windows") return experiments::runWindowExperiment(*opt);
     if (opt->name == "generalization") return experiments::runGeneralization(*opt);
     return experiments::runIntentSuites(*opt);

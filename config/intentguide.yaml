@@ -79,7 +79,7 @@ agreement:
   enabled: true                          # pull scaled by how far the operator's own motion heads to the predicted goal
   min_cos: 0.75                          # cos of the angle at which the pull is zero
   tau_s: 0.1                             # velocity low-pass
-  speed_m_per_s: 0.02                    # slower: no gating
+  speed_m_per_s: 0                       # slower: pulled as without gating (0: always gated, a standing hand is not pulled)
 blend_goals: true                        # pull toward every object weighted by its probability, not the predicted goal alone
 field: potential                         # potential (straight to the goal) | harmonic (around the other objects, no local minima)
 harmonic:

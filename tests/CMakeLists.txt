@@ -34,7 +34,7 @@ target_link_libraries(test_teleop PRIVATE intentguide::teleop)
 intentguide_test(test_sim sim/test_sim.cpp sim/test_families.cpp)
 target_link_libraries(test_sim PRIVATE intentguide::sim)
 
-intentguide_test(test_cli apps/test_cli.cpp LONG "Cli.IntentExperimentsWriteTheirSummaries:Cli.Generalization*:Cli.EvaluateScores*")
+intentguide_test(test_cli apps/test_cli.cpp LONG "Cli.IntentExperimentsWriteTheirSummaries:Cli.Generalization*:Cli.EvaluateScores*:Cli.GuidanceFamilies*")
 target_compile_definitions(test_cli PRIVATE INTENTGUIDE_CLI="$<TARGET_FILE:intentguide>" INTENTGUIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                           $<$<BOOL:${INTENTGUIDE_WITH_PCL}>:INTENTGUIDE_HAVE_PCL=1>
                           $<$<BOOL:${INTENTGUIDE_WITH_TORCH}>:INTENTGUIDE_HAVE_TORCH=1>)
@@ -116,6 +116,9 @@ if(INTENTGUIDE_WITH_ROS)
   set_tests_properties(ros_launch_file PROPERTIES ENVIRONMENT "ROS_PACKAGE_PATH=${CMAKE_BINARY_DIR}/ros;ROS_HOME=${CMAKE_BINARY_DIR}/ros-home"
                        PASS_REGULAR_EXPRESSION "intentguide_node.*__name:=intentguide")
 endif()
+
+intentguide_test(test_experiments experiments/test_guided.cpp)
+target_link_libraries(test_experiments PRIVATE intentguide::experiments intentguide::runtime)
 
 intentguide_test(test_session session/test_session.cpp)
 target_link_libraries(test_session PRIVATE intentguide::session intentguide::sim)

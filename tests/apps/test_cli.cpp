@@ -612,6 +612,36 @@ TEST_F(Cli, PlotDrawsProbabilitiesOfTheChosenMethods) {
   EXPECT_THAT(typo.output, HasSubstr("typo.yaml:3"));
 }
 
+// experiment guidance-families: on every operator family, the shipped guidance does not cost
+// the predictor a point of TPR, neither with a stiff arm nor with an operator who yields to the
+// force, while pulling the estimator's goal without the agreement gate does on the slow
+// families (teleop, joystick: 10.9 points summed over their four suites here). With the gate
+// open while the hand stands (agreement.speed_m_per_s 0.02, shipped before) the yielding
+// operator's teleop/static4 lost 2.2 points here.
+TEST_F(Cli, GuidanceFamiliesGuidanceDoesNotFoolThePredictor) {
+  const std::string out = (dir_ / "gf").string();
+  const CliRun r = run("experiment guidance-families --seed 1 --trials 12 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto js = nlohmann::json::parse(slurp(fs::path(out) / "summary.json"));
+  ASSERT_EQ(js["suites"].size(), 12U);
+  double slow_shipped = 0, slow_ungated = 0;
+  for (const auto& suite : js["suites"]) {
+    const std::string name = suite["suite"].get<std::string>();
+    SCOPED_TRACE(name);
+    EXPECT_GT(suite["tpr_without"].get<double>(), 0.6);
+    for (const char* v : {"guided_stiff", "guided_yielding"})
+      EXPECT_GE(suite[v]["tpr_change"]["value"].get<double>(), -0.01) << v;
+    EXPECT_GT(suite["guided_yielding"]["mean_deflection_m"].get<double>(), 0.001);
+    if (name.starts_with("teleop") || name.starts_with("joystick")) {
+      slow_shipped += suite["guided_yielding"]["tpr_change"]["value"].get<double>();
+      slow_ungated += suite["goal_ungated_yielding"]["tpr_change"]["value"].get<double>();
+    }
+  }
+  EXPECT_LT(slow_ungated, slow_shipped - 0.04);
+  EXPECT_THAT(slurp(fs::path(out) / "summary.md"), HasSubstr("| teleop/static4 |"));
+  EXPECT_NE(run("experiment guidance-families --seed 1 --trials 2 --out " + out).code, 0) << "refuses to overwrite";
+}
+
 // Guidance must not fool the predictor: with the same seeded operators, the time the runtime
 // spends on a wrong goal is no longer with the force than without (within 0.1 s per trial),
 // the TPR at equal progress not lower (within 0.5 points), and the guided reach is faster. 120

@@ -109,6 +109,7 @@ TEST(SharedControl, HarmonicFieldSteersAroundTheObjectInTheWay) {
   auto force = [&](Field field) {
     SharedControlConfig c;
     c.shaping.confidence_scaling = false;
+    c.agreement_gating = false;  // the EE stands: the field's direction is under test
     c.field = field;
     c.harmonic.resolution = 0.025;
     SharedControl ctl(std::make_unique<testing_support::Oracle>(0), c, 2);
@@ -132,7 +133,8 @@ TEST(SharedControl, HarmonicFieldSteersAroundTheObjectInTheWay) {
 }
 
 // Agreement gating: a prediction of object 0 pulls an operator heading there, not one who
-// turns away toward object 1, and a standing operator is pulled as without gating. With the
+// turns away toward object 1, nor (agreement_speed 0, the default) one who stands; with
+// agreement_speed > 0 a standing operator is pulled as without gating. With the
 // predicted goal's pull alone (blend_goals off) the one heading elsewhere gets none; blended
 // (the default), each object's share is gated by its own agreement, so the predicted goal's
 // share (0.8) goes and what is left is the small pull of the objects the operator heads to.
@@ -165,7 +167,11 @@ TEST(SharedControl, AgreementGatingPullsOnlyAnOperatorHeadingToTheGoal) {
   const double toward = drive(single, start, to0, 0.3).norm();
   EXPECT_GT(toward, 0.5);
   EXPECT_LT(drive(single, start, to1, 0.3).norm(), 1e-9);
-  EXPECT_GT(drive(single, start, Eigen::Vector3d::Zero(), 0.3).norm(), 0.5);
+  EXPECT_LT(drive(single, start, Eigen::Vector3d::Zero(), 0.3).norm(), 1e-9);
+  SharedControlConfig rest = single;
+  rest.agreement_speed = 0.02;
+  EXPECT_GT(drive(rest, start, Eigen::Vector3d::Zero(), 0.3).norm(), 0.5);
+  EXPECT_LT(drive(rest, start, to1, 0.3).norm(), 1e-9);
   SharedControlConfig off = single;
   off.agreement_gating = false;
   EXPECT_GT(drive(off, start, to1, 0.3).norm(), 0.5);

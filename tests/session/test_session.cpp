@@ -196,6 +196,7 @@ class Stalling final : public intent::Predictor {
 TEST(Session, APredictionThreadNeverDelaysTheForceAndAStallIsAFault) {
   SessionConfig c = quiet();
   c.prediction_mode = PredictionMode::Thread;
+  c.runtime.control.agreement_gating = false;  // the EE stands: the force, not the gate, is under test
   Session s(std::make_unique<Stalling>(), c);
   s.setClutch(true);
   const auto start = std::chrono::steady_clock::now();

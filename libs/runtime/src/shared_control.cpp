@@ -86,7 +86,8 @@ void GuidanceStage::reset() {
 
 double GuidanceStage::agreement(const Eigen::Vector3d& to_goal) const noexcept {
   const double speed = velocity_.norm(), distance = to_goal.norm();
-  if (!config_.agreement_gating || speed <= config_.agreement_speed || distance <= 1e-6) return 1.0;
+  if (!config_.agreement_gating || distance <= 1e-6) return 1.0;
+  if (speed <= config_.agreement_speed) return config_.agreement_speed > 0.0 ? 1.0 : 0.0;
   const double c = velocity_.dot(to_goal) / (speed * distance);
   return std::clamp((c - config_.agreement_cos) / (1.0 - config_.agreement_cos), 0.0, 1.0);
 }

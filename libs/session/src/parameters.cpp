@@ -258,7 +258,8 @@ std::vector<Parameter> makeTable() {
                      [](C& c) -> double& { return c.runtime.control.agreement_cos; }));
   t.push_back(number("agreement.tau_s", "s", 1e-3, 2.0, "velocity low-pass",
                      [](C& c) -> double& { return c.runtime.control.agreement_tau; }));
-  t.push_back(number("agreement.speed_m_per_s", "m/s", 0.0, 2.0, "slower: no gating",
+  t.push_back(number("agreement.speed_m_per_s", "m/s", 0.0, 2.0,
+                     "slower: pulled as without gating (0: always gated, a standing hand is not pulled)",
                      [](C& c) -> double& { return c.runtime.control.agreement_speed; }));
   t.push_back(boolean("blend_goals", "pull toward every object weighted by its probability, not the predicted goal alone",
                       [](C& c) -> bool& { return c.runtime.control.blend_goals; }));

@@ -11,6 +11,10 @@
 #include "intentguide/report/svg_plot.hpp"
 #include "intentguide/runtime/settings.hpp"
 
+namespace intentguide::runtime {
+class SharedControl;
+}
+
 namespace intentguide::experiments {
 
 struct DemoOptions {
@@ -57,7 +61,8 @@ struct ExperimentOptions {
   /// Leave out the shipped LSTM's rows (lstm, lstm+filter; their windowed inference is about
   /// three quarters of the run): for a quick comparison of the other methods.
   bool skip_shipped_lstm{false};
-  int threads{0};  ///< generalization: threads scoring the trials (0: every hardware thread; results do not depend on it)
+  double yield_s{0.3};  ///< guidance-families: s, how fast the yielding operator takes the force's deflection over
+  int threads{0};       ///< generalization: threads scoring the trials (0: every hardware thread; results do not depend on it)
 };
 
 /// Completion time with and without guidance for expert and novice operators (thesis
@@ -88,6 +93,46 @@ int runWindowExperiment(const ExperimentOptions& options);
 /// "follow_latency_median_s"}]}]}], "fusion_selected_on_all_families", ...}), summary.md and
 /// generalization.svg.
 int runGeneralization(const ExperimentOptions& options);
+
+/// The hand's impedance on the handle, through which a guidance force deflects a planned
+/// motion: m·ë + B·ė + K·e = F, B = 2ζ√(K·m) (sim/operator_model.hpp's arm).
+struct ArmImpedance {
+  double mass{1.0};           ///< kg, hand + handle
+  double stiffness{350.0};    ///< N/m
+  double damping_ratio{0.8};  ///< ζ
+  double dt{0.001};           ///< s, the device period the force is stepped at
+  /// s: the operator yields to the force, taking over the deflection at this rate (0: never)
+  /// as if re-aiming the rest of the motion from where the hand was moved: what has been
+  /// taken over fades in proportion to the distance left to the plan's last position.
+  double yield_tau{0.0};
+};
+
+/// A trial replayed with guidance: its EE positions deflected by the force, and how much.
+struct GuidedTrial {
+  Trial trial;
+  double mean_force_n{0.0};       ///< |F| averaged over the device periods
+  double mean_deflection_m{0.0};  ///< |e| averaged over the device periods
+  double max_deflection_m{0.0};
+};
+
+/// Replays `plan` (an operator's motion without guidance: any trial file) through `control`
+/// at the device period: each sample's EE position becomes plan + e, e the deflection the
+/// force has made so far (device frame = the trial's frame), and that is what the predictor
+/// inside `control` reads. Orientation, objects,
+/// stamps and goals are the plan's. InputError for a trial without samples or with more objects
+/// than the runtime holds.
+[[nodiscard]] GuidedTrial guideTrial(const Trial& plan, runtime::SharedControl& control, const ArmImpedance& arm = {});
+
+/// Guidance on every operator family (static 4-object and mixed suites, `trials` each, the
+/// harness's sensor conditions): each trial replayed with the shared control's force
+/// (guideTrial), the predictor scored without and with it, for the shipped guidance and for
+/// the estimator's goal pulled without the agreement gate, each with a stiff arm and with an
+/// operator who yields (`yield_s`). Writes OUT/summary.json ({"suites": [{"suite", "trials",
+/// "tpr_without", "steady_switches_without", "guided_stiff" | "guided_yielding" |
+/// "goal_ungated_stiff" | "goal_ungated_yielding": {"tpr", "tpr_change": {"value", "ci95"},
+/// "mean_force_n", "mean_deflection_m", "max_deflection_m", "steady_switches"}}],
+/// "worst_tpr_change": {variant: value}}), summary.md and guidance_families.svg.
+int runGuidedFamilies(const ExperimentOptions& options);
 
 /// Simulates `trials` trials of `scene` with the `profile` operator from batch seed `seed`,
 /// writes them into `dir` (refusing to replace trials there unless `force`) and returns them.

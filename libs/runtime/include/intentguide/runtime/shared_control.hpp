@@ -38,13 +38,21 @@ struct SharedControlConfig {
   /// Agreement gating: the pull is scaled by how far the operator's own motion heads to the
   /// goal, g = clamp((cos θ − agreement_cos)/(1 − agreement_cos), 0, 1), θ between the
   /// low-pass EE velocity (agreement_tau) and the direction to the goal (each goal's own with
-  /// blend_goals); full while slower than agreement_speed. An operator going elsewhere is not
-  /// pulled toward an early wrong guess, so the guidance cannot steer the motion that the
-  /// predictor then reads as evidence.
+  /// blend_goals). An operator going elsewhere is not pulled toward an early wrong guess, so
+  /// the guidance cannot steer the motion that the predictor then reads as evidence.
   bool agreement_gating{true};
-  double agreement_cos{0.75};    ///< cos θ at and below which the pull is zero (0.75: 41°)
-  double agreement_tau{0.1};     ///< s, velocity low-pass
-  double agreement_speed{0.02};  ///< m/s, below this the motion says nothing: no gating
+  double agreement_cos{0.75};  ///< cos θ at and below which the pull is zero (0.75: 41°)
+  double agreement_tau{0.1};   ///< s, velocity low-pass
+  /// m/s: a hand slower than this is pulled as without gating. 0 (the default): always gated,
+  /// a hand that stands (it heads nowhere) is not pulled, so a force cannot start a resting
+  /// operator toward a guess. `experiment guidance-families` (seeds 1–4 × 60 trials per suite),
+  /// an operator who yields to the force: TPR with − without guidance averaged over the 12
+  /// suites −0.26 points at 0.02 (below 0 beyond the 95 % interval on hesitant/mixed,
+  /// teleop/static4, teleop/mixed and joystick/mixed, −0.4 to −0.7) → −0.07 (every interval
+  /// holds 0 or lies above it); `experiment completion-time --trials 40` over 18 seeds: the
+  /// reach's time change −11.1 / −24.2 % → −10.9 / −23.5 % (expert / novice), the TPR change at
+  /// equal progress +0.01 / +0.08 → −0.02 / +0.00, inside the intervals.
+  double agreement_speed{0.0};
   /// Pull toward every object at once, each object's force (its attraction, the others'
   /// repulsion) weighted by its probability and gated by its own agreement (above), instead of
   /// toward the predicted goal alone (policy blending over goals): F = Σ_k p_k·g_k·F_k / Σ_k p_k.
