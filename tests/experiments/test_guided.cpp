@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 
 #include "../support/oracle.hpp"
 #include "intentguide/core/error.hpp"
@@ -89,6 +90,9 @@ TEST(GuideTrial, RefusesATrialWithoutSamples) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("empty.csv"), std::string::npos) << e.what();
   }
+  ArmImpedance frozen;
+  frozen.dt = 0.0;  // would never advance
+  EXPECT_THROW((void)guideTrial(reach(), control, frozen), std::invalid_argument);
 }
 
 }  // namespace

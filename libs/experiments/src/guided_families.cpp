@@ -9,6 +9,7 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/parallel.hpp"
@@ -29,6 +30,8 @@ GuidedTrial guideTrial(const Trial& plan, runtime::SharedControl& control, const
   if (plan.t.empty() || plan.num_objects < 1 || plan.num_objects > runtime::kMaxObjects)
     throw InputError(plan.source, 0, "objects",
                      fmt::format("guided replay needs 1 to {} objects and a sample", runtime::kMaxObjects), "trial");
+  if (!(arm.mass > 0.0 && arm.stiffness > 0.0 && arm.dt > 0.0 && arm.damping_ratio >= 0.0 && arm.yield_tau >= 0.0))
+    throw std::invalid_argument("guideTrial: the arm needs a positive mass, stiffness and period");
   GuidedTrial out{plan, 0.0, 0.0, 0.0};
   const int n = plan.num_objects;
   control.reset(n);
@@ -122,10 +125,10 @@ int runGuidedFamilies(const ExperimentOptions& o) {
   arm.mass = profile.arm_mass;
   arm.stiffness = profile.arm_stiffness;
   arm.damping_ratio = profile.arm_damping_ratio;
-  const std::vector<Variant> variants{{"guided_stiff", "shipped, stiff arm", true, false},
+  const std::vector<Variant> variants{{"guided_stiff", "shipped, stiff", true, false},
                                       {"guided_yielding", "shipped, yielding", true, true},
-                                      {"goal_ungated_stiff", "goal only, ungated, stiff arm", false, false},
-                                      {"goal_ungated_yielding", "goal only, ungated, yielding", false, true}};
+                                      {"goal_ungated_stiff", "ungated, stiff", false, false},
+                                      {"goal_ungated_yielding", "ungated, yielding", false, true}};
 
   nlohmann::ordered_json summary{{"experiment", "guidance-families"},
                                  {"seed", o.seed},
@@ -147,7 +150,7 @@ int runGuidedFamilies(const ExperimentOptions& o) {
       "*Yielding*: the operator takes the deflection over with a time constant of {:g} s, as if re-aiming the rest of the "
       "motion from where the force moved the hand (what is taken over fades with the distance left to the plan's end), so a "
       "force toward a wrong guess moves the hand toward it and the predictor reads that as evidence. *shipped*: the "
-      "configured guidance (blend over goals, agreement gate); *goal only, ungated*: the estimator's goal pulled alone, no "
+      "configured guidance (blend over goals, agreement gate); *ungated*: the estimator's goal pulled alone, no "
       "agreement gate (`blend_goals: false`, `agreement.gating: false`). Pooled TPR [%] from the first full window, scored "
       "offline with the runtime's goal estimator on the same trials without and with the force; in brackets with − without "
       "[points] and its 95 % interval from a paired bootstrap over the trials (2000 draws).\n\n"
@@ -165,6 +168,8 @@ int runGuidedFamilies(const ExperimentOptions& o) {
   report::Panel panel(fmt::format("TPR with − without guidance (seed {}, {} trials per suite)", o.seed, o.trials),
                       "suite (static4, mixed per family)", "pooled TPR change [points], 95 % interval");
   std::vector<double> worst(variants.size(), 1e9);
+  std::vector<std::string> labels;
+  double lowest = 0.0, highest = 0.0;  // points, the intervals' range (the figure's limits)
   int index = 0;
   std::uint64_t seed = o.seed * 7919 + 3;
   for (const sim::Family family : families) {
@@ -241,6 +246,8 @@ int runGuidedFamilies(const ExperimentOptions& o) {
         md += fmt::format(" {:.1f} ({:+.1f} [{:+.1f}, {:+.1f}]) |", 100 * js[variants[v].name]["tpr"].get<double>(),
                           100 * d.value, 100 * d.lo, 100 * d.hi);
         worst[v] = std::min(worst[v], d.value);
+        lowest = std::min(lowest, 100 * d.lo);
+        highest = std::max(highest, 100 * d.hi);
         const double x = index + (static_cast<double>(v) - 1.5) * 0.2;
         panel.rect(x - 0.08, std::min(0.0, 100 * d.value), x + 0.08, std::max(0.0, 100 * d.value),
                    report::paletteColor(static_cast<int>(v)), index == 0 ? variants[v].label : std::string());
@@ -255,7 +262,7 @@ int runGuidedFamilies(const ExperimentOptions& o) {
       md += fmt::format(" {:.2f} | {:.1f} / {:.1f} | {:.2f} / {:.2f} |\n", shipped["mean_force_n"].get<double>(),
                         1e3 * shipped["mean_deflection_m"].get<double>(), 1e3 * shipped["max_deflection_m"].get<double>(),
                         js["steady_switches_without"].get<double>(), shipped["steady_switches"].get<double>());
-      panel.text(index - 0.4, 0.0, suite);
+      labels.push_back(suite);
       summary["suites"].push_back(std::move(js));
       ++index;
       bar.tick();
@@ -270,6 +277,11 @@ int runGuidedFamilies(const ExperimentOptions& o) {
   md +=
       " Each suite's trials are the same in every column; only the force differs.\n\n![TPR change per "
       "suite](guidance_families.svg)\n";
+  // Suite names along the bottom, room above the bars for the legend.
+  const double y0 = lowest - 0.15 * (highest - lowest + 1.0), y1 = highest + 0.35 * (highest - lowest + 1.0);
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    panel.text(static_cast<double>(i) - 0.45, y0 + 0.04 * (y1 - y0) * (i % 2 == 0 ? 1.0 : 2.2), labels[i]);
+  panel.setLimits(-0.6, static_cast<double>(labels.size()) - 0.4, y0, y1);
   report::Figure fig(1, 1300, 460);
   fig.add(std::move(panel));
   fig.save((out / "guidance_families.svg").string());

@@ -110,17 +110,17 @@ struct ArmImpedance {
 /// A trial replayed with guidance: its EE positions deflected by the force, and how much.
 struct GuidedTrial {
   Trial trial;
-  double mean_force_n{0.0};       ///< |F| averaged over the device periods
-  double mean_deflection_m{0.0};  ///< |e| averaged over the device periods
-  double max_deflection_m{0.0};
+  double mean_force_n{0.0};       ///< N, |F| averaged over the device periods
+  double mean_deflection_m{0.0};  ///< m, the hand's distance from the plan averaged over the device periods
+  double max_deflection_m{0.0};   ///< m, its largest
 };
 
 /// Replays `plan` (an operator's motion without guidance: any trial file) through `control`
-/// at the device period: each sample's EE position becomes plan + e, e the deflection the
+/// at the device period: each sample's EE position becomes the plan's plus the deflection the
 /// force has made so far (device frame = the trial's frame), and that is what the predictor
-/// inside `control` reads. Orientation, objects,
-/// stamps and goals are the plan's. InputError for a trial without samples or with more objects
-/// than the runtime holds.
+/// inside `control` reads. Orientation, objects, stamps and goals are the plan's. InputError
+/// for a trial without samples or with more objects than the runtime holds;
+/// std::invalid_argument for an arm without a positive mass, stiffness and period.
 [[nodiscard]] GuidedTrial guideTrial(const Trial& plan, runtime::SharedControl& control, const ArmImpedance& arm = {});
 
 /// Guidance on every operator family (static 4-object and mixed suites, `trials` each, the
