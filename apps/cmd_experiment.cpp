@@ -61,6 +61,9 @@ void addExperiment(CLI::App& app, Registry& registry) {
                   "depend on it)")
       ->check(CLI::Range(0, 256))
       ->capture_default_str();
+  cmd->add_option("--recordings", opt->recordings,
+                  "guidance-families: your trial files or directories, replayed with guidance instead of the families "
+                  "(--trials, --seed unused)");
   cmd->add_option("--yield", opt->yield_s,
                   "guidance-families: s, how fast the yielding operator takes over where the force moved the hand")
       ->check(CLI::Range(0.01, 100.0))

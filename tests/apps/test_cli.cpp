@@ -640,6 +640,27 @@ TEST_F(Cli, GuidanceFamiliesGuidanceDoesNotFoolThePredictor) {
   EXPECT_LT(slow_ungated, slow_shipped - 0.04);
   EXPECT_THAT(slurp(fs::path(out) / "summary.md"), HasSubstr("| teleop/static4 |"));
   EXPECT_NE(run("experiment guidance-families --seed 1 --trials 2 --out " + out).code, 0) << "refuses to overwrite";
+
+  // --recordings: your trial files, one suite; without the force they score as `evaluate` does.
+  const std::string rec = (dir_ / "rec").string(), mine = (dir_ / "gf-rec").string();
+  ASSERT_EQ(run("simulate --family teleop --trials 4 --seed 5 --out " + rec).code, 0);
+  const CliRun rr = run("experiment guidance-families --recordings " + rec + " --out " + mine);
+  ASSERT_EQ(rr.code, 0) << rr.output;
+  const auto rj = nlohmann::json::parse(slurp(fs::path(mine) / "summary.json"));
+  ASSERT_EQ(rj["suites"].size(), 1U);
+  EXPECT_EQ(rj["suites"][0]["suite"], "recordings");
+  EXPECT_EQ(rj["suites"][0]["trials"], 4);
+  EXPECT_GT(rj["suites"][0]["guided_yielding"]["mean_deflection_m"].get<double>(), 0.001);
+  const CliRun ev = run("evaluate --trials " + rec + " --method fusion --json");
+  ASSERT_EQ(ev.code, 0) << ev.output;
+  const auto ej = nlohmann::json::parse(ev.output.substr(ev.output.find('{')));
+  EXPECT_DOUBLE_EQ(rj["suites"][0]["tpr_without"].get<double>(), ej["results"][0]["tpr_pooled"].get<double>());
+  std::ofstream(dir_ / "bad.csv") << "t,ee_x\n1,2\n";
+  const CliRun bad =
+      run("experiment guidance-families --recordings " + (dir_ / "bad.csv").string() + " --out " + (dir_ / "gf-bad").string());
+  EXPECT_NE(bad.code, 0);
+  EXPECT_THAT(bad.output, HasSubstr("bad.csv:1"));
+  EXPECT_FALSE(fs::exists(dir_ / "gf-bad")) << "nothing written for a file it cannot read";
 }
 
 // Guidance must not fool the predictor: with the same seeded operators, the time the runtime

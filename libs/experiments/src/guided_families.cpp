@@ -1,6 +1,7 @@
 // experiment guidance-families: whether guidance fools the predictor on the operator families
 // (sim/families.hpp), not only on our UR5 simulator's operators (completion-time).
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <array>
@@ -16,6 +17,7 @@
 #include "intentguide/core/progress.hpp"
 #include "intentguide/core/statistics.hpp"
 #include "intentguide/experiments/experiments.hpp"
+#include "intentguide/experiments/trial_inputs.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/methods.hpp"
 #include "intentguide/report/svg_plot.hpp"
@@ -110,6 +112,9 @@ int runGuidedFamilies(const ExperimentOptions& o) {
   if (intent::methodNeedsModel(method))
     throw InputError("", 0, "--method", fmt::format("'{}' needs a model; guidance-families runs the model-free methods", method),
                      "option");
+  // Your recordings (one suite), read before anything is written; else every family's two suites.
+  const std::vector<Trial> recordings =
+      o.recordings.empty() ? std::vector<Trial>{} : loadTrialInputs(o.recordings, "--recordings");
   fs::create_directories(out);
   const int threads = o.threads > 0 ? o.threads : hardwareThreads();
   intent::MethodOptions mo;
@@ -130,20 +135,22 @@ int runGuidedFamilies(const ExperimentOptions& o) {
                                       {"goal_ungated_stiff", "ungated, stiff", false, false},
                                       {"goal_ungated_yielding", "ungated, yielding", false, true}};
 
-  nlohmann::ordered_json summary{{"experiment", "guidance-families"},
-                                 {"seed", o.seed},
-                                 {"trials_per_suite", o.trials},
-                                 {"method", method},
-                                 {"gain", o.gain},
-                                 {"arm",
-                                  {{"mass_kg", arm.mass},
-                                   {"stiffness_n_per_m", arm.stiffness},
-                                   {"damping_ratio", arm.damping_ratio},
-                                   {"yield_s", o.yield_s}}},
-                                 {"suites", nlohmann::ordered_json::array()}};
+  nlohmann::ordered_json summary{
+      {"experiment", "guidance-families"},
+      {"trials_from", o.recordings.empty() ? nlohmann::ordered_json("families") : nlohmann::ordered_json(o.recordings)},
+      {"seed", o.seed},
+      {"trials_per_suite", o.trials},
+      {"method", method},
+      {"gain", o.gain},
+      {"arm",
+       {{"mass_kg", arm.mass},
+        {"stiffness_n_per_m", arm.stiffness},
+        {"damping_ratio", arm.damping_ratio},
+        {"yield_s", o.yield_s}}},
+      {"suites", nlohmann::ordered_json::array()}};
   std::string md = fmt::format(
-      "# Guidance on the operator families\n\nSeed {}, {} trials per suite, `{}` predicting and driving the guidance (gain "
-      "{:g}). Each generated trial (the leave-one-family-out harness's sensor conditions) is the operator's plan, replayed "
+      "# Guidance on the operator families\n\n{}, `{}` predicting and driving the guidance (gain {:g}). Each {} is the "
+      "operator's plan, replayed "
       "through the shared control at 1 kHz: the force deflects the hand through the arm's impedance (m·ë + B·ė + K·e = F, m "
       "{:g} kg, K {:g} N/m, ζ {:g}: our UR5 simulator's expert), and the deflected poses are what the predictor reads, online "
       "and in the score. *Stiff arm*: the operator holds the plan (the deflection springs back once the force stops). "
@@ -155,7 +162,11 @@ int runGuidedFamilies(const ExperimentOptions& o) {
       "offline with the runtime's goal estimator on the same trials without and with the force; in brackets with − without "
       "[points] and its 95 % interval from a paired bootstrap over the trials (2000 draws).\n\n"
       "| suite | without |",
-      o.seed, o.trials, method, o.gain, arm.mass, arm.stiffness, arm.damping_ratio, o.yield_s);
+      o.recordings.empty() ? fmt::format("Seed {}, {} trials per suite", o.seed, o.trials)
+                           : fmt::format("{} recorded trials ({})", recordings.size(), fmt::join(o.recordings, ", ")),
+      method, o.gain,
+      o.recordings.empty() ? "generated trial (the leave-one-family-out harness's sensor conditions)" : "recorded trial",
+      arm.mass, arm.stiffness, arm.damping_ratio, o.yield_s);
   for (const auto& v : variants) md += fmt::format(" {} |", v.label);
   md +=
       " mean force [N], shipped | deflection mean / max [mm], shipped, yielding | steady switches, without / shipped "
@@ -163,110 +174,114 @@ int runGuidedFamilies(const ExperimentOptions& o) {
   for (std::size_t v = 0; v < variants.size(); ++v) md += "---|";
   md += "---|---|---|\n";
 
-  const auto families = sim::allFamilies();
-  ProgressBar bar("guidance-families", families.size() * 2, "suites", o.progress);
-  report::Panel panel(fmt::format("TPR with − without guidance (seed {}, {} trials per suite)", o.seed, o.trials),
-                      "suite (static4, mixed per family)", "pooled TPR change [points], 95 % interval");
+  ProgressBar bar("guidance-families", o.recordings.empty() ? sim::allFamilies().size() * 2 : 1, "suites", o.progress);
+  report::Panel panel(
+      o.recordings.empty() ? fmt::format("TPR with − without guidance (seed {}, {} trials per suite)", o.seed, o.trials)
+                           : fmt::format("TPR with − without guidance ({} recorded trials)", recordings.size()),
+      o.recordings.empty() ? "suite (static4, mixed per family)" : "suite", "pooled TPR change [points], 95 % interval");
   std::vector<double> worst(variants.size(), 1e9);
   std::vector<std::string> labels;
   double lowest = 0.0, highest = 0.0;  // points, the intervals' range (the figure's limits)
   int index = 0;
   std::uint64_t seed = o.seed * 7919 + 3;
-  for (const sim::Family family : families) {
-    for (const bool static4 : {true, false}) {
-      sim::FamilyTrialOptions fo;
-      fo.family = family;
-      if (static4) {
-        fo.min_objects = fo.max_objects = 4;
-        fo.change_of_mind_probability = 0.0;
-        fo.moving_probability = 0.0;
-      }
-      const std::vector<Trial> trials = sim::generateFamilySuite(fo, o.trials, seed++);
-      const std::string suite = fmt::format("{}/{}", sim::toString(family), static4 ? "static4" : "mixed");
-      const auto n = trials.size();
-      // [0]: without guidance, [1 + v]: variant v.
-      std::vector<Scores> scores(
-          variants.size() + 1, Scores{std::vector<double>(n), std::vector<double>(n), std::vector<int>(n), std::vector<int>(n)});
-      std::vector<std::vector<GuidedTrial>> guided(variants.size(), std::vector<GuidedTrial>(n));
-      parallelFor(static_cast<int>(n), threads, [&](int i) {
-        const auto k = static_cast<std::size_t>(i);
-        auto scorer = intent::makeMethod(method, mo);
-        const auto record = [&](Scores& into, const Trial& t) {
-          const intent::TrialScore s = intent::evaluateTrial(*scorer, resampleTrial(t, 100.0));
-          into.scored[k] = s.scored_rows;
-          into.right[k] = s.correct_rows;
-          into.switches[k] = s.switches;
-          into.goal_changes[k] = s.goal_changes;
-        };
-        record(scores[0], trials[k]);
-        for (std::size_t v = 0; v < variants.size(); ++v) {
-          runtime::SharedControlConfig c = base;
-          if (!variants[v].gated) {
-            c.agreement_gating = false;
-            c.blend_goals = false;
-          }
-          // A tracker slower than the runtime's timeout would fault the force between samples.
-          const double period =
-              (trials[k].t.back() - trials[k].t.front()) / static_cast<double>(std::max<std::size_t>(1, trials[k].t.size() - 1));
-          c.ee_timeout = std::max(c.ee_timeout, 3.0 * period);
-          ArmImpedance a = arm;
-          a.yield_tau = variants[v].yielding ? o.yield_s : 0.0;
-          runtime::SharedControl control(intent::makeMethod(method, mo), c, runtime::kMaxObjects);
-          guided[v][k] = guideTrial(trials[k], control, a);
-          record(scores[1 + v], guided[v][k].trial);
-        }
-      });
-      const std::vector<int> ones(n, 1);
-      const Scores& none = scores[0];
-      nlohmann::ordered_json js{{"suite", suite},
-                                {"trials", n},
-                                {"tpr_without", pooledRatio(ones, none.right, none.scored)},
-                                {"steady_switches_without", steadySwitches(none.switches, none.goal_changes)}};
-      md += fmt::format("| {} | {:.1f} |", suite, 100 * js["tpr_without"].get<double>());
+  const auto runSuite = [&](const std::string& suite, const std::vector<Trial>& trials) {
+    const auto n = trials.size();
+    // [0]: without guidance, [1 + v]: variant v.
+    std::vector<Scores> scores(variants.size() + 1,
+                               Scores{std::vector<double>(n), std::vector<double>(n), std::vector<int>(n), std::vector<int>(n)});
+    std::vector<std::vector<GuidedTrial>> guided(variants.size(), std::vector<GuidedTrial>(n));
+    parallelFor(static_cast<int>(n), threads, [&](int i) {
+      const auto k = static_cast<std::size_t>(i);
+      auto scorer = intent::makeMethod(method, mo);
+      const auto record = [&](Scores& into, const Trial& t) {
+        const intent::TrialScore s = intent::evaluateTrial(*scorer, resampleTrial(t, 100.0));
+        into.scored[k] = s.scored_rows;
+        into.right[k] = s.correct_rows;
+        into.switches[k] = s.switches;
+        into.goal_changes[k] = s.goal_changes;
+      };
+      record(scores[0], trials[k]);
       for (std::size_t v = 0; v < variants.size(); ++v) {
-        const Scores& g = scores[1 + v];
-        const Interval d = bootstrapInterval(
-            n,
-            [&](const std::vector<int>& c) {
-              return pooledRatio(c, g.right, g.scored) - pooledRatio(c, none.right, none.scored);
-            },
-            2000, o.seed);
-        double force = 0, deflection = 0, max_deflection = 0;
-        for (const auto& t : guided[v]) {
-          force += t.mean_force_n / static_cast<double>(n);
-          deflection += t.mean_deflection_m / static_cast<double>(n);
-          max_deflection = std::max(max_deflection, t.max_deflection_m);
+        runtime::SharedControlConfig c = base;
+        if (!variants[v].gated) {
+          c.agreement_gating = false;
+          c.blend_goals = false;
         }
-        js[variants[v].name] = {{"tpr", pooledRatio(ones, g.right, g.scored)},
-                                {"tpr_change", {{"value", d.value}, {"ci95", {d.lo, d.hi}}}},
-                                {"mean_force_n", force},
-                                {"mean_deflection_m", deflection},
-                                {"max_deflection_m", max_deflection},
-                                {"steady_switches", steadySwitches(g.switches, none.goal_changes)}};
-        md += fmt::format(" {:.1f} ({:+.1f} [{:+.1f}, {:+.1f}]) |", 100 * js[variants[v].name]["tpr"].get<double>(),
-                          100 * d.value, 100 * d.lo, 100 * d.hi);
-        worst[v] = std::min(worst[v], d.value);
-        lowest = std::min(lowest, 100 * d.lo);
-        highest = std::max(highest, 100 * d.hi);
-        const double x = index + (static_cast<double>(v) - 1.5) * 0.2;
-        panel.rect(x - 0.08, std::min(0.0, 100 * d.value), x + 0.08, std::max(0.0, 100 * d.value),
-                   report::paletteColor(static_cast<int>(v)), index == 0 ? variants[v].label : std::string());
-        report::Series ci;
-        ci.x = {x, x};
-        ci.y = {100 * d.lo, 100 * d.hi};
-        ci.color = "#333333";
-        ci.width = 1.0;
-        panel.add(std::move(ci));
+        // A tracker slower than the runtime's timeout would fault the force between samples.
+        const double period =
+            (trials[k].t.back() - trials[k].t.front()) / static_cast<double>(std::max<std::size_t>(1, trials[k].t.size() - 1));
+        c.ee_timeout = std::max(c.ee_timeout, 3.0 * period);
+        ArmImpedance a = arm;
+        a.yield_tau = variants[v].yielding ? o.yield_s : 0.0;
+        runtime::SharedControl control(intent::makeMethod(method, mo), c, runtime::kMaxObjects);
+        guided[v][k] = guideTrial(trials[k], control, a);
+        record(scores[1 + v], guided[v][k].trial);
       }
-      const auto& shipped = js[variants[1].name];
-      md += fmt::format(" {:.2f} | {:.1f} / {:.1f} | {:.2f} / {:.2f} |\n", shipped["mean_force_n"].get<double>(),
-                        1e3 * shipped["mean_deflection_m"].get<double>(), 1e3 * shipped["max_deflection_m"].get<double>(),
-                        js["steady_switches_without"].get<double>(), shipped["steady_switches"].get<double>());
-      labels.push_back(suite);
-      summary["suites"].push_back(std::move(js));
-      ++index;
-      bar.tick();
+    });
+    const std::vector<int> ones(n, 1);
+    const Scores& none = scores[0];
+    nlohmann::ordered_json js{{"suite", suite},
+                              {"trials", n},
+                              {"tpr_without", pooledRatio(ones, none.right, none.scored)},
+                              {"steady_switches_without", steadySwitches(none.switches, none.goal_changes)}};
+    md += fmt::format("| {} | {:.1f} |", suite, 100 * js["tpr_without"].get<double>());
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+      const Scores& g = scores[1 + v];
+      const Interval d = bootstrapInterval(
+          n,
+          [&](const std::vector<int>& c) { return pooledRatio(c, g.right, g.scored) - pooledRatio(c, none.right, none.scored); },
+          2000, o.seed);
+      double force = 0, deflection = 0, max_deflection = 0;
+      for (const auto& t : guided[v]) {
+        force += t.mean_force_n / static_cast<double>(n);
+        deflection += t.mean_deflection_m / static_cast<double>(n);
+        max_deflection = std::max(max_deflection, t.max_deflection_m);
+      }
+      js[variants[v].name] = {{"tpr", pooledRatio(ones, g.right, g.scored)},
+                              {"tpr_change", {{"value", d.value}, {"ci95", {d.lo, d.hi}}}},
+                              {"mean_force_n", force},
+                              {"mean_deflection_m", deflection},
+                              {"max_deflection_m", max_deflection},
+                              {"steady_switches", steadySwitches(g.switches, none.goal_changes)}};
+      md += fmt::format(" {:.1f} ({:+.1f} [{:+.1f}, {:+.1f}]) |", 100 * js[variants[v].name]["tpr"].get<double>(), 100 * d.value,
+                        100 * d.lo, 100 * d.hi);
+      worst[v] = std::min(worst[v], d.value);
+      lowest = std::min(lowest, 100 * d.lo);
+      highest = std::max(highest, 100 * d.hi);
+      const double x = index + (static_cast<double>(v) - 1.5) * 0.2;
+      panel.rect(x - 0.08, std::min(0.0, 100 * d.value), x + 0.08, std::max(0.0, 100 * d.value),
+                 report::paletteColor(static_cast<int>(v)), index == 0 ? variants[v].label : std::string());
+      report::Series ci;
+      ci.x = {x, x};
+      ci.y = {100 * d.lo, 100 * d.hi};
+      ci.color = "#333333";
+      ci.width = 1.0;
+      panel.add(std::move(ci));
     }
+    const auto& shipped = js[variants[1].name];
+    md += fmt::format(" {:.2f} | {:.1f} / {:.1f} | {:.2f} / {:.2f} |\n", shipped["mean_force_n"].get<double>(),
+                      1e3 * shipped["mean_deflection_m"].get<double>(), 1e3 * shipped["max_deflection_m"].get<double>(),
+                      js["steady_switches_without"].get<double>(), shipped["steady_switches"].get<double>());
+    labels.push_back(suite);
+    summary["suites"].push_back(std::move(js));
+    ++index;
+    bar.tick();
+  };
+  if (!o.recordings.empty()) {
+    runSuite("recordings", recordings);
+  } else {
+    for (const sim::Family family : sim::allFamilies())
+      for (const bool static4 : {true, false}) {
+        sim::FamilyTrialOptions fo;
+        fo.family = family;
+        if (static4) {
+          fo.min_objects = fo.max_objects = 4;
+          fo.change_of_mind_probability = 0.0;
+          fo.moving_probability = 0.0;
+        }
+        runSuite(fmt::format("{}/{}", sim::toString(family), static4 ? "static4" : "mixed"),
+                 sim::generateFamilySuite(fo, o.trials, seed++));
+      }
   }
   bar.finish();
   md += "\nWorst change over the suites [points]:";

@@ -61,6 +61,8 @@ struct ExperimentOptions {
   /// Leave out the shipped LSTM's rows (lstm, lstm+filter; their windowed inference is about
   /// three quarters of the run): for a quick comparison of the other methods.
   bool skip_shipped_lstm{false};
+  /// guidance-families: trial files or directories to replay (one suite) instead of the families
+  std::vector<std::string> recordings;
   double yield_s{0.3};  ///< guidance-families: s, how fast the yielding operator takes the force's deflection over
   int threads{0};       ///< generalization: threads scoring the trials (0: every hardware thread; results do not depend on it)
 };
@@ -131,7 +133,8 @@ struct GuidedTrial {
 /// "tpr_without", "steady_switches_without", "guided_stiff" | "guided_yielding" |
 /// "goal_ungated_stiff" | "goal_ungated_yielding": {"tpr", "tpr_change": {"value", "ci95"},
 /// "mean_force_n", "mean_deflection_m", "max_deflection_m", "steady_switches"}}],
-/// "worst_tpr_change": {variant: value}}), summary.md and guidance_families.svg.
+/// "worst_tpr_change": {variant: value}}), summary.md and guidance_families.svg. With
+/// `recordings`, one suite ("recordings") of those trial files instead of the families.
 int runGuidedFamilies(const ExperimentOptions& options);
 
 /// Simulates `trials` trials of `scene` with the `profile` operator from batch seed `seed`,
