@@ -17,6 +17,7 @@
 #include "intentguide/core/progress.hpp"
 #include "intentguide/core/statistics.hpp"
 #include "intentguide/experiments/experiments.hpp"
+#include "intentguide/experiments/score_json.hpp"
 #include "intentguide/experiments/trial_inputs.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/methods.hpp"
@@ -83,23 +84,6 @@ struct Variant {
   std::string name, label;
   bool gated;     ///< the agreement gate and the blend over goals as configured; false: the estimator's goal, ungated
   bool yielding;  ///< the operator takes the deflection over (ArmImpedance::yield_tau)
-};
-
-double steadySwitches(const std::vector<int>& switches, const std::vector<int>& goal_changes) {
-  double s = 0;
-  int n = 0;
-  for (std::size_t i = 0; i < switches.size(); ++i)
-    if (goal_changes[i] == 0) {
-      s += switches[i];
-      ++n;
-    }
-  return n ? s / n : 0.0;
-}
-
-// Per trial of one suite: scored rows, right rows and switches, without guidance and per variant.
-struct Scores {
-  std::vector<double> scored, right;
-  std::vector<int> switches, goal_changes;
 };
 
 }  // namespace
@@ -186,19 +170,14 @@ int runGuidedFamilies(const ExperimentOptions& o) {
   std::uint64_t seed = o.seed * 7919 + 3;
   const auto runSuite = [&](const std::string& suite, const std::vector<Trial>& trials) {
     const auto n = trials.size();
-    // [0]: without guidance, [1 + v]: variant v.
-    std::vector<Scores> scores(variants.size() + 1,
-                               Scores{std::vector<double>(n), std::vector<double>(n), std::vector<int>(n), std::vector<int>(n)});
+    // Per trial, [0]: without guidance, [1 + v]: variant v.
+    std::vector<std::vector<intent::TrialScore>> scores(variants.size() + 1, std::vector<intent::TrialScore>(n));
     std::vector<std::vector<GuidedTrial>> guided(variants.size(), std::vector<GuidedTrial>(n));
     parallelFor(static_cast<int>(n), threads, [&](int i) {
       const auto k = static_cast<std::size_t>(i);
       auto scorer = intent::makeMethod(method, mo);
-      const auto record = [&](Scores& into, const Trial& t) {
-        const intent::TrialScore s = intent::evaluateTrial(*scorer, resampleTrial(t, 100.0));
-        into.scored[k] = s.scored_rows;
-        into.right[k] = s.correct_rows;
-        into.switches[k] = s.switches;
-        into.goal_changes[k] = s.goal_changes;
+      const auto record = [&](std::vector<intent::TrialScore>& into, const Trial& t) {
+        into[k] = intent::evaluateTrial(*scorer, resampleTrial(t, 100.0));
       };
       record(scores[0], trials[k]);
       for (std::size_t v = 0; v < variants.size(); ++v) {
@@ -214,35 +193,31 @@ int runGuidedFamilies(const ExperimentOptions& o) {
         ArmImpedance a = arm;
         a.yield_tau = variants[v].yielding ? o.yield_s : 0.0;
         runtime::SharedControl control(intent::makeMethod(method, mo), c, runtime::kMaxObjects);
-        guided[v][k] = guideTrial(trials[k], control, a);
-        record(scores[1 + v], guided[v][k].trial);
+        GuidedTrial g = guideTrial(trials[k], control, a);
+        record(scores[1 + v], g.trial);
+        g.trial = Trial{};  // only its force and deflection figures are kept
+        guided[v][k] = std::move(g);
       }
     });
-    const std::vector<int> ones(n, 1);
-    const Scores& none = scores[0];
-    nlohmann::ordered_json js{{"suite", suite},
-                              {"trials", n},
-                              {"tpr_without", pooledRatio(ones, none.right, none.scored)},
-                              {"steady_switches_without", steadySwitches(none.switches, none.goal_changes)}};
+    const intent::MethodScore none = intent::poolScores(method, scores[0]);
+    nlohmann::ordered_json js{
+        {"suite", suite}, {"trials", n}, {"tpr_without", none.tpr_pooled}, {"steady_switches_without", steadySwitches(none)}};
     md += fmt::format("| {} | {:.1f} |", suite, 100 * js["tpr_without"].get<double>());
     for (std::size_t v = 0; v < variants.size(); ++v) {
-      const Scores& g = scores[1 + v];
-      const Interval d = bootstrapInterval(
-          n,
-          [&](const std::vector<int>& c) { return pooledRatio(c, g.right, g.scored) - pooledRatio(c, none.right, none.scored); },
-          2000, o.seed);
+      const intent::MethodScore g = intent::poolScores(method, scores[1 + v]);
+      const Interval d = intent::pairedBootstrap(g, none, 2000, o.seed);
       double force = 0, deflection = 0, max_deflection = 0;
       for (const auto& t : guided[v]) {
         force += t.mean_force_n / static_cast<double>(n);
         deflection += t.mean_deflection_m / static_cast<double>(n);
         max_deflection = std::max(max_deflection, t.max_deflection_m);
       }
-      js[variants[v].name] = {{"tpr", pooledRatio(ones, g.right, g.scored)},
+      js[variants[v].name] = {{"tpr", g.tpr_pooled},
                               {"tpr_change", {{"value", d.value}, {"ci95", {d.lo, d.hi}}}},
                               {"mean_force_n", force},
                               {"mean_deflection_m", deflection},
                               {"max_deflection_m", max_deflection},
-                              {"steady_switches", steadySwitches(g.switches, none.goal_changes)}};
+                              {"steady_switches", steadySwitches(g)}};
       md += fmt::format(" {:.1f} ({:+.1f} [{:+.1f}, {:+.1f}]) |", 100 * js[variants[v].name]["tpr"].get<double>(), 100 * d.value,
                         100 * d.lo, 100 * d.hi);
       worst[v] = std::min(worst[v], d.value);
