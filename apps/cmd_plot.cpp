@@ -28,8 +28,8 @@ void addPlot(CLI::App& app, Registry& registry) {
   cmd->add_option("--out", opt->out, "Output SVG (default: the trial's name with .svg)");
   cmd->add_flag("--force", opt->force, "Replace an existing output file");
   cmd->add_option("--method", opt->methods,
-                  "Add a panel of p(object) over time per method: fusion, lstm, lstm+filter, fusion-lstm, bayes, hmm, closing, "
-                  "nearest, heading, angle, or all")
+                  "Add a panel of p(object) over time per method: fusion, lstm, lstm+filter, fusion-lstm, bayes, javdani, hmm, "
+                  "closing, nearest, heading, angle, or all")
       ->delimiter(',')
       ->check(CLI::IsMember(withAll(intent::methodNames())));
   cmd->add_option("--model", opt->model, "Intent model for lstm (default: the shipped one for the trial's input)");

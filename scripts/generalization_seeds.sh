@@ -37,8 +37,8 @@ python3 - "$out" "$trials" "${seeds[@]}" > "$out/seeds.md.tmp" << 'PY'
 import json, sys
 
 out, trials, seeds = sys.argv[1], sys.argv[2], sys.argv[3:]
-baselines = ("bayes", "hmm", "closing", "nearest", "heading")
-names = {"bayes": "MaxEnt", "hmm": "HMM", "closing": "closing", "nearest": "nearest", "heading": "heading"}
+baselines = ("bayes", "javdani", "hmm", "closing", "nearest", "heading")
+names = {"bayes": "MaxEnt", "javdani": "Javdani", "hmm": "HMM", "closing": "closing", "nearest": "nearest", "heading": "heading"}
 suites = {}  # suite -> method -> [TPR per seed]
 for s in seeds:
     summary = json.load(open(f"{out}/seed_{s}/summary.json"))
@@ -71,7 +71,7 @@ print("| held-out suite | fusion | best simple baseline | fusion − it [95 % CI
 print("|---|---|---|---|---|---|")
 ahead = beyond = behind = 0
 for key, cell in suites.items():
-    best = max(baselines, key=lambda m: mean(cell[m]))
+    best = max((m for m in baselines if m in cell), key=lambda m: mean(cell[m]))  # (older reports lack javdani)
     gap = 100 * (mean(cell["fusion"]) - mean(cell[best]))
     ci, sign = interval(cell, best, gap)
     angle_gap = 100 * (mean(cell["fusion/oriented"]) - mean(cell["angle"]))

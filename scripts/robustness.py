@@ -27,8 +27,8 @@ import sys
 from concurrent.futures import ThreadPoolExecutor
 
 FAMILIES = ["minjerk", "ofc", "viapoint", "hesitant", "teleop", "joystick"]
-BASELINES = ["bayes", "hmm", "closing", "nearest", "heading", "angle"]
-NAMES = {"bayes": "MaxEnt", "hmm": "HMM", "closing": "closing", "nearest": "nearest", "heading": "heading", "angle": "angle"}
+BASELINES = ["bayes", "javdani", "hmm", "closing", "nearest", "heading", "angle"]
+NAMES = {"bayes": "MaxEnt", "javdani": "Javdani", "hmm": "HMM", "closing": "closing", "nearest": "nearest", "heading": "heading", "angle": "angle"}
 
 
 def read_trial(path):

@@ -46,6 +46,9 @@ target_link_libraries(test_intent PRIVATE intentguide::intent)
 
 intentguide_test(test_intent_methods intent/test_baselines.cpp intent/test_fusion.cpp)
 target_link_libraries(test_intent_methods PRIVATE intentguide::intent intentguide::sim)
+# tests/data/javdani_golden.json: written by tools/golden/javdani_golden.py (the peers' algorithm in Python).
+target_link_libraries(test_intent_methods PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(test_intent_methods PRIVATE INTENTGUIDE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 intentguide_test(test_features features/test_features.cpp)
 target_link_libraries(test_features PRIVATE intentguide::features)

@@ -501,7 +501,8 @@ TEST_F(Cli, EvaluateScoresFusionFirstWithTheRuntimeEstimatorAndReadsAByteOrderMa
   EXPECT_EQ(j["results"][0]["method"], "fusion");
   std::set<std::string> methods;
   for (const auto& m : j["results"]) methods.insert(m["method"].get<std::string>());
-  for (const char* m : {"lstm", "lstm+filter", "fusion-lstm", "bayes", "hmm", "closing", "nearest", "heading", "angle"})
+  for (const char* m :
+       {"lstm", "lstm+filter", "fusion-lstm", "bayes", "javdani", "hmm", "closing", "nearest", "heading", "angle"})
     EXPECT_TRUE(methods.count(m)) << m;
   EXPECT_TRUE(j["results"][0].contains("switches_per_steady_trial"));
   EXPECT_TRUE(j["results"][0].contains("follow_latency_median_s"));

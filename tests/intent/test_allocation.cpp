@@ -67,8 +67,8 @@ TEST(Allocation, TenThousandStreamingPredictionsAllocateNothing) {
 
 TEST(Allocation, BaselineUpdatesAllocateNothingAfterReset) {
   std::vector<Eigen::Vector3d> objects(7, Eigen::Vector3d(0.5, 0.1, 0.05));
-  for (auto make :
-       {+[] { return makeBayes(); }, +[] { return makeHmm(); }, +[] { return makeClosing(); }, +[] { return makeNearest(); }}) {
+  for (auto make : {+[] { return makeBayes(); }, +[] { return makeJavdani(); }, +[] { return makeHmm(); },
+                    +[] { return makeClosing(); }, +[] { return makeNearest(); }}) {
     auto p = make();
     p->reset(7);
     double probs[7];

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -44,6 +46,62 @@ TEST(Baselines, InformedMethodsBeatNearestObjectOnSimulatedReaches) {
     EXPECT_GT(t, 0.3) << "better than chance (0.25)";
     EXPECT_LE(t, 1.0);
   }
+}
+
+// tests/data/javdani_golden.json: the peers' algorithm (ada_assistance_policy's Huber policy
+// and goal predictor, as Gottardi et al.'s improved-apf runs it), written in Python from its
+// description by tools/golden/javdani_golden.py: 600 samples at 100 Hz, a hand heading to goal 1
+// that bends to goal 0 and rests 3 cm from it (the cap of 0.99 engages there).
+TEST(Javdani, MatchesThePublishedAlgorithmSampleBySample) {
+  std::ifstream in(std::string(INTENTGUIDE_TEST_DATA) + "/javdani_golden.json");
+  ASSERT_TRUE(in) << "tests/data/javdani_golden.json";
+  const auto golden = nlohmann::json::parse(in);
+  std::vector<Eigen::Vector3d> goals;
+  for (const auto& g : golden.at("goals")) goals.emplace_back(g[0].get<double>(), g[1].get<double>(), g[2].get<double>());
+  const int n = static_cast<int>(goals.size());
+  auto javdani = makeJavdani();
+  javdani->reset(n);
+  std::vector<double> p(static_cast<std::size_t>(n));
+  double worst = 0, top = 0;
+  const auto& ts = golden.at("t");
+  ASSERT_EQ(ts.size(), 600U);
+  for (std::size_t i = 0; i < ts.size(); ++i) {
+    const auto& e = golden.at("ee")[i];
+    const Sample s{ts[i].get<double>(),
+                   {e[0].get<double>(), e[1].get<double>(), e[2].get<double>()},
+                   Eigen::Quaterniond::Identity(),
+                   false,
+                   goals.data(),
+                   n};
+    EXPECT_EQ(javdani->update(s, p.data()), i > 0);
+    for (int k = 0; k < n; ++k)
+      worst = std::max(worst, std::abs(p[static_cast<std::size_t>(k)] - golden.at("p")[i][k].get<double>()));
+    top = std::max(top, p[0]);
+  }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_NEAR(top, 0.99, 1e-12) << "the rest by goal 0 reaches the cap";
+  EXPECT_NEAR(p[0], 0.99, 1e-12);
+}
+
+TEST(Javdani, AHandRestingByAGoalGainsItWithTimeUpToTheCapAndFarFromAllNone) {
+  const std::vector<Eigen::Vector3d> goals{{0.5, 0.0, 0.1}, {0.5, 0.4, 0.1}, {0.2, -0.3, 0.1}};
+  auto javdani = makeJavdani();
+  std::vector<double> p(3);
+  javdani->reset(3);
+  double last = 1.0 / 3;
+  for (int i = 0; i < 1500; ++i) {  // 3 cm over goal 0, standing: only the per-update cost speaks
+    javdani->update({i * 0.01, {0.5, 0.0, 0.13}, Eigen::Quaterniond::Identity(), false, goals.data(), 3}, p.data());
+    ASSERT_GE(p[0], last - 1e-15) << "sample " << i;
+    ASSERT_LE(p[0], 0.99 + 1e-12);
+    last = p[0];
+  }
+  // Each update gains 0.01·(1.6 − (15·0.03 + 0.1)) = 0.0105 nats: 0.99 after about 5 s.
+  EXPECT_NEAR(p[0], 0.99, 1e-12);
+  EXPECT_NEAR(p[1], p[2], 1e-12);
+  javdani->reset(3);
+  for (int i = 0; i < 500; ++i)  // resting 30 cm or more from every goal: every cost is the same
+    javdani->update({i * 0.01, {0.5, 0.0, 0.6}, Eigen::Quaterniond::Identity(), false, goals.data(), 3}, p.data());
+  for (double v : p) EXPECT_NEAR(v, 1.0 / 3, 1e-12);
 }
 
 TEST(Evaluation, PerfectOracleScoresOneAndEarlinessIsTheFirstScoredSample) {

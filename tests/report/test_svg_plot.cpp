@@ -1,10 +1,12 @@
 // The SVG figures of the reports: well-formed, text escaped, data where the axes say, gaps
-// at NaN, files refused when they cannot be written.
+// at NaN, files refused when they cannot be written, a palette that does not repeat too soon.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <set>
+#include <string>
 
 #include "intentguide/report/svg_plot.hpp"
 
@@ -75,4 +77,13 @@ TEST(SvgPlot, SavingWhereNothingCanBeWrittenNamesThePath) {
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(), HasSubstr("/nonexistent-dir/figure.svg"));
   }
+}
+
+TEST(SvgPlot, PaletteHasTwelveDistinctColoursBeforeItRepeats) {
+  // The harness's figure draws ten methods side by side; a repeated colour made two of them alike.
+  std::set<std::string> colours;
+  for (int i = 0; i < 12; ++i) colours.insert(paletteColor(i));
+  EXPECT_EQ(colours.size(), 12U);
+  EXPECT_EQ(paletteColor(12), paletteColor(0));
+  EXPECT_EQ(paletteColor(-1), paletteColor(11));
 }

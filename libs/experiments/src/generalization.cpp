@@ -474,6 +474,7 @@ int runGeneralization(const ExperimentOptions& o) {
                                                         *trials));
       }
       rows.emplace_back("bayes", run([](bool) { return intent::makeBayes(); }, *trials));
+      rows.emplace_back("javdani", run([](bool) { return intent::makeJavdani(); }, *trials));
       rows.emplace_back("hmm", run([](bool) { return intent::makeHmm(); }, *trials));
       rows.emplace_back("closing", run([](bool) { return intent::makeClosing(); }, *trials));
       rows.emplace_back("nearest", run([](bool) { return intent::makeNearest(); }, *trials));
@@ -569,7 +570,7 @@ int runGeneralization(const ExperimentOptions& o) {
       table, fusion_first, suite_order.size(), kFusionOriented, describe(on_all));
   md.insert(md.find("## held out"), head);
 
-  report::Figure fig(1, 900, 380);
+  report::Figure fig(1, 1500, 420);
   report::Panel panel("Pooled TPR on the held-out family (leave-one-family-out)", "held-out suite", "TPR pooled [%]");
   const double width = 0.8 / static_cast<double>(method_order.size());
   for (std::size_t m = 0; m < method_order.size(); ++m) {
@@ -579,8 +580,9 @@ int runGeneralization(const ExperimentOptions& o) {
                  report::paletteColor(static_cast<int>(m)), s == 0 ? method_order[m] : std::string());
     }
   }
-  for (std::size_t s = 0; s < suite_order.size(); ++s) panel.text(static_cast<double>(s) - 0.4, 3, suite_order[s]);
-  panel.setLimits(-0.6, static_cast<double>(suite_order.size()) - 0.4, 0, 105);
+  for (std::size_t s = 0; s < suite_order.size(); ++s)  // under the bars, staggered so that neighbours do not overlap
+    panel.text(static_cast<double>(s) - 0.4, s % 2 == 0 ? -6 : -13, suite_order[s]);
+  panel.setLimits(-0.6, static_cast<double>(suite_order.size()) - 0.4, -16, 160);  // the legend's room at the top
   fig.add(std::move(panel));
   fig.save((out / "generalization.svg").string());
   std::ofstream(out / "summary.json") << summary.dump(2) << "\n";

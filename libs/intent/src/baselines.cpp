@@ -88,6 +88,72 @@ class Bayes final : public Predictor {
   Eigen::Vector3d start_{Eigen::Vector3d::Zero()};
 };
 
+class Javdani final : public Predictor {
+ public:
+  explicit Javdani(const JavdaniConfig& c) : c_(c) {}
+  std::string name() const override { return "javdani"; }
+  void reset(int n) override {
+    n_ = n;
+    log_p_.assign(static_cast<std::size_t>(std::max(n, 1)), -std::log(static_cast<double>(std::max(n, 1))));
+    started_ = false;
+    velocity_.setZero();
+  }
+  bool update(const Sample& s, double* p) noexcept override {
+    if (!acceptSample(s, n_, p)) return false;
+    if (started_ && s.t > last_t_) {
+      const double dt = s.t - last_t_;
+      velocity_ += dt / (c_.velocity_tau + dt) * ((s.ee - last_) / dt - velocity_);
+    }
+    const bool had = started_;
+    started_ = true;
+    last_ = s.ee;
+    last_t_ = s.t;
+    const Eigen::Vector3d after = s.ee + velocity_ * c_.lookahead;
+    for (int k = 0; k < n_; ++k) {
+      const double d = (s.objects[k] - s.ee).norm();
+      const double q = cost(d) + value((s.objects[k] - after).norm());
+      log_p_[static_cast<std::size_t>(k)] += c_.weight * (value(d) - q);
+    }
+    normaliseAndClip();
+    for (int k = 0; k < n_; ++k) p[k] = std::exp(log_p_[static_cast<std::size_t>(k)]);
+    return had;
+  }
+
+ private:
+  // Huber cost-to-go and per-action cost of the distance to a goal.
+  [[nodiscard]] double value(double d) const noexcept {
+    if (d <= c_.delta) return 0.5 * c_.linear / c_.delta * d * d + c_.constant * d;
+    return c_.far_scale * ((c_.linear + c_.constant) * d - 0.5 * c_.linear * c_.delta);
+  }
+  [[nodiscard]] double cost(double d) const noexcept {
+    return c_.step_time * (d > c_.delta ? c_.linear + c_.constant : c_.linear / c_.delta * d + c_.constant);
+  }
+  void normaliseAndClip() noexcept {
+    double mx = log_p_[0];
+    int best = 0;
+    for (int k = 1; k < n_; ++k)
+      if (log_p_[static_cast<std::size_t>(k)] > mx) mx = log_p_[static_cast<std::size_t>(best = k)];
+    double sum = 0;
+    for (int k = 0; k < n_; ++k) sum += std::exp(log_p_[static_cast<std::size_t>(k)] - mx);
+    const double ln_z = mx + std::log(sum);
+    for (int k = 0; k < n_; ++k) log_p_[static_cast<std::size_t>(k)] -= ln_z;
+    const double top = std::exp(log_p_[static_cast<std::size_t>(best)]);
+    if (n_ < 2 || top <= c_.cap) return;
+    const double share = (top - c_.cap) / (n_ - 1);  // the excess, spread evenly over the others
+    for (int k = 0; k < n_; ++k) {
+      auto& l = log_p_[static_cast<std::size_t>(k)];
+      l = k == best ? std::log(c_.cap) : std::log(std::exp(l) + share);
+    }
+  }
+
+  JavdaniConfig c_;
+  int n_{0};
+  std::vector<double> log_p_;
+  bool started_{false};
+  double last_t_{0.0};
+  Eigen::Vector3d last_{Eigen::Vector3d::Zero()}, velocity_{Eigen::Vector3d::Zero()};
+};
+
 class Hmm final : public Predictor {
  public:
   explicit Hmm(const HmmConfig& c) : c_(c) {}
@@ -138,6 +204,7 @@ class Hmm final : public Predictor {
 std::unique_ptr<Predictor> makeNearest(const NearestConfig& c) { return std::make_unique<Nearest>(c); }
 std::unique_ptr<Predictor> makeClosing(const ClosingConfig& c) { return std::make_unique<Closing>(c); }
 std::unique_ptr<Predictor> makeBayes(const BayesConfig& c) { return std::make_unique<Bayes>(c); }
+std::unique_ptr<Predictor> makeJavdani(const JavdaniConfig& c) { return std::make_unique<Javdani>(c); }
 std::unique_ptr<Predictor> makeHmm(const HmmConfig& c) { return std::make_unique<Hmm>(c); }
 
 int GoalEstimator::update(double* p, int n) noexcept {

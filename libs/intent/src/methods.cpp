@@ -29,7 +29,7 @@ class Named final : public Predictor {
 }  // namespace
 
 const std::vector<std::string>& methodNames() {
-  static const std::vector<std::string> names{"fusion", "lstm",    "lstm+filter", "fusion-lstm", "bayes",
+  static const std::vector<std::string> names{"fusion", "lstm",    "lstm+filter", "fusion-lstm", "bayes", "javdani",
                                               "hmm",    "closing", "nearest",     "heading",     "angle"};
   return names;
 }
@@ -48,6 +48,7 @@ std::unique_ptr<Predictor> makeMethod(const std::string& name, const MethodOptio
     return makeGoalFilter(std::move(lstm), {}, o.max_objects);
   }
   if (name == "bayes") return makeBayes();
+  if (name == "javdani") return makeJavdani();
   if (name == "hmm") return makeHmm();
   if (name == "closing") return makeClosing();
   if (name == "nearest") return makeNearest();

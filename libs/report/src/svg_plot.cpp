@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 
@@ -37,8 +38,10 @@ double niceStep(double range, int target) {
 }  // namespace
 
 std::string paletteColor(int index) {
-  static const char* colors[] = {"#0072B2", "#E69F00", "#009E73", "#CC79A7", "#D55E00", "#56B4E9", "#F0E442", "#000000"};
-  return colors[static_cast<std::size_t>(((index % 8) + 8) % 8)];
+  static const char* colors[] = {"#0072B2", "#E69F00", "#009E73", "#CC79A7", "#D55E00", "#56B4E9",
+                                 "#F0E442", "#000000", "#882255", "#44AA99", "#999999", "#332288"};
+  constexpr int kColors = static_cast<int>(std::size(colors));
+  return colors[static_cast<std::size_t>(((index % kColors) + kColors) % kColors)];
 }
 
 Panel::Panel(std::string title, std::string xlabel, std::string ylabel)

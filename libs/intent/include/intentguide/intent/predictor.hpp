@@ -46,6 +46,30 @@ struct ClosingConfig {
 struct BayesConfig {
   double beta{25.0};  ///< rationality (1/m)
 };
+/// Javdani's goal inference as the open shared-control peers run it (ada_assistance_policy,
+/// Javdani, Srinivasa & Bagnell 2015; the predictor of Gottardi et al.'s improved-apf): each
+/// update the user's action u, applied for `lookahead`, moves the hand from x to x' = x +
+/// u·lookahead, and every goal's log-belief gains weight·(V(x) − Q(x, u)), Q = c(x) + V(x'),
+/// with the Huber cost-to-go of the distance d = |g − x| (quadratic within `delta`, linear
+/// beyond): V(d) = L/(2δ)·d² + a·d for d ≤ δ, else far_scale·((L + a)·d − L·δ/2), and the
+/// cost per action c = step_time·(L/δ·d + a) near, step_time·(L + a) far. The belief is then
+/// normalised and its largest probability clipped to `cap` (the excess spread over the rest),
+/// inside the recursion. Far from every goal this is MaxEnt on the progress (≈ far_scale·(L +
+/// a)·lookahead·rate per metre, 9.6/m at 100 Hz); near one it also favours, per update, the
+/// goal the hand rests by. The constants are the peers' (their `far_scale` 0.6 included);
+/// their u is the joystick's command, here the hand's velocity from the poses, low-passed
+/// over `velocity_tau`. Evidence accrues per update: run it at the model rate (100 Hz).
+struct JavdaniConfig {
+  double linear{1.5};        ///< L, TRANSLATION_LINEAR_MULTIPLIER (1/s·m⁻¹ as a cost rate)
+  double delta{0.10};        ///< δ, m: quadratic within this distance of the goal
+  double constant{0.1};      ///< a, TRANSLATION_CONSTANT_ADD
+  double far_scale{0.6};     ///< factor on the value's linear branch, as the peers ship it
+  double step_time{0.01};    ///< s, the cost's ACTION_APPLY_TIME
+  double lookahead{0.1};     ///< s, how long the user's action is applied to predict x'
+  double weight{1.0};        ///< w_sc, weight of each update's V − Q
+  double cap{0.99};          ///< largest probability of any goal
+  double velocity_tau{0.1};  ///< s, low-pass of the hand's velocity (our stand-in for u)
+};
 /// HMM over the goal: stay with probability exp(−λ dt), else switch uniformly; observation
 /// log-likelihood κ_v·cos(heading→k)·min(1, speed/v_ref) + κ_a·cos(EE axis→k) − d_k/σ_d.
 struct HmmConfig {
@@ -350,6 +374,7 @@ struct GoalFilterConfig {
 [[nodiscard]] std::unique_ptr<Predictor> makeNearest(const NearestConfig& c = {});
 [[nodiscard]] std::unique_ptr<Predictor> makeClosing(const ClosingConfig& c = {});
 [[nodiscard]] std::unique_ptr<Predictor> makeBayes(const BayesConfig& c = {});
+[[nodiscard]] std::unique_ptr<Predictor> makeJavdani(const JavdaniConfig& c = {});
 [[nodiscard]] std::unique_ptr<Predictor> makeHmm(const HmmConfig& c = {});
 [[nodiscard]] std::unique_ptr<Predictor> makeAngle(const AngleConfig& c = {});
 [[nodiscard]] std::unique_ptr<Predictor> makeHeading(const HeadingConfig& c = {});

@@ -6,7 +6,8 @@
 
 namespace intentguide::report {
 
-/// A colour from a fixed, colour-blind-friendly palette (Okabe-Ito), cycled by index.
+/// A colour from a fixed, colour-blind-friendly palette (Okabe-Ito's eight, then four of Paul
+/// Tol's muted ones), cycled by index: twelve series before a colour repeats.
 [[nodiscard]] std::string paletteColor(int index);
 
 struct Series {
