@@ -708,3 +708,26 @@ TEST_F(Cli, CompletionTimeGuidanceDoesNotAddTimeOnAWrongGoal) {
   EXPECT_NE(typo.code, 0);
   EXPECT_THAT(typo.output, HasSubstr("typo.yaml:2"));
 }
+
+// config/peers_improved_apf.yaml with `--method javdani`: the open peers' assistance (a unit
+// pull toward every goal weighted by Javdani's inference, no gate, no confidence scale). It
+// shortens the reach too, but its force fools its predictor (seed 3 × 6: −31 / −22 points of TPR
+// at equal progress, −9 / −13 over eighteen seeds × 40), where the shipped pipeline's does not.
+TEST_F(Cli, PeersAssistanceFoolsItsPredictorWhereTheShippedGuidanceDoesNot) {
+  const std::string peers = (fs::path(INTENTGUIDE_SOURCE_DIR) / "config/peers_improved_apf.yaml").string();
+  ASSERT_EQ(run("config " + peers).code, 0);
+  const std::string theirs = (dir_ / "ct-peers").string(), ours = (dir_ / "ct-ours").string();
+  const CliRun p = run("experiment completion-time --seed 3 --trials 6 --method javdani --config " + peers + " --out " + theirs);
+  ASSERT_EQ(p.code, 0) << p.output;
+  ASSERT_EQ(run("experiment completion-time --seed 3 --trials 6 --out " + ours).code, 0);
+  const auto a = nlohmann::json::parse(slurp(fs::path(theirs) / "summary.json"));
+  const auto b = nlohmann::json::parse(slurp(fs::path(ours) / "summary.json"));
+  EXPECT_EQ(a["method"], "javdani");
+  for (const char* op : {"expert", "novice"}) {
+    SCOPED_TRACE(op);
+    EXPECT_LT(a["paired_intervals"][op]["online_progress_tpr_change"]["value"].get<double>(), -0.05);
+    EXPECT_GE(b["paired_intervals"][op]["online_progress_tpr_change"]["value"].get<double>(), -0.01);
+    EXPECT_LT(a["paired_intervals"][op]["time_change"]["value"].get<double>(), 0.0);
+    EXPECT_LT(b["paired_intervals"][op]["time_change"]["value"].get<double>(), 0.0);
+  }
+}
