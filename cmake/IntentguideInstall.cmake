@@ -167,6 +167,7 @@ install(FILES ${CMAKE_BINARY_DIR}/cmake/intentguide-config.cmake ${CMAKE_BINARY_
 install(TARGETS intentguide RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/models/ DESTINATION ${INTENTGUIDE_MODEL_INSTALL_DIR} FILES_MATCHING PATTERN "*.igm")
 install(FILES ${CMAKE_SOURCE_DIR}/config/intentguide.yaml ${CMAKE_SOURCE_DIR}/config/perception.yaml
+              ${CMAKE_SOURCE_DIR}/config/peers_improved_apf.yaml
         DESTINATION ${INTENTGUIDE_CONFIG_INSTALL_DIR})
 if(TARGET intentguide_node)
   install(TARGETS intentguide_node RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
