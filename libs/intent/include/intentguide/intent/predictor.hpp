@@ -60,9 +60,9 @@ struct BayesConfig {
 /// their u is the joystick's command, here the hand's velocity from the poses, low-passed
 /// over `velocity_tau`. Evidence accrues per update: run it at the model rate (100 Hz).
 struct JavdaniConfig {
-  double linear{1.5};        ///< L, TRANSLATION_LINEAR_MULTIPLIER (1/s·m⁻¹ as a cost rate)
+  double linear{1.5};        ///< L, 1/m, TRANSLATION_LINEAR_MULTIPLIER (nats per metre of cost-to-go)
   double delta{0.10};        ///< δ, m: quadratic within this distance of the goal
-  double constant{0.1};      ///< a, TRANSLATION_CONSTANT_ADD
+  double constant{0.1};      ///< a, 1/m, TRANSLATION_CONSTANT_ADD
   double far_scale{0.6};     ///< factor on the value's linear branch, as the peers ship it
   double step_time{0.01};    ///< s, the cost's ACTION_APPLY_TIME
   double lookahead{0.1};     ///< s, how long the user's action is applied to predict x'
