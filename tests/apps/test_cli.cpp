@@ -200,7 +200,7 @@ TEST_F(Cli, WindowSweepTrainsOneModelPerWindowAndScoresEveryMethod) {
     EXPECT_LT(w["val_loss"].get<double>(), 1.0);
     ASSERT_EQ(w["suites"].size(), 4u);  // training and random scenes, expert and novice
     for (const auto& s : w["suites"]) {
-      ASSERT_EQ(s["results"].size(), 8u);  // lstm, fusion and the six baselines
+      ASSERT_EQ(s["results"].size(), 9u);  // lstm, fusion and the seven baselines
       for (const auto& m : s["results"]) {
         EXPECT_GE(m["tpr_pooled"].get<double>(), 0.0);
         EXPECT_LE(m["tpr_pooled"].get<double>(), 1.0);
@@ -248,7 +248,7 @@ TEST_F(Cli, GeneralizationHoldsOutEveryFamilyAndScoresEveryMethod) {
     ASSERT_EQ(fold["suites"].size(), 2u);  // mixed and static4
     for (const auto& suite : fold["suites"]) {
       const auto& res = suite["results"];
-      ASSERT_EQ(res.size(), 10u);  // fusion, lstm, lstm+filter, six baselines, fusion on the oriented trials
+      ASSERT_EQ(res.size(), 11u);  // fusion, lstm, lstm+filter, seven baselines, fusion on the oriented trials
       EXPECT_EQ(res[0]["method"], "fusion");
       std::map<std::string, double> tpr;
       std::map<std::string, int> trials;
@@ -296,7 +296,7 @@ TEST_F(Cli, GeneralizationHoldsOutEveryFamilyAndScoresEveryMethod) {
   ASSERT_EQ(js["folds"][0]["held_out"], "minjerk");
   for (std::size_t s = 0; s < 2; ++s) {
     const auto& res = js3["folds"][0]["suites"][s]["results"];
-    ASSERT_EQ(res.size(), 8u);
+    ASSERT_EQ(res.size(), 9u);  // fusion, seven baselines, fusion on the oriented trials
     for (const auto& m : res) EXPECT_EQ(m["method"].get<std::string>().rfind("lstm", 0), std::string::npos) << m["method"];
     EXPECT_EQ(res[0]["method"], "fusion");
     EXPECT_EQ(res[0]["tpr_pooled"], js["folds"][0]["suites"][s]["results"][0]["tpr_pooled"]);
@@ -321,7 +321,7 @@ TEST_F(Cli, GeneralizationTrainsTheLstmsPerFoldOnTheOtherFamilies) {
     for (const auto& suite : fold["suites"]) {
       std::set<std::string> methods;
       for (const auto& m : suite["results"]) methods.insert(m["method"].get<std::string>());
-      EXPECT_EQ(suite["results"].size(), 15u);
+      EXPECT_EQ(suite["results"].size(), 16u);
       EXPECT_TRUE(methods.count("lstm-dr") && methods.count("lstm-softmax") && methods.count("lstm-softmax+filter") &&
                   methods.count("fusion×lstm-softmax") && methods.count("fusion×lstm-softmax-lp"));
     }

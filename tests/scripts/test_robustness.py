@@ -73,8 +73,8 @@ with tempfile.TemporaryDirectory() as work:
         if abs(got - want) > 0.051:
             fail(f"{cond}: table says fusion {got}, evaluate gives {want:.2f}")
     rec = json.load(open(os.path.join(out, "robustness.json")))
-    if len(rec) != 9 * 7:
-        fail(f"robustness.json: {len(rec)} records, want 63 (9 conditions x 7 methods)")
+    if len(rec) != 9 * 8:
+        fail(f"robustness.json: {len(rec)} records, want 72 (9 conditions x 8 methods)")
     before = md
     p = subprocess.run(cmd, capture_output=True, text=True)
     if p.returncode == 0 or "refusing to overwrite" not in p.stderr + p.stdout:
