@@ -60,17 +60,17 @@ def clip(logp):
 def trajectory():
     goals = [[0.55, 0.10, 0.05], [0.50, -0.15, 0.08], [0.30, 0.35, 0.05]]
     start = [0.20, 0.0, 0.30]
+    mid = [start[j] + (goals[1][j] - start[j]) * 0.5 for j in range(3)]  # half way to goal 1
+    end = [goals[0][j] + (0.03 if j == 2 else 0.0) for j in range(3)]  # 3 cm over goal 0
     rows = []
     for i in range(600):
         t = i * 0.01
         s = min(t / 2.5, 1.0)
         blend = s * s * (3 - 2 * s)  # smoothstep: the hand eases in and out
-        end = [goals[0][j] + (0.03 if j == 2 else 0.0) for j in range(3)]
-        w = max(0.0, 2 * blend - 1)  # past half way the path bends to goal 0
         if blend < 0.5:
             x = [start[j] + (goals[1][j] - start[j]) * blend for j in range(3)]
-        else:
-            mid = [start[j] + (goals[1][j] - start[j]) * 0.5 for j in range(3)]
+        else:  # past half way the path bends to goal 0
+            w = 2 * blend - 1
             x = [mid[j] + (end[j] - mid[j]) * w for j in range(3)]
         rows.append((t, x))
     return goals, rows
