@@ -64,7 +64,7 @@ geometry_msgs::Pose toMsg(const ig::Pose& p) {
 
 class Node {
  public:
-  /// `model`: only for the methods that run one, lstm and fusion-lstm (null otherwise).
+  /// `model`: only for the methods that run one, lstm, lstm+filter and fusion-lstm (null otherwise).
   Node(ros::NodeHandle& pnh, const Params& p, const ig::session::SessionConfig& sc,
        std::unique_ptr<ig::intent::IntentModel> model)
       : p_(p), session_config_(sc), model_(std::move(model)) {

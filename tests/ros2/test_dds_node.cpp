@@ -403,6 +403,17 @@ TEST(Ros2Node, TheShippedParameterFileRuns) {
   EXPECT_NE(text2.find("intent method fusion-lstm, model "), std::string::npos) << text2;
   EXPECT_NE(text2.find("intent_ee_axis.igm"), std::string::npos) << text2;
   EXPECT_NE(text2.find("force: "), std::string::npos) << text2;
+  // A study's baseline drives the node by the registry's name, with no model.
+  const fs::path log3 = kTmp / "hmm.log";
+  const pid_t c =
+      spawn({INTENTGUIDE_ROS2_NODE, "--ros-args", "-p", "intent.method:=hmm", "-p", "duration:=1.0", "-p", "sim:=true"},
+            log3.string(), domainFor(2));
+  ::waitpid(c, &status, 0);
+  const std::string text3 = readFile(log3);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text3;
+  EXPECT_NE(text3.find("intent method hmm"), std::string::npos) << text3;
+  EXPECT_EQ(text3.find(".igm"), std::string::npos) << "a baseline loads no model: " << text3;
+  EXPECT_NE(text3.find("force: "), std::string::npos) << text3;
 }
 
 // The transform tree alone: a chain through a common ancestor, loops, foreign parents, bad

@@ -86,7 +86,8 @@ TEST(SessionConfigFile, IntentSectionSelectsTheMethodAndFusionParameters) {
   EXPECT_EQ(back.intent.method, IntentMethod::Lstm);
   EXPECT_DOUBLE_EQ(back.intent.fusion.beta, 12.5);
   EXPECT_THAT(err("intent:\n  method: oracle\n"),
-              AllOf(HasSubstr("cfg.yaml:2"), HasSubstr("'intent.method'"), HasSubstr("fusion | lstm | fusion-lstm")));
+              AllOf(HasSubstr("cfg.yaml:2"), HasSubstr("'intent.method'"), HasSubstr("fusion | lstm | lstm+filter | fusion-lstm"),
+                    HasSubstr("hmm"), HasSubstr("angle")));
   EXPECT_THAT(err("intent:\n  fusion:\n    beta: 3\n"), AllOf(HasSubstr("'intent.fusion.beta'"), HasSubstr("unknown key")));
   EXPECT_THAT(err("intent:\n  fusion:\n    axis_prior: 2\n"), HasSubstr("out of range"));
   // The factory: fusion needs nothing, lstm and fusion-lstm need a model.
@@ -103,6 +104,36 @@ TEST(SessionConfigFile, IntentSectionSelectsTheMethodAndFusionParameters) {
   EXPECT_THAT(err("intent:\n  fusion_lstm:\n    tau_s: -1\n"),
               AllOf(HasSubstr("'intent.fusion_lstm.tau_s'"), HasSubstr("out of range")));
   EXPECT_THROW((void)loadIntentModel(fl.intent, "/nonexistent/model.igm", "--model"), InputError);
+}
+
+// Every method of the registry can drive the runtime, by the registry's own name: a study's
+// baseline (MaxEnt, the HMM, Javdani's inference, the rules) runs the guidance and the nodes as
+// fusion does, and the model-free ones load no model.
+TEST(SessionConfigFile, EveryRegisteredMethodCanDriveTheRuntime) {
+  std::set<std::string> runtime_names;
+  for (IntentMethod m : intentMethods()) {
+    const std::string name = toString(m);
+    runtime_names.insert(name);
+    EXPECT_EQ(intentMethodFromString(name), m);
+    const RuntimeConfig c = parseSessionConfig("intent:\n  method: " + name + "\n", "cfg.yaml").runtime;
+    EXPECT_EQ(c.intent.method, m) << name;
+    SessionConfig with_c;
+    with_c.runtime = c;
+    EXPECT_EQ(parseSessionConfig(formatSessionConfig(with_c), "back.yaml").runtime.intent.method, m) << name;
+    EXPECT_EQ(needsModel(m), intent::methodNeedsModel(name)) << name;
+    if (!needsModel(m)) {
+      EXPECT_EQ(loadIntentModel(c.intent, "", "--model"), nullptr) << name;
+      EXPECT_EQ(makeIntentPredictor(c.intent, nullptr, 7)->name(), name);
+    } else {
+      EXPECT_THROW((void)makeIntentPredictor(c.intent, nullptr, 7), std::invalid_argument) << name;
+    }
+  }
+  const auto& registry = intent::methodNames();
+  EXPECT_EQ(runtime_names, std::set<std::string>(registry.begin(), registry.end()));
+  EXPECT_THROW((void)intentMethodFromString("oracle"), std::invalid_argument);
+  SessionConfig c;
+  setParameter(c, "intent.method", "hmm", "ROS parameter ~intent/method");
+  EXPECT_EQ(c.runtime.intent.method, IntentMethod::Hmm);
 }
 
 // Each parameter is declared once: every one of them is in the printout, round-trips through

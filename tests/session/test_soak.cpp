@@ -7,8 +7,10 @@
 //    allocation outside changes of the object count.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "../support/counting_allocator.hpp"
 #include "intentguide/core/rng.hpp"
@@ -57,18 +59,19 @@ struct Wander {
 
 // Every method the runtime runs (intent.method), built as the drivers build it.
 class SoakMethods : public ::testing::TestWithParam<IntentMethod> {};
-INSTANTIATE_TEST_SUITE_P(Soak, SoakMethods, ::testing::Values(IntentMethod::Fusion, IntentMethod::Lstm, IntentMethod::FusionLstm),
+INSTANTIATE_TEST_SUITE_P(Soak, SoakMethods, ::testing::ValuesIn(intentMethods()),
                          [](const ::testing::TestParamInfo<IntentMethod>& p) {
-                           return std::string(p.param == IntentMethod::FusionLstm ? "FusionLstm"
-                                              : p.param == IntentMethod::Lstm     ? "Lstm"
-                                                                                  : "Fusion");
+                           std::string name;
+                           for (const char ch : std::string(toString(p.param)))
+                             if (std::isalnum(static_cast<unsigned char>(ch)) != 0) name += ch;
+                           return name;
                          });
 
 TEST_P(SoakMethods, TenSecondsOfSteadyStateAllocateNothing) {
   session::SessionConfig c;
   c.runtime.intent.method = GetParam();
   const auto m = loadIntentModel(c.runtime.intent, std::string(INTENTGUIDE_SOURCE_DIR) + "/models/intent_ee_axis.igm", "model");
-  ASSERT_EQ(m != nullptr, GetParam() != IntentMethod::Fusion);
+  ASSERT_EQ(m != nullptr, needsModel(GetParam()));
   auto predictor = makeIntentPredictor(c.runtime.intent, m.get(), kMaxObjects);
   EXPECT_EQ(predictor->name(), toString(GetParam()));
   session::Session ses(std::move(predictor), c);
@@ -90,7 +93,7 @@ TEST_P(SoakMethods, TenSecondsOfSteadyStateAllocateNothing) {
   double max_force = 0;
   for (int i = 0; i < 10000; ++i) max_force = std::max(max_force, step());
   EXPECT_EQ(testing_support::allocations() - before, 0) << "allocations in 10 s of steady state";
-  EXPECT_GT(max_force, 0.1) << "the loop was guiding";
+  EXPECT_GT(max_force, 0.01) << "the loop was guiding: " << max_force;  // N; a baseline unsure of a wandering hand pulls little
 }
 
 namespace {

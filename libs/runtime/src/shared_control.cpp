@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "intentguide/runtime/settings.hpp"
 
@@ -22,13 +23,37 @@ const char* toString(Fault f) noexcept {
 
 const char* toString(Field f) noexcept { return f == Field::Harmonic ? "harmonic" : "potential"; }
 
+const std::vector<IntentMethod>& intentMethods() {
+  static const std::vector<IntentMethod> all{IntentMethod::Fusion,     IntentMethod::Lstm,    IntentMethod::LstmFilter,
+                                             IntentMethod::FusionLstm, IntentMethod::Bayes,   IntentMethod::Javdani,
+                                             IntentMethod::Hmm,        IntentMethod::Closing, IntentMethod::Nearest,
+                                             IntentMethod::Heading,    IntentMethod::Angle};
+  return all;
+}
+
 const char* toString(IntentMethod m) noexcept {
   switch (m) {
     case IntentMethod::Fusion: return "fusion";
     case IntentMethod::Lstm: return "lstm";
+    case IntentMethod::LstmFilter: return "lstm+filter";
     case IntentMethod::FusionLstm: return "fusion-lstm";
+    case IntentMethod::Bayes: return "bayes";
+    case IntentMethod::Javdani: return "javdani";
+    case IntentMethod::Hmm: return "hmm";
+    case IntentMethod::Closing: return "closing";
+    case IntentMethod::Nearest: return "nearest";
+    case IntentMethod::Heading: return "heading";
+    case IntentMethod::Angle: return "angle";
   }
   return "?";
+}
+
+IntentMethod intentMethodFromString(const std::string& name) {
+  for (IntentMethod m : intentMethods())
+    if (name == toString(m)) return m;
+  std::string valid;
+  for (IntentMethod m : intentMethods()) valid += (valid.empty() ? "" : " | ") + std::string(toString(m));
+  throw std::invalid_argument("unknown intent method '" + name + "' (valid: " + valid + ")");
 }
 
 bool needsModel(IntentMethod m) { return intent::methodNeedsModel(toString(m)); }

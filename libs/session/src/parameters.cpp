@@ -86,15 +86,14 @@ std::vector<Parameter> makeTable() {
               "the tool point the operator steers, EE (tool0) frame: what prediction and guidance read (fingertips: 0 0 0.15)",
               [](C& c) -> Eigen::Vector3d& { return c.runtime.control.tcp; }));
   // Intent.
+  std::vector<std::string> methods;
+  for (IntentMethod m : runtime::intentMethods()) methods.emplace_back(runtime::toString(m));
   t.push_back(choice(
-      "intent.method", {"fusion", "lstm", "fusion-lstm"},
-      "fusion (shipped) | lstm | fusion-lstm (fusion x the low-passed LSTM); the last two need a model",
+      "intent.method", methods,
+      "fusion (shipped) | lstm | lstm+filter | fusion-lstm (fusion x the low-passed LSTM; these three need a model) | the "
+      "baselines: bayes (MaxEnt) | javdani | hmm | closing | nearest | heading | angle",
       [](const C& c) { return runtime::toString(c.runtime.intent.method); },
-      [](C& c, const std::string& v) {
-        c.runtime.intent.method = v == "lstm"          ? IntentMethod::Lstm
-                                  : v == "fusion-lstm" ? IntentMethod::FusionLstm
-                                                       : IntentMethod::Fusion;
-      }));
+      [](C& c, const std::string& v) { c.runtime.intent.method = runtime::intentMethodFromString(v); }));
   const auto fusion = [](double intent::FusionConfig::*m) { return [m](C& c) -> double& { return c.runtime.intent.fusion.*m; }; };
   t.push_back(number("intent.fusion.position_tau_s", "s", 0.0, 2.0, "causal low-pass of the EE position",
                      fusion(&intent::FusionConfig::position_tau)));

@@ -4,6 +4,7 @@
 // The loop that runs them is session::Session (libs/session).
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "intentguide/intent/methods.hpp"
 #include "intentguide/intent/model_file.hpp"
@@ -13,10 +14,17 @@ namespace intentguide::runtime {
 
 /// Which intent method drives the guidance (the registry's names: intent/methods.hpp). Fusion
 /// is the shipped default (see the leave-one-family-out harness, `intentguide experiment
-/// generalization`). FusionLstm (fusion × the low-passed LSTM) and Lstm need a model file.
-enum class IntentMethod { Fusion, Lstm, FusionLstm };
-/// "fusion", "lstm", "fusion-lstm": the method's name in intent::makeMethod.
+/// generalization`). Lstm, LstmFilter and FusionLstm (fusion × the low-passed LSTM) need a model
+/// file; the baselines (MaxEnt `bayes`, `javdani`, `hmm`, `closing`, `nearest`, `heading`,
+/// `angle`) run as they do in `evaluate`, so an experimenter can drive the guidance and the
+/// nodes with the method a study compares against.
+enum class IntentMethod { Fusion, Lstm, LstmFilter, FusionLstm, Bayes, Javdani, Hmm, Closing, Nearest, Heading, Angle };
+/// Every IntentMethod, in the registry's order.
+[[nodiscard]] const std::vector<IntentMethod>& intentMethods();
+/// The method's name in intent::makeMethod ("fusion", "lstm+filter", "bayes", ...).
 [[nodiscard]] const char* toString(IntentMethod m) noexcept;
+/// The method named `name`; std::invalid_argument naming the valid ones otherwise.
+[[nodiscard]] IntentMethod intentMethodFromString(const std::string& name);
 /// True for the methods that run an LSTM model.
 [[nodiscard]] bool needsModel(IntentMethod m);
 
