@@ -16,6 +16,7 @@ void addCheck(CLI::App& app, Registry& registry) {
       const Trial t = readTrialCsv(f);
       fmt::print("{}: ok, {} rows, {:.3f} s, {} objects, {}\n", f, t.rows(), t.t.back() - t.t.front(), t.num_objects,
                  t.has_orientation ? "with orientation" : "position only");
+      if (const std::string w = positionUnitsWarning(t); !w.empty()) fmt::print("warning: {}\n", w);
     }
     return 0;
   };

@@ -26,6 +26,16 @@ void moveToToolPoint(Trial& trial, double tcp_offset, const Eigen::Vector3d& con
   offsetInToolFrame(trial, config_tcp, "tcp_m (" + config_file + ")");
 }
 
+void toMetres(std::vector<Trial>& trials, double position_scale) {
+  std::size_t odd = 0;
+  std::string first;
+  for (auto& t : trials) {
+    scalePositions(t, position_scale, "--position-scale");
+    if (std::string w = positionUnitsWarning(t); !w.empty() && odd++ == 0) first = std::move(w);
+  }
+  if (odd > 0) fmt::print(stderr, "warning: {} of {} trial files: {}\n", odd, trials.size(), first);
+}
+
 void addEvaluate(CLI::App& app, Registry& registry) {
   struct Options {
     std::vector<std::string> trials;
@@ -35,6 +45,7 @@ void addEvaluate(CLI::App& app, Registry& registry) {
     std::string per_trial;
     bool json{false}, force{false};
     double tcp_offset{0.0};
+    double position_scale{1.0};
     intent::EvaluationConfig config;
   };
   auto opt = std::make_shared<Options>();
@@ -63,6 +74,11 @@ void addEvaluate(CLI::App& app, Registry& registry) {
          "method (a flange logged instead of the fingertips: the fingertips' distance from it); needs orientation. --config's "
          "tcp_m does the same for any point of the EE frame")
       ->check(CLI::Range(-1.0, 1.0));
+  cmd->add_option("--position-scale", opt->position_scale,
+                  "multiply every position by this first: files in millimetres 0.001, centimetres 0.01 (trial files are in "
+                  "metres)")
+      ->check(CLI::Range(1e-6, 1e6))
+      ->capture_default_str();
   cmd->add_flag("--json", opt->json, "Print one JSON object");
   cmd->add_option("--per-trial", opt->per_trial,
                   "Also write one CSV row per method and trial (TPR, earliness, switches, changes followed) to this file");
@@ -77,6 +93,7 @@ void addEvaluate(CLI::App& app, Registry& registry) {
       tcp = sc.runtime.control.tcp;
     }
     std::vector<Trial> trials = experiments::loadTrialInputs(opt->trials, "--trials");
+    toMetres(trials, opt->position_scale);
     for (auto& t : trials) moveToToolPoint(t, opt->tcp_offset, tcp, opt->session_config);
     const auto chosen = [&](const std::string& name) {
       return std::find(opt->methods.begin(), opt->methods.end(), name) != opt->methods.end();

@@ -21,6 +21,7 @@ void addPlot(CLI::App& app, Registry& registry) {
     std::vector<std::string> methods;
     bool force{false};
     double tcp_offset{0.0};
+    double position_scale{1.0};
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("plot", "Draw a trial file as an SVG figure (top view, speed, distances, angles)");
@@ -39,8 +40,14 @@ void addPlot(CLI::App& app, Registry& registry) {
                   "m: the hand is this far along the EE's tool axis (+z) from the recorded EE position (as evaluate; "
                   "--config's tcp_m does the same for any point of the EE frame)")
       ->check(CLI::Range(-1.0, 1.0));
+  cmd->add_option("--position-scale", opt->position_scale,
+                  "multiply every position by this first (as evaluate: files in millimetres 0.001)")
+      ->check(CLI::Range(1e-6, 1e6))
+      ->capture_default_str();
   registry["plot"] = [opt] {
-    Trial t = readTrialCsv(opt->file);
+    std::vector<Trial> read{readTrialCsv(opt->file)};
+    toMetres(read, opt->position_scale);
+    Trial t = std::move(read.front());
     session::SessionConfig sc;
     if (!opt->session_config.empty()) sc = session::loadSessionConfig(opt->session_config);
     moveToToolPoint(t, opt->tcp_offset, sc.runtime.control.tcp, opt->session_config);

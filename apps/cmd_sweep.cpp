@@ -40,6 +40,7 @@ void addSweep(CLI::App& app, Registry& registry) {
     experiments::SweepOptions s = opt->sweep;
     s.dataset.mode = features::featureModeFromString(opt->mode);
     s.train = experiments::loadTrialInputs(opt->data, "--data");
+    toMetres(s.train, 1.0);  // warns of files that are not in metres
     for (const auto& d : opt->data) s.data_note += (s.data_note.empty() ? "" : " ") + d;
     for (const auto& t : opt->tests) {
       const auto eq = t.find('=');
@@ -47,6 +48,7 @@ void addSweep(CLI::App& app, Registry& registry) {
       std::string name = eq == std::string::npos ? std::filesystem::path(dir).filename().string() : t.substr(0, eq);
       if (name.empty()) name = dir;
       s.suites.emplace_back(name, experiments::loadTrialInputs({dir}, "--test"));
+      toMetres(s.suites.back().second, 1.0);
     }
     return experiments::runSweep(s);
   };

@@ -66,6 +66,7 @@ void addTrain(CLI::App& app, Registry& registry) {
     if (!opt->force && std::filesystem::exists(opt->out))
       throw InputError(opt->out, 0, "--out", "exists; refusing to overwrite (use --force)", "option");
     std::vector<Trial> trials = experiments::loadTrialInputs(opt->data, "--data");
+    toMetres(trials, 1.0);                                     // warns of files that are not in metres
     if (opt->dataset.mode == features::FeatureMode::EeAxis) {  // the EE-axis model needs orientation
       const auto before = trials.size();
       std::erase_if(trials, [](const Trial& t) { return !t.has_orientation; });

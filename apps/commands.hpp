@@ -21,6 +21,11 @@ inline std::vector<std::string> withAll(const std::vector<std::string>& names) {
 /// InputError naming the file and the key.
 void moveToToolPoint(Trial& trial, double tcp_offset, const Eigen::Vector3d& config_tcp, const std::string& config_file);
 
+/// Multiplies the trials' positions by `position_scale` (`--position-scale`: 0.001 for files in
+/// millimetres), then warns on stderr, once, when some still do not look like metres
+/// (positionUnitsWarning): how many, and the first one's message.
+void toMetres(std::vector<Trial>& trials, double position_scale);
+
 /// Subcommand name -> action run after parsing (returns the exit code).
 using Registry = std::map<std::string, std::function<int()>>;
 

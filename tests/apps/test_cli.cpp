@@ -415,6 +415,52 @@ TEST_F(Cli, EvaluatePerTrialRowsAddUpToTheReport) {
   EXPECT_THAT(slurp(csv), HasSubstr("\nnearest,"));
 }
 
+TEST_F(Cli, AFileInMillimetresIsWarnedOfAndScoresAsInMetresWithAPositionScale) {
+  // The same trials written in millimetres (a motion-capture export): evaluate, plot and check
+  // say so; --position-scale 0.001 scores them as the metre files.
+  const std::string metres = (dir_ / "m").string(), mm = (dir_ / "mm").string();
+  const CliRun sim = run("simulate --family minjerk --trials 3 --seed 4 --out " + metres);
+  ASSERT_EQ(sim.code, 0) << sim.output;
+  fs::create_directories(mm);
+  for (const auto& e : fs::directory_iterator(metres)) {
+    intentguide::Trial t = intentguide::readTrialCsv(e.path().string());
+    intentguide::scalePositions(t, 1000.0, "test");
+    intentguide::writeTrialCsv((fs::path(mm) / e.path().filename()).string(), t);
+  }
+  const auto tpr = [&](const std::string& args, std::string* output = nullptr) {
+    const CliRun r =
+        run("evaluate --method fusion,bayes,hmm --per-trial " + (dir_ / "pt.csv").string() + " --force --trials " + args);
+    EXPECT_EQ(r.code, 0) << r.output;
+    if (output) *output = r.output;
+    return slurp(dir_ / "pt.csv");
+  };
+  std::string said;
+  const std::string want = tpr(metres, &said), raw = tpr(mm, &said);
+  EXPECT_THAT(said,
+              AllOf(HasSubstr("warning: 3 of 3 trial files"), HasSubstr("millimetres"), HasSubstr("--position-scale 0.001")));
+  const std::string scaled = tpr(mm + " --position-scale 0.001", &said);
+  EXPECT_THAT(said, Not(HasSubstr("warning")));
+  const auto strip = [](std::string csv) {  // the per-trial rows without their file column
+    std::string out;
+    std::istringstream in(csv);
+    for (std::string line; std::getline(in, line);) {
+      const std::size_t a = line.find(','), b = line.find(',', a + 1);
+      out += line.substr(0, a) + line.substr(b) + "\n";
+    }
+    return out;
+  };
+  EXPECT_EQ(strip(scaled), strip(want));
+  EXPECT_NE(strip(raw), strip(want)) << "millimetres read as metres score differently";
+  const std::string one = fs::directory_iterator(mm)->path().string();
+  const CliRun checked = run("check " + one);
+  EXPECT_EQ(checked.code, 0);
+  EXPECT_THAT(checked.output, AllOf(HasSubstr(": ok"), HasSubstr("warning: "), HasSubstr("millimetres")));
+  const CliRun plotted = run("plot " + one + " --method fusion --position-scale 0.001 --out " + (dir_ / "mm.svg").string());
+  EXPECT_EQ(plotted.code, 0) << plotted.output;
+  EXPECT_THAT(plotted.output, Not(HasSubstr("warning")));
+  EXPECT_NE(run("evaluate --method fusion --position-scale 0 --trials " + mm).code, 0);
+}
+
 TEST_F(Cli, EvaluateWithATcpOffsetScoresAFlangeRecordingAsTheFingertipsOne) {
   // The same trials recorded 0.2 m back along the tool axis (a flange, not the fingertips):
   // --tcp-offset 0.2 scores them as the originals, to the files' precision; without it they

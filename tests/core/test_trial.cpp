@@ -283,6 +283,36 @@ TEST(Resample, AbsurdTimeSpanIsAClearErrorNotACrash) {
   }
 }
 
+// A motion-capture export in millimetres is read as a scene hundreds of metres wide: told by
+// the EE's median distance to its nearest object, and undone by --position-scale.
+TEST(PositionUnits, AFileInMillimetresIsToldAndRescaledToMetres) {
+  Trial t = parseTrialCsv(std::string("t,ee_x,ee_y,ee_z,goal,obj0_x,obj0_y,obj0_z,obj1_x,obj1_y,obj1_z\n"
+                                      "0,0,0,0.3,0,0.5,0,0,0,0.4,0\n"
+                                      "0.1,0.1,0,0.3,0,0.5,0,0,0,0.4,0\n"
+                                      "0.2,0.2,0,0.2,0,0.5,0,0,0,0.4,0\n"),
+                          "metres.csv");
+  // Nearest-object distances 0.5 (both objects 0.5 away), |(0.4, 0, −0.3)| = 0.5, |(0.3, 0, −0.2)| = 0.3606.
+  EXPECT_NEAR(medianNearestObjectDistance(t), 0.5, 1e-12);
+  EXPECT_EQ(positionUnitsWarning(t), "");
+  Trial mm = t;
+  mm.source = "vicon.csv";
+  scalePositions(mm, 1000.0, "test");
+  EXPECT_NEAR(medianNearestObjectDistance(mm), 500.0, 1e-9);
+  EXPECT_TRUE(mm.object(2, 1).isApprox(Eigen::Vector3d(0.0, 400.0, 0.0)));
+  EXPECT_THAT(positionUnitsWarning(mm), AllOf(HasSubstr("vicon.csv"), HasSubstr("median 500"), HasSubstr("millimetres"),
+                                              HasSubstr("--position-scale 0.001")));
+  scalePositions(mm, 0.001, "--position-scale");
+  EXPECT_EQ(positionUnitsWarning(mm), "");
+  for (std::size_t i = 0; i < t.rows(); ++i) EXPECT_TRUE(mm.ee_position[i].isApprox(t.ee_position[i], 1e-12));
+  EXPECT_THROW(scalePositions(mm, 0.0, "--position-scale"), InputError);
+  EXPECT_THROW(scalePositions(mm, std::nan(""), "--position-scale"), InputError);
+  // A hand 5 m from everything is still read as metres (a mobile base); 5.1 m is not.
+  Trial far = parseTrialCsv(std::string("t,ee_x,ee_y,ee_z,goal,obj0_x,obj0_y,obj0_z\n0,0,0,0,0,5,0,0\n"), "far.csv");
+  EXPECT_EQ(positionUnitsWarning(far), "");
+  scalePositions(far, 1.02, "test");
+  EXPECT_THAT(positionUnitsWarning(far), HasSubstr("far.csv"));
+}
+
 TEST(ToolOffset, MovesTheEePointAlongEachRowsToolAxisAndNamesTheFileWithoutOrientation) {
   Trial t = parseTrialCsv(goodCsv(), "flange.csv");
   // Row 1 turned 180° about x (tool z points down), row 2 90° about y (tool z along +x).

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -151,6 +152,37 @@ void offsetInToolFrame(Trial& trial, const Eigen::Vector3d& offset_m, const std:
 
 void offsetAlongToolAxis(Trial& trial, double offset_m, const std::string& option) {
   offsetInToolFrame(trial, Eigen::Vector3d(0.0, 0.0, offset_m), option);
+}
+
+double medianNearestObjectDistance(const Trial& trial) {
+  std::vector<double> d;
+  d.reserve(trial.rows());
+  for (std::size_t i = 0; i < trial.rows(); ++i) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < trial.num_objects; ++k) nearest = std::min(nearest, (trial.object(i, k) - trial.ee_position[i]).norm());
+    if (std::isfinite(nearest)) d.push_back(nearest);
+  }
+  if (d.empty()) return 0.0;
+  const auto mid = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
+  std::nth_element(d.begin(), mid, d.end());
+  return *mid;
+}
+
+std::string positionUnitsWarning(const Trial& trial) {
+  const double d = medianNearestObjectDistance(trial);
+  if (!(d > kMaxPlausibleReach)) return {};
+  return fmt::format(
+      "{}: the EE is a median {:.4g} from its nearest object, as no tabletop scene in metres is: positions in millimetres "
+      "or centimetres? Trial files are in metres; rescale with --position-scale 0.001 (mm) or 0.01 (cm)",
+      trial.source, d);
+}
+
+void scalePositions(Trial& trial, double factor, const std::string& option) {
+  if (!std::isfinite(factor) || !(factor > 0.0))
+    throw InputError("", 0, option, fmt::format("must be a finite number above 0, found {}", factor), "option");
+  if (factor == 1.0) return;
+  for (auto& p : trial.ee_position) p *= factor;
+  for (auto& p : trial.object_position) p *= factor;
 }
 
 void Trial::checkConsistent() const {

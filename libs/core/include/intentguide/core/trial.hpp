@@ -56,6 +56,21 @@ void offsetAlongToolAxis(Trial& trial, double offset_m, const std::string& optio
 /// (`tcp_m` of the session config).
 void offsetInToolFrame(Trial& trial, const Eigen::Vector3d& offset_m, const std::string& option);
 
+/// The median over rows of the distance from the EE to its nearest object, in the file's
+/// units: the scale of a trial's positions. A tabletop scene's is a fraction of a metre; a
+/// file written in millimetres (a motion-capture export) reads as hundreds.
+[[nodiscard]] double medianNearestObjectDistance(const Trial& trial);
+/// m: a median EE-to-nearest-object distance above this is taken for positions not in metres.
+inline constexpr double kMaxPlausibleReach = 5.0;
+/// What is wrong with the units of `trial`'s positions, or empty when they look like metres
+/// (medianNearestObjectDistance ≤ kMaxPlausibleReach): the file, the median distance and the
+/// factors that would make it metres (0.001 for millimetres, 0.01 for centimetres).
+[[nodiscard]] std::string positionUnitsWarning(const Trial& trial);
+/// Multiplies every EE and object position by `factor` (a file in millimetres: 0.001), so the
+/// trial is in metres as the contract states. InputError naming `option` for a factor that is
+/// not finite and positive; 1 leaves the trial as it is.
+void scalePositions(Trial& trial, double factor, const std::string& option);
+
 /// Serialises a trial in the contract format (fixed precision: same trial, same bytes).
 [[nodiscard]] std::string formatTrialCsv(const Trial& trial);
 
