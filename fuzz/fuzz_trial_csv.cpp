@@ -10,6 +10,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const intentguide::Trial t = intentguide::parseTrialCsv(std::string(reinterpret_cast<const char*>(data), size), "fuzz.csv");
     (void)intentguide::resampleTrial(t, 100.0);
     (void)intentguide::formatTrialCsv(t);
+    (void)intentguide::positionUnitsWarning(t);  // coordinates near the double range: norms overflow to inf
+    intentguide::Trial scaled = t;
+    intentguide::scalePositions(scaled, 1e-3, "fuzz");
   } catch (const intentguide::InputError&) {
   }
   return 0;

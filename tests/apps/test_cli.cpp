@@ -708,6 +708,15 @@ TEST_F(Cli, GuidanceFamiliesGuidanceDoesNotFoolThePredictor) {
   EXPECT_NE(bad.code, 0);
   EXPECT_THAT(bad.output, HasSubstr("bad.csv:1"));
   EXPECT_FALSE(fs::exists(dir_ / "gf-bad")) << "nothing written for a file it cannot read";
+  // A recording in millimetres is refused: the replay's arm acts in metres.
+  intentguide::Trial mm = intentguide::readTrialCsv(fs::directory_iterator(rec)->path().string());
+  intentguide::scalePositions(mm, 1000.0, "test");
+  intentguide::writeTrialCsv((dir_ / "mm.csv").string(), mm);
+  const CliRun in_mm =
+      run("experiment guidance-families --recordings " + (dir_ / "mm.csv").string() + " --out " + (dir_ / "gf-mm").string());
+  EXPECT_NE(in_mm.code, 0);
+  EXPECT_THAT(in_mm.output, AllOf(HasSubstr("mm.csv"), HasSubstr("millimetres"), HasSubstr("--recordings")));
+  EXPECT_FALSE(fs::exists(dir_ / "gf-mm"));
 }
 
 // Guidance must not fool the predictor: with the same seeded operators, the time the runtime

@@ -99,6 +99,13 @@ int runGuidedFamilies(const ExperimentOptions& o) {
   // Your recordings (one suite), read before anything is written; else every family's two suites.
   const std::vector<Trial> recordings =
       o.recordings.empty() ? std::vector<Trial>{} : loadTrialInputs(o.recordings, "--recordings");
+  for (const auto& t : recordings)  // the replay's force and impedance act in metres
+    if (const double d = medianNearestObjectDistance(t); d > kMaxPlausibleReach)
+      throw InputError(t.source, 0, "--recordings",
+                       fmt::format("the EE is a median {:.4g} from its nearest object: positions in millimetres or "
+                                   "centimetres? The replay's arm acts in metres; convert the file first",
+                                   d),
+                       "option");
   fs::create_directories(out);
   const int threads = o.threads > 0 ? o.threads : hardwareThreads();
   intent::MethodOptions mo;
