@@ -159,6 +159,11 @@ add_test(NAME shelf_trials_script COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/sc
                                           $<TARGET_FILE:intentguide> ${CMAKE_SOURCE_DIR})
 set_tests_properties(shelf_trials_script PROPERTIES TIMEOUT 120)
 
+# scripts/aimed_wrist.py (the log's wrist that aims at the goal): the orientation as documented.
+add_test(NAME aimed_wrist_script COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_aimed_wrist.py
+                                         $<TARGET_FILE:intentguide> ${CMAKE_SOURCE_DIR})
+set_tests_properties(aimed_wrist_script PROPERTIES TIMEOUT 60)
+
 intentguide_test(test_ros2_wire ros2/test_cdr.cpp ros2/test_bag2trials.cpp)
 target_link_libraries(test_ros2_wire PRIVATE intentguide::ros2 PkgConfig::SQLITE3)
 target_compile_definitions(test_ros2_wire PRIVATE INTENTGUIDE_CLI="$<TARGET_FILE:intentguide>")
