@@ -173,7 +173,7 @@ std::string positionUnitsWarning(const Trial& trial) {
   if (!(d > kMaxPlausibleReach)) return {};
   return fmt::format(
       "{}: the EE is a median {:.4g} from its nearest object, as no tabletop scene in metres is: positions in millimetres "
-      "or centimetres? Trial files are in metres; rescale with --position-scale 0.001 (mm) or 0.01 (cm)",
+      "or centimetres? Trial files are in metres; evaluate and plot rescale with --position-scale 0.001 (mm) or 0.01 (cm)",
       trial.source, d);
 }
 
