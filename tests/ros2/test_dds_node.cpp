@@ -382,35 +382,29 @@ TEST(Ros2Params, RefusalsNameTheParameterAndDevicesAreNotRead) {
 
 TEST(Ros2Node, TheShippedParameterFileRuns) {
   fs::create_directories(kTmp);
-  const fs::path log = kTmp / "shipped.log";
-  const pid_t a = spawn({INTENTGUIDE_ROS2_NODE, "--ros-args", "--params-file",
-                         INTENTGUIDE_SOURCE_DIR "/ros2/config/intentguide_ros2.yaml", "-p", "duration:=1.0", "-p", "sim:=true"},
-                        log.string(), domainFor(2));
-  int status = 0;
-  ::waitpid(a, &status, 0);
-  const std::string text = readFile(log);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text;
+  // Runs the simulated node for 1 s with `args` to its end; its log, after checking it exited 0.
+  const auto run = [](std::vector<std::string> args, const std::string& name) {
+    args.insert(args.begin(), INTENTGUIDE_ROS2_NODE);
+    for (const char* a : {"-p", "duration:=1.0", "-p", "sim:=true"}) args.emplace_back(a);
+    const fs::path log = kTmp / name;
+    const pid_t pid = spawn(args, log.string(), domainFor(2));
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    std::string text = readFile(log);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text;
+    return text;
+  };
+  const std::string text =
+      run({"--ros-args", "--params-file", INTENTGUIDE_SOURCE_DIR "/ros2/config/intentguide_ros2.yaml"}, "shipped.log");
   EXPECT_NE(text.find("intent method fusion"), std::string::npos) << text;
   EXPECT_NE(text.find("force: "), std::string::npos) << text;
   // fusion-lstm from a parameter: the node loads the shipped EE-axis model and runs.
-  const fs::path log2 = kTmp / "fusion_lstm.log";
-  const pid_t b =
-      spawn({INTENTGUIDE_ROS2_NODE, "--ros-args", "-p", "intent.method:=fusion-lstm", "-p", "duration:=1.0", "-p", "sim:=true"},
-            log2.string(), domainFor(2));
-  ::waitpid(b, &status, 0);
-  const std::string text2 = readFile(log2);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text2;
+  const std::string text2 = run({"--ros-args", "-p", "intent.method:=fusion-lstm"}, "fusion_lstm.log");
   EXPECT_NE(text2.find("intent method fusion-lstm, model "), std::string::npos) << text2;
   EXPECT_NE(text2.find("intent_ee_axis.igm"), std::string::npos) << text2;
   EXPECT_NE(text2.find("force: "), std::string::npos) << text2;
   // A study's baseline drives the node by the registry's name, with no model.
-  const fs::path log3 = kTmp / "hmm.log";
-  const pid_t c =
-      spawn({INTENTGUIDE_ROS2_NODE, "--ros-args", "-p", "intent.method:=hmm", "-p", "duration:=1.0", "-p", "sim:=true"},
-            log3.string(), domainFor(2));
-  ::waitpid(c, &status, 0);
-  const std::string text3 = readFile(log3);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text3;
+  const std::string text3 = run({"--ros-args", "-p", "intent.method:=hmm"}, "hmm.log");
   EXPECT_NE(text3.find("intent method hmm"), std::string::npos) << text3;
   EXPECT_EQ(text3.find(".igm"), std::string::npos) << "a baseline loads no model: " << text3;
   EXPECT_NE(text3.find("force: "), std::string::npos) << text3;
