@@ -43,6 +43,7 @@ void addEvaluate(CLI::App& app, Registry& registry) {
     std::string model;
     std::string session_config;
     std::string per_trial;
+    std::string resample{"linear"};
     bool json{false}, force{false};
     double tcp_offset{0.0};
     double position_scale{1.0};
@@ -79,11 +80,17 @@ void addEvaluate(CLI::App& app, Registry& registry) {
                   "metres)")
       ->check(CLI::Range(1e-6, 1e6))
       ->capture_default_str();
+  cmd->add_option("--resample", opt->resample,
+                  "How rows are put on the 100 Hz grid: linear (between the rows around each point: reads up to one row "
+                  "ahead) or hold (the last row at or before it: causal, as the runtime reads a slower sensor)")
+      ->check(CLI::IsMember({"linear", "hold"}))
+      ->capture_default_str();
   cmd->add_flag("--json", opt->json, "Print one JSON object");
   cmd->add_option("--per-trial", opt->per_trial,
                   "Also write one CSV row per method and trial (TPR, earliness, switches, changes followed) to this file");
   cmd->add_flag("--force", opt->force, "Replace an existing --per-trial file");
   registry["evaluate"] = [opt] {
+    opt->config.resample = opt->resample == "hold" ? Resample::Hold : Resample::Linear;
     runtime::IntentSettings intent_settings;
     Eigen::Vector3d tcp = Eigen::Vector3d::Zero();  // the config's tool point, as the runtime reads it
     if (!opt->session_config.empty()) {
@@ -155,13 +162,15 @@ void addEvaluate(CLI::App& app, Registry& registry) {
     std::vector<intent::MethodScore> scores;
     std::string tenths;  // the second table, one row per method
     nlohmann::ordered_json out;
+    out["resample"] = opt->resample;
     out["results"] = nlohmann::ordered_json::array();
     if (!opt->json)
       fmt::print(
-          "{} trials, window {} at {:g} Hz, goal estimator cap {:g} hysteresis {:g}\n{:<12} {:>6} {:>10} {:>9} {:>13} {:>9} "
-          "{:>8} {:>9} {:>11}\n",
-          trials.size(), opt->config.window, opt->config.rate, opt->config.estimate.cap, opt->config.estimate.hysteresis,
-          "method", "trials", "TPR pooled", "TPR mean", "earliness [s]", "switches", "steady", "followed", "latency [s]");
+          "{} trials, window {} at {:g} Hz ({}), goal estimator cap {:g} hysteresis {:g}\n{:<12} {:>6} {:>10} {:>9} {:>13} "
+          "{:>9} {:>8} {:>9} {:>11}\n",
+          trials.size(), opt->config.window, opt->config.rate, opt->resample, opt->config.estimate.cap,
+          opt->config.estimate.hysteresis, "method", "trials", "TPR pooled", "TPR mean", "earliness [s]", "switches", "steady",
+          "followed", "latency [s]");
     for (auto& m : methods) {
       std::vector<intent::TrialScore> per_trial;
       per_trial.reserve(trials.size());

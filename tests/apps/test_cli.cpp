@@ -374,6 +374,41 @@ TEST_F(Cli, EvaluateScoresTheMethodsItIsGiven) {
   EXPECT_THAT(bad.output, HasSubstr("oracle"));
 }
 
+// --resample hold scores a slow tracker's file as the runtime reads it (the last pose each
+// period); linear, the default, reads up to a row ahead. On files already on the 100 Hz grid
+// the two are the same scores; a mode that is neither is refused.
+TEST_F(Cli, EvaluateResamplesSlowFilesCausallyWithHold) {
+  const std::string slow = (dir_ / "slow").string(), grid = (dir_ / "grid").string();
+  ASSERT_EQ(run("simulate --family joystick --trials 2 --seed 8 --sensor-rate 9.4 --position-noise 0.003 --position-only "
+                "--out " +
+                slow)
+                .code,
+            0);
+  ASSERT_EQ(run("simulate --family minjerk --trials 2 --seed 8 --sensor-rate 100 --out " + grid).code, 0);
+  const auto scores = [&](const std::string& args) {
+    const CliRun r = run("evaluate --json --method fusion,nearest " + args);
+    EXPECT_EQ(r.code, 0) << r.output;
+    const auto j = nlohmann::json::parse(r.output);
+    std::vector<double> v;
+    for (const auto& res : j["results"]) v.push_back(res["tpr_pooled"].get<double>());
+    v.push_back(j["resample"] == "hold" ? 1.0 : 0.0);
+    return v;
+  };
+  const auto slow_linear = scores("--trials " + slow), slow_hold = scores("--resample hold --trials " + slow);
+  ASSERT_EQ(slow_linear.size(), 3u);
+  ASSERT_EQ(slow_hold.size(), 3u);
+  EXPECT_EQ(slow_linear[2], 0.0);
+  EXPECT_EQ(slow_hold[2], 1.0);
+  EXPECT_NE(slow_linear[0], slow_hold[0]);  // 9.4 Hz: each grid point between rows differs
+  EXPECT_NE(slow_linear[1], slow_hold[1]);
+  const auto grid_linear = scores("--trials " + grid), grid_hold = scores("--resample hold --trials " + grid);
+  EXPECT_EQ(grid_linear[0], grid_hold[0]);
+  EXPECT_EQ(grid_linear[1], grid_hold[1]);
+  const CliRun bad = run("evaluate --resample cubic --trials " + slow);
+  EXPECT_NE(bad.code, 0);
+  EXPECT_THAT(bad.output, HasSubstr("--resample: cubic not in {linear,hold}"));
+}
+
 // --per-trial: one row per method and trial, whose means are the pooled report's; an existing
 // file is kept unless --force.
 TEST_F(Cli, EvaluatePerTrialRowsAddUpToTheReport) {

@@ -270,6 +270,36 @@ TEST(Resample, LinearMotionWithIrregularStampsIsExact) {
   EXPECT_THROW((void)resampleTrial(t, 0.0), std::invalid_argument);
 }
 
+// The hold puts each grid point on the last row at or before it: nothing is read from a later
+// row (the linear grid point at 0.01 s is 0.01/0.013 of the way to the row at 0.013 s).
+TEST(Resample, HoldTakesTheLastRowAtOrBeforeEachPoint) {
+  Trial t;
+  t.num_objects = 1;
+  t.has_orientation = true;
+  const std::vector<double> stamps{0.0, 0.013, 0.021, 0.05, 0.0507, 0.09, 0.123};
+  for (double s : stamps) {
+    t.t.push_back(s);
+    t.ee_position.emplace_back(2.0 * s, -s, 0.5);
+    t.ee_orientation.emplace_back(Eigen::AngleAxisd(3.0 * s, Eigen::Vector3d::UnitZ()));
+    t.goal.push_back(s < 0.05 ? 0 : 1);
+    t.object_position.emplace_back(0.5 + s, 0.0, 0.05);
+  }
+  const Trial h = resampleTrial(t, 100.0, Resample::Hold);
+  ASSERT_EQ(h.rows(), 13u);
+  for (std::size_t i = 0; i < h.rows(); ++i) {
+    const double at = 0.01 * static_cast<double>(i);
+    const auto row = static_cast<std::size_t>(std::upper_bound(stamps.begin(), stamps.end(), at + 1e-12) - stamps.begin()) - 1;
+    const double s = stamps[row];
+    EXPECT_NEAR(h.t[i], at, 1e-12);
+    EXPECT_NEAR(h.ee_position[i].x(), 2.0 * s, 1e-12) << "at " << at;
+    EXPECT_NEAR(h.object(i, 0).x(), 0.5 + s, 1e-12);
+    EXPECT_NEAR(Eigen::AngleAxisd(h.ee_orientation[i]).angle(), 3.0 * s, 1e-9);
+    EXPECT_EQ(h.goal[i], s < 0.05 ? 0 : 1);
+  }
+  EXPECT_NEAR(resampleTrial(t, 100.0).ee_position[1].x(), 2.0 * 0.01, 1e-12);  // linear: read ahead
+  EXPECT_NEAR(h.ee_position[1].x(), 0.0, 1e-12);
+}
+
 // Found by fuzz_trial_csv: stamps 6.7e23 s apart made resampling reserve an impossible vector.
 TEST(Resample, AbsurdTimeSpanIsAClearErrorNotACrash) {
   const std::string text =

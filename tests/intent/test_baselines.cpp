@@ -125,6 +125,34 @@ TEST(Evaluation, PerfectOracleScoresOneAndEarlinessIsTheFirstScoredSample) {
   EXPECT_NEAR(s.earliness, 0.39, 1e-9);
 }
 
+// A 2 Hz tracker: the hand sits by object 0 up to the row at 1.0 s and by object 1 from the row
+// at 1.5 s on; the label is object 1 throughout. Scored on the 100 Hz grid, linear resampling
+// moves the hand toward object 1 before the row that shows it there (nearest is right from
+// 1.25 s), the hold does not: nearest is right from 1.5 s, what a loop reading the latest pose
+// would predict.
+TEST(Evaluation, HoldResamplingScoresWhatACausalLoopSees) {
+  Trial t;
+  t.num_objects = 2;
+  for (int i = 0; i <= 6; ++i) {
+    t.t.push_back(0.5 * i);
+    t.ee_position.emplace_back(i <= 2 ? -0.4 : 0.4, 0, 0.3);
+    t.goal.push_back(1);
+    t.object_position.emplace_back(-0.5, 0, 0.3);
+    t.object_position.emplace_back(0.5, 0, 0.3);
+  }
+  EvaluationConfig c;
+  c.window = 1;
+  auto nearest = makeNearest();
+  const TrialScore linear = evaluateTrial(*nearest, t, c);
+  c.resample = Resample::Hold;
+  const TrialScore hold = evaluateTrial(*nearest, t, c);
+  ASSERT_EQ(hold.scored_rows, 301);  // 0 … 3 s at 100 Hz
+  EXPECT_EQ(linear.scored_rows, 301);
+  EXPECT_EQ(hold.correct_rows, 151);         // from the row at 1.5 s on
+  EXPECT_NEAR(linear.correct_rows, 176, 1);  // from 1.25 s, where the line crosses the midpoint
+  EXPECT_EQ(hold.switches, linear.switches);
+}
+
 // TPR over normalised time: a straight reach to object 0 whose label names object 1 for the
 // first half of its scored rows (and no goal for a few rows): bayes, right about the motion from
 // the start, is wrong in the first five tenths and right in the last five.

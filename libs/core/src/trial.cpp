@@ -291,7 +291,7 @@ void writeTrialCsv(const std::string& path, const Trial& trial, bool overwrite) 
   writeFileAtomically(path, formatTrialCsv(trial), overwrite);
 }
 
-Trial resampleTrial(const Trial& in, double rate_hz) {
+Trial resampleTrial(const Trial& in, double rate_hz, Resample how) {
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) throw std::invalid_argument("resampleTrial: rate must be > 0");
   if (in.rows() == 0) throw std::invalid_argument("resampleTrial: empty trial " + in.source);
   in.checkConsistent();
@@ -323,7 +323,7 @@ Trial resampleTrial(const Trial& in, double rate_hz) {
     while (seg + 1 < in.rows() && in.t[seg + 1] <= ts) ++seg;
     const std::size_t nxt = std::min(seg + 1, in.rows() - 1);
     const double span = in.t[nxt] - in.t[seg];
-    const double a = span > 0.0 ? std::clamp((ts - in.t[seg]) / span, 0.0, 1.0) : 0.0;
+    const double a = how == Resample::Linear && span > 0.0 ? std::clamp((ts - in.t[seg]) / span, 0.0, 1.0) : 0.0;
     out.t.push_back(ts);
     out.ee_position.push_back((1.0 - a) * in.ee_position[seg] + a * in.ee_position[nxt]);
     if (in.has_orientation) out.ee_orientation.push_back(in.ee_orientation[seg].slerp(a, in.ee_orientation[nxt]).normalized());

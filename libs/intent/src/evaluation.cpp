@@ -20,7 +20,7 @@ bool onGrid(const Trial& t, double rate) {
 
 TrialScore evaluateTrial(Predictor& predictor, const Trial& raw, const EvaluationConfig& config) {
   Trial resampled;
-  if (!onGrid(raw, config.rate)) resampled = resampleTrial(raw, config.rate);
+  if (!onGrid(raw, config.rate)) resampled = resampleTrial(raw, config.rate, config.resample);
   const Trial& trial = resampled.rows() > 0 ? resampled : raw;
   const int n = trial.num_objects;
   TrialScore score;

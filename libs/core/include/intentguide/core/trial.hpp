@@ -78,11 +78,21 @@ void scalePositions(Trial& trial, double factor, const std::string& option);
 /// existing file unless `overwrite`; throws InputError naming the path.
 void writeTrialCsv(const std::string& path, const Trial& trial, bool overwrite = false);
 
-/// Resamples onto a uniform grid t0, t0 + 1/rate, ... <= t_end: positions linearly,
-/// orientations by slerp, goal by the last row at or before each sample (zero-order hold).
-/// Extra columns are dropped. Throws std::invalid_argument for rate <= 0 or an empty trial,
-/// InputError (column 't') when the output would hold more than 2·10⁷ positions
-/// (samples × (objects + 2)): 6 h at 100 Hz with 7 objects.
-[[nodiscard]] Trial resampleTrial(const Trial& trial, double rate_hz = 100.0);
+/// How resampleTrial fills a grid point that falls between two rows.
+enum class Resample {
+  /// Positions linearly and orientations by slerp between the rows around it: smooth, but a
+  /// grid point reads the next row up to one row period early (at 9.4 Hz, 106 ms ahead).
+  Linear,
+  /// The last row at or before it (zero-order hold): causal, what a loop that reads the latest
+  /// pose each period sees (the runtime's prediction at 100 Hz behind a slower tracker).
+  Hold,
+};
+
+/// Resamples onto a uniform grid t0, t0 + 1/rate, ... <= t_end: positions, orientations and
+/// object positions as `how` says, the goal by the last row at or before each sample
+/// (zero-order hold) either way. Extra columns are dropped. Throws std::invalid_argument for
+/// rate <= 0 or an empty trial, InputError (column 't') when the output would hold more than
+/// 2·10⁷ positions (samples × (objects + 2)): 6 h at 100 Hz with 7 objects.
+[[nodiscard]] Trial resampleTrial(const Trial& trial, double rate_hz = 100.0, Resample how = Resample::Linear);
 
 }  // namespace intentguide

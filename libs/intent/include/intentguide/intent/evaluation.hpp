@@ -15,6 +15,7 @@ struct EvaluationConfig {
   double rate{100.0};                                 ///< trials are resampled to this rate first
   int window{40};                                     ///< rows are scored from the first full window on (sample window−1)
   GoalEstimateConfig estimate{kRuntimeGoalEstimate};  ///< the runtime's settings, so scores are what guidance sees
+  Resample resample{Resample::Linear};                ///< how (Hold: causal, as the runtime reads a slower sensor)
 };
 
 /// Spans over which the TPR over normalised time is reported: each trial's time from its first
