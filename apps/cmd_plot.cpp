@@ -17,7 +17,7 @@ namespace intentguide::apps {
 
 void addPlot(CLI::App& app, Registry& registry) {
   struct Options {
-    std::string file, out, model, session_config;
+    std::string file, out, model, session_config, resample{"linear"};
     std::vector<std::string> methods;
     bool force{false};
     double tcp_offset{0.0};
@@ -43,6 +43,11 @@ void addPlot(CLI::App& app, Registry& registry) {
   cmd->add_option("--position-scale", opt->position_scale,
                   "multiply every position by this first (as evaluate: files in millimetres 0.001)")
       ->check(CLI::Range(1e-6, 1e6))
+      ->capture_default_str();
+  cmd->add_option("--resample", opt->resample,
+                  "How rows are put on the 100 Hz grid, as evaluate's: linear (reads up to one row ahead) or hold (the last "
+                  "row: causal)")
+      ->check(CLI::IsMember({"linear", "hold"}))
       ->capture_default_str();
   registry["plot"] = [opt] {
     std::vector<Trial> read{readTrialCsv(opt->file)};
@@ -78,7 +83,9 @@ void addPlot(CLI::App& app, Registry& registry) {
     }
     for (const auto& name : intent::methodNames())
       if (wants(name)) predictors.push_back(intent::makeMethod(name, mo));
-    for (auto& p : predictors) fig.add(experiments::probabilityPanel(*p, t, fmt::format("p(object) over time: {}", p->name())));
+    const Resample how = opt->resample == "hold" ? Resample::Hold : Resample::Linear;
+    for (auto& p : predictors)
+      fig.add(experiments::probabilityPanel(*p, t, fmt::format("p(object) over time: {}", p->name()), how));
     fig.save(out);
     fmt::print("wrote {}\n", out);
     return 0;

@@ -376,8 +376,8 @@ TEST_F(Cli, EvaluateScoresTheMethodsItIsGiven) {
 
 // --resample hold scores a slow tracker's file as the runtime reads it (the last pose each
 // period); linear, the default, reads up to a row ahead. On files already on the 100 Hz grid
-// the two are the same scores; a mode that is neither is refused.
-TEST_F(Cli, EvaluateResamplesSlowFilesCausallyWithHold) {
+// the two are the same scores; a mode that is neither is refused. plot draws either.
+TEST_F(Cli, EvaluateAndPlotResampleSlowFilesCausallyWithHold) {
   const std::string slow = (dir_ / "slow").string(), grid = (dir_ / "grid").string();
   ASSERT_EQ(run("simulate --family joystick --trials 2 --seed 8 --sensor-rate 9.4 --position-noise 0.003 --position-only "
                 "--out " +
@@ -407,6 +407,11 @@ TEST_F(Cli, EvaluateResamplesSlowFilesCausallyWithHold) {
   const CliRun bad = run("evaluate --resample cubic --trials " + slow);
   EXPECT_NE(bad.code, 0);
   EXPECT_THAT(bad.output, HasSubstr("--resample: cubic not in {linear,hold}"));
+  const std::string linear_svg = (dir_ / "linear.svg").string(), hold_svg = (dir_ / "hold.svg").string();
+  ASSERT_EQ(run("plot " + slow + "/trial_000.csv --method nearest --out " + linear_svg).code, 0);
+  ASSERT_EQ(run("plot " + slow + "/trial_000.csv --method nearest --resample hold --out " + hold_svg).code, 0);
+  EXPECT_NE(slurp(linear_svg), slurp(hold_svg));
+  EXPECT_NE(run("plot " + slow + "/trial_000.csv --resample cubic --force --out " + hold_svg).code, 0);
 }
 
 // --per-trial: one row per method and trial, whose means are the pooled report's; an existing

@@ -19,8 +19,8 @@
 namespace intentguide::experiments {
 namespace fs = std::filesystem;
 
-report::Panel probabilityPanel(intent::Predictor& p, const Trial& raw, const std::string& title) {
-  const Trial t = resampleTrial(raw, 100.0);
+report::Panel probabilityPanel(intent::Predictor& p, const Trial& raw, const std::string& title, Resample how) {
+  const Trial t = resampleTrial(raw, 100.0, how);
   const int n = t.num_objects;
   std::string goals = fmt::format("goal {}", t.goal.front());  // the labelled goal sequence
   for (std::size_t r = 1; r < t.rows(); ++r)

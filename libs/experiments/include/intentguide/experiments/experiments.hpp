@@ -147,7 +147,9 @@ int runGuidedFamilies(const ExperimentOptions& options);
 [[nodiscard]] std::vector<std::unique_ptr<intent::Predictor>> intentMethods(const intent::IntentModel* model, int max_objects,
                                                                             const intent::FusionConfig& fusion = {});
 
-/// Probability of every object over time for one method, as the thesis's figures show it.
-[[nodiscard]] report::Panel probabilityPanel(intent::Predictor& predictor, const Trial& trial, const std::string& title);
+/// Probability of every object over time for one method, as the thesis's figures show it: the
+/// trial resampled to 100 Hz as `how` says (evaluate's --resample), then replayed causally.
+[[nodiscard]] report::Panel probabilityPanel(intent::Predictor& predictor, const Trial& trial, const std::string& title,
+                                             Resample how = Resample::Linear);
 
 }  // namespace intentguide::experiments
