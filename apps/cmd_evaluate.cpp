@@ -36,6 +36,14 @@ void toMetres(std::vector<Trial>& trials, double position_scale) {
   if (odd > 0) fmt::print(stderr, "warning: {} of {} trial files: {}\n", odd, trials.size(), first);
 }
 
+void addResampleOption(CLI::App* cmd, std::string& mode) {
+  cmd->add_option("--resample", mode,
+                  "How rows are put on the 100 Hz grid: linear (between the rows around each point: reads up to one row "
+                  "ahead) or hold (the last row at or before it: causal, as the runtime reads a slower sensor)")
+      ->check(CLI::IsMember({"linear", "hold"}))
+      ->capture_default_str();
+}
+
 void addEvaluate(CLI::App& app, Registry& registry) {
   struct Options {
     std::vector<std::string> trials;
@@ -80,17 +88,13 @@ void addEvaluate(CLI::App& app, Registry& registry) {
                   "metres)")
       ->check(CLI::Range(1e-6, 1e6))
       ->capture_default_str();
-  cmd->add_option("--resample", opt->resample,
-                  "How rows are put on the 100 Hz grid: linear (between the rows around each point: reads up to one row "
-                  "ahead) or hold (the last row at or before it: causal, as the runtime reads a slower sensor)")
-      ->check(CLI::IsMember({"linear", "hold"}))
-      ->capture_default_str();
+  addResampleOption(cmd, opt->resample);
   cmd->add_flag("--json", opt->json, "Print one JSON object");
   cmd->add_option("--per-trial", opt->per_trial,
                   "Also write one CSV row per method and trial (TPR, earliness, switches, changes followed) to this file");
   cmd->add_flag("--force", opt->force, "Replace an existing --per-trial file");
   registry["evaluate"] = [opt] {
-    opt->config.resample = opt->resample == "hold" ? Resample::Hold : Resample::Linear;
+    opt->config.resample = resampleMode(opt->resample);
     runtime::IntentSettings intent_settings;
     Eigen::Vector3d tcp = Eigen::Vector3d::Zero();  // the config's tool point, as the runtime reads it
     if (!opt->session_config.empty()) {

@@ -44,11 +44,7 @@ void addPlot(CLI::App& app, Registry& registry) {
                   "multiply every position by this first (as evaluate: files in millimetres 0.001)")
       ->check(CLI::Range(1e-6, 1e6))
       ->capture_default_str();
-  cmd->add_option("--resample", opt->resample,
-                  "How rows are put on the 100 Hz grid, as evaluate's: linear (reads up to one row ahead) or hold (the last "
-                  "row: causal)")
-      ->check(CLI::IsMember({"linear", "hold"}))
-      ->capture_default_str();
+  addResampleOption(cmd, opt->resample);
   registry["plot"] = [opt] {
     std::vector<Trial> read{readTrialCsv(opt->file)};
     toMetres(read, opt->position_scale);
@@ -83,9 +79,9 @@ void addPlot(CLI::App& app, Registry& registry) {
     }
     for (const auto& name : intent::methodNames())
       if (wants(name)) predictors.push_back(intent::makeMethod(name, mo));
-    const Resample how = opt->resample == "hold" ? Resample::Hold : Resample::Linear;
     for (auto& p : predictors)
-      fig.add(experiments::probabilityPanel(*p, t, fmt::format("p(object) over time: {}", p->name()), how));
+      fig.add(
+          experiments::probabilityPanel(*p, t, fmt::format("p(object) over time: {}", p->name()), resampleMode(opt->resample)));
     fig.save(out);
     fmt::print("wrote {}\n", out);
     return 0;

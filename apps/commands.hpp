@@ -21,6 +21,11 @@ inline std::vector<std::string> withAll(const std::vector<std::string>& names) {
 /// InputError naming the file and the key.
 void moveToToolPoint(Trial& trial, double tcp_offset, const Eigen::Vector3d& config_tcp, const std::string& config_file);
 
+/// evaluate's and plot's `--resample linear|hold` into `mode` (how trials reach the 100 Hz grid).
+void addResampleOption(CLI::App* cmd, std::string& mode);
+/// The Resample that addResampleOption's value names.
+[[nodiscard]] inline Resample resampleMode(const std::string& mode) { return mode == "hold" ? Resample::Hold : Resample::Linear; }
+
 /// Multiplies the trials' positions by `position_scale` (`--position-scale`: 0.001 for files in
 /// millimetres), then warns on stderr, once, when some still do not look like metres
 /// (positionUnitsWarning): how many, and the first one's message.
