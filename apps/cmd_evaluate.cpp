@@ -14,6 +14,7 @@
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/intent/methods.hpp"
+#include "intentguide/intent/trajectron.hpp"
 #include "intentguide/session/parameters.hpp"
 
 namespace intentguide::apps {
@@ -48,7 +49,7 @@ void addEvaluate(CLI::App& app, Registry& registry) {
   struct Options {
     std::vector<std::string> trials;
     std::vector<std::string> methods{"all"};
-    std::string model;
+    std::string model, trajectron_model;
     std::string session_config;
     std::string per_trial;
     std::string resample{"linear"};
@@ -66,6 +67,9 @@ void addEvaluate(CLI::App& app, Registry& registry) {
       ->check(CLI::IsMember(withAll(intent::methodNames())))
       ->capture_default_str();
   cmd->add_option("--model", opt->model, "Intent model file (lstm)");
+  cmd->add_option(
+      "--trajectron-model", opt->trajectron_model,
+      "Also score the Robot Trajectron-style baseline (`trajectron`) with this model (intentguide train --trajectron)");
   cmd->add_option("--window", opt->config.window, "Window (samples): rows are scored from the first full window")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
@@ -154,6 +158,8 @@ void addEvaluate(CLI::App& app, Registry& registry) {
       }
       methods.push_back(std::move(m));
     }
+    if (!opt->trajectron_model.empty())
+      methods.push_back({intent::makeTrajectron(intent::loadTrajectron(opt->trajectron_model), max_objects), nullptr});
     if (!opt->per_trial.empty()) {  // before the work, not after
       const fs::path parent = fs::path(opt->per_trial).parent_path();
       if (fs::is_directory(opt->per_trial))

@@ -10,6 +10,7 @@
 #include "intentguide/experiments/experiments.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/intent/methods.hpp"
+#include "intentguide/intent/trajectron.hpp"
 #include "intentguide/report/trial_figure.hpp"
 #include "intentguide/session/parameters.hpp"
 
@@ -17,7 +18,7 @@ namespace intentguide::apps {
 
 void addPlot(CLI::App& app, Registry& registry) {
   struct Options {
-    std::string file, out, model, session_config, resample{"linear"};
+    std::string file, out, model, trajectron_model, session_config, resample{"linear"};
     std::vector<std::string> methods;
     bool force{false};
     double tcp_offset{0.0};
@@ -34,6 +35,8 @@ void addPlot(CLI::App& app, Registry& registry) {
       ->delimiter(',')
       ->check(CLI::IsMember(withAll(intent::methodNames())));
   cmd->add_option("--model", opt->model, "Intent model for lstm (default: the shipped one for the trial's input)");
+  cmd->add_option("--trajectron-model", opt->trajectron_model,
+                  "Also draw the Robot Trajectron-style baseline's panel with this model (intentguide train --trajectron)");
   cmd->add_option("--config", opt->session_config,
                   "Session YAML (config/intentguide.yaml): fusion's and fusion-lstm's parameters as the runtime runs them");
   cmd->add_option("--tcp-offset", opt->tcp_offset,
@@ -79,6 +82,8 @@ void addPlot(CLI::App& app, Registry& registry) {
     }
     for (const auto& name : intent::methodNames())
       if (wants(name)) predictors.push_back(intent::makeMethod(name, mo));
+    if (!opt->trajectron_model.empty())
+      predictors.push_back(intent::makeTrajectron(intent::loadTrajectron(opt->trajectron_model), t.num_objects));
     for (auto& p : predictors)
       fig.add(
           experiments::probabilityPanel(*p, t, fmt::format("p(object) over time: {}", p->name()), resampleMode(opt->resample)));

@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <memory>
+#include <stdexcept>
 
 #include "commands.hpp"
 #include "intentguide/core/error.hpp"
@@ -16,7 +17,7 @@ void addTrain(CLI::App& app, Registry& registry) {
   struct Options {
     std::vector<std::string> data;
     std::string out, mode{"ee_axis"}, objective{"independent"};
-    bool force{false}, streaming{false};
+    bool force{false}, streaming{false}, trajectron{false};
     training::DatasetConfig dataset;
 #ifdef INTENTGUIDE_HAVE_TORCH
     training::TrainConfig train;
@@ -57,6 +58,10 @@ void addTrain(CLI::App& app, Registry& registry) {
       ->check(CLI::Range(5, 1000))
       ->capture_default_str();
 #endif
+  cmd->add_flag("--trajectron", opt->trajectron,
+                "Train the Robot Trajectron-style baseline instead (where each reach ends, from the hand's last 0.8 s; "
+                "every trial, with or without orientation; --window, --stride, --feature-mode, --objective do not apply): "
+                "score it with evaluate --trajectron-model");
   cmd->add_flag("--force", opt->force, "Replace an existing model file");
   registry["train"] = [opt]() -> int {
 #ifndef INTENTGUIDE_HAVE_TORCH
@@ -66,7 +71,31 @@ void addTrain(CLI::App& app, Registry& registry) {
     if (!opt->force && std::filesystem::exists(opt->out))
       throw InputError(opt->out, 0, "--out", "exists; refusing to overwrite (use --force)", "option");
     std::vector<Trial> trials = experiments::loadTrialInputs(opt->data, "--data");
-    toMetres(trials, 1.0);                                     // warns of files that are not in metres
+    toMetres(trials, 1.0);  // warns of files that are not in metres
+    if (opt->trajectron) {
+      std::vector<const Trial*> ptrs;
+      ptrs.reserve(trials.size());
+      for (const auto& t : trials) ptrs.push_back(&t);
+      training::TrajectronTrainConfig tc;
+      tc.seed = opt->dataset.seed;
+      tc.epochs = opt->epochs;
+      tc.patience = opt->train.patience;
+      tc.learning_rate = opt->train.learning_rate;
+      training::TrainReport rep;
+      intent::TrajectronModel m;
+      try {
+        m = training::trainTrajectron(ptrs, {}, tc, &rep);
+      } catch (const std::invalid_argument& e) {
+        throw InputError("", 0, "--data", e.what(), "option");
+      }
+      std::string sources;
+      for (const auto& d : opt->data) sources += (sources.empty() ? "" : " ") + d;
+      m.provenance.emplace_back("data", sources);
+      intent::saveTrajectron(opt->out, m, opt->force);
+      fmt::print("wrote {}: {} trials, best epoch {}/{} validation NLL {:.4f} ({:.0f} s)\n", opt->out, trials.size(),
+                 rep.best_epoch, rep.epochs_run, rep.best_val_loss, rep.seconds);
+      return 0;
+    }
     if (opt->dataset.mode == features::FeatureMode::EeAxis) {  // the EE-axis model needs orientation
       const auto before = trials.size();
       std::erase_if(trials, [](const Trial& t) { return !t.has_orientation; });

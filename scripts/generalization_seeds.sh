@@ -3,8 +3,9 @@
 #   bash scripts/generalization_seeds.sh [--force] [--trials N] OUT [SEED ...]   (seeds 1 … 8)
 # Each seed's report goes to OUT/seed_K/ (`intentguide experiment generalization --seed K
 # --trials N --no-shipped-lstm`, N 60 unless given); OUT/seeds.md (also printed) has, per
-# held-out suite, fusion's pooled TPR averaged over the seeds, the simple baseline with the
-# highest such mean (nearest, closing speed, MaxEnt, HMM, heading), fusion on the oriented
+# held-out suite, fusion's pooled TPR averaged over the seeds, the baseline with the
+# highest such mean (nearest, closing speed, MaxEnt, Javdani, HMM, heading, Robot Trajectron where
+# built with LibTorch), fusion on the oriented
 # trials against the angle rule, and fusion's goal switches per trial without a change of mind.
 # The differences come with a 95 % interval: each seed's paired bootstrap over its trials
 # (summary.json, `fusion_minus`), combined over the seeds as independent normal errors.
@@ -37,8 +38,9 @@ python3 - "$out" "$trials" "${seeds[@]}" > "$out/seeds.md.tmp" << 'PY'
 import json, sys
 
 out, trials, seeds = sys.argv[1], sys.argv[2], sys.argv[3:]
-baselines = ("bayes", "javdani", "hmm", "closing", "nearest", "heading")
-names = {"bayes": "MaxEnt", "javdani": "Javdani", "hmm": "HMM", "closing": "closing", "nearest": "nearest", "heading": "heading"}
+baselines = ("bayes", "javdani", "hmm", "closing", "nearest", "heading", "trajectron")  # trajectron: LibTorch builds
+names = {"bayes": "MaxEnt", "javdani": "Javdani", "hmm": "HMM", "closing": "closing", "nearest": "nearest", "heading": "heading",
+         "trajectron": "Robot Trajectron"}
 suites = {}  # suite -> method -> [TPR per seed]
 for s in seeds:
     summary = json.load(open(f"{out}/seed_{s}/summary.json"))
@@ -67,7 +69,7 @@ def interval(cell, m, gap):
 
 print(f"Seeds {' '.join(seeds)}, {trials} trials per suite (`scripts/generalization_seeds.sh`): pooled TPR [%] on each "
       "held-out family, averaged over the seeds.\n")
-print("| held-out suite | fusion | best simple baseline | fusion − it [95 % CI] | fusion/oriented − angle [95 % CI] | steady switches |")
+print("| held-out suite | fusion | best baseline | fusion − it [95 % CI] | fusion/oriented − angle [95 % CI] | steady switches |")
 print("|---|---|---|---|---|---|")
 ahead = beyond = behind = 0
 for key, cell in suites.items():
@@ -80,7 +82,7 @@ for key, cell in suites.items():
     behind += sign < 0
     print(f"| {key} | {100 * mean(cell['fusion']):.1f} | {names[best]} {100 * mean(cell[best]):.1f} | {gap:+.1f}{ci} | "
           f"{angle_gap:+.1f}{interval(cell, 'angle', angle_gap)[0]} | {mean(cell['steady']):.2f} |")
-print(f"\nfusion at or above every simple baseline on {ahead} of {len(suites)} suites (ahead of the best one beyond its "
+print(f"\nfusion at or above every baseline on {ahead} of {len(suites)} suites (ahead of the best one beyond its "
       f"95 % interval on {beyond}, behind it beyond the interval on {behind}); mean fusion TPR "
       f"{100 * mean([mean(c['fusion']) for c in suites.values()]):.2f} %.")
 PY

@@ -44,7 +44,7 @@ add_dependencies(test_cli intentguide)
 intentguide_test(test_intent intent/test_engine.cpp)
 target_link_libraries(test_intent PRIVATE intentguide::intent)
 
-intentguide_test(test_intent_methods intent/test_baselines.cpp intent/test_fusion.cpp)
+intentguide_test(test_intent_methods intent/test_baselines.cpp intent/test_fusion.cpp intent/test_trajectron.cpp)
 target_link_libraries(test_intent_methods PRIVATE intentguide::intent intentguide::sim)
 # tests/data/javdani_golden.json: written by tools/golden/javdani_golden.py (the peers' algorithm in Python).
 target_link_libraries(test_intent_methods PRIVATE nlohmann_json::nlohmann_json)

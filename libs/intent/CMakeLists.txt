@@ -1,5 +1,5 @@
 intentguide_module(intent
-  SOURCES src/network.cpp src/engine.cpp src/baselines.cpp src/fusion.cpp src/evaluation.cpp src/model_file.cpp src/lstm_predictor.cpp src/fma_peak.cpp src/methods.cpp
+  SOURCES src/network.cpp src/engine.cpp src/baselines.cpp src/fusion.cpp src/evaluation.cpp src/model_file.cpp src/lstm_predictor.cpp src/trajectron.cpp src/fma_peak.cpp src/methods.cpp
   PUBLIC_DEPS intentguide::core intentguide::features
   PRIVATE_DEPS fmt::fmt nlohmann_json::nlohmann_json)
 # Where shippedModel() looks after INTENTGUIDE_MODELS and <executable>/../share/intentguide/models:

@@ -236,6 +236,13 @@ TEST_F(Cli, WindowSweepTrainsOneModelPerWindowAndScoresEveryMethod) {
 #endif
 }
 
+// The Robot Trajectron-style baseline is trained in each fold where LibTorch is built in.
+#ifdef INTENTGUIDE_HAVE_TORCH
+constexpr std::size_t kTrajectronRows = 1;
+#else
+constexpr std::size_t kTrajectronRows = 0;
+#endif
+
 TEST_F(Cli, GeneralizationHoldsOutEveryFamilyAndScoresEveryMethod) {
   const std::string out = (dir_ / "gen").string();
   const CliRun r = run("experiment generalization --trials 2 --seed 3 --out " + out);
@@ -248,7 +255,10 @@ TEST_F(Cli, GeneralizationHoldsOutEveryFamilyAndScoresEveryMethod) {
     ASSERT_EQ(fold["suites"].size(), 2u);  // mixed and static4
     for (const auto& suite : fold["suites"]) {
       const auto& res = suite["results"];
-      ASSERT_EQ(res.size(), 11u);  // fusion, lstm, lstm+filter, seven baselines, fusion on the oriented trials
+      // fusion, lstm, lstm+filter, seven baselines (and trajectron), fusion on the oriented trials
+      ASSERT_EQ(res.size(), 11u + kTrajectronRows);
+      EXPECT_EQ(std::count_if(res.begin(), res.end(), [](const auto& m) { return m["method"] == "trajectron"; }),
+                static_cast<long>(kTrajectronRows));
       EXPECT_EQ(res[0]["method"], "fusion");
       std::map<std::string, double> tpr;
       std::map<std::string, int> trials;
@@ -296,7 +306,7 @@ TEST_F(Cli, GeneralizationHoldsOutEveryFamilyAndScoresEveryMethod) {
   ASSERT_EQ(js["folds"][0]["held_out"], "minjerk");
   for (std::size_t s = 0; s < 2; ++s) {
     const auto& res = js3["folds"][0]["suites"][s]["results"];
-    ASSERT_EQ(res.size(), 9u);  // fusion, seven baselines, fusion on the oriented trials
+    ASSERT_EQ(res.size(), 9u + kTrajectronRows);  // fusion, seven baselines (and trajectron), fusion on the oriented trials
     for (const auto& m : res) EXPECT_EQ(m["method"].get<std::string>().rfind("lstm", 0), std::string::npos) << m["method"];
     EXPECT_EQ(res[0]["method"], "fusion");
     EXPECT_EQ(res[0]["tpr_pooled"], js["folds"][0]["suites"][s]["results"][0]["tpr_pooled"]);
@@ -321,7 +331,7 @@ TEST_F(Cli, GeneralizationTrainsTheLstmsPerFoldOnTheOtherFamilies) {
     for (const auto& suite : fold["suites"]) {
       std::set<std::string> methods;
       for (const auto& m : suite["results"]) methods.insert(m["method"].get<std::string>());
-      EXPECT_EQ(suite["results"].size(), 16u);
+      EXPECT_EQ(suite["results"].size(), 16u + kTrajectronRows);
       EXPECT_TRUE(methods.count("lstm-dr") && methods.count("lstm-softmax") && methods.count("lstm-softmax+filter") &&
                   methods.count("fusion×lstm-softmax") && methods.count("fusion×lstm-softmax-lp"));
     }
@@ -373,6 +383,48 @@ TEST_F(Cli, EvaluateScoresTheMethodsItIsGiven) {
   EXPECT_NE(bad.code, 0);
   EXPECT_THAT(bad.output, HasSubstr("oracle"));
 }
+
+#ifdef INTENTGUIDE_HAVE_TORCH
+// The Robot Trajectron-style baseline end to end: train --trajectron writes its model file,
+// evaluate scores it beside the methods asked for, plot draws it; neither reader takes the
+// other kind of model, and too little data is refused naming --data.
+TEST_F(Cli, TrainTrajectronThenEvaluateAndPlotIt) {
+  const std::string train = (dir_ / "train").string(), test = (dir_ / "test").string(), model = (dir_ / "tj.igm").string();
+  ASSERT_EQ(run("simulate --family minjerk --trials 12 --seed 5 --out " + train).code, 0);
+  ASSERT_EQ(run("simulate --family minjerk --trials 3 --seed 6 --out " + test).code, 0);
+  const CliRun t = run("train --trajectron --epochs 15 --data " + train + " --out " + model);
+  ASSERT_EQ(t.code, 0) << t.output;
+  EXPECT_THAT(t.output, HasSubstr("validation NLL"));
+  EXPECT_THAT(slurp(model), AllOf(HasSubstr("\"kind\":\"trajectron\""), HasSubstr("\"data\":\"" + train)));
+  const CliRun again = run("train --trajectron --epochs 15 --data " + train + " --out " + model);
+  EXPECT_NE(again.code, 0);
+  EXPECT_THAT(again.output, HasSubstr("refusing to overwrite"));
+  const CliRun e = run("evaluate --json --method fusion --trajectron-model " + model + " --trials " + test);
+  ASSERT_EQ(e.code, 0) << e.output;
+  const auto j = nlohmann::json::parse(e.output);
+  ASSERT_EQ(j["results"].size(), 2u);
+  EXPECT_EQ(j["results"][0]["method"], "fusion");
+  EXPECT_EQ(j["results"][1]["method"], "trajectron");
+  EXPECT_EQ(j["results"][1]["trials"], 3);
+  EXPECT_GT(j["results"][1]["tpr_pooled"].get<double>(), 0.0);
+  const CliRun as_lstm = run("evaluate --method lstm --model " + model + " --trials " + test);
+  EXPECT_NE(as_lstm.code, 0);
+  EXPECT_THAT(as_lstm.output, AllOf(HasSubstr("Robot Trajectron"), HasSubstr("--trajectron-model")));
+  const CliRun lstm_as = run("evaluate --method fusion --trajectron-model " + std::string(INTENTGUIDE_SOURCE_DIR) +
+                             "/models/intent_heading.igm --trials " + test);
+  EXPECT_NE(lstm_as.code, 0);
+  EXPECT_THAT(lstm_as.output, HasSubstr("train --trajectron"));
+  const std::string svg = (dir_ / "p.svg").string();
+  const CliRun p = run("plot " + test + "/trial_000.csv --method fusion --trajectron-model " + model + " --out " + svg);
+  ASSERT_EQ(p.code, 0) << p.output;
+  EXPECT_THAT(slurp(svg), HasSubstr("p(object) over time: trajectron"));
+  const std::string one = (dir_ / "one").string();
+  ASSERT_EQ(run("simulate --family minjerk --trials 1 --seed 7 --out " + one).code, 0);
+  const CliRun few = run("train --trajectron --data " + one + " --out " + (dir_ / "few.igm").string());
+  EXPECT_NE(few.code, 0);
+  EXPECT_THAT(few.output, AllOf(HasSubstr("--data"), HasSubstr("too few")));
+}
+#endif
 
 // --resample hold scores a slow tracker's file as the runtime reads it (the last pose each
 // period); linear, the default, reads up to a row ahead. On files already on the 100 Hz grid

@@ -7,6 +7,7 @@
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/intent/predictor.hpp"
 #include "reference_lstm.hpp"
+#include "trajectron_network.hpp"
 
 using namespace intentguide;
 using namespace intentguide::intent;
@@ -110,4 +111,26 @@ TEST(Allocation, FusionGoalFilterAndProductAllocateNothing) {
     ASSERT_TRUE(product->update(s, probs));
   }
   EXPECT_EQ(intentguide::testing_support::allocations() - before, 0);
+}
+
+// The Robot Trajectron-style baseline: history ring, network forward and goal densities, 7
+// objects at 100 Hz, ready from 0.3 s on: nothing allocated after reset.
+TEST(Allocation, TrajectronUpdatesAllocateNothingAfterReset) {
+  auto p = makeTrajectron(intentguide::intent::testing_support::constantTrajectron(Eigen::Vector3d(0.3, 0.1, 0.0)), 7);
+  p->reset(7);
+  std::vector<Eigen::Vector3d> objects(7);
+  for (int k = 0; k < 7; ++k) objects[static_cast<std::size_t>(k)] = Eigen::Vector3d(0.5, -0.3 + 0.1 * k, 0.05);
+  double probs[7];
+  int ready = 0;
+  const long before = intentguide::testing_support::allocations();
+  for (int i = 0; i < 3000; ++i) {
+    Sample s;
+    s.t = 0.01 * i;
+    s.ee = Eigen::Vector3d(0.3 + 1e-4 * i, 0.1, 0.3);
+    s.objects = objects.data();
+    s.count = 7;
+    ready += p->update(s, probs) ? 1 : 0;
+  }
+  EXPECT_EQ(intentguide::testing_support::allocations() - before, 0);
+  EXPECT_EQ(ready, 3000 - 30);
 }

@@ -13,6 +13,7 @@
 #include "intentguide/intent/keras_import.hpp"
 #include "intentguide/intent/model_file.hpp"
 #include "reference_lstm.hpp"
+#include "trajectron_network.hpp"
 
 using namespace intentguide;
 using namespace intentguide::intent;
@@ -110,6 +111,49 @@ TEST(ModelFile, SaveRefusesToOverwrite) {
   EXPECT_THROW(saveModel(p.string(), sampleModel()), InputError);
   EXPECT_EQ(loadModel(p.string()).window, 40);
   fs::remove(p);
+}
+
+// The trajectron kind: its constants and weights round-trip; each reader refuses the other
+// kind by name; bad constants are refused naming the key.
+TEST(ModelFile, TrajectronModelsRoundTripAndAreToldFromLstmModels) {
+  TrajectronModel m = intentguide::intent::testing_support::constantTrajectron(Eigen::Vector3d(0.2, -0.1, 0.0));
+  m.config.goal_window = 0.05;
+  m.provenance = {{"seed", "3"}};
+  const std::string bytes = serialiseTrajectron(m);
+  const TrajectronModel back = parseTrajectron(bytes, "t.igm");
+  EXPECT_EQ(serialiseTrajectron(back), bytes);
+  EXPECT_DOUBLE_EQ(back.config.goal_window, 0.05);
+  EXPECT_EQ(back.config.components, 5);
+  EXPECT_EQ(std::get<DenseLayer>(back.network->layers()[1]).bias, std::get<DenseLayer>(m.network->layers()[1]).bias);
+  EXPECT_THAT(expectError(bytes), AllOf(HasSubstr("m.igm:2"), HasSubstr("Robot Trajectron"), HasSubstr("--trajectron-model")));
+  const auto trajectronError = [](const std::string& b) -> std::string {
+    try {
+      (void)parseTrajectron(b, "t.igm");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << "accepted a bad trajectron model";
+    return {};
+  };
+  EXPECT_THAT(trajectronError(serialiseModel(sampleModel())), AllOf(HasSubstr("'kind'"), HasSubstr("train --trajectron")));
+  std::string bad = bytes;
+  bad.replace(bad.find("\"components\":5"), 14, "\"components\":0");
+  EXPECT_THAT(trajectronError(bad), AllOf(HasSubstr("trajectron.components"), HasSubstr("[1, 64]")));
+  bad = bytes;
+  bad.replace(bad.find("\"components\":5"), 14, "\"components\":4");  // the head holds 5
+  EXPECT_THAT(trajectronError(bad), HasSubstr("components*7"));
+  bad = bytes;
+  bad.replace(bad.find("\"dt_s\":0.1"), 10, "\"dt_s\":-1 ");
+  EXPECT_THAT(trajectronError(bad), HasSubstr("trajectron.dt_s"));
+  bad = bytes;
+  bad.insert(bad.find("\"dt_s\""), "\"horizon\":3,");
+  EXPECT_THAT(trajectronError(bad), AllOf(HasSubstr("trajectron.horizon"), HasSubstr("unknown key")));
+  bad = bytes;
+  bad.insert(bad.find("\"kind\""), "\"window\":40,");
+  EXPECT_THAT(trajectronError(bad), AllOf(HasSubstr("'window'"), HasSubstr("unknown key")));
+  bad = bytes;
+  bad.replace(bad.find("\"kind\":\"trajectron\""), 19, "\"kind\":\"diffusion\" ");
+  EXPECT_THAT(trajectronError(bad), HasSubstr("unknown model kind"));
 }
 
 // dl4j-test-resources: Keras 2.0.8 functional model, LSTM(8, hard_sigmoid) -> Dense(5, softmax).

@@ -9,6 +9,7 @@
 #include "intentguide/intent/engine.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
+#include "intentguide/intent/trajectron.hpp"
 #include "intentguide/training/dataset.hpp"
 #include "intentguide/training/trainer.hpp"
 
@@ -297,4 +298,63 @@ TEST(Trainer, StreamingSoftmaxLearnsAcrossEachTrialsObjects) {
   const MethodScore ms =
       evaluateMethod(p, intentguide::testing_support::simulatedTrials("training", "expert", 6, 77), {100.0, 20, {}});
   EXPECT_GT(ms.tpr_pooled, 0.4) << "4 objects: chance 0.25";
+}
+
+// The Robot Trajectron-style baseline's trainer: the validation NLL LibTorch reports equals
+// the one our engine and mixture reading give on the same examples (the export's layouts,
+// the head's meaning), it beats a Gaussian fitted to the endpoints regardless of the motion,
+// the same seed gives the same network, and the predictor finds the goals of unseen trials.
+TEST(Trainer, TrajectronLearnsWhereReachesEndAndReadsLikeLibTorch) {
+  const auto trials = intentguide::testing_support::simulatedTrials("training", "expert", 40, 21);
+  std::vector<const Trial*> ptrs;
+  for (const auto& t : trials) ptrs.push_back(&t);
+  const TrajectronConfig c;
+  training::TrajectronTrainConfig tc;
+  tc.epochs = 60;
+  tc.patience = 10;
+  tc.stride_s = 0.02;
+  tc.progress = false;
+  training::TrainReport r1, r2;
+  const TrajectronModel a = training::trainTrajectron(ptrs, c, tc, &r1);
+  const TrajectronModel b = training::trainTrajectron(ptrs, c, tc, &r2);
+  EXPECT_EQ(r1.best_val_loss, r2.best_val_loss);
+  EXPECT_EQ(std::get<DenseLayer>(a.network->layers().back()).bias, std::get<DenseLayer>(b.network->layers().back()).bias);
+
+  std::vector<float> x, y;  // the validation examples: every fifth trial
+  for (std::size_t i = 4; i < trials.size(); i += 5) trajectronExamples(trials[i], c, tc.stride_s, x, y);
+  const auto n = static_cast<int>(y.size() / 3);
+  ASSERT_GT(n, 20);
+  InferenceEngine engine(a.network, 1, c.history);
+  TrajectronConfig no_window = c;
+  no_window.goal_window = 0;
+  std::vector<float> head(static_cast<std::size_t>(c.components) * kTrajectronComponentOutputs);
+  double nll = 0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero(), sq = Eigen::Vector3d::Zero();
+  for (int i = 0; i < n; ++i) {
+    ASSERT_EQ(engine.forward(x.data() + static_cast<std::ptrdiff_t>(i) * c.history * 9, 1, c.history, head.data()),
+              EngineStatus::Ok);
+    // The target as a goal seen from the origin, in endpoint_scale units.
+    const Eigen::Vector3d target = c.endpoint_scale * Eigen::Vector3d(y[3 * i], y[3 * i + 1], y[3 * i + 2]).cast<double>();
+    double ld = 0;
+    trajectronGoalLogDensity(head.data(), no_window, Eigen::Vector3d::Zero(), &target, 1, &ld);
+    nll -= ld - 1.5 * std::log(2 * M_PI);
+    const Eigen::Vector3d u = target / c.endpoint_scale;
+    mean += u;
+    sq += u.cwiseProduct(u);
+  }
+  nll /= n;
+  EXPECT_NEAR(nll, r1.best_val_loss, 1e-3 * std::max(1.0, std::abs(nll)));
+  mean /= n;
+  const Eigen::Vector3d var = sq / n - mean.cwiseProduct(mean);
+  const double gaussian_nll = 0.5 * (var.array().log().sum() + 3 * (1 + std::log(2 * M_PI)));
+  EXPECT_LT(r1.best_val_loss, gaussian_nll - 1.0) << "no better than ignoring the motion";
+
+  const auto unseen = intentguide::testing_support::simulatedTrials("training", "expert", 6, 77);
+  std::vector<TrialScore> scores;
+  for (const auto& t : unseen) {
+    auto p = makeTrajectron(a, 8);
+    scores.push_back(evaluateTrial(*p, t));
+  }
+  EXPECT_GT(poolScores("trajectron", scores).tpr_pooled, 0.5) << "4 objects: chance is 0.25";
+  EXPECT_THROW((void)training::trainTrajectron({ptrs.front()}, c, tc), std::invalid_argument);
 }

@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/parallel.hpp"
@@ -21,6 +22,7 @@
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/intent/methods.hpp"
+#include "intentguide/intent/trajectron.hpp"
 #include "intentguide/report/svg_plot.hpp"
 #include "intentguide/sim/families.hpp"
 #ifdef INTENTGUIDE_HAVE_TORCH
@@ -391,6 +393,9 @@ int runGeneralization(const ExperimentOptions& o) {
       "perception noise and flicker, 30 % position only). `mixed`: 3–7 objects, 20 % changes of mind, 20 % moving "
       "objects; `static4`: 4 static objects, no change of mind. Scored with the runtime's goal estimator (cap {:g}, "
       "hysteresis {:g}), from the first full 40-sample window on. `angle` is scored on trials with orientation only. "
+      "`trajectron`: a Robot Trajectron-style predictor (Song et al. 2024: where the hand's motion ends, a Gaussian mixture "
+      "from an LSTM over its last 0.8 s, read at the goals; `intent/trajectron.hpp`), trained in each fold on the other "
+      "families' training trials (builds with LibTorch only). "
       "steady switches = switches per trial on trials without a change of mind. `fusion − it`: fusion's pooled TPR minus "
       "the method's on the same trials (fusion/oriented's for `angle`), in points, with a 95 % interval from a paired "
       "bootstrap over the suite's trials (2000 draws): an interval that holds 0 is a difference the choice of trials "
@@ -421,7 +426,19 @@ int runGeneralization(const ExperimentOptions& o) {
     for (std::size_t j = 0; j < families.size(); ++j)
       if (j != held) train.push_back(&families[j].train);
     const intent::FusionConfig chosen = selectFusion(train, objectives);
-    ModelPair dr, softmax;  // --train-lstm: trained on this fold's training families
+    ModelPair dr, softmax;                              // --train-lstm: trained on this fold's training families
+    std::optional<intent::TrajectronModel> trajectron;  // trained on this fold's training families
+#ifdef INTENTGUIDE_HAVE_TORCH
+    {
+      std::vector<const Trial*> fold_trials;
+      for (const auto* suite : train)
+        for (const auto& t : *suite) fold_trials.push_back(&t);
+      training::TrajectronTrainConfig tc;
+      tc.seed = o.seed;
+      tc.progress = false;
+      trajectron = training::trainTrajectron(fold_trials, {}, tc);
+    }
+#endif
 #ifdef INTENTGUIDE_HAVE_TORCH
     if (o.train_lstm) {
       std::vector<const std::vector<Trial>*> lstm_train;
@@ -475,6 +492,8 @@ int runGeneralization(const ExperimentOptions& o) {
       }
       rows.emplace_back("bayes", run([](bool) { return intent::makeBayes(); }, *trials));
       rows.emplace_back("javdani", run([](bool) { return intent::makeJavdani(); }, *trials));
+      if (trajectron)
+        rows.emplace_back("trajectron", run([&](bool) { return intent::makeTrajectron(*trajectron, kMax); }, *trials));
       rows.emplace_back("hmm", run([](bool) { return intent::makeHmm(); }, *trials));
       rows.emplace_back("closing", run([](bool) { return intent::makeClosing(); }, *trials));
       rows.emplace_back("nearest", run([](bool) { return intent::makeNearest(); }, *trials));

@@ -18,6 +18,7 @@ namespace intentguide::intent {
 namespace {
 
 using nlohmann::ordered_json;
+using Provenance = std::vector<std::pair<std::string, std::string>>;
 constexpr const char* kMagic = "intentguide-model 1";
 static_assert(std::endian::native == std::endian::little, "model payload is little-endian float32");
 
@@ -36,13 +37,15 @@ void append(std::string& out, const std::vector<float>& v) {
 
 }  // namespace
 
-std::string serialiseModel(const IntentModel& m) {
-  if (!m.network) throw std::invalid_argument("serialiseModel: no network");
+namespace {
+
+// The architecture's JSON and the weights' bytes, layer by layer.
+std::pair<ordered_json, std::string> serialiseNetwork(const Network& net) {
   ordered_json arch;
-  arch["input"] = m.network->inputSize();
+  arch["input"] = net.inputSize();
   arch["layers"] = ordered_json::array();
   std::string payload;
-  for (const auto& layer : m.network->layers()) {
+  for (const auto& layer : net.layers()) {
     if (const auto* l = std::get_if<LstmLayer>(&layer)) {
       arch["layers"].push_back({{"type", "lstm"},
                                 {"input", l->input},
@@ -62,25 +65,66 @@ std::string serialiseModel(const IntentModel& m) {
       arch["layers"].push_back({{"type", "activation"}, {"activation", toString(std::get<ActivationLayer>(layer).activation)}});
     }
   }
+  return {arch, payload};
+}
+
+// The file: magic line, header (`fields` then provenance and the payload's size and checksum), payload.
+std::string container(const Network& net, ordered_json fields, const Provenance& provenance) {
+  auto [arch, payload] = serialiseNetwork(net);
   ordered_json j;
   j["format"] = "intentguide-model";
   j["version"] = 1;
   j["architecture"] = arch;
-  j["window"] = m.window;
-  if (m.streaming) j["streaming"] = true;
-  if (m.scores == IntentModel::Scores::Softmax) j["scores"] = "softmax";
-  j["rate_hz"] = m.rate;
-  j["feature_mode"] = features::toString(m.feature_mode);
-  j["normalisation"] = {{"mean", {m.mean[0], m.mean[1]}}, {"std", {m.stddev[0], m.stddev[1]}}};
+  for (auto& [k, v] : fields.items()) j[k] = v;
   ordered_json prov = ordered_json::object();
-  for (const auto& [k, v] : m.provenance) prov[k] = v;
+  for (const auto& [k, v] : provenance) prov[k] = v;
   j["provenance"] = prov;
   j["payload"] = {{"floats", payload.size() / sizeof(float)},
                   {"fnv1a64", fmt::format("{:016x}", fnv1a64(payload.data(), payload.size()))}};
   return std::string(kMagic) + "\n" + j.dump() + "\n" + payload;
 }
 
-IntentModel parseModel(const std::string& bytes, const std::string& source) {
+}  // namespace
+
+std::string serialiseModel(const IntentModel& m) {
+  if (!m.network) throw std::invalid_argument("serialiseModel: no network");
+  ordered_json j;
+  j["window"] = m.window;
+  if (m.streaming) j["streaming"] = true;
+  if (m.scores == IntentModel::Scores::Softmax) j["scores"] = "softmax";
+  j["rate_hz"] = m.rate;
+  j["feature_mode"] = features::toString(m.feature_mode);
+  j["normalisation"] = {{"mean", {m.mean[0], m.mean[1]}}, {"std", {m.stddev[0], m.stddev[1]}}};
+  return container(*m.network, j, m.provenance);
+}
+
+std::string serialiseTrajectron(const TrajectronModel& m) {
+  if (!m.network) throw std::invalid_argument("serialiseTrajectron: no network");
+  const TrajectronConfig& c = m.config;
+  ordered_json j;
+  j["kind"] = "trajectron";
+  j["trajectron"] = {{"dt_s", c.dt},
+                     {"history", c.history},
+                     {"components", c.components},
+                     {"position_scale_m", c.position_scale},
+                     {"velocity_scale_m_s", c.velocity_scale},
+                     {"acceleration_scale_m_s2", c.acceleration_scale},
+                     {"endpoint_scale_m", c.endpoint_scale},
+                     {"goal_window_m", c.goal_window},
+                     {"min_history_s", c.min_history}};
+  return container(*m.network, j, m.provenance);
+}
+
+namespace {
+
+// What every model file holds: the header (validated against `known` keys), the network, the provenance.
+struct Container {
+  ordered_json header;
+  std::shared_ptr<const Network> network;
+  Provenance provenance;
+};
+
+Container parseContainer(const std::string& bytes, const std::string& source, const std::set<std::string>& known) {
   const std::size_t nl1 = bytes.find('\n');
   if (nl1 == std::string::npos || bytes.compare(0, nl1, kMagic) != 0) {
     if (bytes.rfind("intentguide-model ", 0) == 0)
@@ -100,12 +144,10 @@ IntentModel parseModel(const std::string& bytes, const std::string& source) {
   }
   auto fail = [&](const std::string& key, const std::string& msg) { return InputError(source, 2, key, msg, "key"); };
   if (!j.is_object()) throw fail("", "header is not a JSON object");
-  static const std::set<std::string> known{"format",        "version",    "architecture", "window",    "rate_hz", "feature_mode",
-                                           "normalisation", "provenance", "payload",      "streaming", "scores"};
   for (const auto& [k, v] : j.items())
-    if (!known.count(k)) throw fail(k, "unknown key");
+    if (!known.count(k) && k != "format" && k != "version" && k != "architecture" && k != "provenance" && k != "payload")
+      throw fail(k, "unknown key");
   try {
-    IntentModel m;
     if (j.at("format") != "intentguide-model" || j.at("version") != 1) throw fail("version", "unsupported format or version");
     const std::size_t floats = j.at("payload").at("floats").get<std::size_t>();
     const std::string sum = j.at("payload").at("fnv1a64").get<std::string>();
@@ -161,7 +203,40 @@ IntentModel parseModel(const std::string& bytes, const std::string& source) {
       }
     }
     if (at != floats) throw fail("payload", fmt::format("payload holds {} floats, the architecture uses {}", floats, at));
-    m.network = std::make_shared<const Network>(arch.at("input").get<int>(), std::move(layers));
+    Container c{j, std::make_shared<const Network>(arch.at("input").get<int>(), std::move(layers)), {}};
+    for (const auto& [k, v] : j.at("provenance").items())
+      c.provenance.emplace_back(k, v.is_string() ? v.get<std::string>() : v.dump());
+    return c;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(source, 2, "", std::string("malformed header: ") + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw InputError(source, 2, "architecture", e.what(), "key");
+  }
+}
+
+// The keys either kind may have besides the container's; each reader refuses the other's.
+const std::set<std::string>& headerKeys() {
+  static const std::set<std::string> keys{"window",    "rate_hz", "feature_mode", "normalisation",
+                                          "streaming", "scores",  "kind",         "trajectron"};
+  return keys;
+}
+
+bool isTrajectron(const ordered_json& header) { return header.contains("kind") && header["kind"] == "trajectron"; }
+
+}  // namespace
+
+IntentModel parseModel(const std::string& bytes, const std::string& source) {
+  Container c = parseContainer(bytes, source, headerKeys());
+  const ordered_json& j = c.header;
+  auto fail = [&](const std::string& key, const std::string& msg) { return InputError(source, 2, key, msg, "key"); };
+  if (j.contains("kind"))
+    throw fail("kind", isTrajectron(j)
+                           ? "a Robot Trajectron-style model, not an LSTM intent model (pass it as --trajectron-model)"
+                           : "unknown model kind");
+  if (j.contains("trajectron")) throw fail("trajectron", "unknown key");
+  try {
+    IntentModel m;
+    m.network = std::move(c.network);
     m.window = j.at("window").get<int>();
     m.streaming = j.value("streaming", false);
     const std::string scores = j.value("scores", std::string("independent"));
@@ -178,11 +253,57 @@ IntentModel parseModel(const std::string& bytes, const std::string& source) {
       if (!(m.stddev[static_cast<std::size_t>(i)] > 0.0f) || !std::isfinite(m.mean[static_cast<std::size_t>(i)]))
         throw fail("normalisation", "std must be > 0 and mean finite");
     }
-    for (const auto& [k, v] : j.at("provenance").items())
-      m.provenance.emplace_back(k, v.is_string() ? v.get<std::string>() : v.dump());
+    m.provenance = std::move(c.provenance);
     return m;
   } catch (const nlohmann::json::exception& e) {
     throw InputError(source, 2, "", std::string("malformed header: ") + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw InputError(source, 2, "architecture", e.what(), "key");
+  }
+}
+
+TrajectronModel parseTrajectron(const std::string& bytes, const std::string& source) {
+  Container c = parseContainer(bytes, source, headerKeys());
+  const ordered_json& j = c.header;
+  auto fail = [&](const std::string& key, const std::string& msg) { return InputError(source, 2, key, msg, "key"); };
+  if (!isTrajectron(j))
+    throw fail("kind", j.contains("kind") ? "unknown model kind"
+                                          : "an LSTM intent model, not a Robot Trajectron-style one (train one with "
+                                            "`intentguide train --trajectron`)");
+  for (const char* lstm_only : {"window", "rate_hz", "feature_mode", "normalisation", "streaming", "scores"})
+    if (j.contains(lstm_only)) throw fail(lstm_only, "unknown key");
+  try {
+    const auto& t = j.at("trajectron");
+    for (const auto& [k, v] : t.items())
+      if (k != "dt_s" && k != "history" && k != "components" && k != "position_scale_m" && k != "velocity_scale_m_s" &&
+          k != "acceleration_scale_m_s2" && k != "endpoint_scale_m" && k != "goal_window_m" && k != "min_history_s")
+        throw fail("trajectron." + k, "unknown key");
+    TrajectronModel m;
+    TrajectronConfig& cfg = m.config;
+    const auto positive = [&](const char* key, double hi) {
+      const double v = t.at(key).get<double>();
+      if (!(v > 0) || !(v <= hi)) throw fail(std::string("trajectron.") + key, fmt::format("must be in (0, {:g}]", hi));
+      return v;
+    };
+    cfg.dt = positive("dt_s", 10);
+    cfg.position_scale = positive("position_scale_m", 100);
+    cfg.velocity_scale = positive("velocity_scale_m_s", 100);
+    cfg.acceleration_scale = positive("acceleration_scale_m_s2", 1000);
+    cfg.endpoint_scale = positive("endpoint_scale_m", 100);
+    cfg.history = t.at("history").get<int>();
+    cfg.components = t.at("components").get<int>();
+    cfg.goal_window = t.at("goal_window_m").get<double>();
+    cfg.min_history = t.at("min_history_s").get<double>();
+    if (cfg.history < 1 || cfg.history > 1000) throw fail("trajectron.history", "must be in [1, 1000]");
+    if (cfg.components < 1 || cfg.components > 64) throw fail("trajectron.components", "must be in [1, 64]");
+    if (!(cfg.goal_window >= 0 && cfg.goal_window <= 10)) throw fail("trajectron.goal_window_m", "must be in [0, 10]");
+    if (!(cfg.min_history >= 0 && cfg.min_history <= 100)) throw fail("trajectron.min_history_s", "must be in [0, 100]");
+    m.network = std::move(c.network);
+    m.provenance = std::move(c.provenance);
+    checkTrajectron(m);
+    return m;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(source, 2, "trajectron", std::string("malformed: ") + e.what(), "key");
   } catch (const std::invalid_argument& e) {
     throw InputError(source, 2, "architecture", e.what(), "key");
   }
@@ -193,5 +314,11 @@ void saveModel(const std::string& path, const IntentModel& model, bool overwrite
 }
 
 IntentModel loadModel(const std::string& path) { return parseModel(readWholeFile(path), path); }
+
+void saveTrajectron(const std::string& path, const TrajectronModel& model, bool overwrite) {
+  writeFileAtomically(path, serialiseTrajectron(model), overwrite);
+}
+
+TrajectronModel loadTrajectron(const std::string& path) { return parseTrajectron(readWholeFile(path), path); }
 
 }  // namespace intentguide::intent

@@ -224,6 +224,7 @@ struct Checkpoint {
   TrainReport rep;
   std::optional<intent::Network> best;
   int since_best{0};
+  bool accuracy{true};  ///< the progress line shows the validation accuracy
   // Records one epoch (snapshotting the network when it is the best so far); true = stop.
   template <class Snapshot>
   bool epoch(int e, double train_loss, double val_loss, double val_acc, Snapshot snapshot, ProgressBar& bar, int patience) {
@@ -239,7 +240,8 @@ struct Checkpoint {
     } else {
       ++since_best;
     }
-    bar.tick(1, fmt::format("loss {:.4f} val {:.4f} acc {:.1f}%", train_loss, val_loss, 100 * val_acc));
+    bar.tick(1, accuracy ? fmt::format("loss {:.4f} val {:.4f} acc {:.1f}%", train_loss, val_loss, 100 * val_acc)
+                         : fmt::format("NLL {:.4f} val {:.4f}", train_loss, val_loss));
     return since_best >= patience;
   }
 };
@@ -545,6 +547,118 @@ intent::IntentModel train(const Dataset& data, const DatasetConfig& dc, const Tr
   m.provenance.emplace_back("objective", c.objective == Objective::Softmax ? "softmax" : "independent");
   if (report) *report = rep;
   return m;
+}
+
+namespace {
+
+struct TrajectronNetImpl : torch::nn::Module {
+  torch::nn::LSTM lstm{nullptr};
+  torch::nn::Linear f1{nullptr}, f2{nullptr};
+  TrajectronNetImpl(int units, int dense, int outputs) {
+    lstm = register_module("lstm",
+                           torch::nn::LSTM(torch::nn::LSTMOptions(intent::kTrajectronStateFeatures, units).batch_first(true)));
+    f1 = register_module("f1", torch::nn::Linear(units, dense));
+    f2 = register_module("f2", torch::nn::Linear(dense, outputs));
+  }
+  torch::Tensor forward(const torch::Tensor& x) {
+    auto y = std::get<0>(lstm->forward(x));
+    y = y.select(1, y.size(1) - 1);
+    return f2->forward(torch::relu(f1->forward(y)));
+  }
+};
+TORCH_MODULE(TrajectronNet);
+
+// Summed negative log-likelihood of the targets y [B][3] under the mixtures out [B][K·7].
+torch::Tensor mixtureNll(const torch::Tensor& out, const torch::Tensor& y, int components) {
+  const auto o = out.view({out.size(0), components, intent::kTrajectronComponentOutputs});
+  const auto log_pi = torch::log_softmax(o.select(2, 0), 1);
+  const auto mu = o.narrow(2, 1, 3);
+  const auto ls = o.narrow(2, 4, 3).clamp(intent::kTrajectronLogSigmaMin, intent::kTrajectronLogSigmaMax);
+  const auto e = (y.unsqueeze(1) - mu) * torch::exp(-ls);
+  const auto log_n = (-0.5 * e * e - ls).sum(2) - 1.5 * std::log(2 * M_PI);
+  return -torch::logsumexp(log_pi + log_n, 1).sum();
+}
+
+// Their augmentation: each example turned about the vertical by its own random angle, its
+// history (positions, velocities, accelerations) and its target alike. x [B][H][9], y [B][3].
+std::pair<torch::Tensor, torch::Tensor> turnedAboutZ(const torch::Tensor& x, const torch::Tensor& y, at::Generator& gen) {
+  const auto theta = torch::rand({x.size(0)}, gen) * (2 * M_PI);
+  const auto c = torch::cos(theta), s = torch::sin(theta);
+  const auto turn = [&](const torch::Tensor& v) {  // v [B][..][3]: rotate components 0, 1
+    auto shape = std::vector<std::int64_t>(static_cast<std::size_t>(v.dim()), 1);
+    shape[0] = v.size(0);
+    const auto cc = c.view(shape), ss = s.view(shape);
+    const auto vx = v.narrow(-1, 0, 1), vy = v.narrow(-1, 1, 1);
+    return torch::cat({cc * vx - ss * vy, ss * vx + cc * vy, v.narrow(-1, 2, 1)}, -1);
+  };
+  const auto g = x.view({x.size(0), x.size(1), 3, 3});
+  return {turn(g).view_as(x), turn(y)};
+}
+
+}  // namespace
+
+intent::TrajectronModel trainTrajectron(const std::vector<const Trial*>& trials, const intent::TrajectronConfig& config,
+                                        const TrajectronTrainConfig& c, TrainReport* report) {
+  configureTorch();
+  torch::manual_seed(c.seed);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<float> xt, yt, xv, yv;
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    const bool validation = i % 5 == 4;
+    intent::trajectronExamples(*trials[i], config, c.stride_s, validation ? xv : xt, validation ? yv : yt);
+  }
+  const auto count = [](const std::vector<float>& y) { return static_cast<std::int64_t>(y.size() / 3); };
+  if (count(yt) < 20 || count(yv) < 1)
+    throw std::invalid_argument(fmt::format("trainTrajectron: {} training and {} validation examples from {} trials; too few",
+                                            count(yt), count(yv), trials.size()));
+  const std::int64_t H = config.history, F = intent::kTrajectronStateFeatures;
+  const auto X = torch::from_blob(xt.data(), {count(yt), H, F}).clone(), Y = torch::from_blob(yt.data(), {count(yt), 3}).clone();
+  const auto XV = torch::from_blob(xv.data(), {count(yv), H, F}).clone(),
+             YV = torch::from_blob(yv.data(), {count(yv), 3}).clone();
+  TrajectronNet net(c.units, c.dense, config.components * intent::kTrajectronComponentOutputs);
+  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(c.learning_rate));
+  const auto snapshot = [&] {
+    return intent::Network(static_cast<int>(F), {exportLstm(net->lstm, false), exportDense(net->f1, Activation::Relu),
+                                                 exportDense(net->f2, Activation::Linear)});
+  };
+  Checkpoint keeper;
+  keeper.accuracy = false;
+  ProgressBar bar("train trajectron", static_cast<std::size_t>(c.epochs), "epochs", c.progress);
+  auto gen = at::detail::createCPUGenerator(c.seed);
+  for (int epoch = 1; epoch <= c.epochs; ++epoch) {
+    net->train();
+    const auto order = torch::randperm(X.size(0), gen, torch::kLong);
+    double total = 0;
+    for (std::int64_t i = 0; i < X.size(0); i += c.batch) {
+      const auto idx = order.narrow(0, i, std::min<std::int64_t>(c.batch, X.size(0) - i));
+      const auto [xb, yb] = turnedAboutZ(X.index_select(0, idx), Y.index_select(0, idx), gen);
+      const auto loss = mixtureNll(net->forward(xb), yb, config.components);
+      opt.zero_grad();
+      (loss / static_cast<double>(idx.size(0))).backward();
+      torch::nn::utils::clip_grad_norm_(net->parameters(), 1.0);  // their grad_clip
+      opt.step();
+      total += loss.item<double>();
+    }
+    double val = 0;
+    {
+      torch::NoGradGuard ng;
+      net->eval();
+      val = mixtureNll(net->forward(XV), YV, config.components).item<double>() / static_cast<double>(XV.size(0));
+    }
+    if (keeper.epoch(epoch, total / static_cast<double>(X.size(0)), val, 0.0, snapshot, bar, c.patience)) break;
+  }
+  bar.finish();
+  keeper.rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (report) *report = keeper.rep;
+  return {std::make_shared<const intent::Network>(std::move(*keeper.best)),
+          config,
+          {{"trainer", "intentguide train --trajectron (LibTorch " TORCH_VERSION ", mixture NLL, rotations about z)"},
+           {"seed", fmt::format("{}", c.seed)},
+           {"train_examples", fmt::format("{}", count(yt))},
+           {"validation_examples", fmt::format("{}", count(yv))},
+           {"best_epoch", fmt::format("{}", keeper.rep.best_epoch)},
+           {"epochs_run", fmt::format("{}", keeper.rep.epochs_run)},
+           {"best_val_nll", fmt::format("{:.6f}", keeper.rep.best_val_loss)}}};
 }
 
 struct TorchReference::Impl {

@@ -8,6 +8,9 @@
 //   rest     the payload: every weight as little-endian float32, layer by layer
 //            (LSTM: kernel, recurrent, bias; Dense: kernel, bias), Keras layouts.
 // A truncated, corrupted or mismatched file is rejected with a message naming the file.
+// The Robot Trajectron-style baseline's model (intent/trajectron.hpp) is the same container
+// with "kind": "trajectron" and its constants under "trajectron" (units in the key names);
+// each reader refuses the other kind by name.
 #include <array>
 #include <memory>
 #include <string>
@@ -16,6 +19,7 @@
 
 #include "intentguide/features/features.hpp"
 #include "intentguide/intent/network.hpp"
+#include "intentguide/intent/trajectron.hpp"
 
 namespace intentguide::intent {
 
@@ -43,5 +47,11 @@ void saveModel(const std::string& path, const IntentModel& model, bool overwrite
 /// Serialisation to/from memory (the file's bytes); `source` names it in errors.
 [[nodiscard]] std::string serialiseModel(const IntentModel& model);
 [[nodiscard]] IntentModel parseModel(const std::string& bytes, const std::string& source);
+
+/// The trajectron model file: as saveModel / loadModel / serialiseModel / parseModel.
+void saveTrajectron(const std::string& path, const TrajectronModel& model, bool overwrite = false);
+[[nodiscard]] TrajectronModel loadTrajectron(const std::string& path);
+[[nodiscard]] std::string serialiseTrajectron(const TrajectronModel& model);
+[[nodiscard]] TrajectronModel parseTrajectron(const std::string& bytes, const std::string& source);
 
 }  // namespace intentguide::intent

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "intentguide/intent/model_file.hpp"
+#include "intentguide/intent/trajectron.hpp"
 #include "intentguide/training/dataset.hpp"
 
 namespace intentguide::training {
@@ -55,6 +56,26 @@ struct TrainReport {
 /// (dataset_config.window) on, as evaluation does. The model's window is that warm-up.
 [[nodiscard]] intent::IntentModel trainStreaming(const SequenceDataset& data, const DatasetConfig& dataset_config,
                                                  const TrainConfig& config, TrainReport* report = nullptr);
+
+/// The Robot Trajectron-style baseline's training (intent/trajectron.hpp): LSTM(units) over the
+/// history → Dense(dense, relu) → Dense(components·7), the negative log-likelihood of each
+/// reach's endpoint under the predicted Gaussian mixture, Adam, best validation checkpoint
+/// (every fifth trial held out), early stopping, fixed seeds, 1 thread.
+struct TrajectronTrainConfig {
+  int epochs{30};
+  int batch{256};
+  double learning_rate{1e-3};
+  int patience{5};  ///< epochs without validation improvement before stopping
+  std::uint64_t seed{1};
+  int units{32};  ///< their enc_rnn_dim_history
+  int dense{64};
+  double stride_s{0.05};  ///< s between a trial's examples
+  bool progress{true};
+};
+/// std::invalid_argument when the trials give too few examples (fewer than 20 to train on, 1 to validate on).
+[[nodiscard]] intent::TrajectronModel trainTrajectron(const std::vector<const Trial*>& trials,
+                                                      const intent::TrajectronConfig& config,
+                                                      const TrajectronTrainConfig& train_config, TrainReport* report = nullptr);
 
 /// LibTorch's forward of `network` (LSTM/Dense chain ending in one output) on `x`
 /// ([batch][window][inputs]); returns [batch] outputs. For golden tests and benchmarks.
