@@ -15,6 +15,7 @@
 #include "intentguide/intent/fma_peak.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/intent/methods.hpp"
+#include "intentguide/intent/trajectron.hpp"
 #include "intentguide/runtime/settings.hpp"
 #include "intentguide/session/realtime.hpp"
 #include "intentguide/session/session.hpp"
@@ -91,13 +92,10 @@ int runBench(const BenchOptions& options) {
   {
     std::vector<Eigen::Vector3d> objects(7);
     for (int k = 0; k < 7; ++k) objects[static_cast<std::size_t>(k)] = Eigen::Vector3d(0.5 + 0.02 * k, -0.3 + 0.1 * k, 0.05);
-    auto timeMethod = [&](const std::string& name, int reps) {
-      intent::IntentModel model;
-      model.network = net;
-      intent::MethodOptions mo;
-      mo.model = &model;
-      mo.max_objects = 7;
-      auto predictor = intent::makeMethod(name, mo);
+    intent::IntentModel model;
+    model.network = net;
+    auto timePredictor = [&](intent::Predictor& p, int reps) {
+      auto* predictor = &p;
       predictor->reset(7);
       double probs[7];
       double t = 0.0;
@@ -115,11 +113,22 @@ int runBench(const BenchOptions& options) {
       for (int i = 0; i < model.window; ++i) step();  // the LSTM's window fills
       return medianMicros(reps, step);
     };
+    auto timeMethod = [&](const std::string& name, int reps) {
+      intent::MethodOptions mo;
+      mo.model = &model;
+      mo.max_objects = 7;
+      return timePredictor(*intent::makeMethod(name, mo), reps);
+    };
     j["fusion_n7_us"] = timeMethod("fusion", std::max(1000, opt->reps * 10));
     j["lstm_over_fusion_n7"] = j["intent_n7_us"].get<double>() / j["fusion_n7_us"].get<double>();
     j["fusion_core_share_at_10ms"] = j["fusion_n7_us"].get<double>() / 1e4;
     j["fusion_lstm_n7_us"] = timeMethod("fusion-lstm", opt->reps);
     j["fusion_lstm_core_share_at_10ms"] = j["fusion_lstm_n7_us"].get<double>() / 1e4;
+    // The Robot Trajectron-style baseline (the trained shape, random weights): one update.
+    Rng trajectron_rng(5);
+    j["trajectron_n7_us"] =
+        timePredictor(*intent::makeTrajectron(intent::randomTrajectron(trajectron_rng), 7), std::max(1000, opt->reps * 10));
+    j["trajectron_over_fusion_n7"] = j["trajectron_n7_us"].get<double>() / j["fusion_n7_us"].get<double>();
   }
   // One guidance update (fault checks, dual-phase force, shaping), single-threaded.
   {

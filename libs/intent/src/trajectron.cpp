@@ -177,6 +177,25 @@ void trajectronExamples(const Trial& trial, const TrajectronConfig& c, double st
   }
 }
 
+TrajectronModel randomTrajectron(Rng& rng, const TrajectronConfig& c) {
+  const auto uniform = [&](int n, double a) {
+    std::vector<float> v(static_cast<std::size_t>(n));
+    for (auto& x : v) x = static_cast<float>(rng.uniform(-a, a));
+    return v;
+  };
+  constexpr int kUnits = 32, kDense = 64;
+  const int out = c.components * kTrajectronComponentOutputs;
+  LstmLayer l;
+  l.input = kTrajectronStateFeatures;
+  l.units = kUnits;
+  l.kernel = uniform(l.input * 4 * kUnits, 0.2);
+  l.recurrent = uniform(kUnits * 4 * kUnits, 0.2);
+  l.bias = uniform(4 * kUnits, 0.1);
+  DenseLayer d1{kUnits, kDense, uniform(kUnits * kDense, 0.2), uniform(kDense, 0.1), Activation::Relu};
+  DenseLayer d2{kDense, out, uniform(kDense * out, 0.2), uniform(out, 0.1), Activation::Linear};
+  return {std::make_shared<const Network>(kTrajectronStateFeatures, std::vector<Layer>{l, d1, d2}), c, {}};
+}
+
 std::unique_ptr<Predictor> makeTrajectron(const TrajectronModel& model, int max_objects) {
   return std::make_unique<TrajectronPredictor>(model, max_objects);
 }

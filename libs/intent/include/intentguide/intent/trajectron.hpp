@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "intentguide/core/rng.hpp"
 #include "intentguide/intent/network.hpp"
 #include "intentguide/intent/predictor.hpp"
 
@@ -82,6 +83,10 @@ inline constexpr float kTrajectronLogSigmaMin = -6.0f, kTrajectronLogSigmaMax = 
 /// Earlier history than the trial's first row is its first position (a hand at rest).
 void trajectronExamples(const Trial& trial, const TrajectronConfig& c, double stride_s, std::vector<float>& x,
                         std::vector<float>& y);
+
+/// A model of the trained shape (LSTM 32 → Dense 64, relu → Dense components·7) with uniform
+/// random weights from `rng` (benchmarks and tests; not a trained model).
+[[nodiscard]] TrajectronModel randomTrajectron(Rng& rng, const TrajectronConfig& config = {});
 
 /// The predictor (name "trajectron"); std::invalid_argument for a network of the wrong shape.
 /// Ready from `min_history` s on; position only (the orientation is not read).
