@@ -36,15 +36,18 @@ IntentModel sampleModel() {
   return m;
 }
 
-std::string expectError(const std::string& bytes) {
+// The message `parse` (parseModel or parseTrajectron) refuses `bytes` with.
+template <class Parse>
+std::string errorOf(Parse parse, const std::string& bytes) {
   try {
-    (void)parseModel(bytes, "m.igm");
+    (void)parse(bytes, "m.igm");
   } catch (const InputError& e) {
     return e.what();
   }
   ADD_FAILURE() << "accepted a bad model";
   return {};
 }
+std::string expectError(const std::string& bytes) { return errorOf(parseModel, bytes); }
 
 // Runs both networks on the same random input; returns the largest difference.
 double compareWithReference(const Network& net, int window, std::uint64_t seed) {
@@ -126,15 +129,7 @@ TEST(ModelFile, TrajectronModelsRoundTripAndAreToldFromLstmModels) {
   EXPECT_EQ(back.config.components, 5);
   EXPECT_EQ(std::get<DenseLayer>(back.network->layers()[1]).bias, std::get<DenseLayer>(m.network->layers()[1]).bias);
   EXPECT_THAT(expectError(bytes), AllOf(HasSubstr("m.igm:2"), HasSubstr("Robot Trajectron"), HasSubstr("--trajectron-model")));
-  const auto trajectronError = [](const std::string& b) -> std::string {
-    try {
-      (void)parseTrajectron(b, "t.igm");
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    ADD_FAILURE() << "accepted a bad trajectron model";
-    return {};
-  };
+  const auto trajectronError = [](const std::string& b) { return errorOf(parseTrajectron, b); };
   EXPECT_THAT(trajectronError(serialiseModel(sampleModel())), AllOf(HasSubstr("'kind'"), HasSubstr("train --trajectron")));
   std::string bad = bytes;
   bad.replace(bad.find("\"components\":5"), 14, "\"components\":0");
