@@ -120,7 +120,14 @@ class TrajectronPredictor final : public Predictor {
     const double first = time_[(head_i_ + kRing - size_) % kRing];
     if (s.t - first < c.min_history - 1e-9) return uniform();
     const int n = trajectronPositions(c);
-    for (int j = 0; j < n; ++j) positions_[static_cast<std::size_t>(j)] = heldRing(s.t - (n - 1 - j) * c.dt);
+    // The last sample at or before each history time (the oldest kept before it), newest first:
+    // one backward pass over the ring.
+    int back = 1;
+    for (int j = n - 1; j >= 0; --j) {
+      const double at = s.t - (n - 1 - j) * c.dt + 1e-9;
+      while (back < size_ && time_[slot(back)] > at) ++back;
+      positions_[static_cast<std::size_t>(j)] = pos_[slot(back)];
+    }
     trajectronFeatures(positions_.data(), c, input_.data());
     if (engine_.forward(input_.data(), 1, c.history, head_.data()) != EngineStatus::Ok) return uniform();
     trajectronGoalLogDensity(head_.data(), c, s.ee, s.objects, n_, log_density_.data());
@@ -134,14 +141,8 @@ class TrajectronPredictor final : public Predictor {
 
  private:
   static constexpr int kRing = 1024;  // samples kept: the history's 0.9 s at up to 1.1 kHz
-  // The last sample at or before `at`; the oldest kept before it.
-  const Eigen::Vector3d& heldRing(double at) const noexcept {
-    for (int i = 1; i <= size_; ++i) {
-      const int slot = (head_i_ + kRing - i) % kRing;
-      if (time_[slot] <= at + 1e-9) return pos_[slot];
-    }
-    return pos_[(head_i_ + kRing - size_) % kRing];
-  }
+  // The ring slot of the `back`-th newest sample (1: the newest).
+  [[nodiscard]] int slot(int back) const noexcept { return (head_i_ + kRing - back) % kRing; }
   TrajectronModel model_;
   InferenceEngine engine_;
   std::vector<Eigen::Vector3d> positions_;
