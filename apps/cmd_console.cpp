@@ -98,9 +98,12 @@ void addConsole(CLI::App& app, Registry& registry) {
     if (o->config.empty() && !co.replay) co.session.runtime.intent.fusion.approach_m = console::kPointerApproachM;
     co.session.prediction_mode = session::PredictionMode::Thread;
     const std::shared_ptr<intent::IntentModel> model = runtime::loadIntentModel(co.session.runtime.intent, o->model, "--model");
+    const std::shared_ptr<intent::TrajectronModel> trajectron =
+        runtime::loadTrajectronModel(co.session.runtime.intent, o->model, "--model");
     const auto settings = co.session.runtime.intent;
-    console::ConsoleEngine engine(
-        co, [settings, model] { return runtime::makeIntentPredictor(settings, model.get(), runtime::kMaxObjects); });
+    console::ConsoleEngine engine(co, [settings, model, trajectron] {
+      return runtime::makeIntentPredictor(settings, model.get(), runtime::kMaxObjects, trajectron.get());
+    });
     console::ServerOptions so;
     so.bind = o->bind;
     so.port = o->port;

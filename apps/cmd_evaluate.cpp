@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "commands.hpp"
 #include "intentguide/core/error.hpp"
@@ -67,9 +68,9 @@ void addEvaluate(CLI::App& app, Registry& registry) {
       ->check(CLI::IsMember(withAll(intent::methodNames())))
       ->capture_default_str();
   cmd->add_option("--model", opt->model, "Intent model file (lstm)");
-  cmd->add_option(
-      "--trajectron-model", opt->trajectron_model,
-      "Also score the Robot Trajectron-style baseline (`trajectron`) with this model (intentguide train --trajectron)");
+  cmd->add_option("--trajectron-model", opt->trajectron_model,
+                  "Model of the Robot Trajectron-style baseline `trajectron` (intentguide train --trajectron; default: the "
+                  "shipped one); scores it even where --method does not name it");
   cmd->add_option("--window", opt->config.window, "Window (samples): rows are scored from the first full window")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
@@ -113,6 +114,7 @@ void addEvaluate(CLI::App& app, Registry& registry) {
     const auto chosen = [&](const std::string& name) {
       return std::find(opt->methods.begin(), opt->methods.end(), name) != opt->methods.end();
     };
+    if (!opt->trajectron_model.empty() && !chosen("trajectron")) opt->methods.emplace_back("trajectron");
     const bool all = chosen("all");
     int max_objects = 1;
     for (const auto& t : trials) max_objects = std::max(max_objects, t.num_objects);
@@ -142,6 +144,12 @@ void addEvaluate(CLI::App& app, Registry& registry) {
       }
       opt->config.window = models[0].window;
     }
+    std::optional<intent::TrajectronModel> trajectron;
+    if (all || chosen("trajectron")) {
+      trajectron =
+          intent::loadTrajectron(opt->trajectron_model.empty() ? intent::shippedTrajectronModel() : opt->trajectron_model);
+      mo.trajectron = &*trajectron;
+    }
     // Each method: one predictor per input kind (a second one only for an LSTM method on a mix).
     struct Method {
       std::unique_ptr<intent::Predictor> oriented, position_only;
@@ -158,8 +166,6 @@ void addEvaluate(CLI::App& app, Registry& registry) {
       }
       methods.push_back(std::move(m));
     }
-    if (!opt->trajectron_model.empty())
-      methods.push_back({intent::makeTrajectron(intent::loadTrajectron(opt->trajectron_model), max_objects), nullptr});
     if (!opt->per_trial.empty()) {  // before the work, not after
       const fs::path parent = fs::path(opt->per_trial).parent_path();
       if (fs::is_directory(opt->per_trial))

@@ -33,7 +33,8 @@ void addExperiment(CLI::App& app, Registry& registry) {
         return v;
       }()))
       ->capture_default_str();
-  cmd->add_option("--model", opt->model, "Intent model file (method lstm)");
+  cmd->add_option("--model", opt->model,
+                  "Model file of method lstm (an intent model) or trajectron (train --trajectron); default: the shipped one");
   cmd->add_option("--gain", opt->gain, "Guidance gain")->check(CLI::Range(0.0, 3.0))->capture_default_str();
   cmd->add_option("--field", opt->field, "Attractive field: potential (straight) or harmonic (around the other objects)")
       ->check(CLI::IsMember({"potential", "harmonic"}))

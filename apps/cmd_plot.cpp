@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "commands.hpp"
 #include "intentguide/core/error.hpp"
@@ -36,7 +37,8 @@ void addPlot(CLI::App& app, Registry& registry) {
       ->check(CLI::IsMember(withAll(intent::methodNames())));
   cmd->add_option("--model", opt->model, "Intent model for lstm (default: the shipped one for the trial's input)");
   cmd->add_option("--trajectron-model", opt->trajectron_model,
-                  "Also draw the Robot Trajectron-style baseline's panel with this model (intentguide train --trajectron)");
+                  "Model of the Robot Trajectron-style baseline `trajectron` (intentguide train --trajectron; default: the "
+                  "shipped one); draws its panel even where --method does not name it");
   cmd->add_option("--config", opt->session_config,
                   "Session YAML (config/intentguide.yaml): fusion's and fusion-lstm's parameters as the runtime runs them");
   cmd->add_option("--tcp-offset", opt->tcp_offset,
@@ -80,10 +82,14 @@ void addPlot(CLI::App& app, Registry& registry) {
         throw InputError(opt->model, 0, "--model", "model uses the EE-axis feature but the trial has no orientation", "option");
       mo.model = &m;
     }
+    std::optional<intent::TrajectronModel> trajectron;
+    if (wants("trajectron") || !opt->trajectron_model.empty()) {
+      trajectron =
+          intent::loadTrajectron(opt->trajectron_model.empty() ? intent::shippedTrajectronModel() : opt->trajectron_model);
+      mo.trajectron = &*trajectron;
+    }
     for (const auto& name : intent::methodNames())
-      if (wants(name)) predictors.push_back(intent::makeMethod(name, mo));
-    if (!opt->trajectron_model.empty())
-      predictors.push_back(intent::makeTrajectron(intent::loadTrajectron(opt->trajectron_model), t.num_objects));
+      if (wants(name) || (name == "trajectron" && trajectron)) predictors.push_back(intent::makeMethod(name, mo));
     for (auto& p : predictors)
       fig.add(
           experiments::probabilityPanel(*p, t, fmt::format("p(object) over time: {}", p->name()), resampleMode(opt->resample)));

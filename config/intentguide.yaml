@@ -6,7 +6,7 @@ prediction_timeout_s: 0.05               # prediction older than this: the force
 prediction_mode: inline                  # inline: in the device loop (deterministic) | thread: on its own thread (live)
 tcp_m: [0, 0, 0]                         # the tool point the operator steers, EE (tool0) frame: what prediction and guidance read (fingertips: 0 0 0.15)
 intent:
-  method: fusion                         # fusion (shipped) | lstm | lstm+filter | fusion-lstm (fusion x the low-passed LSTM; these three need a model) | the baselines: bayes (MaxEnt) | javdani | hmm | closing | nearest | heading | angle
+  method: fusion                         # fusion (shipped) | lstm | lstm+filter | fusion-lstm (fusion x the low-passed LSTM; these three need a model) | the baselines: bayes (MaxEnt) | javdani | hmm | closing | nearest | heading | angle | trajectron (Robot Trajectron-style; its own model file)
   fusion:
     position_tau_s: 0.05                 # causal low-pass of the EE position
     step_m: 0.005                        # evidence every this much path

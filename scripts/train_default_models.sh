@@ -7,7 +7,9 @@
 # jitter, drops, perception flicker, 30 % position only), seeds 1100-1104; evaluation suites use
 # other seeds. Objective: softmax
 # across the candidates (it beat independent sigmoids on held-out families: docs/results/generalization).
-# Position-only trials go to the heading model only.
+# Position-only trials go to the heading model only. The Robot Trajectron-style baseline
+# (models/trajectron.igm, `intent.method: trajectron`) is trained on every one of these trials.
+# ONLY=trajectron trains that model alone (on the same data).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${1:-build}/bin/intentguide
@@ -27,6 +29,9 @@ for family in minjerk ofc viapoint hesitant teleop; do
   "$bin" simulate --family "$family" --trials 24 --seed "$seed" --out "$data/family_$family"
   seed=$((seed + 1))
 done
-common=(--data "$data" --window 40 --stride 6 --epochs "${EPOCHS:-12}" --seed 1 --objective softmax --force)
-"$bin" train "${common[@]}" --feature-mode ee_axis --out models/intent_ee_axis.igm
-"$bin" train "${common[@]}" --feature-mode heading --out models/intent_heading.igm
+if [[ ${ONLY:-} != trajectron ]]; then
+  common=(--data "$data" --window 40 --stride 6 --epochs "${EPOCHS:-12}" --seed 1 --objective softmax --force)
+  "$bin" train "${common[@]}" --feature-mode ee_axis --out models/intent_ee_axis.igm
+  "$bin" train "${common[@]}" --feature-mode heading --out models/intent_heading.igm
+fi
+"$bin" train --trajectron --data "$data" --seed 1 --force --out models/trajectron.igm

@@ -64,10 +64,11 @@ geometry_msgs::Pose toMsg(const ig::Pose& p) {
 
 class Node {
  public:
-  /// `model`: only for the methods that run one, lstm, lstm+filter and fusion-lstm (null otherwise).
+  /// `model`: only for the methods that run one, lstm, lstm+filter and fusion-lstm (null otherwise);
+  /// `trajectron`: only for trajectron.
   Node(ros::NodeHandle& pnh, const Params& p, const ig::session::SessionConfig& sc,
-       std::unique_ptr<ig::intent::IntentModel> model)
-      : p_(p), session_config_(sc), model_(std::move(model)) {
+       std::unique_ptr<ig::intent::IntentModel> model, std::unique_ptr<ig::intent::TrajectronModel> trajectron)
+      : p_(p), session_config_(sc), model_(std::move(model)), trajectron_(std::move(trajectron)) {
     // 1000 deep: a burst from the publisher thread (after it was descheduled) is queued, not dropped.
     force_pub_ = pnh.advertise<geometry_msgs::WrenchStamped>("handle/force", 1000);
     prob_pub_ = pnh.advertise<std_msgs::Float32MultiArray>("intent/probabilities", 10);
@@ -78,7 +79,8 @@ class Node {
   }
 
   [[nodiscard]] std::unique_ptr<ig::intent::Predictor> predictor() const {
-    return ig::runtime::makeIntentPredictor(session_config_.runtime.intent, model_.get(), ig::runtime::kMaxObjects);
+    return ig::runtime::makeIntentPredictor(session_config_.runtime.intent, model_.get(), ig::runtime::kMaxObjects,
+                                            trajectron_.get());
   }
 
   // Publishes one guidance step's outputs (force every step, intent at the marker rate or faster).
@@ -193,6 +195,7 @@ class Node {
   Params p_;
   ig::session::SessionConfig session_config_;
   std::unique_ptr<ig::intent::IntentModel> model_;
+  std::unique_ptr<ig::intent::TrajectronModel> trajectron_;
   ros::Publisher force_pub_, prob_pub_, goal_pub_, marker_pub_, joint_vel_pub_, twist_pub_;
   long steps_{0};
   ig::runtime::Fault last_fault_{ig::runtime::Fault::None};
@@ -449,10 +452,14 @@ int main(int argc, char** argv) {
       // refused when it cannot be fed as trained, said when it is sampled down.
       const std::string note = ig::session::checkPredictionRate(model->rate, bc.robot_rate, bc.runtime.control.prediction_period);
       if (!note.empty()) ROS_INFO("intentguide: %s", note.c_str());
-    } else {
-      ROS_INFO("intentguide: intent method %s", ig::runtime::toString(bc.runtime.intent.method));
     }
-    Node node(pnh, p, bc, std::move(model));
+    std::unique_ptr<ig::intent::TrajectronModel> trajectron =
+        ig::runtime::loadTrajectronModel(bc.runtime.intent, p.model, "~model", &model_file);
+    if (trajectron)
+      ROS_INFO("intentguide: intent method %s, model %s", ig::runtime::toString(bc.runtime.intent.method), model_file.c_str());
+    else if (!model)
+      ROS_INFO("intentguide: intent method %s", ig::runtime::toString(bc.runtime.intent.method));
+    Node node(pnh, p, bc, std::move(model), std::move(trajectron));
     if (p.sim)
       runSim(pnh, node);
     else

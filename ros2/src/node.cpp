@@ -463,10 +463,16 @@ int main(int argc, char** argv) {
       const std::string note =
           ig::session::checkPredictionRate(model->rate, p.session.robot_rate, p.session.runtime.control.prediction_period);
       if (!note.empty()) log("INFO", note);
-    } else {
-      log("INFO", std::string("intent method ") + ig::runtime::toString(p.session.runtime.intent.method));
     }
-    auto predictor = ig::runtime::makeIntentPredictor(p.session.runtime.intent, model.get(), ig::runtime::kMaxObjects);
+    std::unique_ptr<ig::intent::TrajectronModel> trajectron =
+        ig::runtime::loadTrajectronModel(p.session.runtime.intent, p.model, "model", &model_file);
+    if (trajectron)
+      log("INFO",
+          std::string("intent method ") + ig::runtime::toString(p.session.runtime.intent.method) + ", model " + model_file);
+    else if (!model)
+      log("INFO", std::string("intent method ") + ig::runtime::toString(p.session.runtime.intent.method));
+    auto predictor =
+        ig::runtime::makeIntentPredictor(p.session.runtime.intent, model.get(), ig::runtime::kMaxObjects, trajectron.get());
     ig::dds::Participant part(ig::dds::rosDomainId());
     if (p.sim)
       runSim(part, p, std::move(predictor));

@@ -1,5 +1,6 @@
 // The models in models/ are what users get: they must load, be intent models of the
-// documented feature mode, and beat the nearest-object baseline on held-out trials.
+// documented feature mode (or the Robot Trajectron-style baseline's), and beat the
+// nearest-object baseline on held-out trials.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -7,6 +8,8 @@
 #include "../support/sim_trials.hpp"
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
+#include "intentguide/intent/methods.hpp"
+#include "intentguide/intent/model_file.hpp"
 
 using namespace intentguide;
 using namespace intentguide::intent;
@@ -40,4 +43,26 @@ TEST(ShippedModels, EeAxisModelLoadsAndBeatsNearestOnHeldOutTrials) {
 }
 TEST(ShippedModels, HeadingModelLoadsAndBeatsNearestOnHeldOutTrials) {
   checkModel("intent_heading.igm", features::FeatureMode::Heading);
+}
+
+// The baseline `trajectron` runs this file by default (evaluate, plot, intent.method): found as
+// the LSTMs are, with the architecture of intent/trajectron.hpp, and it reads where held-out
+// reaches end, with orientation or without (it reads positions only).
+TEST(ShippedModels, TrajectronModelIsFoundAndBeatsNearestOnHeldOutTrials) {
+  const std::string path = shippedTrajectronModel();
+  EXPECT_EQ(std::filesystem::path(path), std::filesystem::path(INTENTGUIDE_MODEL_DIR) / "trajectron.igm");
+  const TrajectronModel m = loadTrajectron(path);
+  EXPECT_EQ(m.config.history, 8);
+  EXPECT_EQ(m.config.components, 5);
+  EXPECT_DOUBLE_EQ(m.config.dt, 0.1);
+  MethodOptions mo;
+  mo.trajectron = &m;
+  mo.max_objects = 8;
+  auto trajectron = makeMethod("trajectron", mo);
+  auto nearest = makeNearest();
+  const std::vector<Trial> trials = intentguide::testing_support::simulatedTrials("training", "expert", 8, 9000);
+  const double a = evaluateMethod(*trajectron, trials).tpr_pooled;
+  const double b = evaluateMethod(*nearest, trials).tpr_pooled;
+  EXPECT_GT(a, b + 0.1) << "trajectron " << a << " vs nearest " << b;
+  EXPECT_GT(a, 0.75);
 }

@@ -1,6 +1,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <set>
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/file_io.hpp"
@@ -121,10 +122,23 @@ TEST(SessionConfigFile, EveryRegisteredMethodCanDriveTheRuntime) {
     with_c.runtime = c;
     EXPECT_EQ(parseSessionConfig(formatSessionConfig(with_c), "back.yaml").runtime.intent.method, m) << name;
     EXPECT_EQ(needsModel(m), intent::methodNeedsModel(name)) << name;
-    if (!needsModel(m)) {
+    EXPECT_EQ(needsTrajectronModel(m), intent::methodNeedsTrajectron(name)) << name;
+    EXPECT_EQ(needsTrajectronModel(m), name == "trajectron") << name;
+    if (needsTrajectronModel(m)) {  // its own model file: the shipped one by default
       EXPECT_EQ(loadIntentModel(c.intent, "", "--model"), nullptr) << name;
+      EXPECT_THROW((void)makeIntentPredictor(c.intent, nullptr, 7), std::invalid_argument) << name;
+      std::string loaded;
+      const auto trajectron = loadTrajectronModel(c.intent, "", "--model", &loaded);
+      ASSERT_NE(trajectron, nullptr);
+      EXPECT_EQ(std::filesystem::path(loaded).filename(), "trajectron.igm");
+      EXPECT_EQ(makeIntentPredictor(c.intent, nullptr, 7, trajectron.get())->name(), name);
+      EXPECT_THROW((void)loadTrajectronModel(c.intent, "/nonexistent/tj.igm", "--model"), InputError);
+    } else if (!needsModel(m)) {
+      EXPECT_EQ(loadIntentModel(c.intent, "", "--model"), nullptr) << name;
+      EXPECT_EQ(loadTrajectronModel(c.intent, "", "--model"), nullptr) << name;
       EXPECT_EQ(makeIntentPredictor(c.intent, nullptr, 7)->name(), name);
     } else {
+      EXPECT_EQ(loadTrajectronModel(c.intent, "", "--model"), nullptr) << name;
       EXPECT_THROW((void)makeIntentPredictor(c.intent, nullptr, 7), std::invalid_argument) << name;
     }
   }

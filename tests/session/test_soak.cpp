@@ -72,7 +72,9 @@ TEST_P(SoakMethods, TenSecondsOfSteadyStateAllocateNothing) {
   c.runtime.intent.method = GetParam();
   const auto m = loadIntentModel(c.runtime.intent, std::string(INTENTGUIDE_SOURCE_DIR) + "/models/intent_ee_axis.igm", "model");
   ASSERT_EQ(m != nullptr, needsModel(GetParam()));
-  auto predictor = makeIntentPredictor(c.runtime.intent, m.get(), kMaxObjects);
+  const auto tj = loadTrajectronModel(c.runtime.intent, "", "model");  // the shipped one
+  ASSERT_EQ(tj != nullptr, needsTrajectronModel(GetParam()));
+  auto predictor = makeIntentPredictor(c.runtime.intent, m.get(), kMaxObjects, tj.get());
   EXPECT_EQ(predictor->name(), toString(GetParam()));
   session::Session ses(std::move(predictor), c);
   Rng rng(5);

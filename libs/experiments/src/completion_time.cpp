@@ -47,6 +47,13 @@ std::unique_ptr<intent::Predictor> makePredictor(const ExperimentOptions& o, int
     if (it == loaded.end()) it = loaded.emplace(path, intent::loadModel(path)).first;
     mo.model = &it->second;
   }
+  if (intent::methodNeedsTrajectron(method)) {
+    static std::map<std::string, intent::TrajectronModel> loaded;
+    const std::string path = o.model.empty() ? intent::shippedTrajectronModel("--model") : o.model;
+    auto it = loaded.find(path);
+    if (it == loaded.end()) it = loaded.emplace(path, intent::loadTrajectron(path)).first;
+    mo.trajectron = &it->second;
+  }
   return intent::makeMethod(method, mo);
 }
 

@@ -93,7 +93,7 @@ int runGuidedFamilies(const ExperimentOptions& o) {
   if (fs::exists(out / "summary.json") && !o.force)
     throw InputError(o.out, 0, "--out", "already holds an experiment summary; refusing to overwrite (use --force)", "option");
   const std::string method = o.method == "auto" ? "fusion" : o.method;
-  if (intent::methodNeedsModel(method))
+  if (intent::methodNeedsModel(method) || intent::methodNeedsTrajectron(method))
     throw InputError("", 0, "--method", fmt::format("'{}' needs a model; guidance-families runs the model-free methods", method),
                      "option");
   // Your recordings (one suite), read before anything is written; else every family's two suites.

@@ -70,7 +70,7 @@ std::vector<std::unique_ptr<intent::Predictor>> intentMethods(const intent::Inte
   mo.max_objects = max_objects;
   if (model) methods.push_back(intent::makeMethod("lstm", mo));
   for (const auto& name : intent::methodNames())
-    if (!intent::methodNeedsModel(name)) methods.push_back(intent::makeMethod(name, mo));
+    if (!intent::methodNeedsModel(name) && !intent::methodNeedsTrajectron(name)) methods.push_back(intent::makeMethod(name, mo));
   return methods;
 }
 

@@ -30,11 +30,13 @@ class Named final : public Predictor {
 
 const std::vector<std::string>& methodNames() {
   static const std::vector<std::string> names{"fusion", "lstm",    "lstm+filter", "fusion-lstm", "bayes", "javdani",
-                                              "hmm",    "closing", "nearest",     "heading",     "angle"};
+                                              "hmm",    "closing", "nearest",     "heading",     "angle", "trajectron"};
   return names;
 }
 
 bool methodNeedsModel(const std::string& name) { return name == "lstm" || name == "lstm+filter" || name == "fusion-lstm"; }
+
+bool methodNeedsTrajectron(const std::string& name) { return name == "trajectron"; }
 
 std::unique_ptr<Predictor> makeMethod(const std::string& name, const MethodOptions& o) {
   if (name == "fusion") return makeFusion(o.fusion);
@@ -47,6 +49,11 @@ std::unique_ptr<Predictor> makeMethod(const std::string& name, const MethodOptio
           name, makeProduct(makeFusion(o.fusion), std::move(lstm), o.fusion_lstm.weight, o.max_objects, o.fusion_lstm.tau));
     return makeGoalFilter(std::move(lstm), {}, o.max_objects);
   }
+  if (methodNeedsTrajectron(name)) {
+    if (!o.trajectron)
+      throw std::invalid_argument("intent method " + name + " needs a Robot Trajectron-style model file (train --trajectron)");
+    return makeTrajectron(*o.trajectron, o.max_objects);
+  }
   if (name == "bayes") return makeBayes();
   if (name == "javdani") return makeJavdani();
   if (name == "hmm") return makeHmm();
@@ -57,9 +64,10 @@ std::unique_ptr<Predictor> makeMethod(const std::string& name, const MethodOptio
   throw std::invalid_argument("unknown intent method '" + name + "'");
 }
 
-std::string shippedModel(bool has_orientation, const std::string& option) {
+namespace {
+
+std::string findShipped(const char* file, const std::string& option) {
   namespace fs = std::filesystem;
-  const char* file = has_orientation ? "intent_ee_axis.igm" : "intent_heading.igm";
   std::vector<fs::path> dirs;
   if (const char* env = std::getenv("INTENTGUIDE_MODELS"))  // NOLINT(concurrency-mt-unsafe): read once at start-up
     dirs.emplace_back(env);
@@ -81,5 +89,13 @@ std::string shippedModel(bool has_orientation, const std::string& option) {
                    "shipped model not found in " + searched + " (set INTENTGUIDE_MODELS to its folder or pass " + option + ")",
                    "option");
 }
+
+}  // namespace
+
+std::string shippedModel(bool has_orientation, const std::string& option) {
+  return findShipped(has_orientation ? "intent_ee_axis.igm" : "intent_heading.igm", option);
+}
+
+std::string shippedTrajectronModel(const std::string& option) { return findShipped("trajectron.igm", option); }
 
 }  // namespace intentguide::intent

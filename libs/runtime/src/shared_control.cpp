@@ -27,7 +27,7 @@ const std::vector<IntentMethod>& intentMethods() {
   static const std::vector<IntentMethod> all{IntentMethod::Fusion,     IntentMethod::Lstm,    IntentMethod::LstmFilter,
                                              IntentMethod::FusionLstm, IntentMethod::Bayes,   IntentMethod::Javdani,
                                              IntentMethod::Hmm,        IntentMethod::Closing, IntentMethod::Nearest,
-                                             IntentMethod::Heading,    IntentMethod::Angle};
+                                             IntentMethod::Heading,    IntentMethod::Angle,   IntentMethod::Trajectron};
   return all;
 }
 
@@ -44,6 +44,7 @@ const char* toString(IntentMethod m) noexcept {
     case IntentMethod::Nearest: return "nearest";
     case IntentMethod::Heading: return "heading";
     case IntentMethod::Angle: return "angle";
+    case IntentMethod::Trajectron: return "trajectron";
   }
   return "?";
 }
@@ -58,10 +59,13 @@ IntentMethod intentMethodFromString(const std::string& name) {
 
 bool needsModel(IntentMethod m) { return intent::methodNeedsModel(toString(m)); }
 
+bool needsTrajectronModel(IntentMethod m) { return intent::methodNeedsTrajectron(toString(m)); }
+
 std::unique_ptr<intent::Predictor> makeIntentPredictor(const IntentSettings& settings, const intent::IntentModel* model,
-                                                       int max_objects) {
+                                                       int max_objects, const intent::TrajectronModel* trajectron) {
   intent::MethodOptions o;
   o.model = model;
+  o.trajectron = trajectron;
   o.max_objects = max_objects;
   o.fusion = settings.fusion;
   o.fusion_lstm = settings.fusion_lstm;
@@ -73,6 +77,15 @@ std::unique_ptr<intent::IntentModel> loadIntentModel(const IntentSettings& setti
   if (!needsModel(settings.method)) return nullptr;
   const std::string file = path.empty() ? intent::shippedModel(true, option) : path;
   auto model = std::make_unique<intent::IntentModel>(intent::loadModel(file));
+  if (loaded) *loaded = file;
+  return model;
+}
+
+std::unique_ptr<intent::TrajectronModel> loadTrajectronModel(const IntentSettings& settings, const std::string& path,
+                                                             const std::string& option, std::string* loaded) {
+  if (!needsTrajectronModel(settings.method)) return nullptr;
+  const std::string file = path.empty() ? intent::shippedTrajectronModel(option) : path;
+  auto model = std::make_unique<intent::TrajectronModel>(intent::loadTrajectron(file));
   if (loaded) *loaded = file;
   return model;
 }

@@ -91,7 +91,8 @@ std::vector<Parameter> makeTable() {
   t.push_back(choice(
       "intent.method", methods,
       "fusion (shipped) | lstm | lstm+filter | fusion-lstm (fusion x the low-passed LSTM; these three need a model) | the "
-      "baselines: bayes (MaxEnt) | javdani | hmm | closing | nearest | heading | angle",
+      "baselines: bayes (MaxEnt) | javdani | hmm | closing | nearest | heading | angle | trajectron (Robot Trajectron-style; "
+      "its own model file)",
       [](const C& c) { return runtime::toString(c.runtime.intent.method); },
       [](C& c, const std::string& v) { c.runtime.intent.method = runtime::intentMethodFromString(v); }));
   const auto fusion = [](double intent::FusionConfig::*m) { return [m](C& c) -> double& { return c.runtime.intent.fusion.*m; }; };

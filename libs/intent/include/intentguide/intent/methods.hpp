@@ -7,14 +7,17 @@
 
 #include "intentguide/intent/model_file.hpp"
 #include "intentguide/intent/predictor.hpp"
+#include "intentguide/intent/trajectron.hpp"
 
 namespace intentguide::intent {
 
-/// fusion (the shipped method), lstm, lstm+filter, fusion-lstm, bayes, hmm, closing, nearest,
-/// heading, angle.
+/// fusion (the shipped method), lstm, lstm+filter, fusion-lstm, bayes, javdani, hmm, closing,
+/// nearest, heading, angle, trajectron.
 [[nodiscard]] const std::vector<std::string>& methodNames();
 /// True for the methods that run an LSTM model (lstm, lstm+filter, fusion-lstm).
 [[nodiscard]] bool methodNeedsModel(const std::string& name);
+/// True for the one that runs a Robot Trajectron-style model (trajectron).
+[[nodiscard]] bool methodNeedsTrajectron(const std::string& name);
 
 /// fusion-lstm: a product of experts (makeProduct), fusion · P̃_lstm^weight, where P̃_lstm is the
 /// LSTM's output with its log-probabilities low-passed over `tau` s. The defaults were fixed on
@@ -25,10 +28,11 @@ struct FusionLstmConfig {
 };
 
 struct MethodOptions {
-  const IntentModel* model{nullptr};  ///< required by lstm, lstm+filter and fusion-lstm (copied)
-  int max_objects{16};                ///< buffers of the LSTM methods
-  FusionConfig fusion{};              ///< fusion's parameters
-  FusionLstmConfig fusion_lstm{};     ///< fusion-lstm's product
+  const IntentModel* model{nullptr};           ///< required by lstm, lstm+filter and fusion-lstm (copied)
+  const TrajectronModel* trajectron{nullptr};  ///< required by trajectron (copied)
+  int max_objects{16};                         ///< buffers of the LSTM methods
+  FusionConfig fusion{};                       ///< fusion's parameters
+  FusionLstmConfig fusion_lstm{};              ///< fusion-lstm's product
 };
 
 /// The predictor of method `name`; std::invalid_argument for an unknown name or a missing model.
@@ -40,5 +44,8 @@ struct MethodOptions {
 /// folder of the source tree this library was built from; the configured install prefix's
 /// share/intentguide/models. InputError naming the folders searched and `option` otherwise.
 [[nodiscard]] std::string shippedModel(bool has_orientation, const std::string& option = "--model");
+/// The shipped Robot Trajectron-style model (trajectron.igm, trained on the same trials as the
+/// LSTMs: scripts/train_default_models.sh), from the same folders.
+[[nodiscard]] std::string shippedTrajectronModel(const std::string& option = "--trajectron-model");
 
 }  // namespace intentguide::intent
