@@ -4,7 +4,7 @@ config: ""                 # session YAML (rates, prediction, guidance, safety, 
                            # every key of that file is also a parameter here, '/' for '.', over the file's value
                            # (e.g. robot: {rate_hz: 500}, shaping: {max_force_n: 8}, mapping: {position_scale: 3})
 perception_config: ""      # perception YAML for ~points: "" = defaults, see config/perception.yaml
-model: ""                  # intent model (.igm) when the runtime config says intent.method: lstm, lstm+filter or fusion-lstm; "" = the shipped EE-axis model
+model: ""                  # intent model (.igm) when the runtime config says intent.method: lstm, lstm+filter or fusion-lstm ("" = the shipped EE-axis model), or trajectron ("" = models/trajectron.igm)
 frame_id: world            # world frame of EE pose, objects and markers
 ee_source: topic           # topic (~ee/pose) | joints (FK of ~joint_states) | tf (frame_id -> ee_frame)
 ee_frame: tool0            # EE frame for ee_source: tf

@@ -6,7 +6,7 @@ intentguide:
     sim: false                    # true: the project's simulated UR5 and operator publish the inputs
     config: ""                    # session YAML: "" = defaults, see config/intentguide.yaml
     perception_config: ""         # perception YAML for ~/points: "" = defaults, see config/perception.yaml
-    model: ""                     # intent model (.igm) for intent.method lstm, lstm+filter or fusion-lstm; "" = the shipped EE-axis model
+    model: ""                     # intent model (.igm) for intent.method lstm, lstm+filter or fusion-lstm ("" = the shipped EE-axis model), or trajectron ("" = models/trajectron.igm)
     frame_id: world               # world frame of the EE pose and the objects
     ee_source: topic              # topic (~/ee/pose) | joints (FK of ~/joint_states) | tf (ee_frame in frame_id)
     ee_frame: tool0               # the EE's frame on /tf, for ee_source: tf

@@ -21,9 +21,11 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <mutex>
 #include <thread>
 
@@ -181,6 +183,38 @@ TEST(RosNode, ForceTowardTheGoalProbabilitiesMarkersAndTimeout) {
   }
   spinner.stop();
   stop(node);
+}
+
+// A study's baseline by the registry's name as a ROS parameter: the Robot Trajectron-style
+// one loads its shipped model and guides the simulated handle.
+TEST(RosNode, TrajectronBaselineRunsItsShippedModel) {
+  const fs::path dir = kTmp / "trajectron";
+  fs::create_directories(dir);
+  const fs::path log = dir / "node.log";
+  const pid_t node =
+      spawn({INTENTGUIDE_NODE, "__name:=ig_tj", "_sim:=true", "_sim_seed:=4", "_intent/method:=trajectron"}, log.string());
+  ros::NodeHandle nh;
+  std::atomic<double> max_force{0.0};
+  std::atomic<int> forces{0};
+  auto fsub = nh.subscribe<geometry_msgs::WrenchStamped>(
+      "/ig_tj/handle/force", 5000, [&](const geometry_msgs::WrenchStamped::ConstPtr& w) {
+        ++forces;
+        const double f = std::hypot(w->wrench.force.x, w->wrench.force.y, w->wrench.force.z);
+        if (f > max_force) max_force = f;
+      });
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (std::chrono::steady_clock::now() < until && !(forces > 2000 && max_force > 0.05))
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  spinner.stop();
+  stop(node);
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("intent method trajectron, model "), std::string::npos) << text;
+  EXPECT_NE(text.find("trajectron.igm"), std::string::npos) << text;
+  EXPECT_GT(forces.load(), 2000) << text;
+  EXPECT_GT(max_force.load(), 0.05) << "the baseline guided the simulated handle: " << text;
 }
 
 TEST(RosNode, SimulatedRunRecordedToABagBecomesTrialsThatEvaluateReads) {

@@ -408,6 +408,11 @@ TEST(Ros2Node, TheShippedParameterFileRuns) {
   EXPECT_NE(text3.find("intent method hmm"), std::string::npos) << text3;
   EXPECT_EQ(text3.find(".igm"), std::string::npos) << "a baseline loads no model: " << text3;
   EXPECT_NE(text3.find("force: "), std::string::npos) << text3;
+  // The Robot Trajectron-style baseline runs its own shipped model.
+  const std::string text4 = run({"--ros-args", "-p", "intent.method:=trajectron"}, "trajectron.log");
+  EXPECT_NE(text4.find("intent method trajectron, model "), std::string::npos) << text4;
+  EXPECT_NE(text4.find("trajectron.igm"), std::string::npos) << text4;
+  EXPECT_NE(text4.find("force: "), std::string::npos) << text4;
 }
 
 // The transform tree alone: a chain through a common ancestor, loops, foreign parents, bad
