@@ -581,7 +581,7 @@ TEST_F(Cli, EvaluateWithATcpOffsetScoresAFlangeRecordingAsTheFingertipsOne) {
   const auto want = tpr(tips.substr(1));
   const auto got = tpr((dir_ / "flange").string() + " --tcp-offset 0.2");
   const auto raw = tpr((dir_ / "flange").string());
-  for (const char* m : {"fusion", "hmm", "bayes", "closing", "angle"}) {
+  for (const char* m : {"fusion", "hmm", "bayes", "closing", "angle", "trajectron"}) {  // trajectron: the shipped model
     EXPECT_NEAR(got.at(m), want.at(m), 0.005) << m;
   }
   EXPECT_GT(std::abs(raw.at("fusion") - want.at("fusion")) + std::abs(raw.at("bayes") - want.at("bayes")), 0.01);
