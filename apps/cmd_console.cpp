@@ -67,7 +67,8 @@ void addConsole(CLI::App& app, Registry& registry) {
   cmd->add_option("--objects", o->objects, "objects of the random scene")->check(CLI::Range(1, 7))->capture_default_str();
   cmd->add_option(
       "--model", o->model,
-      "intent model (.igm) when the config says intent.method: lstm, lstm+filter or fusion-lstm (default: the shipped one)");
+      "model file (.igm) when the config says intent.method: lstm, lstm+filter or fusion-lstm (an intent model), or "
+      "trajectron (train --trajectron); default: the shipped one");
   cmd->add_option("--config", o->config, "session YAML (config/intentguide.yaml)");
   cmd->add_option("--port", o->port, "port (0: any free one)")->check(CLI::Range(0, 65535))->capture_default_str();
   cmd->add_option("--bind", o->bind, "address to listen on; not loopback: a token is printed and required")
