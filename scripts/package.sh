@@ -5,7 +5,8 @@
 #      every installed header compiled on its own (no private header leaks into the API);
 #   2. the API reference (Doxygen; any warning fails);
 #   3. the Debian package (cpack -G DEB), installed with dpkg -i, `intentguide --version` and
-#      `intentguide demo --trials 1` run from the PATH, then removed again.
+#      `intentguide demo --trials 1` and `evaluate --method lstm,trajectron` (the installed models)
+#      run from the PATH, then removed again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
@@ -74,6 +75,11 @@ grep -q "BSD 3-Clause" /usr/share/doc/intentguide/copyright
 demo=$(mktemp -d)
 (cd "$demo" && intentguide demo --trials 1 --out demo > demo.log) || { cat "$demo/demo.log"; exit 1; }
 test -s "$demo/demo/summary.md"
+# The installed models: the LSTMs and the Robot Trajectron-style baseline's, found from /usr/bin.
+for m in intent_ee_axis intent_heading trajectron; do test -s "/usr/share/intentguide/models/$m.igm"; done
+intentguide simulate --trials 2 --seed 5 --out "$demo/trials" --no-progress > /dev/null
+(cd "$demo" && intentguide evaluate --trials trials --method lstm,trajectron > evaluate.log) || { cat "$demo/evaluate.log"; exit 1; }
+grep -q "^trajectron " "$demo/evaluate.log" || { cat "$demo/evaluate.log"; exit 1; }
 # The console finds its installed page and serves it.
 intentguide console --port 0 --duration 3 --record "$demo/rec" > "$demo/console.log" 2>&1 &
 for _ in $(seq 50); do grep -q 'http://' "$demo/console.log" && break; sleep 0.1; done
