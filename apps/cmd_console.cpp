@@ -65,10 +65,9 @@ void addConsole(CLI::App& app, Registry& registry) {
   auto* cmd = app.add_subcommand("console", "Drive the simulated UR5 from a browser: intent, guidance, recording");
   cmd->add_option("--scene", o->scene, "scene: " + fmt::format("{}", fmt::join(sim::sceneNames(), ", ")))->capture_default_str();
   cmd->add_option("--objects", o->objects, "objects of the random scene")->check(CLI::Range(1, 7))->capture_default_str();
-  cmd->add_option(
-      "--model", o->model,
-      "model file (.igm) when the config says intent.method: lstm, lstm+filter or fusion-lstm (an intent model), or "
-      "trajectron (train --trajectron); default: the shipped one");
+  cmd->add_option("--model", o->model,
+                  "model file (.igm) when the config says intent.method: lstm, lstm+filter or fusion-lstm (an intent model), or "
+                  "trajectron (train --trajectron); default: the shipped one");
   cmd->add_option("--config", o->config, "session YAML (config/intentguide.yaml)");
   cmd->add_option("--port", o->port, "port (0: any free one)")->check(CLI::Range(0, 65535))->capture_default_str();
   cmd->add_option("--bind", o->bind, "address to listen on; not loopback: a token is printed and required")
