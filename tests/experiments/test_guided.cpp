@@ -6,10 +6,13 @@
 #include <cmath>
 #include <memory>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "../support/oracle.hpp"
 #include "intentguide/core/error.hpp"
 #include "intentguide/experiments/experiments.hpp"
+#include "intentguide/intent/methods.hpp"
 #include "intentguide/runtime/shared_control.hpp"
 
 namespace intentguide::experiments {
@@ -93,6 +96,23 @@ TEST(GuideTrial, RefusesATrialWithoutSamples) {
   ArmImpedance frozen;
   frozen.dt = 0.0;  // would never advance
   EXPECT_THROW((void)guideTrial(reach(), control, frozen), std::invalid_argument);
+}
+
+// The suites' and the demo's method list: every model-free method of the registry in its
+// order, the LSTM first when given, the Robot Trajectron-style baseline last when its model is.
+TEST(IntentMethods, EveryRegisteredMethodTheModelsGivenAllow) {
+  const auto names = [](const std::vector<std::unique_ptr<intent::Predictor>>& v) {
+    std::vector<std::string> out;
+    out.reserve(v.size());
+    for (const auto& p : v) out.push_back(p->name());
+    return out;
+  };
+  const std::vector<std::string> model_free{"fusion", "bayes", "javdani", "hmm", "closing", "nearest", "heading", "angle"};
+  EXPECT_EQ(names(intentMethods(nullptr, 4)), model_free);
+  const intent::TrajectronModel tj = intent::loadTrajectron(intent::shippedTrajectronModel());
+  std::vector<std::string> with_tj = model_free;
+  with_tj.emplace_back("trajectron");
+  EXPECT_EQ(names(intentMethods(nullptr, 4, {}, &tj)), with_tj);
 }
 
 }  // namespace

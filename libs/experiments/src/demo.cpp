@@ -33,18 +33,25 @@ int runDemo(const DemoOptions& options) {
   } catch (const std::exception& e) {
     fmt::print("(no LSTM: {})\n", e.what());
   }
+  std::unique_ptr<intent::TrajectronModel> trajectron;
+  try {
+    trajectron = std::make_unique<intent::TrajectronModel>(intent::loadTrajectron(intent::shippedTrajectronModel()));
+  } catch (const std::exception& e) {
+    fmt::print("(no Robot Trajectron-style model: {})\n", e.what());
+  }
   nlohmann::ordered_json summary;
   summary["seed"] = opt->seed;
   summary["suites"] = nlohmann::ordered_json::array();
   std::string md =
       "# intentguide demo report\n\nHeld-out simulated trials (seeds never used for training), every method causal.\n"
       "TPR = share of rows, from the first full 40-sample window on, whose predicted goal is the row's goal.\n"
-      "These suites come from the UR5 simulator the shipped LSTMs were trained on (other seeds), so they flatter the "
-      "LSTM; guidance runs `fusion`, the method that leads on operator families never trained on (`intentguide "
+      "These suites come from the UR5 simulator the shipped LSTMs and the Robot Trajectron-style model were trained on "
+      "(other seeds), so they flatter those two; guidance runs `fusion`, the method that leads on operator families never "
+      "trained on (`intentguide "
       "experiment generalization`, README).\n\n"
       "| scene | operator | trials | reached | mean time [s] | method | TPR pooled | earliness [s] | switches/trial |\n"
       "|---|---|---|---|---|---|---|---|---|\n";
-  fmt::print("{:<9} {:<7} {:>6} {:>8} {:>9}  {:<8} {:>10} {:>13} {:>9}\n", "scene", "operator", "trials", "reached", "time [s]",
+  fmt::print("{:<9} {:<7} {:>6} {:>8} {:>9}  {:<10} {:>10} {:>13} {:>9}\n", "scene", "operator", "trials", "reached", "time [s]",
              "method", "TPR", "earliness [s]", "switches");
   std::uint64_t seed = opt->seed;
   for (const std::string scene : {"training", "random", "objects3", "objects7", "dynamic"})
@@ -70,7 +77,7 @@ int runDemo(const DemoOptions& options) {
       }
       int max_objects = 1;
       for (const auto& t : trials) max_objects = std::max(max_objects, t.num_objects);
-      auto methods = intentMethods(model.get(), max_objects);
+      auto methods = intentMethods(model.get(), max_objects, {}, trajectron.get());
       nlohmann::ordered_json suite{{"scene", scene},
                                    {"operator", profile},
                                    {"trials", trials.size()},
@@ -81,7 +88,7 @@ int runDemo(const DemoOptions& options) {
       for (auto& m : methods) {
         const intent::MethodScore sc = intent::evaluateMethod(*m, trials);
         suite["results"].push_back(scoreJson(sc));
-        fmt::print("{:<9} {:<7} {:>6} {:>8} {:>9}  {:<8} {:>9.1f}% {:>13.2f} {:>9.2f}\n", first ? scene : "",
+        fmt::print("{:<9} {:<7} {:>6} {:>8} {:>9}  {:<10} {:>9.1f}% {:>13.2f} {:>9.2f}\n", first ? scene : "",
                    first ? profile : "", first ? fmt::format("{}", trials.size()) : "", first ? fmt::format("{}", reached) : "",
                    first ? fmt::format("{:.2f}", time / static_cast<double>(trials.size())) : "", sc.method, 100 * sc.tpr_pooled,
                    sc.earliness_s, sc.switches_per_trial);

@@ -62,15 +62,18 @@ std::vector<Trial> simulateSuite(const std::string& scene, const std::string& pr
 }
 
 std::vector<std::unique_ptr<intent::Predictor>> intentMethods(const intent::IntentModel* model, int max_objects,
-                                                              const intent::FusionConfig& fusion) {
+                                                              const intent::FusionConfig& fusion,
+                                                              const intent::TrajectronModel* trajectron) {
   std::vector<std::unique_ptr<intent::Predictor>> methods;
   intent::MethodOptions mo;
   mo.fusion = fusion;
   mo.model = model;
+  mo.trajectron = trajectron;
   mo.max_objects = max_objects;
   if (model) methods.push_back(intent::makeMethod("lstm", mo));
   for (const auto& name : intent::methodNames())
-    if (!intent::methodNeedsModel(name) && !intent::methodNeedsTrajectron(name)) methods.push_back(intent::makeMethod(name, mo));
+    if (!intent::methodNeedsModel(name) && (!intent::methodNeedsTrajectron(name) || trajectron))
+      methods.push_back(intent::makeMethod(name, mo));
   return methods;
 }
 

@@ -143,9 +143,11 @@ int runGuidedFamilies(const ExperimentOptions& options);
                                                std::uint64_t seed, const std::string& dir, bool force);
 
 /// Every intent method: the LSTM first when `model` is given, fusion (the shipped method),
-/// then bayes, hmm, closing, nearest, heading and angle.
+/// then bayes, javdani, hmm, closing, nearest, heading and angle, and the Robot Trajectron-style
+/// baseline last when `trajectron` is given.
 [[nodiscard]] std::vector<std::unique_ptr<intent::Predictor>> intentMethods(const intent::IntentModel* model, int max_objects,
-                                                                            const intent::FusionConfig& fusion = {});
+                                                                            const intent::FusionConfig& fusion = {},
+                                                                            const intent::TrajectronModel* trajectron = nullptr);
 
 /// Probability of every object over time for one method, as the thesis's figures show it: the
 /// trial resampled to 100 Hz as `how` says (evaluate's --resample), then replayed causally.
