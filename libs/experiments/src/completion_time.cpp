@@ -31,6 +31,15 @@ namespace {
 
 constexpr int kMaxObjectsInScenes = 12;
 
+// The model file at `path`, read and verified once per run, not once per trial.
+template <class Model>
+const Model& loadedOnce(const std::string& path, Model (*load)(const std::string&)) {
+  static std::map<std::string, Model> loaded;
+  auto it = loaded.find(path);
+  if (it == loaded.end()) it = loaded.emplace(path, load(path)).first;
+  return it->second;
+}
+
 std::unique_ptr<intent::Predictor> makePredictor(const ExperimentOptions& o, int max_objects, std::string& used) {
   std::string method = o.method;
   if (method == "auto") method = o.model.empty() ? "fusion" : "lstm";
@@ -39,21 +48,10 @@ std::unique_ptr<intent::Predictor> makePredictor(const ExperimentOptions& o, int
   mo.max_objects = max_objects;
   mo.fusion = o.intent.fusion;
   mo.fusion_lstm = o.intent.fusion_lstm;
-  if (intent::methodNeedsModel(method)) {
-    // Read and verified once per run, not once per trial.
-    static std::map<std::string, intent::IntentModel> loaded;
-    const std::string path = o.model.empty() ? intent::shippedModel(true) : o.model;
-    auto it = loaded.find(path);
-    if (it == loaded.end()) it = loaded.emplace(path, intent::loadModel(path)).first;
-    mo.model = &it->second;
-  }
-  if (intent::methodNeedsTrajectron(method)) {
-    static std::map<std::string, intent::TrajectronModel> loaded;
-    const std::string path = o.model.empty() ? intent::shippedTrajectronModel("--model") : o.model;
-    auto it = loaded.find(path);
-    if (it == loaded.end()) it = loaded.emplace(path, intent::loadTrajectron(path)).first;
-    mo.trajectron = &it->second;
-  }
+  if (intent::methodNeedsModel(method))
+    mo.model = &loadedOnce(o.model.empty() ? intent::shippedModel(true) : o.model, &intent::loadModel);
+  if (intent::methodNeedsTrajectron(method))
+    mo.trajectron = &loadedOnce(o.model.empty() ? intent::shippedTrajectronModel("--model") : o.model, &intent::loadTrajectron);
   return intent::makeMethod(method, mo);
 }
 
