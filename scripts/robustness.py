@@ -28,7 +28,10 @@ from concurrent.futures import ThreadPoolExecutor
 
 FAMILIES = ["minjerk", "ofc", "viapoint", "hesitant", "teleop", "joystick"]
 BASELINES = ["bayes", "javdani", "hmm", "closing", "nearest", "heading", "angle"]
-NAMES = {"bayes": "MaxEnt", "javdani": "Javdani", "hmm": "HMM", "closing": "closing", "nearest": "nearest", "heading": "heading", "angle": "angle"}
+# The Robot Trajectron-style peer, its shipped model (trained on the UR5 simulator and five of these
+# families, other seeds: not held out); a column of its own, not one of the simple baselines.
+PEERS = ["trajectron"]
+NAMES = {"trajectron": "Robot Trajectron", "bayes": "MaxEnt", "javdani": "Javdani", "hmm": "HMM", "closing": "closing", "nearest": "nearest", "heading": "heading", "angle": "angle"}
 
 
 def read_trial(path):
@@ -146,7 +149,7 @@ def main():
         js = json.loads(run([a.bin, "evaluate", "--trials", d, "--method", m, "--json"]))
         return (fam, seed, cond, m, js["results"][0]["tpr_pooled"], js["results"][0]["switches_per_steady_trial"])
 
-    work = [(j, m) for j in jobs for m in ["fusion"] + BASELINES]
+    work = [(j, m) for j in jobs for m in ["fusion"] + BASELINES + PEERS]
     results = []
     with ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool:
         for i, r in enumerate(pool.map(score, work)):
@@ -159,11 +162,14 @@ def main():
     mean = lambda v: sum(v) / len(v)
     md = [f"Static 4-object trials of each operator family, {a.trials} per suite, seeds {' '.join(map(str, a.seeds))} "
           "(`python3 scripts/robustness.py`): pooled TPR [%] averaged over the seeds. Best: the simple baseline "
-          "(MaxEnt, HMM, closing speed, nearest, heading, EE-axis angle) with the highest mean on that suite.\n"]
+          "(MaxEnt, HMM, closing speed, nearest, heading, EE-axis angle) with the highest mean on that suite. Robot "
+          "Trajectron: the peer's shipped model (`models/trajectron.igm`), trained on five of these families (other seeds), "
+          "so not held out.\n"]
     summary = []
     for cond, amount in conditions:
         c = label(cond, amount)
-        md.append(f"### {c}\n\n| family | fusion | best baseline | fusion − best | fusion steady switches |\n|---|---|---|---|---|")
+        md.append(f"### {c}\n\n| family | fusion | best baseline | fusion − best | fusion steady switches | Robot Trajectron |\n"
+                  "|---|---|---|---|---|---|")
         gaps = []
         for fam in a.families:
             cell = table[(c, fam)]
@@ -172,7 +178,8 @@ def main():
             b = 100 * mean(cell[best])
             sw = mean([r[5] for r in results if r[0] == fam and r[2] == c and r[3] == "fusion"])
             gaps.append(fus - b)
-            md.append(f"| {fam} | {fus:.1f} | {NAMES[best]} {b:.1f} | {fus - b:+.1f} | {sw:.2f} |")
+            peer = f"{100 * mean(cell['trajectron']):.1f}" if "trajectron" in cell else "-"
+            md.append(f"| {fam} | {fus:.1f} | {NAMES[best]} {b:.1f} | {fus - b:+.1f} | {sw:.2f} | {peer} |")
         ahead = sum(g >= 0 for g in gaps)
         summary.append(f"| {c} | {ahead} of {len(gaps)} | {min(gaps):+.1f} |")
         md.append("")

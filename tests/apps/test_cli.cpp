@@ -163,7 +163,7 @@ TEST_F(Cli, IntentExperimentsWriteTheirSummaries) {
   ASSERT_EQ(objects.code, 0) << objects.output;
   const std::string js = slurp(dir_ / "objects" / "summary.json");
   for (const char* key : {"\"experiment\": \"objects\"", "\"scene\": \"objects3\"", "\"scene\": \"objects7\"", "\"tpr_pooled\"",
-                          "\"method\": \"lstm\"", "\"method\": \"nearest\""})
+                          "\"method\": \"lstm\"", "\"method\": \"nearest\"", "\"method\": \"trajectron\""})
     EXPECT_THAT(js, HasSubstr(key));
   EXPECT_TRUE(fs::exists(dir_ / "objects" / "tpr.svg"));
   EXPECT_TRUE(fs::exists(dir_ / "objects" / "objects7_novice.svg"));

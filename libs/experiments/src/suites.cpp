@@ -13,6 +13,7 @@
 #include "intentguide/intent/evaluation.hpp"
 #include "intentguide/intent/lstm_predictor.hpp"
 #include "intentguide/intent/methods.hpp"
+#include "intentguide/intent/model_file.hpp"
 #include "intentguide/report/trial_figure.hpp"
 #include "intentguide/sim/batch.hpp"
 
@@ -88,13 +89,19 @@ int runIntentSuites(const ExperimentOptions& o) {
   std::unique_ptr<intent::IntentModel> model;
   if (o.method == "auto" || o.method == "lstm")
     model = std::make_unique<intent::IntentModel>(intent::loadModel(o.model.empty() ? intent::shippedModel(true) : o.model));
+  // The Robot Trajectron-style peer beside them: the shipped model, or --model's with --method trajectron.
+  std::unique_ptr<intent::TrajectronModel> trajectron;
+  if (o.method == "auto" || o.method == "trajectron")
+    trajectron = std::make_unique<intent::TrajectronModel>(intent::loadTrajectron(
+        o.method == "trajectron" && !o.model.empty() ? o.model : intent::shippedTrajectronModel("--model")));
   nlohmann::ordered_json summary{{"experiment", o.name}, {"seed", o.seed}, {"trials", o.trials}};
   summary["suites"] = nlohmann::ordered_json::array();
   std::string md = fmt::format(
       "# {}\n\nHeld-out simulated trials (seed {}, {} per suite), no guidance, every method causal. TPR = share of rows, "
       "from the first full 40-sample window on, whose predicted goal is the row's goal. A goal change is followed when "
       "the prediction reaches the new goal and stays on it until the next change or the end; the latency is the time "
-      "that took (median).\n\n"
+      "that took (median). The LSTM and the Robot Trajectron-style model were trained on this simulator (other seeds), so "
+      "these suites flatter them; `intentguide experiment generalization` holds whole operator families out.\n\n"
       "| scene | operator | method | TPR pooled | earliness [s] | switches/trial | goal changes followed | switch latency [s] |\n"
       "|---|---|---|---|---|---|---|---|\n",
       moving ? "Moving objects and changes of mind (thesis Fig. 5.3)" : "Prediction with 3, 4 and 7 objects (thesis §5.4)",
@@ -111,7 +118,7 @@ int runIntentSuites(const ExperimentOptions& o) {
                                                       (out / "trials" / fmt::format("{}_{}", scene, profile)).string(), o.force);
       int max_objects = 1;
       for (const auto& t : trials) max_objects = std::max(max_objects, t.num_objects);
-      auto methods = intentMethods(model.get(), max_objects, o.intent.fusion);
+      auto methods = intentMethods(model.get(), max_objects, o.intent.fusion, trajectron.get());
       nlohmann::ordered_json suite{{"scene", scene}, {"operator", profile}, {"trials", trials.size()}};
       suite["results"] = nlohmann::ordered_json::array();
       for (auto& m : methods) {

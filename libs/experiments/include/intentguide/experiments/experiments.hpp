@@ -75,7 +75,9 @@ int runCompletionTime(const ExperimentOptions& options);
 /// Prediction without guidance on held-out simulated suites, every method causal (thesis
 /// §5.4): `objects` = 3, 4 (training) and 7 objects (thesis: 94.7 % with 7); `moving` = the
 /// dynamic scene with moving objects and the operators' changes of mind (Fig. 5.3): TPR plus
-/// how often and how fast the prediction follows a change of goal. Writes OUT/summary.json
+/// how often and how fast the prediction follows a change of goal. Every model-free method,
+/// the LSTM (method auto or lstm; `model` or the shipped one) and the Robot Trajectron-style
+/// peer (method auto: the shipped model; method trajectron: `model` or the shipped one). Writes OUT/summary.json
 /// ({"experiment", "suites": [{"scene", "operator", "trials", "results": [score_json.hpp's keys]}]}),
 /// summary.md and SVG figures.
 int runIntentSuites(const ExperimentOptions& options);
