@@ -41,6 +41,7 @@ intent:
     axis_prior: 0.5                      # prior that the wrist points at the goal
     w_axis: 0                            # EE axis in the score, times P(informative)^3
     w_near: 2                            # proximity, -w ln(d + near_m)
+    near_from_start: 0                   # share of the proximity at the first sample taken off (how much closer hand and object came; 0: off)
     approach_m: 0                        # each object's goal: the vertical segment from it up to this height above it (a hand comes over, then descends)
     above_prior: 0.1                     # prior that the hand comes over its goal at a height, then descends (a joystick's modes; 0: off)
     above_m: 0.3                         # the goal segments' height under that hypothesis

@@ -356,6 +356,51 @@ TEST(Fusion, CuesFollowObjectsThatMoveWhileTheHandStands) {
   EXPECT_LT(q, 0.5);
 }
 
+// Where a trial starts says nothing of its goal: with the start's proximity taken off
+// (near_from_start 1), a hand resting where it started favours no object by its distance, where
+// the plain proximity (the default) names the nearest. Once the hand has come closer to an
+// object, that object leads.
+TEST(Fusion, WithTheStartsProximityTakenOffTheStartFavoursNoObject) {
+  const std::vector<Eigen::Vector3d> objects{{0.35, 0.0, 0.3}, {0.2, 0.3, 0.3}, {0.2, -0.45, 0.3}};  // 0.15 / 0.3 / 0.45 m
+  Trial t;
+  t.num_objects = 3;
+  for (int i = 0; i <= 200; ++i) {  // 2 s at rest
+    t.t.push_back(i / 100.0);
+    t.ee_position.push_back(Eigen::Vector3d(0.2, 0.0, 0.3));
+    t.goal.push_back(2);
+    for (const auto& o : objects) t.object_position.push_back(o);
+  }
+  FusionConfig ratio;
+  ratio.near_from_start = 1.0;
+  ASSERT_EQ(FusionConfig{}.near_from_start, 0.0);  // the default: the plain proximity
+  auto from_start = makeFusion(ratio), plain = makeFusion(FusionConfig{});
+  const auto p = finalProbabilities(*from_start, t), q = finalProbabilities(*plain, t);
+  for (double v : p) EXPECT_NEAR(v, 1.0 / 3.0, 1e-9);
+  EXPECT_GT(q[0], 0.6) << "the plain proximity favours the object nearest the start";
+  Trial closer = t;  // then 1 s toward the far object, 15 cm of its 45
+  for (int i = 1; i <= 100; ++i) {
+    closer.t.push_back(2.0 + i / 100.0);
+    closer.ee_position.push_back(Eigen::Vector3d(0.2, -0.0015 * i, 0.3));
+    closer.goal.push_back(2);
+    for (const auto& o : objects) closer.object_position.push_back(o);
+  }
+  const auto r = finalProbabilities(*from_start, closer);
+  EXPECT_GT(r[2], 0.9) << r[0] << " " << r[1] << " " << r[2];
+  // An object that comes to a still hand gains as with the plain cue (the offset is the start's).
+  Trial come;
+  come.num_objects = 2;
+  const Eigen::Vector3d hand(0.4, 0.0, 0.1);
+  for (int i = 0; i <= 1000; ++i) {  // 10 s; the objects swap places over the first second
+    const double s = std::min(i / 100.0, 1.0);
+    come.t.push_back(i / 100.0);
+    come.ee_position.push_back(hand);
+    come.goal.push_back(1);
+    come.object_position.push_back(hand + Eigen::Vector3d(0.05 + 0.3 * s, 0.0, -0.05));
+    come.object_position.push_back(hand + Eigen::Vector3d(0.35 - 0.3 * s, 0.0, -0.05));
+  }
+  EXPECT_GT(finalProbabilities(*from_start, come)[1], 0.8);
+}
+
 // position_tau_s may be 0 (no low-pass); two samples on the same timestamp then must not
 // divide 0 by 0 and poison the belief.
 TEST(Fusion, NoLowPassAndARepeatedTimestampStayFinite) {

@@ -153,6 +153,7 @@ class Fusion final : public Predictor {
     cued_ = false;
     moved_ = 0.0;
     cues_.assign(static_cast<std::size_t>(std::max(n, 0)), 0.0);
+    near_start_.assign(static_cast<std::size_t>(approaches_) * static_cast<std::size_t>(std::max(n, 0)), 0.0);
     since_step_ = 1e9;
     heading_.setZero();
     coherence_ = step_weight_ = 1.0;
@@ -268,6 +269,9 @@ class Fusion final : public Predictor {
         const double pa = approaches_ == 1 || !(total > 0) ? 1.0 : mass[static_cast<std::size_t>(a)] / total;
         const Eigen::Vector3d& to = toGoalNow(a, k);
         double cue = -c_.w_near * std::log(to.norm() + c_.near_m);
+        auto& near_start = near_start_[goalIndex(a, k)];
+        if (!cued_) near_start = std::log(to.norm() + c_.near_m);  // the first sample: where the hand started
+        cue += c_.near_from_start * c_.w_near * near_start;
         if (heading_w > 0) cue += heading_w * cosTo(heading_, to);
         if (bend_w > 0) cue += bend_w * cosTo(bend_dir, to);
         if (stop_weight_ > 0) cue -= stop_weight_ * std::log(toGoal(s.objects[k], stop_, a).norm() + c_.near_m);
@@ -493,7 +497,8 @@ class Fusion final : public Predictor {
   double turn_coherence_{1.0};                            ///< low-passed cos between consecutive turns
   std::vector<double> scores_;                            ///< low-passed log-scores (max 0)
   bool scored_{false};
-  std::vector<double> cues_;  ///< the score's cues per object, low-passed over path (cue_path)
+  std::vector<double> cues_;        ///< the score's cues per object, low-passed over path (cue_path)
+  std::vector<double> near_start_;  ///< [a·n + k]: ln(d_k + near_m) at the first sample (near_from_start)
   bool cued_{false};
   double moved_{0.0};                                  ///< m, the hazard_tau low-pass's path since the last sample
   Eigen::Vector3d velocity_{Eigen::Vector3d::Zero()};  ///< low-passed EE velocity (m/s)

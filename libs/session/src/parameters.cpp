@@ -171,6 +171,9 @@ std::vector<Parameter> makeTable() {
                      fusion(&intent::FusionConfig::w_axis)));
   t.push_back(
       number("intent.fusion.w_near", "", 0.0, 100.0, "proximity, -w ln(d + near_m)", fusion(&intent::FusionConfig::w_near)));
+  t.push_back(number("intent.fusion.near_from_start", "", 0.0, 1.0,
+                     "share of the proximity at the first sample taken off (how much closer hand and object came; 0: off)",
+                     fusion(&intent::FusionConfig::near_from_start)));
   t.push_back(
       number("intent.fusion.approach_m", "m", 0.0, 1.0,
              "each object's goal: the vertical segment from it up to this height above it (a hand comes over, then descends)",

@@ -128,8 +128,8 @@ struct HeadingConfig {
 ///    bends (`w_curve`: a curving reach turns toward its goal), the EE axis as the
 ///    angle rule reads it (off by default), weighted by the posterior that the wrist is informative
 ///    (w_axis·P(informative)³·cos θ_k: a wrist that merely follows the motion is not trusted), proximity (−w_near·ln(d_k +
-///    near_m)), and proximity to where the decelerating hand would stop (`w_stop`); these cues
-///    are low-passed over the hand's path (`cue_path`), not time.
+///    near_m); `near_from_start` takes off its value at the first sample), and proximity to where the decelerating hand
+///    would stop (`w_stop`); these cues are low-passed over the hand's path (`cue_path`), not time.
 /// Inputs are low-passed causally first: the EE position (`position_tau`), each object's
 /// position (`object_tau`: perception noise and 1–3 cm flicker otherwise move the cues every
 /// sample) and the EE axis (`axis_tau`: orientation noise); `score_tau` optionally smooths the
@@ -250,6 +250,23 @@ struct FusionConfig {
   /// gained 0.1 on wrists that lead (`scripts/generalization_seeds.sh`).
   double w_axis{0.0};
   double w_near{2.0};  ///< weight of −ln(d_k + near_m)
+  /// Share of the start's proximity taken off the proximity cue, which is
+  /// −w_near·[ln(d_k + near_m) − near_from_start·ln(d⁰_k + near_m)], d⁰_k the distance (to the
+  /// approach segment) of object k at the first sample after reset(): how much closer hand and
+  /// object have come, as a ratio. Where a trial starts says nothing of its goal, yet the plain
+  /// cue favours the object nearest the start until the path's evidence outweighs it; with 1
+  /// every object ties at the start, and at the end the goal the hand came to leads its
+  /// neighbours by less where they started farther. A trade, measured (docs/results/log.md,
+  /// session 42): 1 gains in the leave-one-family-out harness (seeds 1–6 × 60: 78.76 → 79.17 %,
+  /// 12 of 14 suites up, joystick/mixed steady switches 2.73 → 3.02), on Kinect-like hand
+  /// joints (1 cm at 30 Hz, 6 objects: +1.4 to +4.0), shelves at three heights (+2.5) and the
+  /// robustness suites' clean, rate, position-only and tool conditions (+0.2 to +0.6), but loses
+  /// where the hand ends above the objects' recorded centres (−1.4 / −1.6 at 0.1 / 0.2 m), on
+  /// slow noisy trackers' hesitant and joystick reaches (9.4 Hz, 3 mm: −2.8 / −0.7, joystick
+  /// switches 2.7 → 3.4) and our UR5 simulator's clean trials (−0.7). The runtime resets the
+  /// predictor on each new scene or task: a session that goes on from reach to reach without
+  /// one measures from the first reach's start. 0 (the default): the plain cue.
+  double near_from_start{0.0};
   /// m: each object's goal is the vertical segment from its centre up to approach_m above it
   /// (+z of the world frame up: a table-mounted arm), for operators who bring the hand over an
   /// object at a height and then descend: progress, heading, proximity and the stopping point
