@@ -73,8 +73,15 @@ with tempfile.TemporaryDirectory() as work:
         if abs(got - want) > 0.051:
             fail(f"{cond}: table says fusion {got}, evaluate gives {want:.2f}")
     rec = json.load(open(os.path.join(out, "robustness.json")))
-    if len(rec) != 9 * 8:
-        fail(f"robustness.json: {len(rec)} records, want 72 (9 conditions x 8 methods)")
+    if len(rec) != 9 * 9:
+        fail(f"robustness.json: {len(rec)} records, want 81 (9 conditions x 9 methods: fusion, 7 baselines, the peer)")
+    # the peer's column: the shipped Robot Trajectron-style model, as evaluate scores it
+    js = json.loads(subprocess.run([bin_, "evaluate", "--trials", os.path.join(trials, "minjerk_s19_position_only"), "--method",
+                                    "trajectron", "--json"], capture_output=True, text=True, check=True).stdout)
+    row = next(ln for ln in md.split("### position only\n")[1].splitlines() if ln.startswith("| minjerk |"))
+    if abs(float(row.split("|")[6]) - 100 * js["results"][0]["tpr_pooled"]) > 0.051:
+        fail(f"position only: the Robot Trajectron column says {row.split('|')[6]}, evaluate gives "
+             f"{100 * js['results'][0]['tpr_pooled']:.2f}")
     before = md
     p = subprocess.run(cmd, capture_output=True, text=True)
     if p.returncode == 0 or "refusing to overwrite" not in p.stderr + p.stdout:
