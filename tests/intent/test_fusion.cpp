@@ -331,14 +331,15 @@ TEST(Fusion, CuesLowPassedOverThePathFlipTheGoalLessInSlowCorrections) {
   EXPECT_GT(fast_after.tpr_pooled, fast_before.tpr_pooled - 0.01);
 }
 
-// The path's low-pass counts cue_rest_speed while the hand stands: the cues still follow a scene
-// that changes under a still hand (here the object beside it leaves, another comes), within a
-// few cue_path / cue_rest_speed; with no rest speed they would not move at all.
-TEST(Fusion, CuesFollowObjectsThatMoveWhileTheHandStands) {
+namespace {
+
+// A hand standing still for `seconds` at 100 Hz while its two objects swap places over the first
+// second: object 0 leaves from beside it, object 1 (the goal) comes.
+Trial objectsSwapBesideAStillHand(double seconds) {
   Trial t;
   t.num_objects = 2;
   const Eigen::Vector3d hand(0.4, 0.0, 0.1);
-  for (int i = 0; i <= 3000; ++i) {  // 30 s at 100 Hz; the objects swap places over the first second
+  for (int i = 0; i <= static_cast<int>(seconds * 100); ++i) {
     const double s = std::min(i / 100.0, 1.0);
     t.t.push_back(i / 100.0);
     t.ee_position.push_back(hand);
@@ -346,6 +347,16 @@ TEST(Fusion, CuesFollowObjectsThatMoveWhileTheHandStands) {
     t.object_position.push_back(hand + Eigen::Vector3d(0.05 + 0.3 * s, 0.0, -0.05));
     t.object_position.push_back(hand + Eigen::Vector3d(0.35 - 0.3 * s, 0.0, -0.05));
   }
+  return t;
+}
+
+}  // namespace
+
+// The path's low-pass counts cue_rest_speed while the hand stands: the cues still follow a scene
+// that changes under a still hand (here the object beside it leaves, another comes), within a
+// few cue_path / cue_rest_speed; with no rest speed they would not move at all.
+TEST(Fusion, CuesFollowObjectsThatMoveWhileTheHandStands) {
+  const Trial t = objectsSwapBesideAStillHand(30.0);
   auto shipped = makeFusion(FusionConfig{});
   FusionConfig frozen;
   frozen.cue_rest_speed = 0.0;
@@ -387,18 +398,7 @@ TEST(Fusion, WithTheStartsProximityTakenOffTheStartFavoursNoObject) {
   const auto r = finalProbabilities(*from_start, closer);
   EXPECT_GT(r[2], 0.9) << r[0] << " " << r[1] << " " << r[2];
   // An object that comes to a still hand gains as with the plain cue (the offset is the start's).
-  Trial come;
-  come.num_objects = 2;
-  const Eigen::Vector3d hand(0.4, 0.0, 0.1);
-  for (int i = 0; i <= 1000; ++i) {  // 10 s; the objects swap places over the first second
-    const double s = std::min(i / 100.0, 1.0);
-    come.t.push_back(i / 100.0);
-    come.ee_position.push_back(hand);
-    come.goal.push_back(1);
-    come.object_position.push_back(hand + Eigen::Vector3d(0.05 + 0.3 * s, 0.0, -0.05));
-    come.object_position.push_back(hand + Eigen::Vector3d(0.35 - 0.3 * s, 0.0, -0.05));
-  }
-  EXPECT_GT(finalProbabilities(*from_start, come)[1], 0.8);
+  EXPECT_GT(finalProbabilities(*from_start, objectsSwapBesideAStillHand(10.0))[1], 0.8);
 }
 
 // position_tau_s may be 0 (no low-pass); two samples on the same timestamp then must not
