@@ -269,9 +269,11 @@ class Fusion final : public Predictor {
         const double pa = approaches_ == 1 || !(total > 0) ? 1.0 : mass[static_cast<std::size_t>(a)] / total;
         const Eigen::Vector3d& to = toGoalNow(a, k);
         double cue = -c_.w_near * std::log(to.norm() + c_.near_m);
-        auto& near_start = near_start_[goalIndex(a, k)];
-        if (!cued_) near_start = std::log(to.norm() + c_.near_m);  // the first sample: where the hand started
-        cue += c_.near_from_start * c_.w_near * near_start;
+        if (c_.near_from_start != 0) {
+          auto& near_start = near_start_[goalIndex(a, k)];
+          if (!cued_) near_start = std::log(to.norm() + c_.near_m);  // the first sample: where the hand started
+          cue += c_.near_from_start * c_.w_near * near_start;
+        }
         if (heading_w > 0) cue += heading_w * cosTo(heading_, to);
         if (bend_w > 0) cue += bend_w * cosTo(bend_dir, to);
         if (stop_weight_ > 0) cue -= stop_weight_ * std::log(toGoal(s.objects[k], stop_, a).norm() + c_.near_m);
