@@ -26,8 +26,9 @@ struct CliRun {
   std::string output;  // stdout + stderr
 };
 
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(INTENTGUIDE_CLI) + " " + args + " 2>&1";
+// `env`: VAR=value assignments put before the command.
+CliRun run(const std::string& args, const std::string& env = "") {
+  const std::string cmd = (env.empty() ? "" : env + " ") + std::string(INTENTGUIDE_CLI) + " " + args + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
@@ -177,6 +178,51 @@ TEST_F(Cli, IntentExperimentsWriteTheirSummaries) {
   EXPECT_THAT(mj, HasSubstr("\"scene\": \"dynamic\""));
   EXPECT_THAT(mj, HasSubstr("\"follow_latency_median_s\""));
   EXPECT_THAT(mj, HasSubstr("\"goal_changes_followed\""));
+}
+
+// A first look on a partial install: the demo goes on without the shipped models and its
+// report says which methods did not run and why (the folder searched, the variable to set).
+TEST_F(Cli, DemoWithoutTheShippedModelsSaysWhatDidNotRun) {
+  fs::create_directories(dir_ / "no_models");
+  const CliRun demo = run("demo --trials 1 --out " + (dir_ / "demo").string() + " --seed 9000");
+  ASSERT_EQ(demo.code, 0) << demo.output;
+  EXPECT_THAT(demo.output, Not(HasSubstr("not run")));
+  const CliRun bare = run("demo --trials 1 --out " + (dir_ / "bare").string() + " --seed 9000",
+                          "INTENTGUIDE_MODELS=" + (dir_ / "no_models").string());
+  ASSERT_EQ(bare.code, 0) << bare.output;
+  EXPECT_THAT(bare.output, HasSubstr("not run: lstm"));
+  EXPECT_THAT(bare.output, HasSubstr("not run: trajectron"));
+  const auto full = nlohmann::json::parse(slurp(dir_ / "demo" / "summary.json"));
+  const auto part = nlohmann::json::parse(slurp(dir_ / "bare" / "summary.json"));
+  EXPECT_TRUE(full.at("not_run").empty());
+  ASSERT_EQ(part.at("not_run").size(), 2U);
+  std::set<std::string> skipped;
+  for (const auto& n : part.at("not_run")) {
+    skipped.insert(n.at("method").get<std::string>());
+    const std::string why = n.at("reason").get<std::string>();
+    EXPECT_THAT(why, HasSubstr((dir_ / "no_models").string()));
+    EXPECT_THAT(why, HasSubstr("set INTENTGUIDE_MODELS"));
+    EXPECT_THAT(why, Not(HasSubstr("pass --")));  // the demo has no model option to name
+  }
+  EXPECT_EQ(skipped, (std::set<std::string>{"lstm", "trajectron"}));
+  // The methods that need no model score the same trials alike; the two that need one are absent.
+  const auto methods = [](const nlohmann::json& j) {
+    std::map<std::string, double> m;
+    for (const auto& r : j.at("suites").at(0).at("results"))
+      m[r.at("method").get<std::string>()] = r.at("tpr_pooled").get<double>();
+    return m;
+  };
+  auto a = methods(full), b = methods(part);
+  EXPECT_EQ(a.count("lstm"), 1U);
+  EXPECT_EQ(a.count("trajectron"), 1U);
+  EXPECT_EQ(b.count("lstm"), 0U);
+  EXPECT_EQ(b.count("trajectron"), 0U);
+  a.erase("lstm");
+  a.erase("trajectron");
+  EXPECT_EQ(a, b);
+  EXPECT_GE(b.size(), 8U);
+  EXPECT_THAT(slurp(dir_ / "bare" / "summary.md"), HasSubstr("Not run (a shipped model could not be loaded)"));
+  EXPECT_THAT(slurp(dir_ / "demo" / "summary.md"), Not(HasSubstr("Not run")));
 }
 
 TEST_F(Cli, WindowSweepTrainsOneModelPerWindowAndScoresEveryMethod) {

@@ -27,20 +27,29 @@ int runDemo(const DemoOptions& options) {
       "intentguide demo: a simulated UR5 teleoperated through a haptic handle by simulated operators;\n"
       "every intent method is run causally on held-out trials (seeds {}+).\n\n",
       opt->seed);
+  // A first look goes on without a shipped model (a partial install); the report says what did not run.
+  nlohmann::ordered_json not_run = nlohmann::ordered_json::array();
+  std::string not_run_md;
+  auto skipped = [&](const char* method, const std::exception& e) {
+    fmt::print("(not run: {}: {})\n", method, e.what());
+    not_run.push_back({{"method", method}, {"reason", e.what()}});
+    not_run_md += fmt::format("- `{}`: {}\n", method, e.what());
+  };
   std::unique_ptr<intent::IntentModel> model;
   try {
-    model = std::make_unique<intent::IntentModel>(intent::loadModel(intent::shippedModel(true)));
+    model = std::make_unique<intent::IntentModel>(intent::loadModel(intent::shippedModel(true, "")));
   } catch (const std::exception& e) {
-    fmt::print("(no LSTM: {})\n", e.what());
+    skipped("lstm", e);
   }
   std::unique_ptr<intent::TrajectronModel> trajectron;
   try {
-    trajectron = std::make_unique<intent::TrajectronModel>(intent::loadTrajectron(intent::shippedTrajectronModel()));
+    trajectron = std::make_unique<intent::TrajectronModel>(intent::loadTrajectron(intent::shippedTrajectronModel("")));
   } catch (const std::exception& e) {
-    fmt::print("(no Robot Trajectron-style model: {})\n", e.what());
+    skipped("trajectron", e);
   }
   nlohmann::ordered_json summary;
   summary["seed"] = opt->seed;
+  summary["not_run"] = not_run;
   summary["suites"] = nlohmann::ordered_json::array();
   std::string md =
       "# intentguide demo report\n\nHeld-out simulated trials (seeds never used for training), every method causal.\n"
@@ -48,7 +57,9 @@ int runDemo(const DemoOptions& options) {
       "These suites come from the UR5 simulator the shipped LSTMs and the Robot Trajectron-style model were trained on "
       "(other seeds), so they flatter those two; guidance runs `fusion`, the method that leads on operator families never "
       "trained on (`intentguide "
-      "experiment generalization`, README).\n\n"
+      "experiment generalization`, README).\n\n";
+  if (!not_run.empty()) md += "Not run (a shipped model could not be loaded):\n\n" + not_run_md + "\n";
+  md +=
       "| scene | operator | trials | reached | mean time [s] | method | TPR pooled | earliness [s] | switches/trial |\n"
       "|---|---|---|---|---|---|---|---|---|\n";
   fmt::print("{:<9} {:<7} {:>6} {:>8} {:>9}  {:<10} {:>10} {:>13} {:>9}\n", "scene", "operator", "trials", "reached", "time [s]",

@@ -42,7 +42,8 @@ struct MethodOptions {
 /// from the first of these folders that holds it: $INTENTGUIDE_MODELS;
 /// ../share/intentguide/models from the running executable's folder (an installed tree); the models/
 /// folder of the source tree this library was built from; the configured install prefix's
-/// share/intentguide/models. InputError naming the folders searched and `option` otherwise.
+/// share/intentguide/models. InputError naming the folders searched and `option` otherwise (an empty
+/// `option`: a command that has none, the error names INTENTGUIDE_MODELS alone).
 [[nodiscard]] std::string shippedModel(bool has_orientation, const std::string& option = "--model");
 /// The shipped Robot Trajectron-style model (trajectron.igm, trained on the same trials as the
 /// LSTMs: scripts/train_default_models.sh), from the same folders.
