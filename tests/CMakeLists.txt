@@ -61,6 +61,7 @@ target_link_libraries(test_allocation PRIVATE intentguide::intent)
 
 intentguide_test(test_model_io intent/test_model_io.cpp)
 target_link_libraries(test_model_io PRIVATE intentguide::keras HDF5::HDF5)
+target_compile_definitions(test_model_io PRIVATE INTENTGUIDE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 if(INTENTGUIDE_WITH_TORCH)
   intentguide_test(test_training training/test_training.cpp)

@@ -99,6 +99,40 @@ TEST(ModelFile, TruncatedCorruptedAndForeignFilesAreRejectedClearly) {
   EXPECT_THAT(expectError(bad_scores), AllOf(HasSubstr("'scores'"), HasSubstr("softmax")));
 }
 
+// Numbers out of the range of the field they fill: a float in an integer field, or one no float
+// holds, is refused naming the key (nlohmann's get<int>() would cast it: undefined behaviour,
+// found by fuzz_model_file with a new seed).
+TEST(ModelFile, NumbersOutOfTheirFieldsRangeAreRefusedNamingTheKey) {
+  // The header with key's first value (up to the next ',' or '}') replaced by `value`.
+  const auto with = [](std::string b, const std::string& key, const std::string& value) {
+    const auto at = b.find("\"" + key + "\":");
+    EXPECT_NE(at, std::string::npos) << key;
+    const auto from = at + key.size() + 3;
+    return b.replace(from, b.find_first_of(",}", from) - from, value);
+  };
+  const std::string bytes = serialiseModel(sampleModel());
+  const auto lstmError = [&](const std::string& key, const std::string& value) { return expectError(with(bytes, key, value)); };
+  EXPECT_THAT(lstmError("window", "1e129"), AllOf(HasSubstr("m.igm:2"), HasSubstr("'window'"), HasSubstr("integer")));
+  EXPECT_THAT(lstmError("window", "40.5"), AllOf(HasSubstr("'window'"), HasSubstr("integer")));
+  EXPECT_THAT(lstmError("window", "-9223372036854775808"), HasSubstr("'window'"));
+  EXPECT_THAT(lstmError("window", "18446744073709551615"), HasSubstr("'window'"));
+  EXPECT_THAT(lstmError("units", "4.4e91"), AllOf(HasSubstr("'architecture'"), HasSubstr("LSTM units must be an integer")));
+  EXPECT_THAT(lstmError("units", "-3"), HasSubstr("LSTM units must be an integer in [1, 100000]"));
+  EXPECT_THAT(lstmError("floats", "1e129"), AllOf(HasSubstr("'payload'"), HasSubstr("'floats' must be an integer")));
+  EXPECT_THAT(lstmError("floats", "4611686018427387904"), HasSubstr("'floats' must be an integer"));  // 2^62 floats: 2^64 bytes
+  EXPECT_THAT(lstmError("std", "[1e300"), HasSubstr("'normalisation'"));
+  EXPECT_THAT(lstmError("mean", "[-1e39"), HasSubstr("'normalisation'"));
+
+  const std::string tb =
+      serialiseTrajectron(intentguide::intent::testing_support::constantTrajectron(Eigen::Vector3d(0.2, -0.1, 0.0)));
+  const auto trajectronError = [&](const std::string& key, const std::string& value) {
+    return errorOf(parseTrajectron, with(tb, key, value));
+  };
+  EXPECT_THAT(trajectronError("history", "1e129"), AllOf(HasSubstr("trajectron.history"), HasSubstr("integer in [1, 1000]")));
+  EXPECT_THAT(trajectronError("components", "5e300"), AllOf(HasSubstr("trajectron.components"), HasSubstr("integer in [1, 64]")));
+  EXPECT_THAT(trajectronError("components", "5.0"), HasSubstr("trajectron.components"));
+}
+
 TEST(ModelFile, SoftmaxScoresRoundTripAndDefaultToIndependent) {
   IntentModel m = sampleModel();
   EXPECT_EQ(parseModel(serialiseModel(m), "m.igm").scores, IntentModel::Scores::Independent);
@@ -239,6 +273,23 @@ TEST(KerasImport, CraftedFileIsRefusedWithinTheMemoryAndTimeBound) {
   EXPECT_THAT([&] { (void)importKeras(path, bounded); },
               ::testing::ThrowsMessage<InputError>(AllOf(HasSubstr("keras-oom-4k.h5"), HasSubstr("256 MiB"))));
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 6.0);
+}
+
+// tests/data/regressions/keras-hdf5-hang-13k.h5: 13,680 bytes (a mutation of the dl4j corpus file)
+// on which HDF5 1.10 loops inside H5Aread of a variable-length string attribute, for minutes (found
+// by fuzz_keras, seed 11467, whose in-process import has no time bound). The import's child
+// process is killed at the time limit; the message says so and names the file.
+TEST(KerasImport, AFileThatHangsHdf5IsRefusedAtTheTimeLimit) {
+  const std::string path = std::string(INTENTGUIDE_TEST_DATA) + "/regressions/keras-hdf5-hang-13k.h5";
+  ASSERT_TRUE(fs::exists(path));
+  KerasImportOptions bounded;
+  bounded.time_limit_s = 2;
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_THAT([&] { (void)importKeras(path, bounded); },
+              ::testing::ThrowsMessage<InputError>(AllOf(HasSubstr("keras-hdf5-hang-13k.h5"), HasSubstr("time limit"))));
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_GT(took, 1.5);  // it did hang: the bound, not a parse error, ended it
+  EXPECT_LT(took, 4.0);
 }
 
 TEST(KerasImport, BoundedImportGivesTheSameModelAndTheSameErrorsAsInProcess) {

@@ -18,6 +18,7 @@
 #include <system_error>
 
 #include "intentguide/core/error.hpp"
+#include "json_number.hpp"
 
 namespace intentguide::intent {
 namespace {
@@ -246,8 +247,8 @@ IntentModel importInProcess(const std::string& path, const KerasImportOptions& o
     auto takeShape = [&](const json& c) {
       if (c.contains("batch_input_shape") && c["batch_input_shape"].is_array() && c["batch_input_shape"].size() == 3) {
         const json& s = c["batch_input_shape"];
-        if (s[1].is_number_integer()) window = s[1].get<int>();
-        if (s[2].is_number_integer()) input_size = s[2].get<int>();
+        if (const auto w = detail::integerIn(s[1], 1, 100000)) window = static_cast<int>(*w);
+        if (const auto n = detail::integerIn(s[2], 1, 100000)) input_size = static_cast<int>(*n);
       }
     };
     std::vector<Layer> out;
@@ -272,6 +273,11 @@ IntentModel importInProcess(const std::string& path, const KerasImportOptions& o
                            "layer");
         return std::pair{g, names};
       };
+      const auto unitsOf = [&] {
+        const auto n = detail::integerIn(c.at("units"), 1, 100000);
+        if (!n) throw InputError(path, 0, layer_name, "units must be an integer in [1, 100000]", "layer");
+        return static_cast<int>(*n);
+      };
       if (type == "InputLayer") continue;
       if (type == "Dropout" || type == "SpatialDropout1D" || type == "GaussianNoise") continue;  // identity at inference
       if (type == "Activation") {
@@ -282,7 +288,7 @@ IntentModel importInProcess(const std::string& path, const KerasImportOptions& o
         const bool bias = c.value("use_bias", true);
         auto [g, names] = weightsOf(bias ? 3 : 2);
         LstmLayer x;
-        x.units = c.at("units").get<int>();
+        x.units = unitsOf();
         x.activation = activationFromString(c.value("activation", "tanh"));
         x.recurrent_activation = activationFromString(c.value("recurrent_activation", "hard_sigmoid"));
         x.return_sequences = c.value("return_sequences", false);
@@ -307,7 +313,7 @@ IntentModel importInProcess(const std::string& path, const KerasImportOptions& o
         const bool bias = c.value("use_bias", true);
         auto [g, names] = weightsOf(bias ? 2 : 1);
         DenseLayer x;
-        x.units = c.at("units").get<int>();
+        x.units = unitsOf();
         x.activation = activationFromString(c.value("activation", "linear"));
         std::vector<hsize_t> d;
         x.kernel = readDataset(g, names[0], d);

@@ -87,7 +87,7 @@ std::string findShipped(const char* file, const std::string& option) {
   }
   if (option.empty())  // a command without a model option (the demo)
     throw InputError(file, 0, "INTENTGUIDE_MODELS",
-                     "shipped model not found in " + searched + " (set INTENTGUIDE_MODELS to its folder)", "environment");
+                     "shipped model not found in " + searched + " (set INTENTGUIDE_MODELS to its folder)", "variable");
   throw InputError(file, 0, option,
                    "shipped model not found in " + searched + " (set INTENTGUIDE_MODELS to its folder or pass " + option + ")",
                    "option");

@@ -13,6 +13,7 @@
 
 #include "intentguide/core/error.hpp"
 #include "intentguide/core/file_io.hpp"
+#include "json_number.hpp"
 
 namespace intentguide::intent {
 namespace {
@@ -149,7 +150,9 @@ Container parseContainer(const std::string& bytes, const std::string& source, co
       throw fail(k, "unknown key");
   try {
     if (j.at("format") != "intentguide-model" || j.at("version") != 1) throw fail("version", "unsupported format or version");
-    const std::size_t floats = j.at("payload").at("floats").get<std::size_t>();
+    const auto floats_field = detail::integerIn(j.at("payload").at("floats"), 0, static_cast<std::int64_t>(bytes.size()));
+    if (!floats_field) throw fail("payload", fmt::format("'floats' must be an integer in [0, {}]", bytes.size()));
+    const auto floats = static_cast<std::size_t>(*floats_field);
     const std::string sum = j.at("payload").at("fnv1a64").get<std::string>();
     const std::size_t have = bytes.size() - (nl2 + 1);
     if (have != floats * sizeof(float))
@@ -169,15 +172,18 @@ Container parseContainer(const std::string& bytes, const std::string& source, co
       return v;
     };
     const auto& arch = j.at("architecture");
+    const auto size = [&](const ordered_json& v, const std::string& what) {  // a layer's input or units
+      const auto n = detail::integerIn(v, 1, 100000);
+      if (!n) throw fail("architecture", what + " must be an integer in [1, 100000]");
+      return static_cast<int>(*n);
+    };
     std::vector<Layer> layers;
     for (const auto& l : arch.at("layers")) {
       const std::string type = l.at("type").get<std::string>();
       if (type == "lstm") {
         LstmLayer x;
-        x.input = l.at("input").get<int>();
-        x.units = l.at("units").get<int>();
-        if (x.input <= 0 || x.units <= 0 || x.units > 100000 || x.input > 100000)
-          throw fail("architecture", "LSTM sizes out of range");
+        x.input = size(l.at("input"), "LSTM input");
+        x.units = size(l.at("units"), "LSTM units");
         x.activation = activationFromString(l.at("activation").get<std::string>());
         x.recurrent_activation = activationFromString(l.at("recurrent_activation").get<std::string>());
         x.return_sequences = l.at("return_sequences").get<bool>();
@@ -188,10 +194,8 @@ Container parseContainer(const std::string& bytes, const std::string& source, co
         layers.emplace_back(std::move(x));
       } else if (type == "dense") {
         DenseLayer x;
-        x.input = l.at("input").get<int>();
-        x.units = l.at("units").get<int>();
-        if (x.input <= 0 || x.units <= 0 || x.units > 100000 || x.input > 100000)
-          throw fail("architecture", "Dense sizes out of range");
+        x.input = size(l.at("input"), "Dense input");
+        x.units = size(l.at("units"), "Dense units");
         x.activation = activationFromString(l.at("activation").get<std::string>());
         x.kernel = take(static_cast<std::size_t>(x.input) * static_cast<std::size_t>(x.units), "Dense kernel");
         x.bias = take(static_cast<std::size_t>(x.units), "Dense bias");
@@ -203,7 +207,7 @@ Container parseContainer(const std::string& bytes, const std::string& source, co
       }
     }
     if (at != floats) throw fail("payload", fmt::format("payload holds {} floats, the architecture uses {}", floats, at));
-    Container c{j, std::make_shared<const Network>(arch.at("input").get<int>(), std::move(layers)), {}};
+    Container c{j, std::make_shared<const Network>(size(arch.at("input"), "input"), std::move(layers)), {}};
     for (const auto& [k, v] : j.at("provenance").items())
       c.provenance.emplace_back(k, v.is_string() ? v.get<std::string>() : v.dump());
     return c;
@@ -237,21 +241,23 @@ IntentModel parseModel(const std::string& bytes, const std::string& source) {
   try {
     IntentModel m;
     m.network = std::move(c.network);
-    m.window = j.at("window").get<int>();
+    const auto window = detail::integerIn(j.at("window"), 1, 100000);
+    if (!window) throw fail("window", "must be an integer in [1, 100000]");
+    m.window = static_cast<int>(*window);
     m.streaming = j.value("streaming", false);
     const std::string scores = j.value("scores", std::string("independent"));
     if (scores != "independent" && scores != "softmax") throw fail("scores", "must be \"independent\" or \"softmax\"");
     m.scores = scores == "softmax" ? IntentModel::Scores::Softmax : IntentModel::Scores::Independent;
-    if (m.window < 1 || m.window > 100000) throw fail("window", "must be in [1, 100000]");
     m.rate = j.at("rate_hz").get<double>();
     if (!(m.rate > 0.0) || !std::isfinite(m.rate)) throw fail("rate_hz", "must be positive");
     m.feature_mode = features::featureModeFromString(j.at("feature_mode").get<std::string>());
     const auto& norm = j.at("normalisation");
     for (int i = 0; i < 2; ++i) {
-      m.mean[static_cast<std::size_t>(i)] = norm.at("mean").at(static_cast<std::size_t>(i)).get<float>();
-      m.stddev[static_cast<std::size_t>(i)] = norm.at("std").at(static_cast<std::size_t>(i)).get<float>();
-      if (!(m.stddev[static_cast<std::size_t>(i)] > 0.0f) || !std::isfinite(m.mean[static_cast<std::size_t>(i)]))
-        throw fail("normalisation", "std must be > 0 and mean finite");
+      const auto mean = detail::finiteFloat(norm.at("mean").at(static_cast<std::size_t>(i)));
+      const auto sd = detail::finiteFloat(norm.at("std").at(static_cast<std::size_t>(i)));
+      if (!mean || !sd || !(*sd > 0.0f)) throw fail("normalisation", "std must be > 0 and mean finite (float range)");
+      m.mean[static_cast<std::size_t>(i)] = *mean;
+      m.stddev[static_cast<std::size_t>(i)] = *sd;
     }
     m.provenance = std::move(c.provenance);
     return m;
@@ -290,12 +296,14 @@ TrajectronModel parseTrajectron(const std::string& bytes, const std::string& sou
     cfg.velocity_scale = positive("velocity_scale_m_s", 100);
     cfg.acceleration_scale = positive("acceleration_scale_m_s2", 1000);
     cfg.endpoint_scale = positive("endpoint_scale_m", 100);
-    cfg.history = t.at("history").get<int>();
-    cfg.components = t.at("components").get<int>();
+    const auto history = detail::integerIn(t.at("history"), 1, 1000);
+    const auto components = detail::integerIn(t.at("components"), 1, 64);
+    if (!history) throw fail("trajectron.history", "must be an integer in [1, 1000]");
+    if (!components) throw fail("trajectron.components", "must be an integer in [1, 64]");
+    cfg.history = static_cast<int>(*history);
+    cfg.components = static_cast<int>(*components);
     cfg.goal_window = t.at("goal_window_m").get<double>();
     cfg.min_history = t.at("min_history_s").get<double>();
-    if (cfg.history < 1 || cfg.history > 1000) throw fail("trajectron.history", "must be in [1, 1000]");
-    if (cfg.components < 1 || cfg.components > 64) throw fail("trajectron.components", "must be in [1, 64]");
     if (!(cfg.goal_window >= 0 && cfg.goal_window <= 10)) throw fail("trajectron.goal_window_m", "must be in [0, 10]");
     if (!(cfg.min_history >= 0 && cfg.min_history <= 100)) throw fail("trajectron.min_history_s", "must be in [0, 100]");
     m.network = std::move(c.network);
